@@ -1,0 +1,126 @@
+//! Peaks of the comfort curve Ω²|G_z| and the road-holding curve N/(pH) over a band, and the
+//! damper that minimises the road-holding peak (section 10.3.2).
+//!
+//! A peak is the continuous maximum: a log-spaced scan brackets every local maximum, and
+//! Brent's method refines the highest ones in ln f, so the frequency is located to about
+//! 1e-9 relative rather than to the grid spacing. An undamped (c = 0) or stuck (c = ∞) car has
+//! an infinite peak at its resonance, reported as +∞ at that frequency.
+
+use super::QuarterCar;
+use crate::numeric::minimize::{brent_max, minimize_log_scan};
+use std::f64::consts::TAU;
+
+/// Which frequency response a peak is taken of.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Response {
+    /// Ω²|G_z|, body acceleration per unit road amplitude [1/s²].
+    BodyAcc,
+    /// N/(pH), dynamic tyre load over the static tyre-spring force [-].
+    TyreLoad,
+}
+
+/// The maximum of a response over a band.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Peak {
+    /// The maximum value (unit of the response).
+    pub value: f64,
+    /// Where it occurs [Hz].
+    pub f: f64,
+}
+
+/// The scan grid of a peak search, built once per study.
+#[derive(Clone, Debug)]
+pub struct PeakWorkspace {
+    f_lo: f64,
+    f_hi: f64,
+    /// ln f of the scan points.
+    u: Vec<f64>,
+    values: Vec<f64>,
+}
+
+impl PeakWorkspace {
+    /// A scan of `n` log-spaced points over `[f_lo, f_hi]` Hz (the conventions' default band
+    /// is 0.1–100 Hz; 241 points resolve peaks down to ζ ≈ 0.01).
+    ///
+    /// # Panics
+    /// If the band is not 0 < f_lo < f_hi or n < 3.
+    pub fn new(f_lo: f64, f_hi: f64, n: usize) -> Self {
+        assert!(f_lo > 0.0 && f_hi > f_lo && n >= 3, "invalid peak band");
+        let (a, b) = (f_lo.ln(), f_hi.ln());
+        let u = (0..n).map(|i| a + (b - a) * i as f64 / (n - 1) as f64).collect();
+        Self { f_lo, f_hi, u, values: vec![0.0; n] }
+    }
+
+    /// The band [Hz].
+    pub fn band(&self) -> (f64, f64) {
+        (self.f_lo, self.f_hi)
+    }
+}
+
+impl QuarterCar {
+    /// Modulus of a response at frequency f [Hz].
+    pub fn response(&self, response: Response, f: f64) -> f64 {
+        let omega = TAU * f;
+        if self.stuck() || self.c == 0.0 {
+            let g = self.gains(omega);
+            return match response {
+                Response::BodyAcc => g.body_acc.norm(),
+                Response::TyreLoad => g.tyre_load.norm(),
+            };
+        }
+        let sq = self.squared_gains(omega * omega);
+        match response {
+            Response::BodyAcc => sq.body_acc.sqrt(),
+            Response::TyreLoad => sq.tyre_load.sqrt() / self.p,
+        }
+    }
+
+    /// The continuous maximum of a response over the workspace's band.
+    pub fn peak(&self, response: Response, ws: &mut PeakWorkspace) -> Peak {
+        if let Some(peak) = self.resonant_peak(ws.band()) {
+            return peak;
+        }
+        let n = ws.u.len();
+        for i in 0..n {
+            ws.values[i] = self.response(response, ws.u[i].exp());
+        }
+        let top = ws.values.iter().copied().fold(0.0f64, f64::max);
+        let mut best = Peak { value: ws.values[0], f: ws.f_lo };
+        if ws.values[n - 1] > best.value {
+            best = Peak { value: ws.values[n - 1], f: ws.f_hi };
+        }
+        for i in 1..n - 1 {
+            let v = ws.values[i];
+            // Refine every interior local maximum that could be the global one.
+            if v >= ws.values[i - 1] && v >= ws.values[i + 1] && v >= 0.5 * top {
+                let m = brent_max(|u| self.response(response, u.exp()), ws.u[i - 1], ws.u[i + 1], 1e-10);
+                if m.value > best.value {
+                    best = Peak { value: m.value, f: m.x.exp() };
+                }
+            }
+        }
+        best
+    }
+
+    /// With c = 0 or c = ∞ a resonance in the band makes the peak infinite.
+    fn resonant_peak(&self, (f_lo, f_hi): (f64, f64)) -> Option<Peak> {
+        let candidates = if self.stuck() {
+            [self.stuck_omega(), f64::NAN]
+        } else if self.c == 0.0 {
+            self.undamped_omegas()
+        } else {
+            return None;
+        };
+        candidates.into_iter().map(|w| w / TAU).find(|f| (f_lo..=f_hi).contains(f)).map(|f| Peak { value: f64::INFINITY, f })
+    }
+
+    /// The damping that minimises the peak of N/(pH) over the workspace's band (the
+    /// road-holding tuning of section 10.3.2), searched over [c_opt/100, 100 c_opt], with
+    /// the peak it achieves. For the Fig. 10.10 car this is 18074.7 N s/m with a peak of
+    /// 1.15859 on the fixed point B̂ (errata).
+    pub fn c_road_holding(&self, ws: &mut PeakWorkspace) -> (f64, Peak) {
+        let c_opt = self.c_opt();
+        let best = minimize_log_scan(|c| self.with_c(c).peak(Response::TyreLoad, ws).value, c_opt / 100.0, c_opt * 100.0, 41, 1e-9);
+        (best.x, self.with_c(best.x).peak(Response::TyreLoad, ws))
+    }
+}
