@@ -165,7 +165,13 @@ impl QuarterCar {
         if self.stuck() {
             // m_s and m_n move together on the tyre spring (Fig. 10.6).
             let g = Complex::new(self.p / (self.p - mt * x), 0.0);
-            return Gains { z: g, y: g, tyre_load: Complex::new(1.0, 0.0) - g, travel: Complex::new(0.0, 0.0), body_acc: -g * x };
+            return Gains {
+                z: g,
+                y: g,
+                tyre_load: Complex::new(1.0, 0.0) - g,
+                travel: Complex::new(0.0, 0.0),
+                body_acc: -g * x,
+            };
         }
         let kb = self.k - self.b * x;
         let den = Complex::new(self.d(x), self.c * omega * self.e(x));
@@ -200,7 +206,8 @@ impl QuarterCar {
         let (ms, mn, k, b, p) = (self.m_s, self.m_n, self.k, self.b, self.p);
         let mt = ms + mn;
         let a = ms * mn + b * mt;
-        let (x1, x2) = quadratic_roots(a, -(k * mt + (b + ms) * p), k * p).expect("a symmetric positive-definite pair has real eigenvalues");
+        let (x1, x2) = quadratic_roots(a, -(k * mt + (b + ms) * p), k * p)
+            .expect("a symmetric positive-definite pair has real eigenvalues");
         [x1.sqrt(), x2.sqrt()]
     }
 
@@ -266,7 +273,8 @@ impl QuarterCar {
     /// c² = −α/β. `Undefined` when no positive c achieves it.
     pub fn c_tangent(&self) -> Result<f64, ModelError> {
         let x = self.comfort_fixed_points().a.omega.powi(2);
-        self.horizontal_tangent_damping(x, ComfortTerms).ok_or(ModelError::Undefined("no damping gives a horizontal tangent at A"))
+        self.horizontal_tangent_damping(x, ComfortTerms)
+            .ok_or(ModelError::Undefined("no damping gives a horizontal tangent at A"))
     }
 
     /// The damping that makes the road-holding curve N/(pH) horizontal at B̂ [N s/m]: where

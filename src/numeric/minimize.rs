@@ -19,6 +19,7 @@ const GOLDEN: f64 = 0.381_966_011_250_105_1; // (3 − √5) / 2
 ///
 /// # Panics
 /// If `lo > hi` or either bound is not finite.
+#[allow(clippy::float_cmp)] // Brent's bookkeeping compares abscissae that are copies, exactly
 pub fn brent(mut f: impl FnMut(f64) -> f64, lo: f64, hi: f64, xtol: f64) -> Minimum {
     assert!(lo.is_finite() && hi.is_finite() && lo <= hi, "invalid bracket [{lo}, {hi}]");
     let (mut a, mut b) = (lo, hi);

@@ -78,6 +78,8 @@ mod tests {
     fn product() {
         let mut out = [0.0; 3];
         mul_into(&[1.0, 1.0], &[-1.0, 1.0], &mut out);
-        assert_eq!(out, [-1.0, 0.0, 1.0]);
+        for (got, want) in out.iter().zip([-1.0, 0.0, 1.0]) {
+            assert_relative_eq!(*got, want);
+        }
     }
 }

@@ -49,7 +49,9 @@ impl QuarterCar {
         if damped_modes(ws, &mut modes) != 2 {
             return Err(ModelError::Numerical("unexpected spectrum"));
         }
-        let ratio = |mode: &DampedMode, num: usize, den: usize| (ws.vector(mode.index, num) / ws.vector(mode.index, den)).norm();
+        let ratio = |mode: &DampedMode, num: usize, den: usize| {
+            (ws.vector(mode.index, num) / ws.vector(mode.index, den)).norm()
+        };
         Ok(QuarterCarModes { shape_1: ratio(&modes[0], 0, 1), shape_2: ratio(&modes[1], 1, 0), modes })
     }
 
@@ -58,7 +60,8 @@ impl QuarterCar {
         let locked = DampedMode { mu: Complex::new(0.0, wc), omega: wc, zeta: 0.0, omega_d: wc, index: 0 };
         let mt = self.total_mass();
         let w2 = (self.k * mt / (self.m_s * self.m_n + self.b * mt)).sqrt();
-        let relative = DampedMode { mu: Complex::new(0.0, 0.0), omega: w2, zeta: f64::INFINITY, omega_d: 0.0, index: 1 };
+        let relative =
+            DampedMode { mu: Complex::new(0.0, 0.0), omega: w2, zeta: f64::INFINITY, omega_d: 0.0, index: 1 };
         let mut modes = [locked, relative];
         let (shape_1, shape_2) = if w2 < wc {
             modes.swap(0, 1);

@@ -111,7 +111,11 @@ impl QuarterCar {
         } else {
             return None;
         };
-        candidates.into_iter().map(|w| w / TAU).find(|f| (f_lo..=f_hi).contains(f)).map(|f| Peak { value: f64::INFINITY, f })
+        candidates
+            .into_iter()
+            .map(|w| w / TAU)
+            .find(|f| (f_lo..=f_hi).contains(f))
+            .map(|f| Peak { value: f64::INFINITY, f })
     }
 
     /// The damping that minimises the peak of N/(pH) over the workspace's band (the
@@ -120,7 +124,13 @@ impl QuarterCar {
     /// 1.15859 on the fixed point B̂ (errata).
     pub fn c_road_holding(&self, ws: &mut PeakWorkspace) -> (f64, Peak) {
         let c_opt = self.c_opt();
-        let best = minimize_log_scan(|c| self.with_c(c).peak(Response::TyreLoad, ws).value, c_opt / 100.0, c_opt * 100.0, 41, 1e-9);
+        let best = minimize_log_scan(
+            |c| self.with_c(c).peak(Response::TyreLoad, ws).value,
+            c_opt / 100.0,
+            c_opt * 100.0,
+            41,
+            1e-9,
+        );
         (best.x, self.with_c(best.x).peak(Response::TyreLoad, ws))
     }
 }

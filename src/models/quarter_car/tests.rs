@@ -170,7 +170,10 @@ fn peaks_are_refined_maxima() {
     let mut ws = PeakWorkspace::new(0.1, 100.0, 241);
     for response in [Response::BodyAcc, Response::TyreLoad] {
         let peak = car.peak(response, &mut ws);
-        let fine = (0..200_001).map(|i| 0.1 * 1000f64.powf(i as f64 / 200_000.0)).map(|f| car.response(response, f)).fold(0.0, f64::max);
+        let fine = (0..200_001)
+            .map(|i| 0.1 * 1000f64.powf(i as f64 / 200_000.0))
+            .map(|f| car.response(response, f))
+            .fold(0.0, f64::max);
         assert!(peak.value >= fine * (1.0 - 1e-12), "{response:?}: {} < {fine}", peak.value);
         let h = peak.f * 1e-5;
         let slope = (car.response(response, peak.f + h) - car.response(response, peak.f - h)) / (2.0 * h);
@@ -188,7 +191,8 @@ fn peaks_are_refined_maxima() {
 /// The closed forms 10.20–10.28 against a direct complex solve of (K − Ω²M + iΩC) w = (0, pH).
 fn check_against_direct_solve(car: &QuarterCar, omega: f64) {
     let x = omega * omega;
-    let dyn_stiff = (car.stiffness_matrix() - car.mass_matrix() * x).map(|v| Complex::new(v, 0.0)) + car.damping_matrix().map(|v| Complex::new(0.0, v * omega));
+    let dyn_stiff = (car.stiffness_matrix() - car.mass_matrix() * x).map(|v| Complex::new(v, 0.0))
+        + car.damping_matrix().map(|v| Complex::new(0.0, v * omega));
     let w = dyn_stiff.lu().solve(&Vector2::new(Complex::new(0.0, 0.0), Complex::new(car.p, 0.0))).unwrap();
     let g = car.gains(omega);
     let close = |a: Complex<f64>, b: Complex<f64>| (a - b).norm() <= 1e-9 * (1.0 + b.norm());
@@ -217,7 +221,24 @@ fn closed_forms_match_direct_solve() {
 fn check_polynomial_roots(car: &QuarterCar) {
     let a = characteristic_polynomial(car);
     let lead = a[4];
-    let companion = Matrix4::new(0.0, 0.0, 0.0, -a[0] / lead, 1.0, 0.0, 0.0, -a[1] / lead, 0.0, 1.0, 0.0, -a[2] / lead, 0.0, 0.0, 1.0, -a[3] / lead);
+    let companion = Matrix4::new(
+        0.0,
+        0.0,
+        0.0,
+        -a[0] / lead,
+        1.0,
+        0.0,
+        0.0,
+        -a[1] / lead,
+        0.0,
+        1.0,
+        0.0,
+        -a[2] / lead,
+        0.0,
+        0.0,
+        1.0,
+        -a[3] / lead,
+    );
     let roots = companion.complex_eigenvalues();
     let m = modes(car);
     for mode in m.modes {
@@ -279,10 +300,12 @@ fn bad_input_names_the_parameter() {
 }
 
 fn plausible_car() -> impl Strategy<Value = QuarterCar> {
-    (200.0..3000.0f64, 0.03..0.3f64, 1e4..3e5f64, 0.1..4.0f64, 0.0..150.0f64, 1.0..14.0f64).prop_map(|(m_s, mn_ms, k, c_rel, b, p_k)| {
-        let car = QuarterCar::new(m_s, mn_ms * m_s, k, 1.0, b, p_k * k).unwrap();
-        car.with_c(c_rel * car.c_opt())
-    })
+    (200.0..3000.0f64, 0.03..0.3f64, 1e4..3e5f64, 0.1..4.0f64, 0.0..150.0f64, 1.0..14.0f64).prop_map(
+        |(m_s, mn_ms, k, c_rel, b, p_k)| {
+            let car = QuarterCar::new(m_s, mn_ms * m_s, k, 1.0, b, p_k * k).unwrap();
+            car.with_c(c_rel * car.c_opt())
+        },
+    )
 }
 
 proptest! {
