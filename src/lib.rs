@@ -8,5 +8,11 @@
 //! ([`sink`]) and plots ([`plot`]).
 #![deny(clippy::float_cmp)]
 
+pub mod grid;
 pub mod models;
 pub mod numeric;
+pub mod params;
+pub mod plot;
+pub mod road;
+pub mod schema;
+pub mod study;

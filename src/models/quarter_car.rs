@@ -236,7 +236,7 @@ impl QuarterCar {
     /// Optimal damping for comfort c_opt = √(m_s k/2) √((p + 2k)/p) (10.43) [N s/m]: the
     /// m_n → 0 limit of the horizontal tangent at A.
     pub fn c_opt(&self) -> f64 {
-        (self.m_s * self.k / 2.0).sqrt() * ((self.p + 2.0 * self.k) / self.p).sqrt()
+        c_opt(self.m_s, self.k, self.p)
     }
 
     /// Fixed points of the comfort curves Ω²|G_z| (Fig. 10.7).
@@ -295,6 +295,11 @@ impl QuarterCar {
         let c2 = -alpha / beta;
         (c2.is_finite() && c2 > 0.0).then(|| c2.sqrt())
     }
+}
+
+/// c_opt = √(m_s k/2) √((p + 2k)/p) (10.43) [N s/m], for resolving c/c_opt before a car exists.
+pub fn c_opt(m_s: f64, k: f64, p: f64) -> f64 {
+    (m_s * k / 2.0).sqrt() * ((p + 2.0 * k) / p).sqrt()
 }
 
 /// Coefficients (ascending in X = Ω²) of the four polynomials of a squared gain written as

@@ -1,0 +1,138 @@
+//! The grid of a study: its points are generated from their index and never materialised, so
+//! a 10⁹-point study starts at once and memory stays flat. The index enumerates the grid as
+//! nested loops over the dimensions in file order, the last fastest; a zip group is one
+//! dimension. [`Parts`] cuts the index range into the units that are written, resumed and
+//! sharded.
+
+mod parts;
+
+pub use parts::{Part, Parts, Shard};
+
+use crate::params::Values;
+use crate::study::{AxisValues, Source, Study};
+
+/// One dimension: its length and the (input, values) pairs that advance together.
+#[derive(Clone, Debug)]
+struct Dim {
+    len: u64,
+    members: Vec<(usize, AxisValues)>,
+}
+
+/// Point index → input values.
+#[derive(Clone, Debug)]
+pub struct Grid {
+    /// Fixed inputs (NaN where not given or swept).
+    base: Values,
+    dims: Vec<Dim>,
+    total: u64,
+}
+
+impl Grid {
+    /// The grid of a validated study.
+    pub fn new(study: &Study) -> Self {
+        let mut base = [f64::NAN; crate::params::MAX_INPUTS];
+        for (i, source) in study.inputs.iter().enumerate() {
+            if let Some(Source::Fixed(v)) = source {
+                base[i] = *v;
+            }
+        }
+        let dims: Vec<Dim> = study
+            .dims
+            .iter()
+            .map(|members| Dim {
+                len: study.axes[members[0]].values.len(),
+                members: members.iter().map(|&a| (study.axes[a].input, study.axes[a].values.clone())).collect(),
+            })
+            .collect();
+        let total = dims.iter().map(|d| d.len).product();
+        Self { base, dims, total }
+    }
+
+    /// Number of points.
+    pub fn len(&self) -> u64 {
+        self.total
+    }
+
+    /// Whether the grid is empty (never, for a validated study).
+    pub fn is_empty(&self) -> bool {
+        self.total == 0
+    }
+
+    /// Writes the inputs of point `index` into `values` (given inputs; NaN elsewhere).
+    ///
+    /// # Panics
+    /// If `index >= self.len()`.
+    pub fn fill(&self, index: u64, values: &mut Values) {
+        assert!(index < self.total, "point {index} outside a grid of {}", self.total);
+        *values = self.base;
+        let mut rest = index;
+        for dim in self.dims.iter().rev() {
+            let i = rest % dim.len;
+            rest /= dim.len;
+            for (input, axis) in &dim.members {
+                values[*input] = axis.value(i);
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    fn study(axes: &str) -> Study {
+        let text = format!(
+            "name = \"g\"\nmodel = \"quarter_car\"\n[fixed]\nm_s = 1000.0\np_k = 8\nc_copt = 1\n[axes]\n{axes}"
+        );
+        crate::study::from_text(Path::new("g.toml"), &text).unwrap()
+    }
+
+    #[test]
+    fn last_axis_fastest_and_zip_groups() {
+        let s =
+            study("k = [1.0, 2.0]\nmn_ms = [0.1, 0.2, 0.3]\nb = [0.0, 5.0, 9.0]\n[grid]\nzip = [[\"mn_ms\", \"b\"]]\n");
+        let g = Grid::new(&s);
+        assert_eq!(g.len(), 6);
+        let mut v = [f64::NAN; crate::params::MAX_INPUTS];
+        let mut seen = Vec::new();
+        for i in 0..6 {
+            g.fill(i, &mut v);
+            seen.push((v[2], v[6], v[4]));
+        }
+        let expected =
+            [(1.0, 0.1, 0.0), (1.0, 0.2, 5.0), (1.0, 0.3, 9.0), (2.0, 0.1, 0.0), (2.0, 0.2, 5.0), (2.0, 0.3, 9.0)];
+        for (got, want) in seen.iter().zip(expected) {
+            assert!(
+                (got.0 - want.0).abs() < 1e-15 && (got.1 - want.1).abs() < 1e-15 && (got.2 - want.2).abs() < 1e-15,
+                "{seen:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn spaced_axes_hit_their_endpoints() {
+        let s = study("k = { logspace = [1e4, 1e5, 7] }\nmn_ms = { linspace = [0.05, 0.2, 4] }\n");
+        let g = Grid::new(&s);
+        let mut v = [f64::NAN; crate::params::MAX_INPUTS];
+        g.fill(g.len() - 1, &mut v);
+        assert_eq!(v[2].to_bits(), 1e5f64.to_bits());
+        assert_eq!(v[6].to_bits(), 0.2f64.to_bits());
+        g.fill(0, &mut v);
+        assert_eq!(v[2].to_bits(), 1e4f64.to_bits());
+        g.fill(4, &mut v);
+        assert!((v[2] / (1e4 * 10f64.powf(1.0 / 6.0)) - 1.0).abs() < 1e-14);
+    }
+
+    #[test]
+    fn billion_point_grid_costs_nothing() {
+        let s = study(
+            "k = { linspace = [1e4, 1e5, 1000] }\nmn_ms = { linspace = [0.05, 0.2, 1000] }\nb = { linspace = [0.0, 100.0, 1000] }\n",
+        );
+        let g = Grid::new(&s);
+        assert_eq!(g.len(), 1_000_000_000);
+        let mut v = [f64::NAN; crate::params::MAX_INPUTS];
+        g.fill(999_999_999, &mut v);
+        assert_eq!(v[4].to_bits(), 100f64.to_bits());
+    }
+}

@@ -1,0 +1,244 @@
+//! A study: the declarative description of a design study, read from TOML in two stages
+//! (ripgrep's low/high arguments): [`raw`] mirrors the file with unknown keys rejected, and
+//! [`validate`] turns it into a [`Study`] whose every name, value and combination has been
+//! checked. Everything downstream takes only [`Study`]. Every error names the key, the line
+//! and what would be valid.
+
+pub mod raw;
+mod validate;
+
+use crate::schema::ModelKind;
+use std::path::{Path, PathBuf};
+
+pub use validate::{from_text, is_valid_name};
+
+/// Why a study file was refused.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum StudyError {
+    /// The file could not be read.
+    #[error("cannot read study file {path}: {source}")]
+    Io {
+        /// The study file.
+        path: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// The TOML does not parse, or does not have the shape of a study (unknown key, wrong
+    /// type); the message names the line and column.
+    #[error("{path}: {message}")]
+    Syntax {
+        /// The study file.
+        path: PathBuf,
+        /// toml's message, with the line and a snippet.
+        message: String,
+    },
+    /// A key or value is not valid.
+    #[error("{path}:{line}: `{key}`: {problem}\n  hint: {hint}")]
+    Invalid {
+        /// The study file.
+        path: PathBuf,
+        /// 1-based line of the key (0 when not located).
+        line: usize,
+        /// The key, with its table (`axes.eta`, `road.band`, …).
+        key: String,
+        /// What is wrong.
+        problem: String,
+        /// What would be valid.
+        hint: String,
+    },
+}
+
+/// Where an input's value comes from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Source {
+    /// A constant (`[fixed]` or a scalar in `[road]`).
+    Fixed(f64),
+    /// An axis, by its position in [`Study::axes`].
+    Axis(usize),
+}
+
+/// The values an axis takes.
+#[derive(Clone, Debug, PartialEq)]
+pub enum AxisValues {
+    /// An explicit list (a single value is a one-point list).
+    List(Vec<f64>),
+    /// n values from a to b inclusive, evenly spaced.
+    Linspace {
+        /// First value.
+        a: f64,
+        /// Last value.
+        b: f64,
+        /// Count (≥ 1).
+        n: u64,
+    },
+    /// n values from a to b inclusive, evenly spaced in log (numpy's `geomspace`).
+    Logspace {
+        /// First value (> 0).
+        a: f64,
+        /// Last value (> 0).
+        b: f64,
+        /// Count (≥ 1).
+        n: u64,
+    },
+}
+
+impl AxisValues {
+    /// Number of values.
+    pub fn len(&self) -> u64 {
+        match self {
+            AxisValues::List(v) => v.len() as u64,
+            AxisValues::Linspace { n, .. } | AxisValues::Logspace { n, .. } => *n,
+        }
+    }
+
+    /// Whether the axis is empty (never, once validated).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Value i (endpoints exact, as numpy's `linspace` and `geomspace`).
+    pub fn value(&self, i: u64) -> f64 {
+        match *self {
+            AxisValues::List(ref v) => v[i as usize],
+            AxisValues::Linspace { a, b, n } => match i {
+                0 => a,
+                _ if i + 1 == n => b,
+                _ => a + (b - a) * (i as f64 / (n - 1) as f64),
+            },
+            AxisValues::Logspace { a, b, n } => match i {
+                0 => a,
+                _ if i + 1 == n => b,
+                _ => (a.ln() + (b.ln() - a.ln()) * (i as f64 / (n - 1) as f64)).exp(),
+            },
+        }
+    }
+}
+
+/// One swept input.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Axis {
+    /// The input's position in the model's input list.
+    pub input: usize,
+    /// Its name.
+    pub name: &'static str,
+    /// Its values.
+    pub values: AxisValues,
+}
+
+/// The frequency band of the road statistics.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Band {
+    /// `[f_lo, f_hi]` Hz.
+    Hz(f64, f64),
+    /// `"full"`: [0, ∞).
+    Full,
+}
+
+/// How the RMS integrals are evaluated.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    /// Exact (Lyapunov) where it applies (w = 2, full band, no delay), quadrature otherwise.
+    Auto,
+    /// Exact only; an error where it does not apply.
+    Exact,
+    /// Quadrature always.
+    Quadrature,
+}
+
+/// `[road]`, validated. The road inputs themselves (u, B, w, class) are ordinary inputs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Road {
+    /// Integration band.
+    pub band: Band,
+    /// Quadrature frequencies.
+    pub points: usize,
+    /// Evaluation method.
+    pub method: Method,
+}
+
+/// `[output]`, validated.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Output {
+    /// Requested output columns, as positions in the model's output list, in schema order.
+    pub columns: Vec<usize>,
+    /// Plots to draw.
+    pub plots: Vec<String>,
+    /// Frequency-response table: band [Hz] and number of log-spaced frequencies.
+    pub frf: Option<(f64, f64, usize)>,
+    /// Band of the peak search [Hz].
+    pub peak_band: (f64, f64),
+    /// Columns of the terminal summary.
+    pub summary: Vec<String>,
+    /// Published values per summary column, one per point.
+    pub reference: Vec<(String, Vec<f64>)>,
+}
+
+/// A validated study.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Study {
+    /// The study file.
+    pub path: PathBuf,
+    /// Its text, stored in the Parquet metadata.
+    pub text: String,
+    /// Output folder name.
+    pub name: String,
+    /// The model.
+    pub model: ModelKind,
+    /// One-line description.
+    pub description: String,
+    /// Skipped by folder runs.
+    pub manual: bool,
+    /// Source of every given input, indexed like `model.inputs()` (`None`: not given).
+    pub inputs: Vec<Option<Source>>,
+    /// The axes, in file order.
+    pub axes: Vec<Axis>,
+    /// Dimensions of the grid: each a list of axes advancing together (zip groups), in
+    /// nesting order, the last fastest.
+    pub dims: Vec<Vec<usize>>,
+    /// Random road, when given.
+    pub road: Option<Road>,
+    /// Outputs.
+    pub output: Output,
+}
+
+impl Study {
+    /// Reads and validates a study file.
+    pub fn load(path: &Path) -> Result<Study, StudyError> {
+        let text =
+            std::fs::read_to_string(path).map_err(|source| StudyError::Io { path: path.to_path_buf(), source })?;
+        from_text(path, &text)
+    }
+
+    /// Number of grid points.
+    pub fn points(&self) -> u64 {
+        self.dims.iter().map(|d| self.axes[d[0]].values.len()).product()
+    }
+
+    /// Whether input `i` is given (fixed or swept).
+    pub fn given(&self, i: usize) -> bool {
+        self.inputs[i].is_some()
+    }
+
+    /// A stable 64-bit hash of what determines the results (model, inputs, grid, road,
+    /// columns; not the description, plots or comments), hex-encoded.
+    pub fn hash(&self) -> String {
+        let canonical = format!(
+            "{}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}",
+            self.model,
+            self.inputs,
+            self.axes,
+            self.dims,
+            self.road,
+            self.output.columns,
+            self.output.frf,
+            self.output.peak_band
+        );
+        format!("{:016x}", fnv1a(canonical.as_bytes()))
+    }
+}
+
+/// FNV-1a, 64-bit: a tiny stable hash (identity of a study, not security).
+pub fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3))
+}

@@ -1,0 +1,140 @@
+//! Stage one of reading a study: a serde mirror of the TOML file, with unknown keys rejected
+//! and every value kept with its position so that stage two ([`super::validate`]) can name
+//! the line of whatever it refuses.
+
+use indexmap::IndexMap;
+use serde::Deserialize;
+use toml::Spanned;
+
+/// A table of parameter keys to values, in file order.
+pub type RawTable = IndexMap<Spanned<String>, Spanned<toml::Value>>;
+
+/// Published values per column.
+pub type RawReference = IndexMap<Spanned<String>, Spanned<Vec<f64>>>;
+
+/// The study file as written.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawStudy {
+    /// Output folder name.
+    pub name: Spanned<String>,
+    /// Model name.
+    pub model: Spanned<String>,
+    /// One line for `ridestudy list`.
+    #[serde(default)]
+    pub description: Option<Spanned<String>>,
+    /// Skipped by folder runs when true.
+    #[serde(default)]
+    pub manual: Option<Spanned<bool>>,
+    /// Parameters held constant.
+    #[serde(default)]
+    pub fixed: Option<Spanned<RawTable>>,
+    /// Swept parameters, in nesting order (last fastest).
+    #[serde(default)]
+    pub axes: Option<Spanned<RawTable>>,
+    /// How the axes combine.
+    #[serde(default)]
+    pub grid: Option<Spanned<RawGrid>>,
+    /// Random road excitation.
+    #[serde(default)]
+    pub road: Option<Spanned<RawRoad>>,
+    /// What to compute and draw.
+    #[serde(default)]
+    pub output: Option<Spanned<RawOutput>>,
+}
+
+/// `[grid]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawGrid {
+    /// Groups of axes that advance together.
+    #[serde(default)]
+    pub zip: Option<Spanned<Vec<Vec<Spanned<String>>>>>,
+}
+
+/// `[road]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(non_snake_case)] // `B` is the chapter's symbol (10.50)
+pub struct RawRoad {
+    /// ISO 8608 class letter.
+    #[serde(default)]
+    pub class: Option<Spanned<toml::Value>>,
+    /// Roughness B.
+    #[serde(default)]
+    pub B: Option<Spanned<toml::Value>>,
+    /// Waviness exponent.
+    #[serde(default)]
+    pub w: Option<Spanned<toml::Value>>,
+    /// Speed [m/s].
+    #[serde(default)]
+    pub u: Option<Spanned<toml::Value>>,
+    /// `[f_lo, f_hi]` Hz or "full".
+    #[serde(default)]
+    pub band: Option<Spanned<toml::Value>>,
+    /// Quadrature frequencies.
+    #[serde(default)]
+    pub points: Option<Spanned<i64>>,
+    /// "auto", "exact" or "quadrature".
+    #[serde(default)]
+    pub method: Option<Spanned<String>>,
+}
+
+/// `[output]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawOutput {
+    /// Columns to compute (default: every column that is not on request).
+    #[serde(default)]
+    pub columns: Option<Spanned<Vec<Spanned<String>>>>,
+    /// Plots to draw.
+    #[serde(default)]
+    pub plots: Option<Spanned<Vec<Spanned<String>>>>,
+    /// Write the frequency-response table.
+    #[serde(default)]
+    pub frf: Option<Spanned<bool>>,
+    /// Band of the frequency-response table [Hz].
+    #[serde(default)]
+    pub frf_band: Option<Spanned<Vec<f64>>>,
+    /// Frequencies of the frequency-response table.
+    #[serde(default)]
+    pub frf_points: Option<Spanned<i64>>,
+    /// Band of the peak search [Hz].
+    #[serde(default)]
+    pub peak_band: Option<Spanned<Vec<f64>>>,
+    /// Columns of the terminal summary table.
+    #[serde(default)]
+    pub summary: Option<Spanned<Vec<Spanned<String>>>>,
+    /// Published values to print beside the summary: column → one value per point.
+    #[serde(default)]
+    pub reference: Option<Spanned<RawReference>>,
+}
+
+/// Parses the text of a study file (stage one).
+pub fn parse(text: &str) -> Result<RawStudy, toml::de::Error> {
+    toml::from_str(text)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn keeps_order_and_spans() {
+        let text = "name = \"x\"\nmodel = \"quarter_car\"\n[axes]\nzeta = [1, 2]\nalpha = 3.0\n";
+        let raw = parse(text).unwrap();
+        let axes = raw.axes.unwrap();
+        let keys: Vec<&str> = axes.get_ref().keys().map(|k| k.get_ref().as_str()).collect();
+        assert_eq!(keys, ["zeta", "alpha"]);
+        let first = axes.get_ref().keys().next().unwrap();
+        assert_eq!(&text[first.span()], "zeta");
+    }
+
+    #[test]
+    fn unknown_keys_are_rejected() {
+        let err = parse("name = \"x\"\nmodel = \"q\"\nspeed = 3\n").unwrap_err();
+        assert!(err.to_string().contains("speed"), "{err}");
+        let err = parse("name = \"x\"\nmodel = \"q\"\n[road]\nspeed = 3\n").unwrap_err();
+        assert!(err.to_string().contains("speed"), "{err}");
+    }
+}
