@@ -8,11 +8,14 @@
 //! ([`sink`]) and plots ([`plot`]).
 #![deny(clippy::float_cmp)]
 
+pub mod eval;
 pub mod grid;
 pub mod models;
 pub mod numeric;
 pub mod params;
 pub mod plot;
 pub mod road;
+pub mod run;
 pub mod schema;
+pub mod sink;
 pub mod study;

@@ -1,0 +1,241 @@
+//! The commands. Each validates its input, calls the library, and prints what a user needs:
+//! a summary after a run, the resolved points of a check, the studies of a folder.
+
+use super::progress::{Display, human_seconds};
+use super::{RunArgs, SlurmArgs};
+use anyhow::{Context, Result, bail};
+use ridestudy::grid::{Grid, Parts, Shard};
+use ridestudy::params::{self, MAX_INPUTS};
+use ridestudy::run::{self, RunOptions, RunSummary};
+use ridestudy::schema::Kind;
+use ridestudy::study::{AxisValues, Study};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// A command-line mistake (exit code 2).
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct UsageError(pub String);
+
+/// Studies above this many points need `--yes`.
+const ASK_ABOVE: u64 = 1_000_000_000;
+
+/// The study files a `run` argument names: the file, or the folder's *.toml sorted by name.
+fn study_files(path: &Path) -> Result<Vec<PathBuf>> {
+    if path.is_dir() {
+        let mut files: Vec<PathBuf> = std::fs::read_dir(path)
+            .with_context(|| format!("cannot list {}", path.display()))?
+            .flatten()
+            .map(|e| e.path())
+            .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+            .collect();
+        files.sort();
+        if files.is_empty() {
+            return Err(UsageError(format!("{} holds no *.toml study files", path.display())).into());
+        }
+        Ok(files)
+    } else if path.exists() {
+        Ok(vec![path.to_path_buf()])
+    } else {
+        Err(UsageError(format!("no study file or folder at {}", path.display())).into())
+    }
+}
+
+/// The shard from `--shard`, or from a Slurm array task's environment.
+fn shard_of(args: &RunArgs) -> Result<Shard> {
+    if let Some(s) = args.shard {
+        return Ok(s);
+    }
+    let var = |name: &str| std::env::var(name).ok().and_then(|v| v.trim().parse::<u64>().ok());
+    match (var("SLURM_ARRAY_TASK_ID"), var("SLURM_ARRAY_TASK_COUNT")) {
+        (Some(id), Some(count)) => {
+            let index = id - var("SLURM_ARRAY_TASK_MIN").unwrap_or(0).min(id);
+            format!("{index}/{count}")
+                .parse::<Shard>()
+                .map_err(|e| UsageError(format!("from SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT: {e}")).into())
+        }
+        _ => Ok(Shard::ALL),
+    }
+}
+
+/// `ridestudy run`.
+pub fn run(args: &RunArgs) -> Result<ExitCode> {
+    let files = study_files(&args.study)?;
+    let folder = args.study.is_dir();
+    let shard = shard_of(args)?;
+    let opts = RunOptions {
+        out_base: args.out.clone(),
+        threads: args.threads,
+        resume: args.resume,
+        force: args.force,
+        shard,
+        fail_fast: args.fail_fast,
+    };
+    let mut failed = Vec::new();
+    for file in &files {
+        let study = Study::load(file)?;
+        if folder && study.manual {
+            eprintln!("{}: skipped (manual = true: run it by naming the file)", study.name);
+            continue;
+        }
+        if study.points() > ASK_ABOVE && !args.yes {
+            let estimate = run::estimate(&study, args.threads).context("estimating the run")?;
+            return Err(UsageError(format!(
+                "{} has {} points: about {} and {:.1} GB of Parquet on this machine; run again with --yes to go ahead",
+                study.name,
+                study.points(),
+                human_seconds(estimate.seconds),
+                estimate.bytes / 1e9
+            ))
+            .into());
+        }
+        let mut display = Display::new(args.quiet);
+        match run::run_study(&study, &opts, &mut display) {
+            Ok(summary) => print_summary(&study, &summary),
+            Err(e) if folder => {
+                eprintln!("error: {}: {e}", study.name);
+                failed.push(study.name.clone());
+            }
+            Err(e) => return Err(e).with_context(|| format!("running {}", file.display())),
+        }
+    }
+    if !failed.is_empty() {
+        bail!("{} of {} studies failed: {}", failed.len(), files.len(), failed.join(", "));
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn print_summary(study: &Study, s: &RunSummary) {
+    let dir = s.dir.root().display();
+    if s.up_to_date {
+        println!("{}: up to date, {} points in {dir}/ (use --force to recompute)", study.name, s.points_done);
+        return;
+    }
+    let rate = s.computed as f64 / s.elapsed.as_secs_f64().max(1e-9);
+    let shard = if s.shard == Shard::ALL { String::new() } else { format!(" (shard {})", s.shard) };
+    println!(
+        "{}{shard}: {} points computed in {} ({:.0} points/s, {} threads){}; {} of {} points in {dir}/",
+        study.name,
+        s.computed,
+        human_seconds(s.elapsed.as_secs_f64()),
+        rate,
+        s.threads,
+        if s.kept > 0 { format!(", {} kept from before", s.kept) } else { String::new() },
+        s.points_done,
+        s.points
+    );
+    let counts: Vec<String> = s.status_counts.iter().map(|(k, v)| format!("{k}: {v}")).collect();
+    println!("  status  {}", counts.join(", "));
+    match run::summary_table(study, &s.dir, run::SUMMARY_ROWS) {
+        Ok(table) if !table.rows.is_empty() => {
+            for line in table.render().lines() {
+                println!("  {line}");
+            }
+        }
+        Ok(_) => {}
+        Err(e) => eprintln!("  (cannot read the summary back: {e})"),
+    }
+}
+
+/// `ridestudy check`.
+pub fn check(path: &Path) -> Result<ExitCode> {
+    let study = Study::load(path)?;
+    println!("{} ({}): {}", study.name, study.model, study.description);
+    println!("points: {}{}", study.points(), if study.manual { " (manual: skipped by folder runs)" } else { "" });
+    for (d, dim) in study.dims.iter().enumerate() {
+        let names: Vec<String> = dim.iter().map(|&a| describe_axis(&study, a)).collect();
+        println!("  dimension {}: {}", d + 1, names.join(" zipped with "));
+    }
+    let parts = Parts::new(study.points(), run::max_part_points(&study));
+    println!("parts: {} of up to {} points (the unit of writing, resuming and sharding)", parts.count(), parts.size());
+    if study.road.is_some() {
+        println!("road statistics: {}", run::method_description(&study));
+    }
+    let layout = ridestudy::eval::Layout::new(&study);
+    println!("outputs: {}", layout.output_names(study.model).join(", "));
+    if let Some((lo, hi, n)) = study.output.frf {
+        println!("frequency responses: {n} frequencies over {lo}-{hi} Hz (frf/)");
+    }
+    if !study.output.plots.is_empty() {
+        println!("plots: {}", study.output.plots.join(", "));
+    }
+    let grid = Grid::new(&study);
+    let shown = study.points().min(3);
+    println!("first {shown} points, resolved:");
+    for p in 0..shown {
+        let mut v = [f64::NAN; MAX_INPUTS];
+        grid.fill(p, &mut v);
+        let resolved = params::resolve(study.model, &mut v);
+        let cells: Vec<String> = layout
+            .inputs
+            .iter()
+            .map(|&i| format!("{}={}", study.model.inputs()[i].name, input_text(&study, i, v[i])))
+            .collect();
+        println!(
+            "  {p}: {}{}",
+            cells.join(" "),
+            resolved.err().map(|e| format!("  [status: {}]", e.message)).unwrap_or_default()
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn input_text(study: &Study, i: usize, v: f64) -> String {
+    match study.model.inputs()[i].kind {
+        Kind::Label(labels) if !v.is_nan() => labels[v as usize].to_string(),
+        _ => run::format_number(v),
+    }
+}
+
+fn describe_axis(study: &Study, a: usize) -> String {
+    let axis = &study.axes[a];
+    let form = match &axis.values {
+        AxisValues::List(v) if v.len() <= 6 => {
+            format!("{:?}", v.iter().map(|&x| input_text(study, axis.input, x)).collect::<Vec<_>>())
+        }
+        AxisValues::List(v) => format!("{} values", v.len()),
+        AxisValues::Linspace { a, b, n } => format!("linspace({a}, {b}, {n})"),
+        AxisValues::Logspace { a, b, n } => format!("logspace({a}, {b}, {n})"),
+    };
+    format!("{} {form}", axis.name)
+}
+
+/// `ridestudy list`.
+pub fn list(dir: &Path) -> Result<ExitCode> {
+    let files = study_files(dir)?;
+    let mut rows = Vec::new();
+    for file in files {
+        match Study::load(&file) {
+            Ok(s) => rows.push((s.name.clone(), s.model.to_string(), s.points(), s.manual, s.description.clone())),
+            Err(e) => eprintln!("{}: invalid: {e}", file.display()),
+        }
+    }
+    let width = rows.iter().map(|r| r.0.len()).max().unwrap_or(4);
+    for (name, model, points, manual, description) in rows {
+        let flag = if manual { " (manual)" } else { "" };
+        println!("{name:width$}  {model:11}  {points:>12} points{flag}  {description}");
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `ridestudy status`.
+pub fn status(dir: &Path) -> Result<ExitCode> {
+    let report = run::dataset_status(dir)?;
+    print!("{}", report.render());
+    Ok(if report.complete() { ExitCode::SUCCESS } else { ExitCode::from(1) })
+}
+
+/// `ridestudy plot`.
+pub fn plot(dir: &Path) -> Result<ExitCode> {
+    let written = ridestudy::plot::redraw(dir)?;
+    for file in written {
+        println!("{}", file.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `ridestudy slurm`.
+pub fn slurm(args: &SlurmArgs) -> Result<ExitCode> {
+    let _ = args;
+    Err(UsageError("ridestudy slurm is not available yet".into()).into())
+}

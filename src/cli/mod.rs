@@ -1,0 +1,154 @@
+//! Command-line definitions and dispatch. clap types stay here; the library only sees its
+//! own option structs.
+
+mod commands;
+mod progress;
+
+use clap::{Parser, Subcommand};
+use ridestudy::grid::Shard;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+const ABOUT: &str = "Parametric design studies of vehicle ride comfort and road holding (Guiggiani, ch. 10).";
+
+const LONG_ABOUT: &str = "\
+ridestudy expands a declarative study (a TOML file naming a model, fixed parameters and \
+axes to sweep) into its grid of designs, evaluates every design in parallel — natural \
+frequencies and modes, nodes of bounce and pitch, c_opt and damper tuning, RMS body \
+acceleration (ISO 2631-1 weighted), tyre load and travel on ISO 8608 random roads — and \
+writes Parquet tables (one row per design) and plots.
+
+Models: quarter_car (Fig. 10.4, with inerter), pitch_plane (Fig. 10.15, bounce and pitch on \
+rigid tyres), half_car (the 4-DOF model of eqs. 10.5-10.8).";
+
+const AFTER_HELP: &str = "\
+Examples:
+  ridestudy run studies/                  run every shipped study (skips manual ones)
+  ridestudy check studies/damper-map.toml  validate a study and show its first points
+  ridestudy run studies/overnight.toml --threads 2 --resume
+  ridestudy run my-study.toml --shard 0/4 --out /scratch/runs
+  ridestudy status outputs/damper-map     is the dataset complete?
+  ridestudy plot outputs/damper-map       redraw the plots from the Parquet files
+
+Results: outputs/<name>/results/*.parquet, read with
+  pl.read_parquet(\"outputs/<name>/results/*.parquet\")   or   pd.read_parquet(\"outputs/<name>/results\")
+
+Exit codes: 0 done, 1 the run failed, 2 the study or the command line is invalid.";
+
+/// The command line.
+#[derive(Debug, Parser)]
+#[command(name = "ridestudy", version, about = ABOUT, long_about = LONG_ABOUT, after_help = AFTER_HELP)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Run a study, or every study in a folder, writing Parquet tables and plots.
+    Run(RunArgs),
+    /// Validate a study: print its size, its first resolved points and what it computes.
+    Check {
+        /// The study file.
+        study: PathBuf,
+    },
+    /// List the studies in a folder with their models, sizes and descriptions.
+    List {
+        /// The folder (default: studies).
+        #[arg(default_value = "studies")]
+        dir: PathBuf,
+    },
+    /// Report whether an output folder holds every point exactly once (exit 0 only then).
+    Status {
+        /// The study's output folder, e.g. outputs/damper-map.
+        dir: PathBuf,
+    },
+    /// Redraw a study's plots from its Parquet files alone.
+    Plot {
+        /// The study's output folder, e.g. outputs/damper-map.
+        dir: PathBuf,
+    },
+    /// Write (and with --submit, submit) an sbatch script that runs a study as a Slurm job array.
+    Slurm(SlurmArgs),
+}
+
+/// `ridestudy run`.
+#[derive(Debug, clap::Args)]
+pub struct RunArgs {
+    /// A study file, or a folder whose *.toml studies all run (those marked manual = true are skipped).
+    pub study: PathBuf,
+    /// Write under DIR/<name>/ instead of outputs/<name>/.
+    #[arg(long, value_name = "DIR", default_value = "outputs")]
+    pub out: PathBuf,
+    /// Worker threads (default: one per core).
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub threads: usize,
+    /// Continue an interrupted run: compute only the parts that are missing.
+    #[arg(long)]
+    pub resume: bool,
+    /// Replace whatever the output folder holds (another study's results, an earlier run).
+    #[arg(long)]
+    pub force: bool,
+    /// Run shard I of N (0-based); on a Slurm array task the shard is taken from
+    /// SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT when this is not given.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<Shard>,
+    /// Stop at the first point whose status is not ok (completed parts are kept).
+    #[arg(long)]
+    pub fail_fast: bool,
+    /// Run a study of more than 10^9 points without asking.
+    #[arg(long)]
+    pub yes: bool,
+    /// No progress display.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// `ridestudy slurm`.
+#[derive(Debug, clap::Args)]
+pub struct SlurmArgs {
+    /// The study file.
+    pub study: PathBuf,
+    /// Number of array tasks (shards).
+    #[arg(long, value_name = "N")]
+    pub tasks: u64,
+    /// Slurm partition.
+    #[arg(long, value_name = "P")]
+    pub partition: Option<String>,
+    /// Time limit per task, in Slurm's format (e.g. 02:00:00).
+    #[arg(long, value_name = "T", default_value = "04:00:00")]
+    pub time: String,
+    /// CPUs per task (worker threads of each shard).
+    #[arg(long, value_name = "C", default_value_t = 1)]
+    pub cpus_per_task: u32,
+    /// Output base folder (results in DIR/<name>/), on a file system every node sees.
+    #[arg(long, value_name = "DIR", default_value = "outputs")]
+    pub out: PathBuf,
+    /// Submit the script with sbatch after writing it.
+    #[arg(long)]
+    pub submit: bool,
+}
+
+/// Parses the command line and runs the command.
+pub fn run() -> anyhow::Result<ExitCode> {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Run(args) => commands::run(&args),
+        Command::Check { study } => commands::check(&study),
+        Command::List { dir } => commands::list(&dir),
+        Command::Status { dir } => commands::status(&dir),
+        Command::Plot { dir } => commands::plot(&dir),
+        Command::Slurm(args) => commands::slurm(&args),
+    }
+}
+
+/// A study or command-line error is exit code 2; anything else 1.
+pub fn exit_code(e: &anyhow::Error) -> ExitCode {
+    if e.chain().any(|c| {
+        c.downcast_ref::<ridestudy::study::StudyError>().is_some() || c.downcast_ref::<commands::UsageError>().is_some()
+    }) {
+        ExitCode::from(2)
+    } else {
+        ExitCode::from(1)
+    }
+}

@@ -1,0 +1,245 @@
+//! The quarter car as a [`PointModel`]: only the groups of outputs a study asks for are
+//! computed (undamped frequencies, c_opt and the exact tangent, damped modes, peaks, road
+//! statistics, optimal dampers).
+
+use super::{FrfGrid, FrfRows, MAX_OUTPUTS, PointModel, Status};
+use crate::models::ModelError;
+use crate::models::quarter_car::{PeakWorkspace, QuarterCar, Response};
+use crate::numeric::eig::EigenWorkspace;
+use crate::params::{self, Values};
+use crate::road::exact::ExactWorkspace;
+use crate::road::iso2631::comfort_label;
+use crate::road::{RoadPoint, RoadSetup, Target};
+use crate::schema::ModelKind;
+use crate::study::Study;
+use std::borrow::Cow;
+use std::f64::consts::TAU;
+
+// Inputs, as in `schema` (checked by a test).
+const M_S: usize = 0;
+const M_N: usize = 1;
+const K: usize = 2;
+const C: usize = 3;
+const B: usize = 4;
+const P: usize = 5;
+const U: usize = 9;
+const ROAD_B: usize = 10;
+const ROAD_W: usize = 11;
+
+// Outputs, as in `schema` (checked by a test).
+const F_U1: usize = 0;
+const C_OPT: usize = 5;
+const C_TANGENT: usize = 6;
+const ZETA_1: usize = 7;
+const PEAK_BODY_ACC: usize = 15;
+const RMS_BODY_ACC: usize = 19;
+const RMS_BODY_ACC_WK: usize = 20;
+const COMFORT: usize = 24;
+const C_ROAD_HOLDING: usize = 25;
+const C_MIN_RMS_BODY_ACC: usize = 27;
+const C_MIN_RMS_TYRE_LOAD: usize = 29;
+
+/// Standard gravity for the dynamic load coefficient [m/s²] (conventions).
+pub const G: f64 = 9.81;
+
+/// The quarter car of one study.
+pub struct QuarterCarPoints {
+    want: u64,
+    road: Option<RoadSetup>,
+    peak_band: (f64, f64),
+    frf: Option<FrfGrid>,
+}
+
+/// Per-thread storage.
+pub struct Workspace {
+    eig: EigenWorkspace,
+    peaks: PeakWorkspace,
+    exact: ExactWorkspace,
+}
+
+impl QuarterCarPoints {
+    /// The adapter for a quarter-car study.
+    pub fn new(study: &Study) -> Self {
+        let want = study.output.columns.iter().fold(0u64, |m, &c| m | 1 << c);
+        let road = study.road.as_ref().map(|r| RoadSetup::new(r, &w_values(study, ROAD_W)));
+        let frf = study.output.frf.map(|(lo, hi, n)| FrfGrid::new(lo, hi, n));
+        Self { want, road, peak_band: study.output.peak_band, frf }
+    }
+
+    fn wants(&self, lo: usize, hi: usize) -> bool {
+        (lo..=hi).any(|c| self.want & (1 << c) != 0)
+    }
+}
+
+/// Every value w takes in a study (2 where an ISO class or the default sets it).
+pub(super) fn w_values(study: &Study, w_index: usize) -> Vec<f64> {
+    match study.inputs[w_index] {
+        Some(crate::study::Source::Fixed(w)) => vec![w],
+        Some(crate::study::Source::Axis(a)) => {
+            let axis = &study.axes[a].values;
+            (0..axis.len()).map(|i| axis.value(i)).collect()
+        }
+        None => vec![2.0],
+    }
+}
+
+fn note(status: &mut Status, result: Result<(), ModelError>) {
+    if let (Ok(()), Err(e)) = (&*status, result) {
+        *status = Err(Cow::Owned(e.status()));
+    }
+}
+
+impl PointModel for QuarterCarPoints {
+    type Workspace = Workspace;
+
+    fn workspace(&self) -> Workspace {
+        let (lo, hi) = self.peak_band;
+        Workspace {
+            eig: QuarterCar::eigen_workspace(),
+            peaks: PeakWorkspace::new(lo, hi, 241),
+            exact: ExactWorkspace::default(),
+        }
+    }
+
+    fn evaluate(&self, v: &mut Values, ws: &mut Workspace, out: &mut [f64; MAX_OUTPUTS]) -> Status {
+        params::resolve(ModelKind::QuarterCar, v).map_err(|e| Cow::Owned(e.message))?;
+        let car = QuarterCar::new(v[M_S], v[M_N], v[K], v[C], v[B], v[P]).map_err(|e| Cow::Owned(e.status()))?;
+        let mut status = Ok(());
+        if self.wants(F_U1, F_U1 + 4) {
+            let [w1, w2] = car.undamped_omegas();
+            let [a1, a2] = car.undamped_omegas_approx();
+            out[F_U1..F_U1 + 5].copy_from_slice(&[w1 / TAU, w2 / TAU, a1 / TAU, a2 / TAU, car.stuck_omega() / TAU]);
+        }
+        out[C_OPT] = car.c_opt();
+        if self.wants(C_TANGENT, C_TANGENT) {
+            note(&mut status, car.c_tangent().map(|c| out[C_TANGENT] = c));
+        }
+        if self.wants(ZETA_1, ZETA_1 + 7) {
+            note(&mut status, self.modes(&car, ws, out));
+        }
+        if self.wants(PEAK_BODY_ACC, PEAK_BODY_ACC + 3) {
+            let acc = car.peak(Response::BodyAcc, &mut ws.peaks);
+            let tyre = car.peak(Response::TyreLoad, &mut ws.peaks);
+            out[PEAK_BODY_ACC..PEAK_BODY_ACC + 4].copy_from_slice(&[acc.value, acc.f, tyre.value, tyre.f]);
+        }
+        if self.wants(C_ROAD_HOLDING, C_ROAD_HOLDING + 1) {
+            let (c, peak) = car.c_road_holding(&mut ws.peaks);
+            out[C_ROAD_HOLDING] = c;
+            out[C_ROAD_HOLDING + 1] = peak.value;
+        }
+        if let Some(road) = &self.road {
+            let point = RoadPoint { b: v[ROAD_B], w: v[ROAD_W], u: v[U] };
+            if self.wants(RMS_BODY_ACC, COMFORT) {
+                note(&mut status, self.rms(road, &car, point, ws, out));
+            }
+            if self.wants(C_MIN_RMS_BODY_ACC, C_MIN_RMS_TYRE_LOAD) {
+                note(&mut status, self.optimal_dampers(road, &car, point, ws, out));
+            }
+        }
+        status
+    }
+
+    fn frf(&self, point: u64, v: &Values, _ws: &mut Workspace, rows: &mut FrfRows) {
+        let (Some(grid), Ok(car)) = (&self.frf, QuarterCar::new(v[M_S], v[M_N], v[K], v[C], v[B], v[P])) else {
+            return;
+        };
+        for &f in &grid.f {
+            let g = car.gains(TAU * f);
+            rows.points.push(point);
+            rows.f.push(f);
+            for (pair, gain) in rows.columns.chunks_exact_mut(2).zip([g.body_acc, g.tyre_load, g.travel, g.z, g.y]) {
+                pair[0].push(gain.norm());
+                pair[1].push(gain.arg());
+            }
+        }
+    }
+}
+
+impl QuarterCarPoints {
+    fn modes(&self, car: &QuarterCar, ws: &mut Workspace, out: &mut [f64; MAX_OUTPUTS]) -> Result<(), ModelError> {
+        let m = car.damped_modes(&mut ws.eig)?;
+        let [m1, m2] = m.modes;
+        out[ZETA_1..ZETA_1 + 8].copy_from_slice(&[
+            m1.zeta,
+            m2.zeta,
+            m1.omega,
+            m2.omega,
+            m1.f_d(),
+            m2.f_d(),
+            m.shape_1,
+            m.shape_2,
+        ]);
+        Ok(())
+    }
+
+    fn rms(
+        &self,
+        road: &RoadSetup,
+        car: &QuarterCar,
+        point: RoadPoint,
+        ws: &mut Workspace,
+        out: &mut [f64; MAX_OUTPUTS],
+    ) -> Result<(), ModelError> {
+        let with_wk = self.wants(RMS_BODY_ACC_WK, RMS_BODY_ACC_WK) || self.wants(COMFORT, COMFORT);
+        let r = road.quarter_car(car, point, with_wk, &mut ws.exact)?;
+        let dlc = r.tyre_load / (car.total_mass() * G);
+        out[RMS_BODY_ACC..COMFORT].copy_from_slice(&[r.body_acc, r.body_acc_wk, r.tyre_load, r.travel, dlc]);
+        if with_wk {
+            out[COMFORT] = comfort_label(r.body_acc_wk) as f64;
+        }
+        Ok(())
+    }
+
+    fn optimal_dampers(
+        &self,
+        road: &RoadSetup,
+        car: &QuarterCar,
+        point: RoadPoint,
+        ws: &mut Workspace,
+        out: &mut [f64; MAX_OUTPUTS],
+    ) -> Result<(), ModelError> {
+        for (slot, target) in [
+            (C_MIN_RMS_BODY_ACC, Target::BodyAcc),
+            (C_MIN_RMS_BODY_ACC + 1, Target::BodyAccWk),
+            (C_MIN_RMS_TYRE_LOAD, Target::TyreLoad),
+        ] {
+            if self.wants(slot, slot) {
+                out[slot] = road.quarter_car_optimal_damper(car, point, target, &mut ws.exact)?;
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn indices_match_schema() {
+        let m = ModelKind::QuarterCar;
+        for (i, name) in
+            [(M_S, "m_s"), (M_N, "m_n"), (K, "k"), (C, "c"), (B, "b"), (P, "p"), (U, "u"), (ROAD_B, "B"), (ROAD_W, "w")]
+        {
+            assert_eq!(m.inputs()[i].name, name);
+        }
+        for (i, name) in [
+            (F_U1, "f_u1"),
+            (C_OPT, "c_opt"),
+            (C_TANGENT, "c_tangent"),
+            (ZETA_1, "zeta_1"),
+            (ZETA_1 + 7, "shape_2"),
+            (PEAK_BODY_ACC, "peak_body_acc"),
+            (PEAK_BODY_ACC + 3, "f_peak_tyre_load"),
+            (RMS_BODY_ACC, "rms_body_acc"),
+            (RMS_BODY_ACC_WK, "rms_body_acc_wk"),
+            (COMFORT - 1, "dlc"),
+            (COMFORT, "comfort"),
+            (C_ROAD_HOLDING, "c_road_holding"),
+            (C_MIN_RMS_BODY_ACC, "c_min_rms_body_acc"),
+            (C_MIN_RMS_TYRE_LOAD, "c_min_rms_tyre_load"),
+        ] {
+            assert_eq!(m.outputs()[i].name, name);
+        }
+    }
+}

@@ -1,0 +1,391 @@
+//! A run: one study (or one shard of it) into its output folder, end to end. It takes the
+//! shard's lock, reconciles what the folder already holds (refusing another study's results
+//! unless forced), evaluates the parts still missing, and records each completed part in the
+//! manifest as it lands, so that an interrupted run resumes where it stopped.
+
+mod estimate;
+mod status;
+mod summary;
+
+pub use estimate::{Estimate, estimate};
+pub use status::{DatasetStatus, dataset_status};
+pub use summary::{SUMMARY_ROWS, SummaryTable, format_number, summary_table};
+
+use crate::eval::{self, Executor, Job, Layout, ModelVisitor, PointModel, Progress, RunError};
+use crate::grid::{Grid, Part, Parts, Shard};
+use crate::sink::now_unix;
+use crate::sink::{Manifest, OutputDir, ParquetSink, PartRecord, RunLock, ShardRecord, SinkError, TableMeta};
+use crate::study::{Band, Method, Study};
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+/// Points per chunk (row group): large enough to amortise the per-chunk work, small enough
+/// for a smooth progress display and little memory.
+pub const CHUNK_POINTS: u64 = 8192;
+
+/// How a run treats what is already in its folder.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct RunOptions {
+    /// Folder under which `<name>/` is written.
+    pub out_base: PathBuf,
+    /// Worker threads (0: one per core).
+    pub threads: usize,
+    /// Continue an interrupted run, computing only the missing parts.
+    pub resume: bool,
+    /// Replace another study's (or an incomplete) results.
+    pub force: bool,
+    /// The shard to run.
+    pub shard: Shard,
+    /// Stop at the first failed point.
+    pub fail_fast: bool,
+}
+
+/// What a run observer hears.
+pub trait RunObserver {
+    /// The run starts: `todo` of the shard's points remain to be computed.
+    fn start(&mut self, study: &Study, todo: u64) {
+        let _ = (study, todo);
+    }
+    /// Progress: `done` of `todo` points evaluated.
+    fn tick(&mut self, done: u64) {
+        let _ = done;
+    }
+    /// The run ended (successfully or not).
+    fn finish(&mut self) {}
+    /// Something the user should know.
+    fn note(&mut self, message: &str) {
+        let _ = message;
+    }
+}
+
+/// An observer that ignores everything.
+pub struct Silent;
+
+impl RunObserver for Silent {}
+
+/// Why a run did not start or did not finish.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum RunFailure {
+    /// The folder holds something this run must not touch.
+    #[error("{0}")]
+    Refused(String),
+    /// Another run holds the lock.
+    #[error(transparent)]
+    Locked(#[from] crate::sink::LockError),
+    /// Writing failed.
+    #[error(transparent)]
+    Sink(#[from] SinkError),
+    /// Evaluation stopped.
+    #[error(transparent)]
+    Run(#[from] RunError),
+}
+
+/// The outcome of a run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunSummary {
+    /// The output folder.
+    pub dir: OutputDir,
+    /// The shard that ran.
+    pub shard: Shard,
+    /// Points in the study.
+    pub points: u64,
+    /// Points evaluated by this run.
+    pub computed: u64,
+    /// Points of the shard already present (resumed or up to date).
+    pub kept: u64,
+    /// Rows per status over the whole folder, after the run.
+    pub status_counts: BTreeMap<String, u64>,
+    /// Points present in the folder after the run.
+    pub points_done: u64,
+    /// Wall time of the evaluation.
+    pub elapsed: Duration,
+    /// Worker threads.
+    pub threads: usize,
+    /// The folder already held the complete results of this study: nothing was done.
+    pub up_to_date: bool,
+}
+
+/// Largest points per part for a study, from a static estimate of its cost per point:
+/// about ten seconds of single-core work, so that a crash loses little.
+pub fn max_part_points(study: &Study) -> u64 {
+    let outputs = study.model.outputs();
+    let optimisers = study.output.columns.iter().any(|&c| outputs[c].on_request);
+    match (study.model, optimisers) {
+        (_, true) => 1 << 12,
+        (crate::schema::ModelKind::HalfCar, _) => 1 << 15,
+        _ if study.output.frf.is_some() => 1 << 14,
+        _ => 1 << 20,
+    }
+}
+
+/// How the study's road statistics are computed, for the file metadata and `check`.
+pub fn method_description(study: &Study) -> String {
+    match study.road {
+        None => "no road".into(),
+        Some(r) => {
+            let w2 = !matches!(study.inputs[study.model.input_index("w").expect("road input")], Some(crate::study::Source::Fixed(w)) if !crate::road::is_white_velocity(w));
+            let exact = r.band == Band::Full
+                && r.method != Method::Quadrature
+                && w2
+                && study.model == crate::schema::ModelKind::QuarterCar;
+            match (exact, r.band) {
+                (true, _) => "exact full-band variances (Lyapunov, w = 2)".into(),
+                (false, Band::Full) => {
+                    format!("quadrature over the full band ({} log-spaced points, power-law tails)", r.points.max(1024))
+                }
+                (false, Band::Hz(lo, hi)) => {
+                    format!("quadrature over {lo}-{hi} Hz ({} log-spaced points, Simpson in ln f)", r.points)
+                }
+            }
+        }
+    }
+}
+
+/// Runs a study (or a shard of it).
+pub fn run_study(study: &Study, opts: &RunOptions, observer: &mut dyn RunObserver) -> Result<RunSummary, RunFailure> {
+    let dir = OutputDir::new(&opts.out_base, &study.name);
+    dir.create()?;
+    let lock = RunLock::acquire(&dir, opts.shard)?;
+    if let Some(holder) = &lock.stale {
+        observer.note(&format!("cleared a stale lock left by a run that ended without releasing it ({holder})"));
+    }
+    let parts = Parts::new(study.points(), max_part_points(study));
+    let existing = reconcile(study, &dir, &parts, opts)?;
+    let shard_parts: Vec<Part> = parts.of_shard(opts.shard).collect();
+    let todo: Vec<Part> = shard_parts.iter().copied().filter(|p| !existing.contains_key(&p.index)).collect();
+    let kept: u64 = shard_parts.iter().filter(|p| existing.contains_key(&p.index)).map(Part::len).sum();
+    let started = Instant::now();
+    if todo.is_empty() && !shard_parts.is_empty() && !opts.resume && !opts.force && kept > 0 {
+        let m = Manifest::read(&dir)?.unwrap_or_default();
+        return Ok(summary(&dir, opts, study, 0, kept, &m, started.elapsed(), 0, true));
+    }
+    if !todo.is_empty() && kept > 0 && !opts.resume {
+        return Err(RunFailure::Refused(format!(
+            "{} already holds {kept} of this shard's {} points from an earlier run of this study; use --resume to compute only the missing ones, or --force to start over",
+            dir.root().display(),
+            kept + todo.iter().map(Part::len).sum::<u64>()
+        )));
+    }
+    remove_stale_temporaries(&dir, &todo);
+    mark_shard(&dir, opts.shard, "running")?;
+    let todo_points: u64 = todo.iter().map(Part::len).sum();
+    observer.start(study, todo_points);
+    let progress = Progress::default();
+    let executor = Executor::new(opts.threads, CHUNK_POINTS, opts.fail_fast)?;
+    let outcome = Evaluate { study, dir: &dir, parts: &todo, executor: &executor, progress: &progress, observer }.run();
+    let computed = progress.done.load(std::sync::atomic::Ordering::Relaxed);
+    let state = if outcome.is_ok() { "done" } else { "failed" };
+    let manifest = Manifest::update(&dir, |m| {
+        if let Some(s) = m.shards.get_mut(&opts.shard.to_string()) {
+            s.state = state.into();
+            s.finished_unix = now_unix();
+        }
+        Ok(())
+    })?;
+    outcome?;
+    drop(lock);
+    Ok(summary(&dir, opts, study, computed, kept, &manifest, started.elapsed(), executor.threads(), false))
+}
+
+#[allow(clippy::too_many_arguments)]
+fn summary(
+    dir: &OutputDir,
+    opts: &RunOptions,
+    study: &Study,
+    computed: u64,
+    kept: u64,
+    m: &Manifest,
+    elapsed: Duration,
+    threads: usize,
+    up_to_date: bool,
+) -> RunSummary {
+    RunSummary {
+        dir: dir.clone(),
+        shard: opts.shard,
+        points: study.points(),
+        computed,
+        kept,
+        status_counts: m.status_counts.clone(),
+        points_done: m.points_done,
+        elapsed,
+        threads,
+        up_to_date,
+    }
+}
+
+/// Brings the manifest in line with the part files and checks that the folder belongs to
+/// this study; returns the parts present at their final names.
+fn reconcile(
+    study: &Study,
+    dir: &OutputDir,
+    parts: &Parts,
+    opts: &RunOptions,
+) -> Result<BTreeMap<u64, PartRecord>, RunFailure> {
+    let hash = study.hash();
+    if let Some(m) = Manifest::read(dir)? {
+        let same = m.study_hash == hash && m.ridestudy == env!("CARGO_PKG_VERSION") && m.part_size == parts.size();
+        if !same && !opts.force {
+            let what = if m.study_hash != hash {
+                "a different study (or different settings of it)"
+            } else {
+                "another ridestudy version"
+            };
+            return Err(RunFailure::Refused(format!(
+                "{} holds results of {what} (manifest hash {}, this study {hash}); use --force to replace them, or --out to write elsewhere",
+                dir.root().display(),
+                m.study_hash
+            )));
+        }
+        if !same {
+            dir.clear()?;
+        }
+    } else if !DirIsEmpty::check(dir) && !opts.force {
+        return Err(RunFailure::Refused(format!(
+            "{} holds part files but no manifest; use --force to replace them, or --out to write elsewhere",
+            dir.root().display()
+        )));
+    }
+    if opts.force && !opts.resume {
+        dir.clear()?;
+    }
+    let present = present_parts(study, dir, parts);
+    let mut records = BTreeMap::new();
+    let m = Manifest::update(dir, |m| {
+        m.ridestudy = env!("CARGO_PKG_VERSION").into();
+        m.study = study.name.clone();
+        m.model = study.model.name().into();
+        m.study_hash = hash.clone();
+        m.points = study.points();
+        m.part_size = parts.size();
+        m.parts = parts.count();
+        m.frf = study.output.frf.is_some();
+        m.parts_done.retain(|j, _| present.contains(j));
+        for &j in &present {
+            if let std::collections::btree_map::Entry::Vacant(e) = m.parts_done.entry(j) {
+                e.insert(count_statuses(dir, j)?);
+            }
+        }
+        Ok(())
+    })?;
+    for (j, r) in m.parts_done {
+        records.insert(j, r);
+    }
+    Ok(records)
+}
+
+struct DirIsEmpty;
+
+impl DirIsEmpty {
+    fn check(dir: &OutputDir) -> bool {
+        OutputDir::parts_present(&dir.results()).is_empty()
+    }
+}
+
+/// Parts complete at their final names (results, and the frequency responses when asked for).
+fn present_parts(study: &Study, dir: &OutputDir, parts: &Parts) -> Vec<u64> {
+    let results = OutputDir::parts_present(&dir.results());
+    let frf = study.output.frf.is_some().then(|| OutputDir::parts_present(&dir.frf()));
+    results
+        .into_iter()
+        .filter(|j| *j < parts.count() && frf.as_ref().is_none_or(|f| f.binary_search(j).is_ok()))
+        .collect()
+}
+
+/// Status counts of a part file that is not in the manifest (its run died between the
+/// rename and the manifest update).
+fn count_statuses(dir: &OutputDir, j: u64) -> Result<PartRecord, SinkError> {
+    let path = OutputDir::part_file(&dir.results(), j);
+    let statuses = crate::sink::read_statuses(&path)?;
+    let mut record = PartRecord::default();
+    for s in statuses {
+        record.rows += 1;
+        *record.status.entry(s).or_default() += 1;
+    }
+    Ok(record)
+}
+
+fn remove_stale_temporaries(dir: &OutputDir, todo: &[Part]) {
+    let tmp = dir.private().join("tmp");
+    let Ok(entries) = std::fs::read_dir(&tmp) else { return };
+    for entry in entries.flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let part = name.split("-part-").nth(1).and_then(|r| r.split('.').next()).and_then(|n| n.parse::<u64>().ok());
+        if part.is_some_and(|j| todo.iter().any(|p| p.index == j)) {
+            let _ = std::fs::remove_file(entry.path());
+        }
+    }
+}
+
+fn mark_shard(dir: &OutputDir, shard: Shard, state: &str) -> Result<(), SinkError> {
+    Manifest::update(dir, |m| {
+        m.shards.insert(
+            shard.to_string(),
+            ShardRecord {
+                state: state.into(),
+                host: crate::sink::host_name(),
+                pid: std::process::id(),
+                started_unix: now_unix(),
+                finished_unix: 0,
+            },
+        );
+        Ok(())
+    })
+    .map(|_| ())
+}
+
+/// The evaluation of a list of parts, generic over the study's model.
+struct Evaluate<'a> {
+    study: &'a Study,
+    dir: &'a OutputDir,
+    parts: &'a [Part],
+    executor: &'a Executor,
+    progress: &'a Progress,
+    observer: &'a mut dyn RunObserver,
+}
+
+impl Evaluate<'_> {
+    fn run(self) -> Result<(), RunFailure> {
+        eval::with_model(self.study, self)
+    }
+}
+
+impl ModelVisitor for Evaluate<'_> {
+    type Output = Result<(), RunFailure>;
+
+    fn visit<M: PointModel>(self, model: &M) -> Self::Output {
+        let layout = Layout::new(self.study);
+        let meta = TableMeta {
+            study_text: self.study.text.clone(),
+            study_hash: self.study.hash(),
+            model: self.study.model.name().into(),
+            method: method_description(self.study),
+        };
+        let dir = self.dir.clone();
+        let on_part = Box::new(move |j: u64, record: PartRecord| {
+            Manifest::update(&dir, |m| {
+                m.parts_done.insert(j, record);
+                Ok(())
+            })
+            .map(|_| ())
+        });
+        let mut sink = ParquetSink::new(self.dir.clone(), layout.clone(), meta, on_part)?;
+        let grid = Grid::new(self.study);
+        let progress = self.progress;
+        let observer = self.observer;
+        let result = self.executor.run(
+            model,
+            Job { grid: &grid, layout: &layout, parts: self.parts },
+            &mut sink,
+            progress,
+            || observer.tick(progress.done.load(std::sync::atomic::Ordering::Relaxed)),
+        );
+        observer.tick(progress.done.load(std::sync::atomic::Ordering::Relaxed));
+        observer.finish();
+        if result.is_err() {
+            sink.abandon();
+        }
+        Ok(result?)
+    }
+}

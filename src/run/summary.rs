@@ -1,0 +1,145 @@
+//! The small table printed at the end of a run: the first rows of the results, with the
+//! columns a study names in `[output] summary` (by default the swept inputs and the first
+//! outputs) and, where the study gives published values (`[output.reference]`), those values
+//! beside the computed ones, so an exercise study reads like the book's solution.
+
+use crate::eval::Layout;
+use crate::sink::{OutputDir, SinkError};
+use crate::study::Study;
+use polars::prelude::*;
+use std::fs::File;
+
+/// Rows shown by default.
+pub const SUMMARY_ROWS: usize = 12;
+
+/// A table of text cells.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct SummaryTable {
+    /// Column headers.
+    pub headers: Vec<String>,
+    /// Rows of cells.
+    pub rows: Vec<Vec<String>>,
+}
+
+impl SummaryTable {
+    /// The table as aligned text.
+    pub fn render(&self) -> String {
+        let widths: Vec<usize> = (0..self.headers.len())
+            .map(|c| self.rows.iter().map(|r| r[c].len()).chain([self.headers[c].len()]).max().unwrap_or(0))
+            .collect();
+        let line = |cells: &[String]| {
+            cells.iter().zip(&widths).map(|(c, w)| format!("{c:>w$}")).collect::<Vec<_>>().join("  ")
+        };
+        let mut out = line(&self.headers);
+        out.push('\n');
+        for row in &self.rows {
+            out.push_str(&line(row));
+            out.push('\n');
+        }
+        out
+    }
+}
+
+/// The summary columns of a study: `[output] summary`, or the swept inputs and the first
+/// few outputs.
+fn columns(study: &Study) -> Vec<String> {
+    if !study.output.summary.is_empty() {
+        return study.output.summary.clone();
+    }
+    let mut cols: Vec<String> = study.axes.iter().map(|a| a.name.to_string()).take(4).collect();
+    let layout = Layout::new(study);
+    cols.extend(
+        layout
+            .output_names(study.model)
+            .into_iter()
+            .filter(|n| *n != "comfort")
+            .take(8 - cols.len().min(4))
+            .map(String::from),
+    );
+    cols
+}
+
+/// Formats a number for the table: 6 significant digits.
+pub fn format_number(v: f64) -> String {
+    if v.is_nan() {
+        return "NaN".into();
+    }
+    if v.is_infinite() {
+        return if v > 0.0 { "inf".into() } else { "-inf".into() };
+    }
+    let a = v.abs();
+    if a != 0.0 && !(1e-3..1e6).contains(&a) {
+        let s = format!("{v:.5e}");
+        let (mantissa, exponent) = s.split_once('e').unwrap_or((&s, "0"));
+        format!("{}e{exponent}", trim_zeros(mantissa))
+    } else {
+        let digits = if a == 0.0 { 0 } else { (5 - a.log10().floor() as i32).clamp(0, 9) as usize };
+        trim_zeros(&format!("{v:.digits$}")).to_string()
+    }
+}
+
+fn trim_zeros(s: &str) -> &str {
+    if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.') } else { s }
+}
+
+/// The first `rows` rows of a study's results, read back from the Parquet files.
+pub fn summary_table(study: &Study, dir: &OutputDir, rows: usize) -> Result<SummaryTable, SinkError> {
+    let Some(&first) = OutputDir::parts_present(&dir.results()).first() else {
+        return Ok(SummaryTable::default());
+    };
+    let path = OutputDir::part_file(&dir.results(), first);
+    let file = File::open(&path).map_err(SinkError::io("cannot open", &path))?;
+    let err = |e: PolarsError| SinkError::Parquet { path: path.clone(), message: e.to_string() };
+    let df = ParquetReader::new(file).with_slice(Some((0, rows))).finish().map_err(err)?;
+    let cols = columns(study);
+    let mut table = SummaryTable { headers: vec!["point".into()], rows: Vec::new() };
+    for c in &cols {
+        table.headers.push(c.clone());
+        if study.output.reference.iter().any(|(name, _)| name == c) {
+            table.headers.push(format!("{c} (book)"));
+        }
+    }
+    table.headers.push("status".into());
+    let points = df.column("point").and_then(|c| c.u64().cloned()).map_err(err)?;
+    for r in 0..df.height() {
+        let point = points.get(r).unwrap_or(0);
+        let mut cells = vec![point.to_string()];
+        for c in &cols {
+            cells.push(cell(&df, c, r));
+            if let Some((_, values)) = study.output.reference.iter().find(|(name, _)| name == c) {
+                cells.push(values.get(point as usize).map_or(String::new(), |v| v.to_string()));
+            }
+        }
+        cells.push(cell(&df, "status", r));
+        table.rows.push(cells);
+    }
+    Ok(table)
+}
+
+fn cell(df: &DataFrame, name: &str, row: usize) -> String {
+    let Ok(column) = df.column(name) else { return String::new() };
+    match column.get(row) {
+        Ok(AnyValue::Float64(v)) => format_number(v),
+        Ok(AnyValue::Null) => "null".into(),
+        Ok(AnyValue::String(s)) => s.to_string(),
+        Ok(AnyValue::StringOwned(s)) => s.to_string(),
+        Ok(v) => v.to_string(),
+        Err(_) => String::new(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_keep_six_digits() {
+        assert_eq!(format_number(3.0597234), "3.05972");
+        assert_eq!(format_number(-0.5247214), "-0.524721");
+        assert_eq!(format_number(6614.378), "6614.38");
+        assert_eq!(format_number(0.5), "0.5");
+        assert_eq!(format_number(40.0), "40");
+        assert_eq!(format_number(1.2e-7), "1.2e-7");
+        assert_eq!(format_number(f64::INFINITY), "inf");
+    }
+}

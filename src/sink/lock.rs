@@ -1,0 +1,97 @@
+//! One run per shard and folder: an exclusive advisory lock (flock) on
+//! `.ridestudy/lock-I-of-N`, held for the whole run. The operating system releases it when
+//! the process dies, however it dies, so a lock left by a killed run is stale by
+//! construction: the next run acquires it, says whose it was, and carries on.
+
+use super::OutputDir;
+use super::manifest::{host_name, now_unix};
+use crate::grid::Shard;
+use std::fs::{File, OpenOptions, TryLockError};
+use std::io::{Read, Seek, Write};
+use std::path::PathBuf;
+
+/// Why a run could not take its lock.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum LockError {
+    /// Another live run holds it.
+    #[error(
+        "another run is already writing shard {shard} into {dir} ({holder}); wait for it to finish or stop it, then run again (with --resume to keep its parts)"
+    )]
+    Busy {
+        /// The shard.
+        shard: Shard,
+        /// The output folder.
+        dir: PathBuf,
+        /// Who holds it, as recorded in the lock file.
+        holder: String,
+    },
+    /// The lock file could not be used.
+    #[error("cannot use the lock file {path}: {source}")]
+    Io {
+        /// The lock file.
+        path: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+}
+
+/// A held run lock; released when dropped (or when the process ends).
+#[derive(Debug)]
+pub struct RunLock {
+    _file: File,
+    /// The previous holder when the lock was stale (left by a run that died).
+    pub stale: Option<String>,
+}
+
+impl RunLock {
+    /// Takes the lock of `shard` in `dir` (whose private folder must exist).
+    pub fn acquire(dir: &OutputDir, shard: Shard) -> Result<RunLock, LockError> {
+        let path = dir.private().join(format!("lock-{}-of-{}", shard.index, shard.count));
+        let io = |source| LockError::Io { path: path.clone(), source };
+        let mut file =
+            OpenOptions::new().read(true).write(true).create(true).truncate(false).open(&path).map_err(io)?;
+        let mut previous = String::new();
+        let _ = file.read_to_string(&mut previous);
+        match file.try_lock() {
+            Ok(()) => {}
+            Err(TryLockError::WouldBlock) => {
+                return Err(LockError::Busy {
+                    shard,
+                    dir: dir.root().to_path_buf(),
+                    holder: previous.trim().to_string(),
+                });
+            }
+            Err(TryLockError::Error(e)) => return Err(io(e)),
+        }
+        let me = format!("pid {} on {} since {}", std::process::id(), host_name(), now_unix());
+        file.set_len(0)
+            .and_then(|_| file.rewind())
+            .and_then(|_| file.write_all(me.as_bytes()))
+            .and_then(|_| file.sync_all())
+            .map_err(io)?;
+        let stale = (!previous.trim().is_empty()).then(|| previous.trim().to_string());
+        Ok(RunLock { _file: file, stale })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn second_run_is_refused_and_released_lock_is_reused() {
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = OutputDir::new(tmp.path(), "lock-test");
+        dir.create().unwrap();
+        let first = RunLock::acquire(&dir, Shard::ALL).unwrap();
+        let err = RunLock::acquire(&dir, Shard::ALL).unwrap_err();
+        assert!(err.to_string().contains("another run"), "{err}");
+        // another shard is independent
+        let other = RunLock::acquire(&dir, Shard { index: 1, count: 2 }).unwrap();
+        drop(other);
+        drop(first);
+        let again = RunLock::acquire(&dir, Shard::ALL).unwrap();
+        assert!(again.stale.as_deref().is_some_and(|s| s.contains("pid")));
+    }
+}

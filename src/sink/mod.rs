@@ -1,0 +1,57 @@
+//! Table sinks: where evaluated chunks go. [`ParquetSink`] streams each part of a study into
+//! a Parquet file (one row group per chunk) that appears at its final name only when complete;
+//! [`OutputDir`] owns the folder layout, [`Manifest`] the record of what is done, and
+//! [`RunLock`] keeps two runs of the same shard apart.
+
+mod dir;
+mod lock;
+mod manifest;
+mod parquet;
+
+pub use dir::OutputDir;
+pub use lock::{LockError, RunLock};
+pub use manifest::{Manifest, PartRecord, ShardRecord, host_name, now_unix};
+pub use parquet::{ParquetSink, TableMeta, read_points, read_statuses};
+
+use crate::eval::Chunk;
+use std::path::PathBuf;
+
+/// Why a sink could not write.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum SinkError {
+    /// A file operation failed (a full disk, a read-only folder, …).
+    #[error("{action} {path}: {source}")]
+    Io {
+        /// What was being done.
+        action: &'static str,
+        /// The file or folder.
+        path: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// polars could not encode or write a table.
+    #[error("writing {path}: {message}")]
+    Parquet {
+        /// The file.
+        path: PathBuf,
+        /// polars' message.
+        message: String,
+    },
+    /// The manifest is unreadable or belongs to another study.
+    #[error("{0}")]
+    Manifest(String),
+}
+
+impl SinkError {
+    pub(crate) fn io(action: &'static str, path: impl Into<PathBuf>) -> impl FnOnce(std::io::Error) -> SinkError {
+        let path = path.into();
+        move |source| SinkError::Io { action, path, source }
+    }
+}
+
+/// Receives a study's chunks in point order.
+pub trait Sink {
+    /// Takes one chunk.
+    fn write(&mut self, chunk: Chunk) -> Result<(), SinkError>;
+}
