@@ -39,7 +39,7 @@ pub enum LockError {
 /// A held run lock; released when dropped (or when the process ends).
 #[derive(Debug)]
 pub struct RunLock {
-    _file: File,
+    file: File,
     /// The previous holder when the lock was stale (left by a run that died).
     pub stale: Option<String>,
 }
@@ -71,7 +71,15 @@ impl RunLock {
             .and_then(|_| file.sync_all())
             .map_err(io)?;
         let stale = (!previous.trim().is_empty()).then(|| previous.trim().to_string());
-        Ok(RunLock { _file: file, stale })
+        Ok(RunLock { file, stale })
+    }
+}
+
+impl Drop for RunLock {
+    /// A run that ends normally empties its lock file, so only a run that died leaves its
+    /// name behind.
+    fn drop(&mut self) {
+        let _ = self.file.set_len(0);
     }
 }
 
@@ -92,6 +100,12 @@ mod tests {
         drop(other);
         drop(first);
         let again = RunLock::acquire(&dir, Shard::ALL).unwrap();
-        assert!(again.stale.as_deref().is_some_and(|s| s.contains("pid")));
+        assert!(again.stale.is_none(), "a released lock is not stale");
+        drop(again);
+        // a run that dies keeps its name in the file (the OS drops its flock): the next run
+        // reports it as stale and takes over
+        std::fs::write(dir.private().join("lock-0-of-1"), "pid 4242 on elsewhere since 0").unwrap();
+        let after_crash = RunLock::acquire(&dir, Shard::ALL).unwrap();
+        assert!(after_crash.stale.as_deref().is_some_and(|s| s.contains("pid")));
     }
 }

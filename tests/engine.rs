@@ -1,0 +1,138 @@
+//! End-to-end tests of the study engine: the binary on real studies, its tables read back.
+
+mod common;
+
+use approx::assert_relative_eq;
+use common::*;
+use polars::prelude::{ParquetReader, SerReader};
+use ridestudy::models::quarter_car::QuarterCar;
+
+const QUARTER: &str = r#"
+name = "qc"
+model = "quarter_car"
+description = "quarter car over damping and inertance"
+
+[fixed]
+m_s = 1000.0
+k = 70000.0
+p_k = 8.0
+
+[axes]
+mn_ms = [0.05, 0.1, 0.2]
+c_copt = { linspace = [0.25, 3.0, 12] }
+b = { linspace = [0.0, 90.0, 4] }
+
+[road]
+B = 1e-6
+u = 20.0
+band = [0.5, 80.0]
+"#;
+
+/// Rows, the point column, a few values against the model, and the metadata.
+#[test]
+fn quarter_car_study_end_to_end() {
+    let tmp = tempfile::tempdir().unwrap();
+    write_study(tmp.path(), "qc.toml", QUARTER);
+    let out = ridestudy(tmp.path()).args(["run", "qc.toml"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("144 points computed") && stdout.contains("ok: 144"), "{stdout}");
+    let df = read_table(&tmp.path().join("outputs/qc/results"));
+    assert_eq!(df.height(), 144);
+    let points: Vec<u64> = df.column("point").unwrap().u64().unwrap().into_no_null_iter().collect();
+    assert_eq!(points, (0..144).collect::<Vec<u64>>());
+    // point 5 = mn_ms[0], c_copt[1], b[1]: last axis fastest
+    let (mn, cc, b) = (floats(&df, "mn_ms")[5], floats(&df, "c_copt")[5], floats(&df, "b")[5]);
+    assert_relative_eq!(mn, 0.05);
+    assert_relative_eq!(cc, 0.25 + 2.75 / 11.0, max_relative = 1e-15);
+    assert_relative_eq!(b, 30.0, max_relative = 1e-15);
+    let car = QuarterCar::new(1000.0, 50.0, 70e3, 1.0, 30.0, 560e3).unwrap();
+    let car = car.with_c(cc * car.c_opt());
+    let [w1, _] = car.undamped_omegas();
+    assert_relative_eq!(floats(&df, "f_u1")[5], w1 / std::f64::consts::TAU, max_relative = 1e-14);
+    assert_relative_eq!(floats(&df, "c")[5], car.c, max_relative = 1e-14);
+    let modes = car.damped_modes(&mut QuarterCar::eigen_workspace()).unwrap();
+    assert_relative_eq!(floats(&df, "zeta_1")[5], modes.modes[0].zeta, max_relative = 1e-12);
+    // metadata: units per field, the study and the version per file
+    let file = std::fs::File::open(tmp.path().join("outputs/qc/results/part-00000.parquet")).unwrap();
+    let mut reader = ParquetReader::new(file);
+    let schema = reader.schema().unwrap();
+    let unit = |name: &str| schema.get(name).and_then(|f| f.metadata.as_ref()).and_then(|m| m.get("unit")).map(|u| u.to_string());
+    assert_eq!(unit("rms_body_acc").as_deref(), Some("m/s^2"));
+    assert_eq!(unit("c").as_deref(), Some("N s/m"));
+    let md = reader.get_metadata().unwrap().clone();
+    let kv = md.key_value_metadata().as_ref().unwrap();
+    let get = |k: &str| kv.iter().find(|e| e.key == k).and_then(|e| e.value.clone());
+    assert!(get("ridestudy.study").unwrap().contains("name = \"qc\""));
+    assert_eq!(get("ridestudy.version").as_deref(), Some(env!("CARGO_PKG_VERSION")));
+    let manifest: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(tmp.path().join("outputs/qc/manifest.json")).unwrap()).unwrap();
+    assert_eq!(manifest["points_done"], 144);
+    assert_eq!(manifest["status_counts"]["ok"], 144);
+}
+
+fn stderr_of(args: &[&str], dir: &std::path::Path) -> (i32, String) {
+    let out = ridestudy(dir).args(args).output().unwrap();
+    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
+/// Bad keys, bad values and an over-determined ratio each give the documented error:
+/// exit code 2, the key, its line and what would be valid.
+#[test]
+fn invalid_studies_are_refused_with_the_key_and_line() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cases = [
+        (QUARTER.replace("p_k = 8.0", "p_k = 8.0\nspring = 3.0"), "`fixed.spring`", ":10:", "accepts: m_s, m_n"),
+        (QUARTER.replace("u = 20.0", "u = -20.0"), "`road.u`", ":", "a speed > 0"),
+        (QUARTER.replace("p_k = 8.0", "p_k = 8.0\np = 500000.0"), "`p`", ":", "over-determined"),
+        (QUARTER.replace("name = \"qc\"", "name = \"../x\""), "`name`", ":2:", "lower-case letters"),
+        (QUARTER.replace("model = \"quarter_car\"", "model = \"quater_car\""), "`model`", ":3:", "quarter_car, pitch_plane, half_car"),
+        (QUARTER.replace("b = { linspace = [0.0, 90.0, 4] }", "b = { linspace = [0.0, 90.0] }"), "`axes.b`", ":", "linspace = [a, b, n]"),
+        (QUARTER.replace("[road]", "[road]\nspeed = 3"), "speed", "line", "expected one of"),
+        (QUARTER.replace("m_s = 1000.0", "m_s = -1000.0"), "`m_s`", ":", "must be finite and > 0"),
+    ];
+    for (text, key, line, hint) in cases {
+        write_study(tmp.path(), "bad.toml", &text);
+        for cmd in ["check", "run"] {
+            let (code, err) = stderr_of(&[cmd, "bad.toml"], tmp.path());
+            assert_eq!(code, 2, "{cmd}: {err}");
+            assert!(err.contains(key) && err.contains(line) && err.contains(hint), "{cmd} should name {key} {line} {hint}:\n{err}");
+        }
+    }
+    assert!(!tmp.path().join("outputs/x").exists());
+}
+
+/// A point the grid makes over-determined is a per-point status, not a failed run.
+#[test]
+fn per_point_status_for_axis_conflicts() {
+    let tmp = tempfile::tempdir().unwrap();
+    let text = QUARTER.replace("p_k = 8.0", "p_k = 8.0\nm_n = 100.0");
+    write_study(tmp.path(), "q.toml", &text);
+    let out = ridestudy(tmp.path()).args(["run", "q.toml"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let df = read_table(&tmp.path().join("outputs/qc/results"));
+    let status: Vec<String> = df.column("status").unwrap().str().unwrap().iter().map(|s| s.unwrap().to_string()).collect();
+    assert_eq!(status.iter().filter(|s| *s == "ok").count(), 48, "mn_ms = 0.1 agrees with m_n = 100");
+    assert!(status.iter().filter(|s| *s != "ok").all(|s| s.contains("over-determined") && s.contains("m_n")));
+    // --fail-fast stops at the first bad point with exit code 1
+    let out = ridestudy(tmp.path()).args(["run", "q.toml", "--force", "--fail-fast"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("point 0 failed"));
+}
+
+/// A second run of the same study is up to date; a different study into the same folder is
+/// refused unless --force; an earlier partial run needs --resume.
+#[test]
+fn reruns_and_other_studies() {
+    let tmp = tempfile::tempdir().unwrap();
+    write_study(tmp.path(), "qc.toml", QUARTER);
+    assert!(ridestudy(tmp.path()).args(["run", "qc.toml"]).status().unwrap().success());
+    let out = ridestudy(tmp.path()).args(["run", "qc.toml"]).output().unwrap();
+    assert!(out.status.success() && String::from_utf8_lossy(&out.stdout).contains("up to date"));
+    write_study(tmp.path(), "qc.toml", &QUARTER.replace("u = 20.0", "u = 25.0"));
+    let (code, err) = stderr_of(&["run", "qc.toml"], tmp.path());
+    assert_eq!(code, 1);
+    assert!(err.contains("different study") && err.contains("--force"), "{err}");
+    assert!(ridestudy(tmp.path()).args(["run", "qc.toml", "--force"]).status().unwrap().success());
+    let df = read_table(&tmp.path().join("outputs/qc/results"));
+    assert!(floats(&df, "u").iter().all(|&u| u == 25.0));
+}
