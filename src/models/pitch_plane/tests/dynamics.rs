@@ -162,3 +162,20 @@ fn overdamped_proportional_modes() {
         assert!((a.mu * a.mu + a.mu * (beta * w2) + w2).norm() < 1e-10 * w2);
     }
 }
+
+/// Section 10.6.5.2 extended to damping: with ρ = 1 the axle displacements z1, z2 are the
+/// principal coordinates (10.89) and each damper acts on one of them, so *any* c1, c2 keep
+/// the modes synchronous with nodes over the axles (10.93) and SᵀCS diagonal, although
+/// C ≠ βK. (So the principal-coordinate check, not `proportional()`, decides decoupling.)
+#[test]
+fn rho_one_decouples_any_damping() {
+    let car = car_from_ratios(0.8, 1.0, 2.6, 0.4, 1000.0, 28000.0);
+    let car = car.with_damping(0.05 * car.k1, 0.12 * car.k2, 0.0).unwrap();
+    assert!(!car.proportional());
+    let modes = car.damped_modes(&mut PitchPlane::eigen_workspace()).unwrap();
+    for (mode, node) in modes.iter().zip([car.a2, -car.a1]) {
+        assert!(mode.node.synchronous, "{:?}", mode.node);
+        assert_relative_eq!(mode.node.median, node, max_relative = 1e-10);
+    }
+    assert!(car.principal_coordinates().diagonal(1e-12), "{:?}", car.principal_coordinates().coupling);
+}

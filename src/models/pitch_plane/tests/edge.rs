@@ -149,3 +149,23 @@ fn bad_input_names_the_parameter() {
     }
     assert!(ok.with_proportional_damping(-0.1).unwrap_err().to_string().contains("`beta`"));
 }
+
+/// η = 1 with damping never panics: with C = βK the bounce mode is a pure translation (node
+/// at ±∞ or beyond 1e6 m, θ̇ ≈ 0) and pitch turns about G_s; with c1 a1 ≠ c2 a2 the modes
+/// couple and their nodes move. Both free oscillations match RK4.
+#[test]
+fn eta_one_damped() {
+    let car = car_from_ratios(1.0, 0.9, 2.6, 0.5, 1000.0, 28000.0);
+    let ic = InitialConditions { z_s: 0.02, theta: 0.01, z_s_dot: 0.0, theta_dot: 0.0 };
+    let prop = car.with_proportional_damping(0.09).unwrap();
+    let modes = prop.damped_modes(&mut PitchPlane::eigen_workspace()).unwrap();
+    assert!(modes.iter().all(|m| m.node.synchronous));
+    assert!(modes[0].node.median.abs() > 1e6, "{:?}", modes[0].node);
+    assert!(modes[1].node.median.abs() < 1e-9, "{:?}", modes[1].node);
+    let skew = car.with_damping(2000.0, 3500.0, 0.0).unwrap();
+    let modes = skew.damped_modes(&mut PitchPlane::eigen_workspace()).unwrap();
+    assert!(modes.iter().all(|m| !m.node.synchronous));
+    for c in [prop, skew] {
+        assert_free_matches_rk4(&c, ic);
+    }
+}
