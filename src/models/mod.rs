@@ -3,6 +3,7 @@
 //! rigid tyres, sections 10.6–10.9) and [`half_car`] (the 4-DOF model of eqs. 10.5–10.8).
 //! Models map parameters to outputs; they know nothing of grids, threads or files.
 
+pub mod half_car;
 pub mod pitch_plane;
 pub mod quarter_car;
 
