@@ -57,7 +57,9 @@ fn quarter_car_study_end_to_end() {
     let file = std::fs::File::open(tmp.path().join("outputs/qc/results/part-00000.parquet")).unwrap();
     let mut reader = ParquetReader::new(file);
     let schema = reader.schema().unwrap();
-    let unit = |name: &str| schema.get(name).and_then(|f| f.metadata.as_ref()).and_then(|m| m.get("unit")).map(|u| u.to_string());
+    let unit = |name: &str| {
+        schema.get(name).and_then(|f| f.metadata.as_ref()).and_then(|m| m.get("unit")).map(|u| u.to_string())
+    };
     assert_eq!(unit("rms_body_acc").as_deref(), Some("m/s^2"));
     assert_eq!(unit("c").as_deref(), Some("N s/m"));
     let md = reader.get_metadata().unwrap().clone();
@@ -65,7 +67,8 @@ fn quarter_car_study_end_to_end() {
     let get = |k: &str| kv.iter().find(|e| e.key == k).and_then(|e| e.value.clone());
     assert!(get("ridestudy.study").unwrap().contains("name = \"qc\""));
     assert_eq!(get("ridestudy.version").as_deref(), Some(env!("CARGO_PKG_VERSION")));
-    let manifest: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(tmp.path().join("outputs/qc/manifest.json")).unwrap()).unwrap();
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(tmp.path().join("outputs/qc/manifest.json")).unwrap()).unwrap();
     assert_eq!(manifest["points_done"], 144);
     assert_eq!(manifest["status_counts"]["ok"], 144);
 }
@@ -85,8 +88,18 @@ fn invalid_studies_are_refused_with_the_key_and_line() {
         (QUARTER.replace("u = 20.0", "u = -20.0"), "`road.u`", ":", "a speed > 0"),
         (QUARTER.replace("p_k = 8.0", "p_k = 8.0\np = 500000.0"), "`p`", ":", "over-determined"),
         (QUARTER.replace("name = \"qc\"", "name = \"../x\""), "`name`", ":2:", "lower-case letters"),
-        (QUARTER.replace("model = \"quarter_car\"", "model = \"quater_car\""), "`model`", ":3:", "quarter_car, pitch_plane, half_car"),
-        (QUARTER.replace("b = { linspace = [0.0, 90.0, 4] }", "b = { linspace = [0.0, 90.0] }"), "`axes.b`", ":", "linspace = [a, b, n]"),
+        (
+            QUARTER.replace("model = \"quarter_car\"", "model = \"quater_car\""),
+            "`model`",
+            ":3:",
+            "quarter_car, pitch_plane, half_car",
+        ),
+        (
+            QUARTER.replace("b = { linspace = [0.0, 90.0, 4] }", "b = { linspace = [0.0, 90.0] }"),
+            "`axes.b`",
+            ":",
+            "linspace = [a, b, n]",
+        ),
         (QUARTER.replace("[road]", "[road]\nspeed = 3"), "speed", "line", "expected one of"),
         (QUARTER.replace("m_s = 1000.0", "m_s = -1000.0"), "`m_s`", ":", "must be finite and > 0"),
     ];
@@ -95,7 +108,10 @@ fn invalid_studies_are_refused_with_the_key_and_line() {
         for cmd in ["check", "run"] {
             let (code, err) = stderr_of(&[cmd, "bad.toml"], tmp.path());
             assert_eq!(code, 2, "{cmd}: {err}");
-            assert!(err.contains(key) && err.contains(line) && err.contains(hint), "{cmd} should name {key} {line} {hint}:\n{err}");
+            assert!(
+                err.contains(key) && err.contains(line) && err.contains(hint),
+                "{cmd} should name {key} {line} {hint}:\n{err}"
+            );
         }
     }
     assert!(!tmp.path().join("outputs/x").exists());
@@ -110,7 +126,8 @@ fn per_point_status_for_axis_conflicts() {
     let out = ridestudy(tmp.path()).args(["run", "q.toml"]).output().unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let df = read_table(&tmp.path().join("outputs/qc/results"));
-    let status: Vec<String> = df.column("status").unwrap().str().unwrap().iter().map(|s| s.unwrap().to_string()).collect();
+    let status: Vec<String> =
+        df.column("status").unwrap().str().unwrap().iter().map(|s| s.unwrap().to_string()).collect();
     assert_eq!(status.iter().filter(|s| *s == "ok").count(), 48, "mn_ms = 0.1 agrees with m_n = 100");
     assert!(status.iter().filter(|s| *s != "ok").all(|s| s.contains("over-determined") && s.contains("m_n")));
     // --fail-fast stops at the first bad point with exit code 1

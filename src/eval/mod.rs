@@ -6,9 +6,9 @@
 
 pub mod executor;
 mod frf;
-
+mod half_car;
 mod layout;
-
+mod pitch_plane;
 mod quarter_car;
 
 pub use executor::{Executor, Job, Progress, RunError};
@@ -78,7 +78,17 @@ pub trait PointModel: Sync {
 pub fn with_model<R>(study: &Study, f: impl ModelVisitor<Output = R>) -> R {
     match study.model {
         crate::schema::ModelKind::QuarterCar => f.visit(&quarter_car::QuarterCarPoints::new(study)),
-        _ => unimplemented!("two-axle models are being added"),
+        crate::schema::ModelKind::PitchPlane => f.visit(&pitch_plane::PitchPlanePoints::new(study)),
+        crate::schema::ModelKind::HalfCar => f.visit(&half_car::HalfCarPoints::new(study)),
+    }
+}
+
+/// Checks that a resolved point describes a valid car (the model's own validation).
+pub fn check_car(model: crate::schema::ModelKind, values: &Values) -> Result<(), crate::models::ModelError> {
+    match model {
+        crate::schema::ModelKind::QuarterCar => quarter_car::car(values).map(|_| ()),
+        crate::schema::ModelKind::PitchPlane => pitch_plane::car(values).map(|_| ()),
+        crate::schema::ModelKind::HalfCar => half_car::car(values).map(|_| ()),
     }
 }
 

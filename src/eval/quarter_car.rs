@@ -83,6 +83,11 @@ pub(super) fn w_values(study: &Study, w_index: usize) -> Vec<f64> {
     }
 }
 
+/// Builds the car of a resolved point.
+pub(super) fn car(v: &Values) -> Result<QuarterCar, ModelError> {
+    QuarterCar::new(v[M_S], v[M_N], v[K], v[C], v[B], v[P])
+}
+
 fn note(status: &mut Status, result: Result<(), ModelError>) {
     if let (Ok(()), Err(e)) = (&*status, result) {
         *status = Err(Cow::Owned(e.status()));
@@ -102,8 +107,8 @@ impl PointModel for QuarterCarPoints {
     }
 
     fn evaluate(&self, v: &mut Values, ws: &mut Workspace, out: &mut [f64; MAX_OUTPUTS]) -> Status {
-        params::resolve(ModelKind::QuarterCar, v).map_err(|e| Cow::Owned(e.message))?;
-        let car = QuarterCar::new(v[M_S], v[M_N], v[K], v[C], v[B], v[P]).map_err(|e| Cow::Owned(e.status()))?;
+        params::resolve(ModelKind::QuarterCar, v).map_err(|e| Cow::Owned(e.status))?;
+        let car = car(v).map_err(|e| Cow::Owned(e.status()))?;
         let mut status = Ok(());
         if self.wants(F_U1, F_U1 + 4) {
             let [w1, w2] = car.undamped_omegas();
@@ -140,7 +145,7 @@ impl PointModel for QuarterCarPoints {
     }
 
     fn frf(&self, point: u64, v: &Values, _ws: &mut Workspace, rows: &mut FrfRows) {
-        let (Some(grid), Ok(car)) = (&self.frf, QuarterCar::new(v[M_S], v[M_N], v[K], v[C], v[B], v[P])) else {
+        let (Some(grid), Ok(car)) = (&self.frf, car(v)) else {
             return;
         };
         for &f in &grid.f {

@@ -28,13 +28,15 @@ pub type Values = [f64; MAX_INPUTS];
 pub struct ResolveError {
     /// The keys involved.
     pub keys: Vec<&'static str>,
-    /// What is wrong and what to do.
+    /// What is wrong and what to do, with the values.
     pub message: String,
+    /// The same without values, for the `status` column (so that statuses group).
+    pub status: String,
 }
 
 impl ResolveError {
     fn new(keys: &[&'static str], message: String) -> Self {
-        Self { keys: keys.to_vec(), message }
+        Self { keys: keys.to_vec(), status: message.clone(), message }
     }
 }
 
@@ -85,10 +87,11 @@ fn one_of(
             if (a - b).abs() <= AGREE * scale || a.total_cmp(&b).is_eq() {
                 Ok(a)
             } else {
-                Err(ResolveError::new(
-                    keys,
-                    format!("over-determined: `{name}` = {a} but {how} gives {b}; give only one of them"),
-                ))
+                Err(ResolveError {
+                    keys: keys.to_vec(),
+                    message: format!("over-determined: `{name}` = {a} but {how} gives {b}; give only one of them"),
+                    status: format!("over-determined: `{name}` disagrees with {how}"),
+                })
             }
         }
         (Some(a), None) => Ok(a),

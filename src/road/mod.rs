@@ -8,6 +8,7 @@
 //! over the full band, the exact value of a Lyapunov equation ([`exact`]).
 
 pub mod exact;
+mod half_car;
 pub mod iso2631;
 pub mod kernel;
 pub mod quadrature;
@@ -17,6 +18,7 @@ use crate::models::quarter_car::QuarterCar;
 use crate::numeric::minimize::minimize_log_scan;
 use crate::study::{Band, Method, Road};
 use exact::{ExactWorkspace, quarter_car_variances};
+pub use half_car::HalfCarRms;
 use quadrature::FrequencyGrid;
 use std::f64::consts::TAU;
 
@@ -72,8 +74,9 @@ pub enum Target {
 pub struct RoadSetup {
     /// Quadrature nodes and weights.
     pub grid: FrequencyGrid,
-    /// Road-shape weights per distinct w of the study: (w, weights).
-    weights: Vec<(f64, Vec<f64>)>,
+    /// Weights per distinct w of the study: (w, q f^−w Ω⁴ for the quarter-car kernel,
+    /// q f^−w for everything else).
+    weights: Vec<(f64, Vec<f64>, Vec<f64>)>,
     band: Band,
     method: Method,
 }
@@ -87,10 +90,11 @@ impl RoadSetup {
         };
         let points = if full { road.points.max(1024) } else { road.points };
         let grid = FrequencyGrid::new(lo, hi, points, full);
-        let mut weights: Vec<(f64, Vec<f64>)> = Vec::new();
+        let mut weights: Vec<(f64, Vec<f64>, Vec<f64>)> = Vec::new();
         for &w in w_values {
-            if !weights.iter().any(|(v, _)| v.to_bits() == w.to_bits()) {
-                weights.push((w, grid.road_weights(w)));
+            if !weights.iter().any(|(v, _, _)| v.to_bits() == w.to_bits()) {
+                let shape: Vec<f64> = grid.q.iter().zip(&grid.f).map(|(q, f)| q * f.powf(-w)).collect();
+                weights.push((w, grid.road_weights(w), shape));
             }
         }
         Self { grid, weights, band: road.band, method: road.method }
@@ -102,11 +106,29 @@ impl RoadSetup {
     }
 
     fn weights(&self, w: f64) -> Result<&[f64], ModelError> {
+        self.entry(w).map(|e| e.1.as_slice())
+    }
+
+    /// q_i f_i^−w: with them σ² = B u^(w−1) Σ shape_i |H_i|² over a band.
+    pub(crate) fn shape_weights(&self, w: f64) -> Result<&[f64], ModelError> {
+        self.entry(w).map(|e| e.2.as_slice())
+    }
+
+    fn entry(&self, w: f64) -> Result<&(f64, Vec<f64>, Vec<f64>), ModelError> {
         self.weights
             .iter()
-            .find(|(v, _)| v.to_bits() == w.to_bits())
-            .map(|(_, wt)| wt.as_slice())
+            .find(|(v, _, _)| v.to_bits() == w.to_bits())
             .ok_or(ModelError::Undefined("internal: no road weights for this w"))
+    }
+
+    /// The band, for the paths that need it.
+    pub fn band(&self) -> Band {
+        self.band
+    }
+
+    /// The method, for the paths that need it.
+    pub fn method(&self) -> Method {
+        self.method
     }
 
     /// RMS responses of a quarter car on the road of one point.

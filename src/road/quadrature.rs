@@ -120,7 +120,14 @@ impl FrequencyGrid {
         if !self.full {
             return Some(body);
         }
-        Some(body + self.tail(ends[0], ends[1], self.f[0], true)? + self.tail(ends[3], ends[2], self.f[n - 1], false)?)
+        Some(body + self.tails(ends)?)
+    }
+
+    /// The two power-law tails of a full band from the integrand at the first two and the
+    /// last two nodes (`[g0, g1, g_{n−2}, g_{n−1}]`).
+    pub fn tails(&self, ends: [f64; 4]) -> Option<f64> {
+        let n = self.len();
+        Some(self.tail(ends[0], ends[1], self.f[0], true)? + self.tail(ends[3], ends[2], self.f[n - 1], false)?)
     }
 
     /// ∫ beyond an end of the nodes of an integrand that behaves as a power law there:

@@ -123,31 +123,50 @@ impl Validator<'_> {
         Ok(study)
     }
 
-    /// A point's inputs that conflict using fixed values only are a study-level error.
+    /// A point's inputs that conflict, or make an invalid car, using fixed values only are a
+    /// study-level error (the grid cannot change them).
     fn check_fixed_resolution(&self, study: &Study, spans: &[std::ops::Range<usize>]) -> Result<(), StudyError> {
         let grid = crate::grid::Grid::new(study);
         let mut values = [f64::NAN; params::MAX_INPUTS];
         grid.fill(0, &mut values);
-        if let Err(e) = params::resolve(study.model, &mut values) {
-            let all_fixed = e
-                .keys
-                .iter()
-                .filter_map(|k| study.model.input_index(k))
-                .all(|i| !matches!(study.inputs[i], Some(Source::Axis(_))));
-            if all_fixed {
-                let key = e
+        let is_fixed =
+            |k: &str| study.model.input_index(k).is_some_and(|i| matches!(study.inputs[i], Some(Source::Fixed(_))));
+        let span_of = |k: &str| study.model.input_index(k).map(|i| spans[i].clone()).unwrap_or(0..0);
+        match params::resolve(study.model, &mut values) {
+            Err(e) => {
+                let all_fixed = e
                     .keys
                     .iter()
-                    .copied()
-                    .find(|k| study.model.input_index(k).is_some_and(|i| study.given(i)))
-                    .unwrap_or("");
-                let span = study.model.input_index(key).map(|i| spans[i].clone()).unwrap_or(0..0);
-                return self.err(
-                    span,
-                    key,
-                    e.message,
-                    "every point has these values: correct or remove one of the keys",
-                );
+                    .filter(|k| study.model.input_index(k).is_some_and(|i| study.given(i)))
+                    .all(|k| is_fixed(k));
+                if all_fixed {
+                    let key = e
+                        .keys
+                        .iter()
+                        .copied()
+                        .find(|k| study.model.input_index(k).is_some_and(|i| study.given(i)))
+                        .unwrap_or("");
+                    return self.err(
+                        span_of(key),
+                        key,
+                        e.message,
+                        "every point has these values: correct or remove one of the keys",
+                    );
+                }
+            }
+            Ok(()) => {
+                if let Err(crate::models::ModelError::InvalidParameter { name, value, requirement }) =
+                    crate::eval::check_car(study.model, &values)
+                {
+                    if is_fixed(name) || study.axes.is_empty() {
+                        return self.err(
+                            span_of(name),
+                            name,
+                            format!("{value} is invalid: {requirement}"),
+                            "every point has this value: correct it",
+                        );
+                    }
+                }
             }
         }
         Ok(())

@@ -46,10 +46,19 @@ pub fn assert_tables_identical(a: &DataFrame, b: &DataFrame) {
             DataType::Float64 => {
                 let (x, y) = (ca.f64().unwrap(), cb.f64().unwrap());
                 for (i, (u, v)) in x.iter().zip(y.iter()).enumerate() {
-                    assert_eq!(u.map(f64::to_bits), v.map(f64::to_bits), "column {} row {i}: {u:?} vs {v:?}", ca.name());
+                    assert_eq!(
+                        u.map(f64::to_bits),
+                        v.map(f64::to_bits),
+                        "column {} row {i}: {u:?} vs {v:?}",
+                        ca.name()
+                    );
                 }
             }
-            _ => assert!(ca.as_materialized_series().equals_missing(cb.as_materialized_series()), "column {} differs", ca.name()),
+            _ => assert!(
+                ca.as_materialized_series().equals_missing(cb.as_materialized_series()),
+                "column {} differs",
+                ca.name()
+            ),
         }
     }
 }
