@@ -44,7 +44,7 @@ impl RoadSetup {
         let mut sums = [0.0; RESPONSES];
         let mut ends = [[0.0; RESPONSES]; 4];
         let n = g.len();
-        for i in 0..n {
+        for (i, &shape_i) in shape.iter().enumerate().take(n) {
             let omega = TAU * g.f[i];
             let h = frf.axle_inputs(omega).delayed(tau);
             let x2 = omega.powi(4);
@@ -62,7 +62,7 @@ impl RoadSetup {
                 return Err(ModelError::Undefined("an undamped resonance inside the band makes the variance infinite"));
             }
             for (s, v) in sums.iter_mut().zip(values) {
-                *s += shape[i] * v;
+                *s += shape_i * v;
             }
             if g.full {
                 let slot = match i {

@@ -157,15 +157,14 @@ impl Validator<'_> {
             Ok(()) => {
                 if let Err(crate::models::ModelError::InvalidParameter { name, value, requirement }) =
                     crate::eval::check_car(study.model, &values)
+                    && (is_fixed(name) || study.axes.is_empty())
                 {
-                    if is_fixed(name) || study.axes.is_empty() {
-                        return self.err(
-                            span_of(name),
-                            name,
-                            format!("{value} is invalid: {requirement}"),
-                            "every point has this value: correct it",
-                        );
-                    }
+                    return self.err(
+                        span_of(name),
+                        name,
+                        format!("{value} is invalid: {requirement}"),
+                        "every point has this value: correct it",
+                    );
                 }
             }
         }
