@@ -76,8 +76,8 @@ pub enum Kind {
     F64,
     /// Boolean (stored as 0/1 while computing).
     Bool,
-    /// Small unsigned integer (mode numbers).
-    U8,
+    /// Unsigned integer (mode numbers).
+    U32,
     /// A label from a fixed list (stored as its index while computing, written as a string).
     Label(&'static [&'static str]),
 }
@@ -272,7 +272,7 @@ const PITCH_PLANE_OUTPUTS: &[Column] = &[
         name: "bounce_mode",
         unit: "",
         doc: "the mode whose node is farther from G_s",
-        kind: Kind::U8,
+        kind: Kind::U32,
         needs_road: false,
         on_request: false,
     },

@@ -220,7 +220,7 @@ fn column(field: &Field, values: Vec<f64>) -> Column {
                 .into_series()
                 .into_column()
         }
-        Kind::U8 => UInt8Chunked::from_iter_options(name, values.iter().map(|v| (!v.is_nan()).then_some(*v as u8)))
+        Kind::U32 => UInt32Chunked::from_iter_options(name, values.iter().map(|v| (!v.is_nan()).then_some(*v as u32)))
             .into_series()
             .into_column(),
         Kind::Label(labels) => {

@@ -31,13 +31,17 @@ impl QuarterCar {
         EigenWorkspace::new(4)
     }
 
-    /// The damped modes (10.33–10.34) with their shape ratios. With the stuck damper the
+    /// The damped modes (10.33–10.34) with their shape ratios. Without damping they are the
+    /// undamped modes with ζ = 0 exactly (10.37 and the undamped shapes). With the stuck damper the
     /// car is one mass on the tyre (ω_c, ζ = 0, |Z/Y| = 1) plus the limit of the overdamped
     /// relative mode, ω² = kM/(m_s m_n + bM), ζ = ∞, |Y/Z| = 0 (its slow root keeps the
     /// wheel still). An overdamped mode's shape is that of its slower root.
     pub fn damped_modes(&self, ws: &mut EigenWorkspace) -> Result<QuarterCarModes, ModelError> {
         if self.stuck() {
             return Ok(self.stuck_modes());
+        }
+        if self.c == 0.0 {
+            return Ok(self.undamped_modes());
         }
         let m = self.mass_matrix();
         let minv = m.try_inverse().ok_or(ModelError::Numerical("singular mass matrix"))?;
@@ -53,6 +57,14 @@ impl QuarterCar {
             (ws.vector(mode.index, num) / ws.vector(mode.index, den)).norm()
         };
         Ok(QuarterCarModes { shape_1: ratio(&modes[0], 0, 1), shape_2: ratio(&modes[1], 1, 0), modes })
+    }
+
+    /// Without damping the modes are the undamped ones (10.37), ζ = 0 exactly.
+    fn undamped_modes(&self) -> QuarterCarModes {
+        let [w1, w2] = self.undamped_omegas();
+        let [s1, s2] = self.undamped_shapes();
+        let mode = |w: f64, index| DampedMode { mu: Complex::new(0.0, w), omega: w, zeta: 0.0, omega_d: w, index };
+        QuarterCarModes { modes: [mode(w1, 0), mode(w2, 2)], shape_1: s1.abs(), shape_2: s2.abs() }
     }
 
     fn stuck_modes(&self) -> QuarterCarModes {

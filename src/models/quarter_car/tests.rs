@@ -265,6 +265,19 @@ fn check_footnote_2(car: &QuarterCar) {
     assert!(wu1 < m1.omega && m2.omega < wu2);
 }
 
+/// c = 0: the undamped modes exactly (ζ = 0, ω = ω_u), continuous with a tiny damping.
+#[test]
+fn undamped_modes_are_exact() {
+    let m = modes(&fig_10_7(0.0));
+    assert!(m.modes.iter().all(|mode| mode.zeta == 0.0));
+    let tiny = modes(&fig_10_7(1e-6));
+    for (a, b) in m.modes.iter().zip(&tiny.modes) {
+        assert_relative_eq!(a.omega, b.omega, max_relative = 1e-9);
+    }
+    assert_relative_eq!(m.shape_1, tiny.shape_1, max_relative = 1e-6);
+    assert_relative_eq!(m.shape_2, tiny.shape_2, max_relative = 1e-6);
+}
+
 #[test]
 fn overdamped_and_stuck_modes() {
     let car = fig_10_7(2e5);
