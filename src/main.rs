@@ -7,6 +7,9 @@ mod cli;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
+    // Like any Unix filter, end quietly when the reader of stdout goes away (`| head`).
+    // SAFETY: restoring the default disposition of SIGPIPE before any thread exists.
+    unsafe { libc::signal(libc::SIGPIPE, libc::SIG_DFL) };
     // polars' own thread pool would compete with the workers; the writer is sequential.
     if std::env::var_os("POLARS_MAX_THREADS").is_none() {
         // SAFETY: no other thread exists yet.

@@ -96,7 +96,7 @@ pub fn dataset_status(root: &Path) -> Result<DatasetStatus, SinkError> {
         let mut state = record.state.clone();
         if state == "running"
             && let Ok(shard) = name.parse::<Shard>()
-            && RunLock::acquire(&dir, shard).is_ok()
+            && !RunLock::held(&dir, shard)
         {
             state = format!(
                 "died (pid {} on {} stopped without finishing; run it again with --resume)",

@@ -75,6 +75,22 @@ impl RunLock {
     }
 }
 
+impl RunLock {
+    /// Whether a live run holds the lock of `shard` in `dir`, without taking it over (the
+    /// lock file keeps what it says).
+    pub fn held(dir: &OutputDir, shard: Shard) -> bool {
+        let path = dir.private().join(format!("lock-{}-of-{}", shard.index, shard.count));
+        let Ok(file) = File::open(&path) else { return false };
+        match file.try_lock_shared() {
+            Ok(()) => {
+                let _ = file.unlock();
+                false
+            }
+            Err(_) => true,
+        }
+    }
+}
+
 impl Drop for RunLock {
     /// A run that ends normally empties its lock file, so only a run that died leaves its
     /// name behind.
@@ -97,7 +113,9 @@ mod tests {
         assert!(err.to_string().contains("another run"), "{err}");
         // another shard is independent
         let other = RunLock::acquire(&dir, Shard { index: 1, count: 2 }).unwrap();
+        assert!(RunLock::held(&dir, Shard { index: 1, count: 2 }));
         drop(other);
+        assert!(!RunLock::held(&dir, Shard { index: 1, count: 2 }));
         drop(first);
         let again = RunLock::acquire(&dir, Shard::ALL).unwrap();
         assert!(again.stale.is_none(), "a released lock is not stale");

@@ -1,0 +1,130 @@
+//! Crash safety, resume and sharding: whatever happens to a run — killed with SIGKILL at
+//! random moments and resumed, split into shards, run on one thread or two — the final table
+//! equals the uninterrupted run bit for bit, and no reader ever sees a half-written file.
+
+mod common;
+
+use common::*;
+use std::path::Path;
+use std::time::Duration;
+
+/// 90 000 points in 44 parts; about two seconds in the test build.
+const STUDY: &str = r#"
+name = "crash"
+model = "quarter_car"
+description = "resume and shard tests"
+[fixed]
+m_s = 1000.0
+k = 70000.0
+[axes]
+mn_ms = { linspace = [0.05, 0.2, 10] }
+p_k = { linspace = [4.0, 12.0, 10] }
+c_copt = { linspace = [0.0, 3.0, 30] }
+b = { linspace = [0.0, 100.0, 30] }
+[road]
+B = 1e-6
+u = 25.0
+band = [0.5, 50.0]
+[output]
+columns = ["c_opt", "zeta_1", "zeta_2", "f_d1", "rms_body_acc", "rms_body_acc_wk", "rms_tyre_load", "rms_travel", "comfort"]
+"#;
+
+fn run(dir: &Path, out: &str, extra: &[&str]) -> std::process::Output {
+    let mut args = vec!["run", "crash.toml", "--out", out, "-q"];
+    args.extend_from_slice(extra);
+    let output = ridestudy(dir).args(&args).output().unwrap();
+    assert!(output.status.success(), "{args:?}: {}", String::from_utf8_lossy(&output.stderr));
+    output
+}
+
+fn status_code(dir: &Path, folder: &str) -> i32 {
+    ridestudy(dir).args(["status", folder]).output().unwrap().status.code().unwrap()
+}
+
+/// A small deterministic generator for the kill times (xorshift64).
+struct Seeded(u64);
+
+impl Seeded {
+    fn next_ms(&mut self, lo: u64, hi: u64) -> u64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        lo + self.0 % (hi - lo)
+    }
+}
+
+/// Every file at a final name in a table folder is a complete Parquet file.
+fn assert_every_part_readable(folder: &Path) {
+    for entry in std::fs::read_dir(folder).unwrap().flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        assert!(name.starts_with("part-") && name.ends_with(".parquet"), "stray file {name} among the results");
+        ridestudy::sink::read_points(&entry.path()).unwrap_or_else(|e| panic!("{name} is not a complete part: {e}"));
+    }
+}
+
+#[test]
+fn killed_runs_resume_to_the_uninterrupted_table() {
+    let tmp = tempfile::tempdir().unwrap();
+    write_study(tmp.path(), "crash.toml", STUDY);
+    run(tmp.path(), "reference", &[]);
+    let reference = read_table(&tmp.path().join("reference/crash/results"));
+    let mut rng = Seeded(0x5eed_2026);
+    let mut stale_reported = false;
+    for round in 0..4 {
+        let mut args = vec!["run", "crash.toml", "--out", "killed"];
+        if round > 0 {
+            args.push("--resume");
+        }
+        let mut child = ridestudy(tmp.path()).args(&args).stderr(std::process::Stdio::piped()).spawn().unwrap();
+        std::thread::sleep(Duration::from_millis(rng.next_ms(150, 900)));
+        child.kill().unwrap(); // SIGKILL
+        let out = child.wait_with_output().unwrap();
+        stale_reported |= String::from_utf8_lossy(&out.stderr).contains("stale lock");
+        let results = tmp.path().join("killed/crash/results");
+        if results.exists() {
+            assert_every_part_readable(&results);
+        }
+        assert_ne!(status_code(tmp.path(), "killed/crash"), 0, "a killed run is incomplete");
+    }
+    assert!(stale_reported, "the lock left by a killed run is reported when cleared");
+    run(tmp.path(), "killed", &["--resume"]);
+    assert_eq!(status_code(tmp.path(), "killed/crash"), 0);
+    assert_tables_identical(&reference, &read_table(&tmp.path().join("killed/crash/results")));
+}
+
+#[test]
+fn shards_and_threads_give_the_single_run_table() {
+    let tmp = tempfile::tempdir().unwrap();
+    write_study(tmp.path(), "crash.toml", STUDY);
+    run(tmp.path(), "single", &["--threads", "2"]);
+    let reference = read_table(&tmp.path().join("single/crash/results"));
+    for i in 0..3 {
+        assert_ne!(status_code(tmp.path(), "sharded/crash"), 0, "incomplete before shard {i}");
+        run(tmp.path(), "sharded", &["--shard", &format!("{i}/3")]);
+    }
+    let status = ridestudy(tmp.path()).args(["status", "sharded/crash"]).output().unwrap();
+    assert!(status.status.success(), "{}", String::from_utf8_lossy(&status.stdout));
+    let report = String::from_utf8_lossy(&status.stdout);
+    assert!(report.contains("complete: 90000 of 90000") && report.contains("shard 2/3: done"), "{report}");
+    assert_tables_identical(&reference, &read_table(&tmp.path().join("sharded/crash/results")));
+    run(tmp.path(), "one-thread", &["--threads", "1"]);
+    assert_tables_identical(&reference, &read_table(&tmp.path().join("one-thread/crash/results")));
+}
+
+/// A Slurm array task takes its shard from the environment.
+#[test]
+fn shard_from_slurm_environment() {
+    let tmp = tempfile::tempdir().unwrap();
+    write_study(tmp.path(), "crash.toml", STUDY);
+    let out = ridestudy(tmp.path())
+        .args(["run", "crash.toml", "--out", "slurm", "-q"])
+        .env("SLURM_ARRAY_TASK_ID", "5")
+        .env("SLURM_ARRAY_TASK_MIN", "4")
+        .env("SLURM_ARRAY_TASK_COUNT", "4")
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    assert!(String::from_utf8_lossy(&out.stdout).contains("(shard 1/4)"), "{}", String::from_utf8_lossy(&out.stdout));
+    let parts = ridestudy::sink::OutputDir::parts_present(&tmp.path().join("slurm/crash/results"));
+    assert!(!parts.is_empty() && parts.iter().all(|j| j % 4 == 1), "{parts:?}");
+}
