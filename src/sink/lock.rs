@@ -53,16 +53,21 @@ impl RunLock {
             OpenOptions::new().read(true).write(true).create(true).truncate(false).open(&path).map_err(io)?;
         let mut previous = String::new();
         let _ = file.read_to_string(&mut previous);
-        match file.try_lock() {
-            Ok(()) => {}
-            Err(TryLockError::WouldBlock) => {
-                return Err(LockError::Busy {
-                    shard,
-                    dir: dir.root().to_path_buf(),
-                    holder: previous.trim().to_string(),
-                });
+        // A few tries: `status` probes the lock for an instant with a shared lock.
+        let mut tries = 0;
+        loop {
+            match file.try_lock() {
+                Ok(()) => break,
+                Err(TryLockError::WouldBlock) if tries < 5 => {
+                    tries += 1;
+                    std::thread::sleep(std::time::Duration::from_millis(40));
+                }
+                Err(TryLockError::WouldBlock) => {
+                    let holder = previous.trim().to_string();
+                    return Err(LockError::Busy { shard, dir: dir.root().to_path_buf(), holder });
+                }
+                Err(TryLockError::Error(e)) => return Err(io(e)),
             }
-            Err(TryLockError::Error(e)) => return Err(io(e)),
         }
         let me = format!("pid {} on {} since {}", std::process::id(), host_name(), now_unix());
         file.set_len(0)
