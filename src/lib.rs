@@ -18,4 +18,5 @@ pub mod road;
 pub mod run;
 pub mod schema;
 pub mod sink;
+pub mod slurm;
 pub mod study;

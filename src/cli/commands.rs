@@ -236,6 +236,49 @@ pub fn plot(dir: &Path) -> Result<ExitCode> {
 
 /// `ridestudy slurm`.
 pub fn slurm(args: &SlurmArgs) -> Result<ExitCode> {
-    let _ = args;
-    Err(UsageError("ridestudy slurm is not available yet".into()).into())
+    use ridestudy::slurm::{ArraySpec, idle_tasks, sbatch_script, slurm_dir};
+    if args.tasks == 0 {
+        return Err(UsageError("--tasks must be at least 1".into()).into());
+    }
+    let study = Study::load(&args.study)?;
+    let binary = std::env::current_exe().and_then(|p| p.canonicalize()).context("locating the ridestudy binary")?;
+    let study_file = args.study.canonicalize().with_context(|| format!("resolving {}", args.study.display()))?;
+    std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
+    let out_base = args.out.canonicalize().with_context(|| format!("resolving {}", args.out.display()))?;
+    let dir = slurm_dir(&out_base, &study);
+    std::fs::create_dir_all(dir.join("logs")).with_context(|| format!("creating {}", dir.display()))?;
+    let spec = ArraySpec {
+        binary,
+        study_file,
+        out_base,
+        tasks: args.tasks,
+        partition: args.partition.clone(),
+        time: args.time.clone(),
+        cpus_per_task: args.cpus_per_task,
+    };
+    let path = dir.join(format!("{}.sbatch", study.name));
+    std::fs::write(&path, sbatch_script(&study, &spec)).with_context(|| format!("writing {}", path.display()))?;
+    if let Some(warning) = idle_tasks(&study, args.tasks) {
+        eprintln!("warning: {warning}");
+    }
+    println!("wrote {}", path.display());
+    if !args.submit {
+        println!("submit it with: sbatch {}", path.display());
+        return Ok(ExitCode::SUCCESS);
+    }
+    let out = std::process::Command::new("sbatch")
+        .arg("--parsable")
+        .arg(&path)
+        .output()
+        .context("running sbatch (is this a Slurm login node with sbatch on PATH?)")?;
+    if !out.status.success() {
+        bail!("sbatch refused the job: {}", String::from_utf8_lossy(&out.stderr).trim());
+    }
+    let id = String::from_utf8_lossy(&out.stdout).trim().split(';').next().unwrap_or("").to_string();
+    println!(
+        "submitted job array {id} ({} tasks); follow it with: squeue -j {id}; check with: ridestudy status {}",
+        args.tasks,
+        spec.out_base.join(&study.name).display()
+    );
+    Ok(ExitCode::SUCCESS)
 }
