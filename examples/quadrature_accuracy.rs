@@ -16,7 +16,12 @@ use std::f64::consts::TAU;
 const ROAD: RoadPoint = RoadPoint { b: 1e-6, w: 2.0, u: 20.0 };
 
 fn reference(car: &QuarterCar, lo: f64, hi: f64) -> [f64; 3] {
-    let gl = [(-0.861_136_311_594_053, 0.347_854_845_137_454), (-0.339_981_043_584_856, 0.652_145_154_862_546), (0.339_981_043_584_856, 0.652_145_154_862_546), (0.861_136_311_594_053, 0.347_854_845_137_454)];
+    let gl = [
+        (-0.861_136_311_594_053, 0.347_854_845_137_454),
+        (-0.339_981_043_584_856, 0.652_145_154_862_546),
+        (0.339_981_043_584_856, 0.652_145_154_862_546),
+        (0.861_136_311_594_053, 0.347_854_845_137_454),
+    ];
     let panels = 200_000;
     let h = (hi - lo) / panels as f64;
     let mut out = [0.0; 3];
@@ -61,12 +66,21 @@ fn main() {
             let err = got.iter().zip(exact_band).map(|(g, e)| (g / e - 1.0).abs()).fold(0.0, f64::max);
             row.push(format!("{err:10.1e}"));
         }
-        let exact = RoadSetup::new(&Road { band: Band::Full, points: 512, method: Method::Auto }, &[2.0]).quarter_car(&car, ROAD, true, &mut ws).unwrap();
-        let quad = RoadSetup::new(&Road { band: Band::Full, points: 1024, method: Method::Quadrature }, &[2.0]).quarter_car(&car, ROAD, true, &mut ws).unwrap();
-        let full = [(quad.body_acc, exact.body_acc), (quad.body_acc_wk, exact.body_acc_wk), (quad.tyre_load, exact.tyre_load), (quad.travel, exact.travel)]
-            .iter()
-            .map(|(q, e)| ((q / e).powi(2) - 1.0).abs())
-            .fold(0.0, f64::max);
+        let exact = RoadSetup::new(&Road { band: Band::Full, points: 512, method: Method::Auto }, &[2.0])
+            .quarter_car(&car, ROAD, true, &mut ws)
+            .unwrap();
+        let quad = RoadSetup::new(&Road { band: Band::Full, points: 1024, method: Method::Quadrature }, &[2.0])
+            .quarter_car(&car, ROAD, true, &mut ws)
+            .unwrap();
+        let full = [
+            (quad.body_acc, exact.body_acc),
+            (quad.body_acc_wk, exact.body_acc_wk),
+            (quad.tyre_load, exact.tyre_load),
+            (quad.travel, exact.travel),
+        ]
+        .iter()
+        .map(|(q, e)| ((q / e).powi(2) - 1.0).abs())
+        .fold(0.0, f64::max);
         println!("{name:28} {} | {full:14.1e}", row.join(" "));
     }
 }

@@ -8,7 +8,7 @@ use common::*;
 use std::path::Path;
 use std::time::Duration;
 
-/// 90 000 points in 44 parts; about two seconds in the test build.
+/// 90 000 points in 44 parts; one to two seconds in the test build.
 const STUDY: &str = r#"
 name = "crash"
 model = "quarter_car"
@@ -26,7 +26,7 @@ B = 1e-6
 u = 25.0
 band = [0.5, 50.0]
 [output]
-columns = ["c_opt", "zeta_1", "zeta_2", "f_d1", "rms_body_acc", "rms_body_acc_wk", "rms_tyre_load", "rms_travel", "comfort"]
+columns = ["c_opt", "zeta_1", "zeta_2", "f_d1", "peak_body_acc", "f_peak_body_acc", "rms_body_acc", "rms_body_acc_wk", "rms_tyre_load", "rms_travel", "comfort"]
 "#;
 
 fn run(dir: &Path, out: &str, extra: &[&str]) -> std::process::Output {

@@ -22,7 +22,7 @@ use std::time::{Duration, Instant};
 
 /// Points per chunk (row group): large enough to amortise the per-chunk work, small enough
 /// for a smooth progress display and little memory.
-pub const CHUNK_POINTS: u64 = 8192;
+pub const CHUNK_POINTS: u64 = 16384;
 
 /// How a run treats what is already in its folder.
 #[derive(Clone, Debug, PartialEq, Eq)]

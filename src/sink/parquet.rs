@@ -12,6 +12,8 @@ use polars::io::parquet::write::{
     BatchedWriter, KeyValueMetadata, ParquetCompression, ParquetWriter, StatisticsOptions,
 };
 use polars::prelude::*;
+use polars_buffer::Buffer;
+use polars_parquet::write::{Encoding, ParquetType, Version, WriteOptions, ZstdLevel, row_group_iter};
 use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -46,12 +48,42 @@ impl Write for Shared {
     }
 }
 
+/// Compression of every page: zstd at level 1, nearly the size of the default level at a
+/// fraction of its cost.
+fn compression() -> ParquetCompression {
+    ParquetCompression::Zstd(ZstdLevel::try_new(1).ok())
+}
+
 /// One table file being written.
 struct OpenTable {
     writer: BatchedWriter<Shared>,
     file: Shared,
     tmp: PathBuf,
     dest: PathBuf,
+    /// The Parquet type of each column, for the row-group serialiser.
+    types: Vec<ParquetType>,
+    /// The encoding tried for each column: dictionary for the label columns (status, class,
+    /// comfort), plain for the numbers. polars would otherwise estimate every column's
+    /// cardinality chunk after chunk (15 % of a quarter-car run), and zstd removes the
+    /// repetition of constant inputs as well (measured: the same file size).
+    encodings: Buffer<Vec<Encoding>>,
+}
+
+impl OpenTable {
+    /// Encodes and writes one chunk as a row group.
+    fn write(&mut self, df: &DataFrame) -> Result<(), SinkError> {
+        let options = WriteOptions {
+            statistics: StatisticsOptions::default(),
+            version: Version::V1,
+            compression: compression().into(),
+            data_page_size: None,
+        };
+        for batch in df.iter_chunks(CompatLevel::newest(), false) {
+            let group = row_group_iter(batch, self.encodings.clone(), self.types.clone(), options);
+            self.writer.write_row_groups(vec![group]).map_err(|e| parquet_error(&self.tmp, e))?;
+        }
+        Ok(())
+    }
 }
 
 /// Writes a study's chunks as Parquet parts.
@@ -87,6 +119,7 @@ impl ParquetSink {
         part: u64,
         df: &DataFrame,
         fields: &[(String, &'static str)],
+        dictionary: &[usize],
     ) -> Result<OpenTable, SinkError> {
         let dest = OutputDir::part_file(table, part);
         let tmp = self.dir.private().join("tmp").join(format!(
@@ -97,14 +130,19 @@ impl ParquetSink {
         let file = File::create(&tmp).map_err(SinkError::io("cannot create", &tmp))?;
         let shared = Shared(Arc::new(Mutex::new(BufWriter::with_capacity(1 << 20, file))));
         let kv = self.key_values(df, fields, &tmp)?;
-        let writer = ParquetWriter::new(shared.clone())
-            .with_compression(ParquetCompression::Zstd(None))
+        let mut writer = ParquetWriter::new(shared.clone())
+            .with_compression(compression())
             .with_statistics(StatisticsOptions::default())
             .set_parallel(false)
             .with_key_value_metadata(Some(KeyValueMetadata::from_static(kv)))
             .batched(df.schema())
             .map_err(|e| parquet_error(&tmp, e))?;
-        Ok(OpenTable { writer, file: shared, tmp, dest })
+        let types = writer.parquet_schema().fields().to_vec();
+        let encodings: Vec<Vec<Encoding>> = (0..types.len())
+            .map(|i| vec![if dictionary.contains(&i) { Encoding::RleDictionary } else { Encoding::Plain }])
+            .collect();
+        let encodings = Buffer::from(encodings);
+        Ok(OpenTable { writer, file: shared, tmp, dest, types, encodings })
     }
 
     /// File metadata: an Arrow schema with the units as field metadata, and the study.
@@ -173,18 +211,24 @@ impl Sink for ParquetSink {
             .map_err(|e| parquet_error(self.dir.results().as_path(), e))?;
         if self.results.is_none() {
             let units = units(&self.layout.fields, &[("point", ""), ("status", "")]);
-            self.results = Some(self.open(&self.dir.results(), part, &df, &units)?);
+            let labels = self
+                .layout
+                .fields
+                .iter()
+                .enumerate()
+                .filter(|(_, f)| matches!(f.kind, Kind::Label(_)))
+                .map(|(j, _)| 2 + j);
+            let dictionary: Vec<usize> = std::iter::once(1).chain(labels).collect();
+            self.results = Some(self.open(&self.dir.results(), part, &df, &units, &dictionary)?);
         }
-        let table = self.results.as_mut().expect("opened");
-        table.writer.write_batch(&df).map_err(|e| parquet_error(&table.tmp, e))?;
+        self.results.as_mut().expect("opened").write(&df)?;
         if let (Some(fields), Some(rows)) = (self.layout.frf.clone(), chunk.frf) {
             let df = frf_frame(&fields, rows).map_err(|e| parquet_error(self.dir.frf().as_path(), e))?;
             if self.frf.is_none() {
                 let units = units(&fields, &[("point", ""), ("f", "Hz")]);
-                self.frf = Some(self.open(&self.dir.frf(), part, &df, &units)?);
+                self.frf = Some(self.open(&self.dir.frf(), part, &df, &units, &[])?);
             }
-            let table = self.frf.as_mut().expect("opened");
-            table.writer.write_batch(&df).map_err(|e| parquet_error(&table.tmp, e))?;
+            self.frf.as_mut().expect("opened").write(&df)?;
         }
         if last {
             if let Some(t) = self.frf.take() {
