@@ -91,7 +91,10 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
         }
         let mut display = Display::new(args.quiet);
         match run::run_study(&study, &opts, &mut display) {
-            Ok(summary) => print_summary(&study, &summary),
+            Ok(summary) => {
+                print_summary(&study, &summary);
+                draw_plots(&study, &summary);
+            }
             Err(e) if folder => {
                 eprintln!("error: {}: {e}", study.name);
                 failed.push(study.name.clone());
@@ -134,6 +137,20 @@ fn print_summary(study: &Study, s: &RunSummary) {
         }
         Ok(_) => {}
         Err(e) => eprintln!("  (cannot read the summary back: {e})"),
+    }
+}
+
+/// Draws the study's plots once its dataset is complete; a failure is reported, not fatal.
+fn draw_plots(study: &Study, s: &RunSummary) {
+    if study.output.plots.is_empty() || s.points_done != s.points {
+        return;
+    }
+    match ridestudy::plot::draw(study, &s.dir) {
+        Ok(files) => {
+            let names: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
+            println!("  plots: {}", names.join(", "));
+        }
+        Err(e) => eprintln!("  plots: not drawn: {e}"),
     }
 }
 

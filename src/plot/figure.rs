@@ -1,0 +1,236 @@
+//! What every plot shares: the image size, the palette and text sizes, the title block, the
+//! writing of one drawing as both PNG and SVG, and the clipping of curves that run off to
+//! infinity (undamped resonances, nodes at η = 1).
+
+use super::PlotError;
+use super::font::FAMILY;
+use plotters::chart::SeriesLabelStyle;
+use plotters::coord::{CoordTranslate, Shift};
+use plotters::prelude::*;
+use std::path::{Path, PathBuf};
+
+/// Size of every image [px].
+pub(crate) const SIZE: (u32, u32) = (1200, 800);
+
+/// What a drawing step returns; plotters' errors are generic in the backend.
+pub(crate) type DrawResult = Result<(), Box<dyn std::error::Error>>;
+
+/// A plot that can draw itself on any backend.
+pub(crate) trait Figure {
+    /// Draws on `root`, already filled white.
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult
+    where
+        DB::ErrorType: 'static;
+}
+
+/// Line colours, in order (Tableau 10, distinguishable in print and for most colour-blind
+/// readers when paired with the legend).
+pub(crate) const PALETTE: [RGBColor; 8] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(23, 190, 207),
+];
+
+/// The colour of curve i.
+pub(crate) fn colour(i: usize) -> RGBColor {
+    PALETTE[i % PALETTE.len()]
+}
+
+/// A text style of the plots' font, in px.
+pub(crate) fn text(size: f64) -> TextStyle<'static> {
+    TextStyle::from((FAMILY, size).into_font()).color(&BLACK)
+}
+
+/// Tick labels.
+pub(crate) const TICK: f64 = 19.0;
+/// Axis titles.
+pub(crate) const AXIS: f64 = 22.0;
+/// Legends and annotations.
+pub(crate) const NOTE: f64 = 18.0;
+
+/// Width of a legend's line sample [px].
+pub(crate) const SAMPLE: i32 = 30;
+
+/// The legend style of every plot, at `pos`.
+pub(crate) fn legend<'a, 'b, 'c, DB: DrawingBackend + 'a, CT: CoordTranslate>(
+    labels: &'c mut SeriesLabelStyle<'a, 'b, DB, CT>,
+    pos: SeriesLabelPosition,
+) -> &'c mut SeriesLabelStyle<'a, 'b, DB, CT> {
+    labels
+        .position(pos)
+        .label_font(text(NOTE))
+        .background_style(WHITE.mix(0.88))
+        .border_style(RGBColor(150, 150, 150))
+        .legend_area_size(SAMPLE as u32 + 12)
+        .margin(10)
+}
+
+/// The corner of a chart where a legend covers the fewest of `points` (given as fractions of
+/// the x and y axes, 0 to 1), upper right on a tie.
+pub(crate) fn quiet_corner(points: impl Iterator<Item = (f64, f64)>) -> SeriesLabelPosition {
+    use SeriesLabelPosition::{LowerLeft, LowerRight, UpperLeft, UpperRight};
+    let (w, h) = (0.38, 0.3);
+    let corners =
+        [(UpperRight, true, true), (UpperLeft, false, true), (LowerRight, true, false), (LowerLeft, false, false)];
+    let mut counts = [0usize; 4];
+    for (x, y) in points.filter(|p| p.0.is_finite() && p.1.is_finite()) {
+        for (k, &(_, right, upper)) in corners.iter().enumerate() {
+            let in_x = if right { x >= 1.0 - w } else { x <= w };
+            let in_y = if upper { y >= 1.0 - h } else { y <= h };
+            counts[k] += usize::from(in_x && in_y && (0.0..=1.0).contains(&x) && (0.0..=1.0).contains(&y));
+        }
+    }
+    let best = (0..4).min_by_key(|&k| (counts[k], k)).unwrap_or(0);
+    corners.into_iter().nth(best).map_or(UpperRight, |c| c.0)
+}
+
+/// A legend's line sample in `style`.
+pub(crate) fn sample_line(style: ShapeStyle) -> impl Fn((i32, i32)) -> PathElement<(i32, i32)> {
+    move |(x, y)| PathElement::new(vec![(x, y), (x + SAMPLE, y)], style)
+}
+
+/// Writes `fig` as `<stem>.png` and `<stem>.svg` in `dir`; returns both paths.
+pub(crate) fn save(fig: &impl Figure, dir: &Path, stem: &str) -> Result<Vec<PathBuf>, PlotError> {
+    let png = dir.join(format!("{stem}.png"));
+    let svg = dir.join(format!("{stem}.svg"));
+    render(fig, &BitMapBackend::new(&png, SIZE).into_drawing_area()).map_err(|e| failed(&png, e))?;
+    render(fig, &SVGBackend::new(&svg, SIZE).into_drawing_area()).map_err(|e| failed(&svg, e))?;
+    Ok(vec![png, svg])
+}
+
+fn failed(path: &Path, e: Box<dyn std::error::Error>) -> PlotError {
+    PlotError::Draw { path: path.to_path_buf(), message: e.to_string() }
+}
+
+fn render<DB: DrawingBackend>(fig: &impl Figure, root: &DrawingArea<DB, Shift>) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE)?;
+    fig.draw(root)?;
+    root.present()?;
+    Ok(())
+}
+
+/// Draws a title and a subtitle (wrapped to two lines at most) at the top of `root`; returns
+/// the area below them.
+pub(crate) fn header<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    subtitle: &str,
+) -> Result<DrawingArea<DB, Shift>, Box<dyn std::error::Error>>
+where
+    DB::ErrorType: 'static,
+{
+    let width = root.dim_in_pixel().0 as i32 - 40;
+    root.draw_text(title, &text(26.0), (20, 10))?;
+    let style = text(NOTE).color(&RGBColor(70, 70, 70));
+    let lines = wrap(subtitle, |s| root.estimate_text_size(s, &style).map(|(w, _)| w as i32 <= width).unwrap_or(true));
+    for (k, line) in lines.iter().take(2).enumerate() {
+        root.draw_text(line, &style, (20, 44 + 22 * k as i32))?;
+    }
+    let used = 44 + 22 * lines.len().clamp(1, 2) as u32 + 6;
+    Ok(root.split_vertically(used).1)
+}
+
+/// Splits `s` into lines at spaces so that each line `fits`.
+fn wrap(s: &str, fits: impl Fn(&str) -> bool) -> Vec<String> {
+    let mut lines: Vec<String> = Vec::new();
+    let mut line = String::new();
+    for word in s.split_whitespace() {
+        let candidate = if line.is_empty() { word.to_string() } else { format!("{line} {word}") };
+        if fits(&candidate) || line.is_empty() {
+            line = candidate;
+        } else {
+            lines.push(std::mem::replace(&mut line, word.to_string()));
+        }
+    }
+    if !line.is_empty() {
+        lines.push(line);
+    }
+    lines
+}
+
+/// The parts of a polyline inside lo ≤ y ≤ hi, each cut exactly at the bound it crosses.
+/// A segment with both ends outside (or an end not finite) is dropped: that is where a curve
+/// passes through infinity.
+pub(crate) fn clip(points: &[(f64, f64)], lo: f64, hi: f64) -> Vec<Vec<(f64, f64)>> {
+    let inside = |y: f64| (lo..=hi).contains(&y);
+    let cut = |a: (f64, f64), b: (f64, f64)| {
+        let bound = if b.1 > hi { hi } else { lo };
+        let s = (bound - a.1) / (b.1 - a.1);
+        (a.0 + s * (b.0 - a.0), bound)
+    };
+    let mut runs: Vec<Vec<(f64, f64)>> = Vec::new();
+    let mut run: Vec<(f64, f64)> = Vec::new();
+    for pair in points.windows(2) {
+        let (a, b) = (pair[0], pair[1]);
+        let finite = a.1.is_finite() && b.1.is_finite();
+        match (inside(a.1), inside(b.1)) {
+            (true, true) => {
+                if run.is_empty() {
+                    run.push(a);
+                }
+                run.push(b);
+            }
+            (true, false) if finite => {
+                if run.is_empty() {
+                    run.push(a);
+                }
+                run.push(cut(a, b));
+                runs.push(std::mem::take(&mut run));
+            }
+            (false, true) if finite => run.extend([cut(b, a), b]),
+            _ => {
+                if run.len() > 1 {
+                    runs.push(std::mem::take(&mut run));
+                }
+                run.clear();
+            }
+        }
+    }
+    if run.len() > 1 {
+        runs.push(run);
+    }
+    if points.len() == 1 && inside(points[0].1) {
+        runs.push(points.to_vec());
+    }
+    runs
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn clipping_cuts_at_the_bound_and_drops_passages_through_infinity() {
+        let runs = clip(&[(0.0, 0.0), (1.0, 2.0), (2.0, 100.0), (3.0, -100.0), (4.0, -2.0), (5.0, 0.0)], -4.0, 4.0);
+        assert_eq!(runs.len(), 2, "{runs:?}");
+        assert_relative_eq!(runs[0].last().unwrap().1, 4.0);
+        assert_relative_eq!(runs[0].last().unwrap().0, 1.0 + 2.0 / 98.0, epsilon = 1e-12);
+        assert_relative_eq!(runs[1][0].1, -4.0);
+        assert_eq!(runs[1].len(), 3);
+        assert!(clip(&[(0.0, f64::INFINITY), (1.0, 1.0)], -4.0, 4.0).is_empty());
+    }
+
+    #[test]
+    fn the_legend_goes_where_the_data_is_not() {
+        let rising = (0..100).map(|i| (f64::from(i) / 99.0, f64::from(i) / 99.0));
+        assert!(matches!(quiet_corner(rising), SeriesLabelPosition::UpperLeft));
+        let low_right = [(0.9, 0.1), (0.8, 0.2)].into_iter().chain((0..10).map(|i| (0.2, 0.1 * f64::from(i))));
+        assert!(matches!(quiet_corner(low_right), SeriesLabelPosition::UpperRight));
+        assert!(matches!(quiet_corner(std::iter::empty()), SeriesLabelPosition::UpperRight));
+    }
+
+    #[test]
+    fn wrapping_keeps_words_whole() {
+        let lines = wrap("one two three four", |s| s.len() <= 9);
+        assert_eq!(lines, vec!["one two", "three", "four"]);
+    }
+}

@@ -1,0 +1,251 @@
+//! Heatmaps over the two longest swept dimensions (x = the later one in file order), one per
+//! headline column of the model (the first two present that vary) and per value of the other
+//! swept dimensions (at most [`MAX_SLICES`], evenly chosen). Wk-weighted accelerations get the
+//! ISO 2631-1 Annex C comfort limits as labelled contours; node positions are clipped, since
+//! a node runs to infinity at η = 1.
+
+use super::colour::ColourScale;
+use super::contour::{contour, label_point, pieces};
+use super::figure::{AXIS, DrawResult, Figure, NOTE, TICK, header, save, text};
+use super::frf::evenly;
+use super::sweep::Sweep;
+use super::{PlotError, Plots, label};
+use crate::schema::ModelKind;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+use std::path::PathBuf;
+
+/// At most this many heatmaps per column when more than two dimensions are swept.
+pub(crate) const MAX_SLICES: usize = 4;
+
+/// The upper limits of the ISO 2631-1 Annex C comfort bands [m/s²] (as
+/// [`crate::road::iso2631::comfort_label`]).
+pub(crate) const ISO_LIMITS: [f64; 5] = [0.315, 0.63, 1.0, 1.6, 2.5];
+
+/// Node positions are coloured within ±this [m] and within their 2–98 % quantiles.
+const NODE_CLIP: f64 = 5.0;
+
+/// A contour piece gets a label when it has at least this many segments.
+const LABEL_FROM: usize = 6;
+
+/// The columns a heatmap shows first, per model.
+fn headline(model: ModelKind) -> &'static [&'static str] {
+    match model {
+        ModelKind::QuarterCar => &["rms_body_acc_wk", "dlc", "peak_tyre_load"],
+        ModelKind::PitchPlane => &["d_front", "d_rear"],
+        ModelKind::HalfCar => &["rms_seat_acc_wk", "f_d1", "f_d2"],
+    }
+}
+
+struct Heatmap {
+    title: String,
+    subtitle: String,
+    x: Sweep,
+    y: Sweep,
+    /// z[row][col], rows along y.
+    z: Vec<Vec<f64>>,
+    scale: ColourScale,
+    bar: String,
+    contours: Vec<f64>,
+}
+
+/// Draws the heatmaps of a study.
+pub(crate) fn draw(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
+    let study = p.study;
+    let names = headline(study.model);
+    let t = p.results(&[&["status"], names].concat())?;
+    let varies = |v: &[f64]| v.iter().any(|x| x.is_finite() && (x - v[0]).abs() > 1e-12 * v[0].abs());
+    let columns: Vec<&str> = names.iter().copied().filter(|c| t.num(c).is_some_and(varies)).take(2).collect();
+    if columns.is_empty() {
+        let reason =
+            format!("none of {} is in the results and varies; add one to `[output] columns`", names.join(", "));
+        return Err(p.unsuitable("heatmap", reason));
+    }
+    let swept: Vec<usize> = (0..study.dims.len()).filter(|&d| study.axes[study.dims[d][0]].values.len() > 1).collect();
+    if swept.len() < 2 {
+        return Err(p.unsuitable("heatmap", "it needs two swept axes of two or more values each".into()));
+    }
+    let mut longest = swept.clone();
+    longest.sort_by_key(|&d| std::cmp::Reverse(study.axes[study.dims[d][0]].values.len()));
+    let (ydim, xdim) = (longest[0].min(longest[1]), longest[0].max(longest[1]));
+    let rest: Vec<usize> = swept.into_iter().filter(|&d| d != xdim && d != ydim).collect();
+    let indices: Vec<Vec<usize>> = t.points().into_iter().map(|pt| p.dim_indices(pt)).collect();
+    let (x, y) = (Sweep::new(study, xdim), Sweep::new(study, ydim));
+    let mut written = Vec::new();
+    for column in columns {
+        let values: Vec<f64> = t
+            .num(column)
+            .unwrap_or_default()
+            .iter()
+            .enumerate()
+            .map(|(i, &v)| if t.ok(i) { v } else { f64::NAN })
+            .collect();
+        let (scale, clipped) = colour_range(column, &values);
+        let unit = label::unit(t.unit(column));
+        let bar = format!("{column} [{unit}]{}", if clipped { ", clipped" } else { "" });
+        let wk = column.ends_with("_wk");
+        for slice in slices(p, &rest) {
+            let mut z = vec![vec![f64::NAN; x.values.len()]; y.values.len()];
+            for (i, idx) in indices.iter().enumerate() {
+                if slice.iter().all(|&(d, k)| idx[d] == k) {
+                    z[idx[ydim]][idx[xdim]] = values[i];
+                }
+            }
+            let fixed: Vec<(String, String)> = slice
+                .iter()
+                .map(|&(d, k)| {
+                    let s = Sweep::new(study, d);
+                    (s.name.to_string(), s.value_text(k))
+                })
+                .collect();
+            let at: Vec<String> = fixed.iter().map(|(n, v)| format!("{} = {v}", label::symbol(n))).collect();
+            let stem: String = std::iter::once(format!("heatmap-{column}"))
+                .chain(fixed.iter().map(|(n, v)| format!("{n}-{v}")))
+                .collect::<Vec<_>>()
+                .join("-");
+            let iso = if wk { " Contours: the ISO 2631-1 Annex C comfort limits." } else { "" };
+            let fig = Heatmap {
+                title: format!(
+                    "{}: {column} over {} and {}{}",
+                    study.name,
+                    label::symbol(y.name),
+                    label::symbol(x.name),
+                    if at.is_empty() { String::new() } else { format!(", {}", at.join(", ")) }
+                ),
+                subtitle: format!("{}{iso}", label::sentence(&study.description)),
+                x: x.clone(),
+                y: y.clone(),
+                contours: if wk { ISO_LIMITS.iter().copied().filter(|l| in_range(&z, *l)).collect() } else { vec![] },
+                z,
+                scale,
+                bar: bar.clone(),
+            };
+            written.extend(save(&fig, &p.plots_dir()?, &stem)?);
+        }
+    }
+    Ok(written)
+}
+
+/// The (dimension, index) pairs of each heatmap: up to [`MAX_SLICES`] of the combinations of
+/// the other swept dimensions.
+fn slices(p: &Plots, rest: &[usize]) -> Vec<Vec<(usize, usize)>> {
+    let lens: Vec<usize> = rest.iter().map(|&d| p.study.axes[p.study.dims[d][0]].values.len() as usize).collect();
+    let total: usize = lens.iter().product();
+    evenly((0..total).collect(), MAX_SLICES)
+        .into_iter()
+        .map(|mut k| {
+            let mut slice = vec![(0, 0); rest.len()];
+            for j in (0..rest.len()).rev() {
+                slice[j] = (rest[j], k % lens[j]);
+                k /= lens[j];
+            }
+            slice
+        })
+        .collect()
+}
+
+/// The colour range of a column and whether some values fall outside it.
+fn colour_range(column: &str, values: &[f64]) -> (ColourScale, bool) {
+    let mut finite: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
+    finite.sort_by(f64::total_cmp);
+    if finite.is_empty() {
+        return (ColourScale::new(0.0, 1.0), false);
+    }
+    let q = |p: f64| finite[((finite.len() - 1) as f64 * p).round() as usize];
+    let (mut lo, mut hi) = (finite[0], finite[finite.len() - 1]);
+    if column.starts_with("d_") {
+        (lo, hi) = (q(0.02).max(-NODE_CLIP), q(0.98).min(NODE_CLIP));
+    }
+    if hi - lo <= 1e-12 * hi.abs().max(1.0) {
+        (lo, hi) = (lo - 0.5, hi + 0.5);
+    }
+    let clipped = values.iter().any(|v| *v < lo || *v > hi || v.is_infinite());
+    (ColourScale::new(lo, hi), clipped)
+}
+
+fn in_range(z: &[Vec<f64>], level: f64) -> bool {
+    let finite = z.iter().flatten().filter(|v| v.is_finite());
+    let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+    lo < level && level < hi
+}
+
+impl Figure for Heatmap {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult
+    where
+        DB::ErrorType: 'static,
+    {
+        let area = header(root, &self.title, &self.subtitle)?;
+        let (main, bar) = area.split_horizontally(area.dim_in_pixel().0 - 200);
+        let mut chart = ChartBuilder::on(&main)
+            .margin(16)
+            .x_label_area_size(64)
+            .y_label_area_size(100)
+            .build_cartesian_2d(self.x.coord(), self.y.coord())?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc(self.x.title())
+            .y_desc(self.y.title())
+            .label_style(text(TICK))
+            .axis_desc_style(text(AXIS))
+            .draw()?;
+        let cells = self.z.iter().enumerate().flat_map(|(r, row)| {
+            row.iter().enumerate().map(move |(c, &v)| {
+                let ((x0, x1), (y0, y1)) = (self.x.edges(c), self.y.edges(r));
+                Rectangle::new([(x0, y0), (x1, y1)], self.scale.colour(v).filled())
+            })
+        });
+        chart.draw_series(cells)?;
+        let place = |(c, r): (f64, f64)| (self.x.at(c), self.y.at(r));
+        for &level in &self.contours {
+            let segments = contour(&self.z, level);
+            for (style, width) in [(BLACK, 4), (WHITE, 2)] {
+                let lines = segments
+                    .iter()
+                    .map(|&(a, b)| PathElement::new(vec![place(a), place(b)], style.stroke_width(width)));
+                chart.draw_series(lines)?;
+            }
+            let words = format!("{} m/s²", label::value(level));
+            let style = text(NOTE).pos(Pos::new(HPos::Center, VPos::Center));
+            let (w, h) = main.estimate_text_size(&words, &style)?;
+            let (w, h) = (w as i32 / 2 + 5, h as i32 / 2 + 3);
+            let size = (self.x.values.len(), self.y.values.len());
+            // Every long piece, and the longest (first) even when short.
+            let long = pieces(&segments).into_iter().enumerate().filter(|(k, p)| *k == 0 || p.len() >= LABEL_FROM);
+            let labels = long.filter_map(|(_, p)| label_point(&p, size));
+            let boxes = labels.map(|at| {
+                EmptyElement::at(place(at))
+                    + Rectangle::new([(-w, -h), (w, h)], WHITE.mix(0.9).filled())
+                    + Text::new(words.clone(), (0, 0), style.clone())
+            });
+            chart.draw_series(boxes)?;
+        }
+        self.scale.draw_bar(&bar, &self.bar, 16, 64)?;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::road::iso2631::comfort_label;
+
+    #[test]
+    fn iso_limits_are_where_the_comfort_label_changes() {
+        for l in ISO_LIMITS {
+            assert_ne!(comfort_label(l * (1.0 - 1e-9)), comfort_label(l * (1.0 + 1e-9)), "{l}");
+        }
+    }
+
+    #[test]
+    fn node_colours_are_clipped_to_their_quantiles() {
+        let mut v: Vec<f64> = (0..100).map(|i| -0.1 - 0.02 * f64::from(i)).collect();
+        v.push(f64::NEG_INFINITY);
+        v.push(-1e6);
+        let (scale, clipped) = colour_range("d_front", &v);
+        assert!(clipped && scale.lo > -NODE_CLIP && scale.hi < -0.1, "{scale:?}");
+        let (scale, clipped) = colour_range("dlc", &[0.1, 0.3, 0.2]);
+        assert!(!clipped && (scale.lo - 0.1).abs() < 1e-15 && (scale.hi - 0.3).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,155 @@
+//! The comfort/road-holding trade-off of a damper sweep: every point as a grey dot at (Wk
+//! body acceleration, dynamic load coefficient), and the Pareto front (the points no other
+//! point beats in both, minimising both) as a line, one per unsprung-mass ratio if swept.
+
+use super::axis::AxisCoord;
+use super::figure::{AXIS, DrawResult, Figure, SAMPLE, TICK, colour, header, legend, quiet_corner, save, text};
+use super::{PlotError, Plots, label};
+use crate::schema::ModelKind;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::path::PathBuf;
+
+/// The columns tried for x (comfort) and y (road holding), best first.
+const X_COLUMNS: [&str; 2] = ["rms_body_acc_wk", "rms_body_acc"];
+const Y_COLUMNS: [&str; 2] = ["dlc", "rms_tyre_load"];
+/// The front is split by this axis when it is swept.
+const GROUP_BY: &str = "mn_ms";
+
+struct ParetoPlot {
+    title: String,
+    subtitle: String,
+    x_desc: String,
+    y_desc: String,
+    points: Vec<(f64, f64)>,
+    fronts: Vec<(String, Vec<(f64, f64)>)>,
+}
+
+/// The non-dominated points (minimising both coordinates), sorted by x.
+pub(crate) fn front(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    let mut sorted: Vec<(f64, f64)> = points.iter().copied().filter(|p| p.0.is_finite() && p.1.is_finite()).collect();
+    sorted.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    let mut out: Vec<(f64, f64)> = Vec::new();
+    for p in sorted {
+        if out.last().is_none_or(|last| p.1 < last.1) {
+            out.push(p);
+        }
+    }
+    out
+}
+
+fn pick<'a>(t: &super::read::Table, names: &[&'a str]) -> Option<&'a str> {
+    names.iter().copied().find(|n| t.has(n))
+}
+
+/// Draws `pareto`.
+pub(crate) fn draw(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
+    p.require_model("pareto", ModelKind::QuarterCar)?;
+    let t = p.results(&[&["status", GROUP_BY][..], &X_COLUMNS, &Y_COLUMNS].concat())?;
+    let missing = |names: [&str; 2]| PlotError::MissingColumn {
+        plot: "pareto",
+        column: format!("`{}` or `{}`", names[0], names[1]),
+        dir: t.dir.clone(),
+        hint: "give the study a `[road]` table and name the column in `[output] columns`",
+    };
+    let xc = pick(&t, &X_COLUMNS).ok_or_else(|| missing(X_COLUMNS))?;
+    let yc = pick(&t, &Y_COLUMNS).ok_or_else(|| missing(Y_COLUMNS))?;
+    let (x, y) = (t.num(xc).unwrap_or_default(), t.num(yc).unwrap_or_default());
+    let rows: Vec<usize> = (0..t.rows).filter(|&i| t.ok(i) && x[i].is_finite() && y[i].is_finite()).collect();
+    let points: Vec<(f64, f64)> = rows.iter().map(|&i| (x[i], y[i])).collect();
+    let swept = p.study.axes.iter().any(|a| a.name == GROUP_BY && a.values.len() > 1);
+    let fronts = match t.num(GROUP_BY).filter(|_| swept) {
+        Some(g) => {
+            let mut values: Vec<f64> = rows.iter().map(|&i| g[i]).collect();
+            values.sort_by(f64::total_cmp);
+            values.dedup();
+            let member = |v: f64| rows.iter().filter(move |&&i| g[i].total_cmp(&v).is_eq()).map(|&i| (x[i], y[i]));
+            values
+                .iter()
+                .map(|&v| {
+                    (format!("Pareto front, m_n/m_s = {}", label::value(v)), front(&member(v).collect::<Vec<_>>()))
+                })
+                .collect()
+        }
+        None => vec![("Pareto front".to_string(), front(&points))],
+    };
+    let fig = ParetoPlot {
+        title: format!("{}: comfort against road holding", p.study.name),
+        subtitle: format!("{} Grey: every point; lower left is better.", label::sentence(&p.study.description)),
+        x_desc: format!("{xc} [{}] (comfort)", label::unit(t.unit(xc))),
+        y_desc: format!("{yc} [{}] (road holding)", label::unit(t.unit(yc))),
+        points,
+        fronts,
+    };
+    save(&fig, &p.plots_dir()?, "pareto")
+}
+
+fn padded(values: impl Iterator<Item = f64> + Clone) -> (f64, f64) {
+    let lo = values.clone().fold(f64::INFINITY, f64::min);
+    let hi = values.fold(f64::NEG_INFINITY, f64::max);
+    let pad = 0.04 * (hi - lo).max(1e-12);
+    ((lo - pad).max(0.0), hi + pad)
+}
+
+impl Figure for ParetoPlot {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult
+    where
+        DB::ErrorType: 'static,
+    {
+        let area = header(root, &self.title, &self.subtitle)?;
+        let (x0, x1) = padded(self.points.iter().map(|p| p.0));
+        let (y0, y1) = padded(self.points.iter().map(|p| p.1));
+        let (x, y) = (AxisCoord::linear(x0, x1), AxisCoord::linear(y0, y1));
+        let corner = quiet_corner(self.points.iter().map(|p| (x.fraction(p.0), y.fraction(p.1))));
+        let mut chart = ChartBuilder::on(&area)
+            .margin(16)
+            .margin_right(36)
+            .x_label_area_size(64)
+            .y_label_area_size(90)
+            .build_cartesian_2d(x, y)?;
+        chart
+            .configure_mesh()
+            .x_desc(self.x_desc.as_str())
+            .y_desc(self.y_desc.as_str())
+            .label_style(text(TICK))
+            .axis_desc_style(text(AXIS))
+            .bold_line_style(RGBColor(215, 215, 215))
+            .light_line_style(RGBColor(243, 243, 243))
+            .draw()?;
+        let grey = RGBColor(175, 175, 175);
+        chart
+            .draw_series(self.points.iter().map(|&p| Circle::new(p, 2, grey.filled())))?
+            .label("design points")
+            .legend(move |(x, y)| Circle::new((x + SAMPLE / 2, y), 3, grey.filled()));
+        for (k, (name, line)) in self.fronts.iter().enumerate() {
+            let c = colour(k);
+            // Markers only where they can be told apart.
+            let r = if line.len() > 30 { 0 } else { 4 };
+            chart.draw_series(LineSeries::new(line.iter().copied(), c.stroke_width(3)))?;
+            chart.draw_series(line.iter().map(|&p| Circle::new(p, r, c.filled())))?.label(name.clone()).legend(
+                move |(x, y)| {
+                    EmptyElement::at((x, y))
+                        + PathElement::new(vec![(0, 0), (SAMPLE, 0)], c.stroke_width(3))
+                        + Circle::new((SAMPLE / 2, 0), r, c.filled())
+                },
+            );
+        }
+        legend(&mut chart.configure_series_labels(), corner).draw()?;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::front;
+
+    #[test]
+    fn the_front_keeps_exactly_the_non_dominated_points() {
+        let pts = [(1.0, 5.0), (2.0, 3.0), (2.5, 4.0), (3.0, 1.0), (4.0, 1.0), (0.5, 9.0), (f64::NAN, 0.0)];
+        assert_eq!(front(&pts), vec![(0.5, 9.0), (1.0, 5.0), (2.0, 3.0), (3.0, 1.0)]);
+        for p in &pts[..6] {
+            let dominated = pts[..6].iter().any(|q| q.0 <= p.0 && q.1 <= p.1 && q != p);
+            assert_eq!(!dominated, front(&pts).contains(p), "{p:?}");
+        }
+    }
+}

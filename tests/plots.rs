@@ -1,0 +1,182 @@
+//! The plots, end to end: each shipped study that asks for plots is run into a temporary
+//! folder; every plot file must exist, the PNG must decode at 1200×800 and not be blank, the
+//! SVG must carry its text (axis labels) as <text> elements; `ridestudy plot DIR` must redraw
+//! the same files from the Parquet files alone; and a plot asked of a folder without its
+//! table must fail with the documented message.
+
+mod common;
+
+use common::*;
+use std::collections::HashSet;
+use std::path::{Path, PathBuf};
+
+fn studies() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("studies")
+}
+
+/// Runs a shipped study into `out`; returns the run's stdout.
+fn run(study: &str, out: &Path) -> String {
+    let file = studies().join(format!("{study}.toml"));
+    let o = ridestudy(out).arg("run").arg(&file).arg("--out").arg(out).arg("--quiet").output().unwrap();
+    let stdout = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(o.status.success(), "{study}: {}\n{stdout}", String::from_utf8_lossy(&o.stderr));
+    stdout
+}
+
+/// Checks a PNG: decodes, 1200×800, many colours and enough ink.
+fn check_png(path: &Path) {
+    let img = image::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display())).to_rgb8();
+    assert_eq!(img.dimensions(), (1200, 800), "{}", path.display());
+    let colours: HashSet<[u8; 3]> = img.pixels().map(|p| p.0).collect();
+    let ink = img.pixels().filter(|p| p.0 != [255, 255, 255]).count();
+    assert!(colours.len() > 60, "{}: only {} colours", path.display(), colours.len());
+    assert!(ink > 1200 * 800 / 40, "{}: nearly blank ({ink} coloured pixels)", path.display());
+}
+
+/// Checks an SVG: an <svg> with text, including each of `labels`.
+fn check_svg(path: &Path, labels: &[&str]) {
+    let svg = std::fs::read_to_string(path).unwrap();
+    assert!(svg.contains("<svg"), "{}", path.display());
+    let texts = svg.matches("<text").count();
+    assert!(texts >= 10, "{}: {texts} text elements", path.display());
+    for label in labels {
+        assert!(svg.contains(label), "{}: no {label:?}", path.display());
+    }
+}
+
+/// The plot files of a study folder, sorted.
+fn plot_files(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir.join("plots"))
+        .map(|d| d.flatten().map(|e| e.file_name().to_string_lossy().into_owned()).collect())
+        .unwrap_or_default();
+    names.sort();
+    names
+}
+
+/// Checks that the study's folder holds exactly the PNG and SVG of `stems`, each valid, with
+/// `labels` in the SVG.
+fn check_plots(dir: &Path, stems: &[&str], labels: &[&str]) {
+    let mut want: Vec<String> = stems.iter().flat_map(|s| [format!("{s}.png"), format!("{s}.svg")]).collect();
+    want.sort();
+    assert_eq!(plot_files(dir), want, "{}", dir.display());
+    for stem in stems {
+        check_png(&dir.join("plots").join(format!("{stem}.png")));
+        check_svg(&dir.join("plots").join(format!("{stem}.svg")), labels);
+    }
+}
+
+/// Runs the study, checks its plots, deletes them, redraws them with `ridestudy plot` and
+/// checks again; returns the folder of the redrawn plots.
+fn run_and_redraw(study: &str, stems: &[&str], labels: &[&str]) -> (tempfile::TempDir, PathBuf) {
+    let tmp = tempfile::tempdir().unwrap();
+    let stdout = run(study, tmp.path());
+    assert!(stdout.contains("plots: "), "{study}: {stdout}");
+    let dir = tmp.path().join(study);
+    check_plots(&dir, stems, labels);
+    std::fs::remove_dir_all(dir.join("plots")).unwrap();
+    let o = ridestudy(tmp.path()).arg("plot").arg(&dir).output().unwrap();
+    assert!(o.status.success(), "{study}: {}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(String::from_utf8_lossy(&o.stdout).lines().count(), 2 * stems.len(), "{study}: one line per file");
+    check_plots(&dir, stems, labels);
+    let plots = dir.join("plots");
+    (tmp, plots)
+}
+
+#[test]
+fn frequency_responses_of_figs_10_7_to_10_13() {
+    let body = ["frequency f [Hz]", "body acceleration Ω²|Z/H| [1/s²]", "c/c_opt = 1"];
+    run_and_redraw("fig-10-07", &["frf_body_acc"], &body);
+    run_and_redraw("fig-10-08", &["frf_body_acc"], &["frequency f [Hz]", "m_n/m_s = 0.1"]);
+    let tyre = ["frequency f [Hz]", "dynamic tyre load N/(pH) [-]", "c = ∞ (stuck damper)"];
+    for study in ["fig-10-10", "fig-10-12"] {
+        run_and_redraw(study, &["frf_tyre_load"], &tyre);
+    }
+    run_and_redraw("fig-10-11", &["frf_tyre_load"], &["m_n/m_s = 0.2"]);
+    run_and_redraw("fig-10-13", &["frf_tyre_load"], &["k = 1.32e6 N/m, b = 200 kg"]);
+}
+
+#[test]
+fn damper_map_heatmaps_and_pareto_fronts() {
+    let stems = [
+        "heatmap-rms_body_acc_wk-mn_ms-0.08",
+        "heatmap-rms_body_acc_wk-mn_ms-0.12",
+        "heatmap-rms_body_acc_wk-mn_ms-0.16",
+        "heatmap-dlc-mn_ms-0.08",
+        "heatmap-dlc-mn_ms-0.12",
+        "heatmap-dlc-mn_ms-0.16",
+        "pareto",
+    ];
+    let (_tmp, plots) = run_and_redraw("damper-map", &stems, &["damper-map"]);
+    check_svg(
+        &plots.join("heatmap-rms_body_acc_wk-mn_ms-0.08.svg"),
+        &["c [N s/m]", "k [N/m]", "rms_body_acc_wk [m/s²]", "1.6 m/s²"],
+    );
+    check_svg(&plots.join("heatmap-dlc-mn_ms-0.08.svg"), &["dlc [-]"]);
+    check_svg(
+        &plots.join("pareto.svg"),
+        &["rms_body_acc_wk [m/s²] (comfort)", "dlc [-] (road holding)", "Pareto front, m_n/m_s = 0.12"],
+    );
+}
+
+#[test]
+fn maps_of_the_other_studies() {
+    let iso = ["rms_body_acc_wk [m/s²]", "0.63 m/s²", "Annex C"];
+    let (_tmp, plots) =
+        run_and_redraw("road-classes", &["heatmap-dlc", "heatmap-rms_body_acc_wk"], &["ISO road class", "u [m/s]"]);
+    check_svg(&plots.join("heatmap-rms_body_acc_wk.svg"), &iso);
+    run_and_redraw("inerter-map", &["heatmap-dlc", "heatmap-rms_body_acc_wk"], &["b [kg]", "k [N/m]"]);
+    run_and_redraw("half-car-seat", &["heatmap-rms_seat_acc_wk"], &["x_seat [m]", "rms_seat_acc_wk [m/s²]"]);
+}
+
+const NO_FRF: &str = r#"
+name = "no-frf"
+model = "quarter_car"
+[fixed]
+m_s = 1000.0
+m_n = 100.0
+k = 70000.0
+p = 560000.0
+[axes]
+c_copt = [0.5, 1.0]
+[output]
+plots = ["frf_body_acc"]
+"#;
+
+const NO_ROAD: &str = r#"
+name = "no-road"
+model = "quarter_car"
+[fixed]
+m_s = 1000.0
+m_n = 100.0
+k = 70000.0
+p = 560000.0
+[axes]
+c_copt = [0.5, 1.0]
+[output]
+plots = ["pareto"]
+"#;
+
+/// A plot asked of a folder without its table: the run succeeds and reports it, and
+/// `ridestudy plot` fails with the documented message.
+#[test]
+fn a_plot_without_its_table_says_what_to_add() {
+    let tmp = tempfile::tempdir().unwrap();
+    for (file, text, message) in [
+        ("no-frf.toml", NO_FRF, "has no frf/ table: the study needs `[output] frf = true` for frf_body_acc plots"),
+        ("no-road.toml", NO_ROAD, "`pareto` needs the column `rms_body_acc_wk` or `rms_body_acc`"),
+    ] {
+        let study = write_study(tmp.path(), file, text);
+        let o = ridestudy(tmp.path()).arg("run").arg(&study).arg("--out").arg(tmp.path()).arg("-q").output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert!(stderr.contains("plots: not drawn") && stderr.contains(message), "{stderr}");
+        let dir = tmp.path().join(file.trim_end_matches(".toml"));
+        let o = ridestudy(tmp.path()).arg("plot").arg(&dir).output().unwrap();
+        assert!(!o.status.success());
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert!(stderr.contains(message), "{stderr}");
+    }
+    let o = ridestudy(tmp.path()).arg("plot").arg(tmp.path().join("nowhere")).output().unwrap();
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("has no results/ table: run the study first"));
+}
