@@ -120,12 +120,22 @@ fn damper_map_heatmaps_and_pareto_fronts() {
 
 #[test]
 fn maps_of_the_other_studies() {
+    run_and_redraw("node-map", &["heatmap-d_front", "heatmap-d_rear", "nodes"], &["η [-]", "ρ"]);
     let iso = ["rms_body_acc_wk [m/s²]", "0.63 m/s²", "Annex C"];
     let (_tmp, plots) =
         run_and_redraw("road-classes", &["heatmap-dlc", "heatmap-rms_body_acc_wk"], &["ISO road class", "u [m/s]"]);
     check_svg(&plots.join("heatmap-rms_body_acc_wk.svg"), &iso);
     run_and_redraw("inerter-map", &["heatmap-dlc", "heatmap-rms_body_acc_wk"], &["b [kg]", "k [N/m]"]);
     run_and_redraw("half-car-seat", &["heatmap-rms_seat_acc_wk"], &["x_seat [m]", "rms_seat_acc_wk [m/s²]"]);
+}
+
+#[test]
+fn nodes_and_free_oscillations_of_the_pitch_plane() {
+    let nodes = ["node position d [m], positive rearward", "rear axle", "front axle", "G_s", "d_rear"];
+    run_and_redraw("exercise-10-10-1", &["nodes"], &nodes);
+    run_and_redraw("exercise-10-10-2", &["nodes"], &[&nodes[..], &["ρ [-]", "η = 0.95"]].concat());
+    let free = ["time t [s]", "z_s [m]", "θ [rad]", "node d_j [m]", "mode 1 alone (bounce"];
+    run_and_redraw("fig-10-16-22", &["free_oscillation-0", "free_oscillation-1"], &free);
 }
 
 const NO_FRF: &str = r#"

@@ -17,9 +17,11 @@ mod contour;
 mod error;
 mod figure;
 mod font;
+mod free;
 mod frf;
 mod heatmap;
 mod label;
+mod nodes;
 mod pareto;
 mod read;
 mod sweep;
@@ -108,10 +110,9 @@ pub fn draw(study: &Study, dir: &OutputDir) -> Result<Vec<PathBuf>, PlotError> {
             "frf_body_acc" => frf::draw(&p, "frf_body_acc")?,
             "frf_tyre_load" => frf::draw(&p, "frf_tyre_load")?,
             "heatmap" => heatmap::draw(&p)?,
+            "nodes" => nodes::draw(&p)?,
             "pareto" => pareto::draw(&p)?,
-            "nodes" | "free_oscillation" => {
-                return Err(p.unsuitable("nodes", "the pitch-plane plots are not drawn yet".into()));
-            }
+            "free_oscillation" => free::draw(&p)?,
             other => {
                 return Err(p.unsuitable("plots", format!("unknown plot {other:?}; known: {}", PLOT_KINDS.join(", "))));
             }
