@@ -50,6 +50,40 @@ struct Heatmap {
     contours: Vec<f64>,
 }
 
+/// The grid dimensions on x and y (the two longest swept, y the earlier in file order) and
+/// the other swept dimensions.
+fn layout(p: &Plots) -> Result<(usize, usize, Vec<usize>), PlotError> {
+    let study = p.study;
+    let len = |d: usize| study.axes[study.dims[d][0]].values.len();
+    let swept: Vec<usize> = (0..study.dims.len()).filter(|&d| len(d) > 1).collect();
+    if swept.len() < 2 {
+        return Err(p.unsuitable("heatmap", "it needs two swept axes of two or more values each".into()));
+    }
+    let mut longest = swept.clone();
+    longest.sort_by_key(|&d| std::cmp::Reverse(len(d)));
+    let (ydim, xdim) = (longest[0].min(longest[1]), longest[0].max(longest[1]));
+    Ok((xdim, ydim, swept.into_iter().filter(|&d| d != xdim && d != ydim).collect()))
+}
+
+/// One column's values in the (x, y) grid of one slice; NaN where a point failed.
+struct Slice<'a> {
+    values: &'a [f64],
+    indices: &'a [Vec<usize>],
+    dims: (usize, usize),
+}
+
+impl Slice<'_> {
+    fn grid(&self, x: &Sweep, y: &Sweep, slice: &[(usize, usize)]) -> Vec<Vec<f64>> {
+        let mut z = vec![vec![f64::NAN; x.values.len()]; y.values.len()];
+        for (i, idx) in self.indices.iter().enumerate() {
+            if slice.iter().all(|&(d, k)| idx[d] == k) {
+                z[idx[self.dims.1]][idx[self.dims.0]] = self.values[i];
+            }
+        }
+        z
+    }
+}
+
 /// Draws the heatmaps of a study.
 pub(crate) fn draw(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
     let study = p.study;
@@ -62,56 +96,32 @@ pub(crate) fn draw(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
             format!("none of {} is in the results and varies; add one to `[output] columns`", names.join(", "));
         return Err(p.unsuitable("heatmap", reason));
     }
-    let swept: Vec<usize> = (0..study.dims.len()).filter(|&d| study.axes[study.dims[d][0]].values.len() > 1).collect();
-    if swept.len() < 2 {
-        return Err(p.unsuitable("heatmap", "it needs two swept axes of two or more values each".into()));
-    }
-    let mut longest = swept.clone();
-    longest.sort_by_key(|&d| std::cmp::Reverse(study.axes[study.dims[d][0]].values.len()));
-    let (ydim, xdim) = (longest[0].min(longest[1]), longest[0].max(longest[1]));
-    let rest: Vec<usize> = swept.into_iter().filter(|&d| d != xdim && d != ydim).collect();
+    let (xdim, ydim, rest) = layout(p)?;
     let indices: Vec<Vec<usize>> = t.points().into_iter().map(|pt| p.dim_indices(pt)).collect();
     let (x, y) = (Sweep::new(study, xdim), Sweep::new(study, ydim));
     let mut written = Vec::new();
     for column in columns {
-        let values: Vec<f64> = t
-            .num(column)
-            .unwrap_or_default()
-            .iter()
-            .enumerate()
-            .map(|(i, &v)| if t.ok(i) { v } else { f64::NAN })
-            .collect();
+        let raw = t.num(column).unwrap_or_default();
+        let values: Vec<f64> = raw.iter().enumerate().map(|(i, &v)| if t.ok(i) { v } else { f64::NAN }).collect();
         let (scale, clipped) = colour_range(column, &values);
-        let unit = label::unit(t.unit(column));
-        let bar = format!("{column} [{unit}]{}", if clipped { ", clipped" } else { "" });
+        let bar = format!("{column} [{}]{}", label::unit(t.unit(column)), if clipped { ", clipped" } else { "" });
         let wk = column.ends_with("_wk");
+        let iso = if wk { " Contours: the ISO 2631-1 Annex C comfort limits." } else { "" };
+        let grid = Slice { values: &values, indices: &indices, dims: (xdim, ydim) };
         for slice in slices(p, &rest) {
-            let mut z = vec![vec![f64::NAN; x.values.len()]; y.values.len()];
-            for (i, idx) in indices.iter().enumerate() {
-                if slice.iter().all(|&(d, k)| idx[d] == k) {
-                    z[idx[ydim]][idx[xdim]] = values[i];
-                }
-            }
-            let fixed: Vec<(String, String)> = slice
+            let z = grid.grid(&x, &y, &slice);
+            let fixed: Vec<(&str, String)> = slice
                 .iter()
-                .map(|&(d, k)| {
-                    let s = Sweep::new(study, d);
-                    (s.name.to_string(), s.value_text(k))
-                })
+                .map(|&(d, k)| (study.axes[study.dims[d][0]].name, Sweep::new(study, d).value_text(k)))
                 .collect();
-            let at: Vec<String> = fixed.iter().map(|(n, v)| format!("{} = {v}", label::symbol(n))).collect();
-            let stem: String = std::iter::once(format!("heatmap-{column}"))
-                .chain(fixed.iter().map(|(n, v)| format!("{n}-{v}")))
-                .collect::<Vec<_>>()
-                .join("-");
-            let iso = if wk { " Contours: the ISO 2631-1 Annex C comfort limits." } else { "" };
+            let at: String = fixed.iter().map(|(n, v)| format!(", {} = {v}", label::symbol(n))).collect();
+            let stem: String = fixed.iter().fold(format!("heatmap-{column}"), |s, (n, v)| format!("{s}-{n}-{v}"));
             let fig = Heatmap {
                 title: format!(
-                    "{}: {column} over {} and {}{}",
+                    "{}: {column} over {} and {}{at}",
                     study.name,
                     label::symbol(y.name),
-                    label::symbol(x.name),
-                    if at.is_empty() { String::new() } else { format!(", {}", at.join(", ")) }
+                    label::symbol(x.name)
                 ),
                 subtitle: format!("{}{iso}", label::sentence(&study.description)),
                 x: x.clone(),
