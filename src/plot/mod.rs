@@ -10,6 +10,27 @@
 //! | `nodes` | pitch plane | `nodes.*` |
 //! | `pareto` | quarter car with a road | `pareto.*` |
 //! | `free_oscillation` | pitch plane | `free_oscillation-<point>.*` |
+//!
+//! The choices, plot by plot:
+//! - frequency responses: up to 10 curves (evenly chosen points), legend naming the swept
+//!   inputs that differ; y clipped at 2.5 times the highest damped curve (c = 0 and c = ∞ go
+//!   to infinity; they are dashed); the fixed points marked when the points differ only in c
+//!   (O at the left end of the log axis, where the curves start from 0).
+//! - heatmaps: x and y are the two longest swept dimensions (x the later in file order); one
+//!   image per headline column (quarter car: `rms_body_acc_wk`, `dlc`, `peak_tyre_load`;
+//!   pitch plane: `d_front`, `d_rear`; half car: `rms_seat_acc_wk`, `f_d1`, `f_d2`: the first
+//!   two present that vary) and per value of the other swept dimensions (at most 4, evenly
+//!   chosen); viridis, logarithmic when the values are positive and span more than ×10; node
+//!   positions coloured within ±5 m and their 2–98 % quantiles; Wk accelerations with the
+//!   ISO 2631-1 Annex C limits (0.315, 0.63, 1, 1.6, 2.5 m/s²) as labelled contours; the road
+//!   class and irregular lists at equal spacing.
+//! - nodes: versus η (or ρ when it takes more values), one curve per value of the other (at
+//!   most 5), other axes at their first value; y within ±8 m; the exercise tables' d_rear,
+//!   d_front with markers for a few points, the modes' d_1, d_2 as curves otherwise.
+//! - Pareto: every point grey, the non-dominated points (minimising both) joined, one front
+//!   per m_n/m_s when it is swept.
+//! - free oscillations: the first 4 points, 3 s from rest with the body lifted 0.05 m at the
+//!   front axle (the rear at rest), each mode's z_s(t) and θ(t), and its node within ±6 m.
 
 mod axis;
 mod colour;
