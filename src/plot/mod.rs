@@ -1,9 +1,155 @@
-//! Plots drawn with plotters from the Parquet tables alone.
+//! Plots, the last stage of a study: drawn with plotters from the Parquet tables alone (the
+//! inputs of every point are columns of the results; model curves such as free oscillations
+//! and fixed points are recomputed from them), each as a 1200×800 PNG and an SVG in
+//! `plots/`, with the text in the embedded DejaVu Sans.
+//!
+//! | plot | model | files |
+//! | --- | --- | --- |
+//! | `frf_body_acc`, `frf_tyre_load` | quarter car, `frf = true` | `frf_body_acc.*`, `frf_tyre_load.*` |
+//! | `heatmap` | any, two swept axes | `heatmap-<column>[-<axis>-<value>…].*` |
+//! | `nodes` | pitch plane | `nodes.*` |
+//! | `pareto` | quarter car with a road | `pareto.*` |
+//! | `free_oscillation` | pitch plane | `free_oscillation-<point>.*` |
+//!
+//! The choices, plot by plot:
+//! - frequency responses: up to 10 curves (evenly chosen points), legend naming the swept
+//!   inputs that differ; y clipped at 2.5 times the highest damped curve (c = 0 and c = ∞ go
+//!   to infinity; they are dashed); the fixed points marked when the points differ only in c
+//!   (O at the left end of the log axis, where the curves start from 0).
+//! - heatmaps: x and y are the two longest swept dimensions (x the later in file order); one
+//!   image per headline column (quarter car: `rms_body_acc_wk`, `dlc`, `peak_tyre_load`;
+//!   pitch plane: `d_front`, `d_rear`; half car: `rms_seat_acc_wk`, `f_d1`, `f_d2`: the first
+//!   two present that vary) and per value of the other swept dimensions (at most 4, evenly
+//!   chosen); viridis, logarithmic when the values are positive and span more than ×10; node
+//!   positions coloured within ±5 m and their 2–98 % quantiles; Wk accelerations with the
+//!   ISO 2631-1 Annex C limits (0.315, 0.63, 1, 1.6, 2.5 m/s²) as labelled contours; the road
+//!   class and irregular lists at equal spacing.
+//! - nodes: versus η (or ρ when it takes more values), one curve per value of the other (at
+//!   most 5), other axes at their first value; y within ±8 m; the exercise tables' d_rear,
+//!   d_front with markers for a few points, the modes' d_1, d_2 as curves otherwise.
+//! - Pareto: every point grey, the non-dominated points (minimising both) joined, one front
+//!   per m_n/m_s when it is swept.
+//! - free oscillations: the first 4 points, 3 s from rest with the body lifted 0.05 m at the
+//!   front axle (the rear at rest), each mode's z_s(t) and θ(t), and its node within ±6 m.
+
+mod axis;
+mod colour;
+mod contour;
+mod error;
+mod figure;
+mod font;
+mod free;
+mod frf;
+mod heatmap;
+mod label;
+mod nodes;
+mod pareto;
+mod read;
+mod sweep;
+
+pub use error::PlotError;
+
+use crate::schema::ModelKind;
+use crate::sink::OutputDir;
+use crate::study::Study;
+use read::Table;
+use std::path::{Path, PathBuf};
 
 /// The plots a study can ask for in `[output] plots`.
 pub const PLOT_KINDS: &[&str] = &["frf_body_acc", "frf_tyre_load", "heatmap", "nodes", "pareto", "free_oscillation"];
 
-/// Redraws the plots of an output folder from its Parquet files.
-pub fn redraw(dir: &std::path::Path) -> Result<Vec<std::path::PathBuf>, crate::sink::SinkError> {
-    Err(crate::sink::SinkError::Manifest(format!("plots are not drawn yet ({})", dir.display())))
+/// What a plot needs: the study and its output folder.
+pub(crate) struct Plots<'a> {
+    study: &'a Study,
+    dir: &'a OutputDir,
+}
+
+impl Plots<'_> {
+    /// Columns of the results table (those it has among `wanted`, and `point`).
+    fn results(&self, wanted: &[&str]) -> Result<Table, PlotError> {
+        Table::read(&self.dir.results(), wanted)
+    }
+
+    /// Columns of the frequency-response table.
+    fn frf(&self, plot: &'static str, wanted: &[&str]) -> Result<Table, PlotError> {
+        if read::part_files(&self.dir.frf()).is_empty() {
+            return Err(PlotError::NoFrf { dir: self.dir.root().to_path_buf(), plot });
+        }
+        Table::read(&self.dir.frf(), wanted)
+    }
+
+    /// Refuses a plot drawn for another model.
+    fn require_model(&self, plot: &'static str, model: ModelKind) -> Result<(), PlotError> {
+        if self.study.model == model {
+            return Ok(());
+        }
+        Err(self.unsuitable(plot, format!("it is a {model} plot and the study's model is {}", self.study.model)))
+    }
+
+    fn unsuitable(&self, plot: &'static str, reason: String) -> PlotError {
+        PlotError::Unsuitable { plot, study: self.study.name.clone(), reason }
+    }
+
+    /// `plots/`, created.
+    fn plots_dir(&self) -> Result<PathBuf, PlotError> {
+        let path = self.dir.plots();
+        std::fs::create_dir_all(&path).map_err(|source| PlotError::Io { path: path.clone(), source })?;
+        Ok(path)
+    }
+
+    /// The index along each grid dimension of a point (the last dimension fastest).
+    fn dim_indices(&self, point: u64) -> Vec<usize> {
+        let lens: Vec<u64> = self.study.dims.iter().map(|d| self.study.axes[d[0]].values.len()).collect();
+        let mut rest = point;
+        let mut idx = vec![0; lens.len()];
+        for d in (0..lens.len()).rev() {
+            idx[d] = (rest % lens[d]) as usize;
+            rest /= lens[d];
+        }
+        idx
+    }
+}
+
+/// Draws every plot `study` asks for (`[output] plots`) from the Parquet files in `dir`
+/// (results/ and frf/) into `dir.plots()`; returns the files written.
+pub fn draw(study: &Study, dir: &OutputDir) -> Result<Vec<PathBuf>, PlotError> {
+    font::register()?;
+    if read::part_files(&dir.results()).is_empty() {
+        return Err(PlotError::NoResults { dir: dir.root().to_path_buf() });
+    }
+    let mut points = Table::read(&dir.results(), &[])?.points();
+    points.sort_unstable();
+    points.dedup();
+    if (points.len() as u64) < study.points() {
+        let (rows, points) = (points.len() as u64, study.points());
+        return Err(PlotError::Incomplete { dir: dir.root().to_path_buf(), rows, points });
+    }
+    let p = Plots { study, dir };
+    let mut written = Vec::new();
+    for plot in &study.output.plots {
+        written.extend(match plot.as_str() {
+            "frf_body_acc" => frf::draw(&p, "frf_body_acc")?,
+            "frf_tyre_load" => frf::draw(&p, "frf_tyre_load")?,
+            "heatmap" => heatmap::draw(&p)?,
+            "nodes" => nodes::draw(&p)?,
+            "pareto" => pareto::draw(&p)?,
+            "free_oscillation" => free::draw(&p)?,
+            other => {
+                return Err(p.unsuitable("plots", format!("unknown plot {other:?}; known: {}", PLOT_KINDS.join(", "))));
+            }
+        });
+    }
+    Ok(written)
+}
+
+/// Redraws the plots of an output folder (`ridestudy plot DIR`): reads the study text from
+/// the metadata of a results file (key `ridestudy.study`), validates it, and [`draw`]s.
+pub fn redraw(root: &Path) -> Result<Vec<PathBuf>, PlotError> {
+    let dir = OutputDir::existing(root);
+    let first = read::part_files(&dir.results()).into_iter().next();
+    let path = first.ok_or_else(|| PlotError::NoResults { dir: root.to_path_buf() })?;
+    let text = read::study_text(&path)?;
+    let study =
+        crate::study::from_text(&path, &text).map_err(|source| PlotError::Study { path, source: Box::new(source) })?;
+    draw(&study, &dir)
 }
