@@ -153,3 +153,40 @@ fn reruns_and_other_studies() {
     let df = read_table(&tmp.path().join("outputs/qc/results"));
     assert!(floats(&df, "u").iter().all(|&u| u == 25.0));
 }
+
+/// The frequency-response table: one row per point and frequency, gains against the model.
+#[test]
+fn frequency_response_table() {
+    let tmp = tempfile::tempdir().unwrap();
+    let text = r#"
+name = "frf"
+model = "quarter_car"
+[fixed]
+m_s = 1000.0
+m_n = 100.0
+k = 70000.0
+p = 560000.0
+[axes]
+c_copt = [0.5, 1.0, inf]
+[output]
+columns = ["c_opt"]
+frf = true
+frf_band = [0.1, 100.0]
+frf_points = 50
+"#;
+    write_study(tmp.path(), "frf.toml", text);
+    let out = ridestudy(tmp.path()).args(["run", "frf.toml"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let df = read_table(&tmp.path().join("outputs/frf/frf"));
+    assert_eq!(df.height(), 150);
+    let names: Vec<String> = df.get_column_names().iter().map(|s| s.to_string()).collect();
+    assert_eq!(&names[..4], ["point", "f", "body_acc", "body_acc_phase"]);
+    let (f, acc) = (floats(&df, "f"), floats(&df, "body_acc"));
+    assert_eq!((f[0], f[49]), (0.1, 100.0));
+    let car = QuarterCar::new(1000.0, 100.0, 70e3, 1.0, 0.0, 560e3).unwrap();
+    for row in [0usize, 17, 49, 50 + 23, 100 + 31] {
+        let c = [0.5, 1.0, f64::INFINITY][row / 50] * car.c_opt();
+        let g = car.with_c(c).gains(std::f64::consts::TAU * f[row]);
+        assert_relative_eq!(acc[row], g.body_acc.norm(), max_relative = 1e-12);
+    }
+}

@@ -6,7 +6,7 @@
 use super::{Chunk, FrfRows, Layout, MAX_OUTPUTS, OK, PointModel};
 use crate::grid::{Grid, Part};
 use crate::params::MAX_INPUTS;
-use crate::sink::{Sink, SinkError};
+use crate::sink::{ChunkEncoder, Sink, SinkError};
 use std::borrow::Cow;
 use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
@@ -87,11 +87,11 @@ impl Executor {
 
     /// Evaluates `parts` of the grid with `model` and writes them to `sink`; `tick` is called
     /// on the calling thread a few times a second (for progress output).
-    pub fn run<M: PointModel>(
+    pub fn run<M: PointModel, S: Sink>(
         &self,
         model: &M,
         job: Job<'_>,
-        sink: &mut dyn Sink,
+        sink: &mut S,
         progress: &Progress,
         mut tick: impl FnMut(),
     ) -> Result<(), RunError> {
@@ -100,14 +100,18 @@ impl Executor {
         let next = AtomicU64::new(0);
         let abort = AtomicBool::new(false);
         let failure: Mutex<Option<(u64, String)>> = Mutex::new(None);
+        let encode_error: Mutex<Option<SinkError>> = Mutex::new(None);
+        let encoder = sink.encoder();
         let written = (Mutex::new(0u64), Condvar::new());
         let window = (self.threads * WINDOW_PER_THREAD) as u64;
-        let (tx, rx) = mpsc::sync_channel::<(u64, Chunk)>(self.threads * 2);
+        type Encoded<S> = <<S as Sink>::Encoder as ChunkEncoder>::Encoded;
+        let (tx, rx) = mpsc::sync_channel::<(u64, Encoded<S>)>(self.threads * 2);
         let mut result = Ok(());
         self.pool.in_place_scope(|scope| {
             for _ in 0..self.threads {
                 let tx = tx.clone();
                 let (next, abort, failure, written, chunks) = (&next, &abort, &failure, &written, &chunks);
+                let (encoder, encode_error) = (&encoder, &encode_error);
                 scope.spawn(move |_| {
                     let mut ws = model.workspace();
                     loop {
@@ -132,8 +136,18 @@ impl Executor {
                             written.1.notify_all();
                             break;
                         }
-                        progress.done.fetch_add(chunk.points.len() as u64, Ordering::Relaxed);
-                        if tx.send((i, chunk)).is_err() {
+                        let n = chunk.points.len() as u64;
+                        let encoded = match encoder.encode(chunk) {
+                            Ok(e) => e,
+                            Err(e) => {
+                                encode_error.lock().expect("error lock").get_or_insert(e);
+                                abort.store(true, Ordering::Relaxed);
+                                written.1.notify_all();
+                                break;
+                            }
+                        };
+                        progress.done.fetch_add(n, Ordering::Relaxed);
+                        if tx.send((i, encoded)).is_err() {
                             break;
                         }
                     }
@@ -148,16 +162,19 @@ impl Executor {
             drop(rx);
         });
         result?;
+        if let Some(e) = encode_error.into_inner().expect("error lock") {
+            return Err(e.into());
+        }
         match failure.into_inner().expect("failure lock") {
             Some((point, status)) => Err(RunError::FailFast { point, status }),
             None => Ok(()),
         }
     }
 
-    fn write_in_order(
+    fn write_in_order<S: Sink>(
         &self,
-        rx: &mpsc::Receiver<(u64, Chunk)>,
-        sink: &mut dyn Sink,
+        rx: &mpsc::Receiver<(u64, <S::Encoder as ChunkEncoder>::Encoded)>,
+        sink: &mut S,
         written: &(Mutex<u64>, Condvar),
         abort: &AtomicBool,
         tick: &mut dyn FnMut(),

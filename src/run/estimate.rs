@@ -1,9 +1,9 @@
 //! An estimate of a run's time and disk space from a sample of its points, shown before a
 //! very large study starts.
 
-use crate::eval::{self, Chunk, Job, Layout, ModelVisitor, PointModel, Progress};
+use crate::eval::{self, Job, Layout, ModelVisitor, PointModel, Progress};
 use crate::grid::{Grid, Part};
-use crate::sink::{Sink, SinkError};
+use crate::sink::{EncodedChunk, Sink, SinkError, TableEncoder};
 use crate::study::Study;
 use std::time::Instant;
 
@@ -15,14 +15,25 @@ const SAMPLE: u64 = 4096;
 pub struct Estimate {
     /// Wall time on this machine [s].
     pub seconds: f64,
-    /// Parquet size [bytes] (about 0.6 of the raw 8 bytes per cell, after compression).
+    /// Parquet size [bytes], from the encoded sample.
     pub bytes: f64,
 }
 
-struct Discard;
+/// Encodes like the Parquet sink and counts the bytes, writing nothing.
+struct Measure {
+    encoder: TableEncoder,
+    bytes: usize,
+}
 
-impl Sink for Discard {
-    fn write(&mut self, _: Chunk) -> Result<(), SinkError> {
+impl Sink for Measure {
+    type Encoder = TableEncoder;
+
+    fn encoder(&self) -> TableEncoder {
+        self.encoder.clone()
+    }
+
+    fn write(&mut self, chunk: EncodedChunk) -> Result<(), SinkError> {
+        self.bytes += chunk.bytes();
         Ok(())
     }
 }
@@ -33,28 +44,25 @@ struct Sample<'a> {
 }
 
 impl ModelVisitor for Sample<'_> {
-    type Output = Result<f64, eval::RunError>;
+    /// Seconds and bytes per point.
+    type Output = Result<(f64, f64), eval::RunError>;
 
     fn visit<M: PointModel>(self, model: &M) -> Self::Output {
         let layout = Layout::new(self.study);
         let n = SAMPLE.min(self.study.points());
         let executor = eval::Executor::new(self.threads, n.div_ceil(4).max(1), false)?;
+        let mut sink = Measure { encoder: TableEncoder::new(&layout)?, bytes: 0 };
         let start = Instant::now();
-        executor.run(
-            model,
-            Job { grid: &Grid::new(self.study), layout: &layout, parts: &[Part { index: 0, start: 0, end: n }] },
-            &mut Discard,
-            &Progress::default(),
-            || {},
-        )?;
-        Ok(start.elapsed().as_secs_f64() / n as f64)
+        let parts = [Part { index: 0, start: 0, end: n }];
+        let job = Job { grid: &Grid::new(self.study), layout: &layout, parts: &parts };
+        executor.run(model, job, &mut sink, &Progress::default(), || {})?;
+        Ok((start.elapsed().as_secs_f64() / n as f64, sink.bytes as f64 / n as f64))
     }
 }
 
-/// Estimates the run of a whole study with `threads` workers.
+/// Estimates the run of a whole study with `threads` workers, from its first points.
 pub fn estimate(study: &Study, threads: usize) -> Result<Estimate, eval::RunError> {
-    let per_point = eval::with_model(study, Sample { study, threads })?;
-    let cells = (Layout::new(study).fields.len() + 2) as f64;
+    let (seconds, bytes) = eval::with_model(study, Sample { study, threads })?;
     let points = study.points() as f64;
-    Ok(Estimate { seconds: per_point * points, bytes: points * cells * 8.0 * 0.6 })
+    Ok(Estimate { seconds: seconds * points, bytes: bytes * points })
 }

@@ -11,7 +11,7 @@ mod parquet;
 pub use dir::OutputDir;
 pub use lock::{LockError, RunLock};
 pub use manifest::{Manifest, PartRecord, ShardRecord, host_name, now_unix};
-pub use parquet::{ParquetSink, TableMeta, read_points, read_statuses};
+pub use parquet::{EncodedChunk, ParquetSink, TableEncoder, TableMeta, read_points, read_statuses};
 
 use crate::eval::Chunk;
 use std::path::PathBuf;
@@ -50,8 +50,21 @@ impl SinkError {
     }
 }
 
-/// Receives a study's chunks in point order.
+/// Turns evaluated chunks into what a sink writes, on the worker threads (so that the
+/// costly part of writing, encoding and compression, runs in parallel).
+pub trait ChunkEncoder: Clone + Send + Sync {
+    /// The encoded form of a chunk.
+    type Encoded: Send;
+    /// Encodes one chunk.
+    fn encode(&self, chunk: Chunk) -> Result<Self::Encoded, SinkError>;
+}
+
+/// Receives a study's encoded chunks in point order, on one thread.
 pub trait Sink {
-    /// Takes one chunk.
-    fn write(&mut self, chunk: Chunk) -> Result<(), SinkError>;
+    /// The encoder the workers use for this sink.
+    type Encoder: ChunkEncoder;
+    /// A copy of the encoder for the workers.
+    fn encoder(&self) -> Self::Encoder;
+    /// Takes one encoded chunk.
+    fn write(&mut self, chunk: <Self::Encoder as ChunkEncoder>::Encoded) -> Result<(), SinkError>;
 }

@@ -1,24 +1,26 @@
-//! The Parquet sink. Each part is written to `.ridestudy/tmp/` with polars' batched writer,
-//! one row group per chunk, then fsynced and renamed into `results/` (and `frf/`), so a
-//! reader never sees a half-written file at a final name and a crash loses only the parts
-//! in flight. Units go into the Arrow field metadata (key `unit`), the study text, its hash
-//! and the ridestudy version into the file metadata.
+//! The Parquet sink. Chunks are encoded and compressed into Parquet pages on the worker
+//! threads ([`TableEncoder`]); the writer thread only appends the pages of each chunk as one
+//! row group to a file in `.ridestudy/tmp/`, and when the part is complete fsyncs it and
+//! renames it into `results/` (and `frf/`). A reader never sees a half-written file at a final
+//! name, a crash loses only the parts in flight, and the encoding work scales with the
+//! workers. Units go into the Arrow field metadata (key `unit`), the study text, its hash and
+//! the ridestudy version into the file metadata.
 
 use super::dir::sync_dir;
-use super::{OutputDir, PartRecord, Sink, SinkError};
+use super::{ChunkEncoder, OutputDir, PartRecord, Sink, SinkError};
 use crate::eval::{Chunk, Field, FrfRows, Layout};
 use crate::schema::Kind;
-use polars::io::parquet::write::{
-    BatchedWriter, KeyValueMetadata, ParquetCompression, ParquetWriter, StatisticsOptions,
-};
 use polars::prelude::*;
-use polars_buffer::Buffer;
-use polars_parquet::write::{Encoding, ParquetType, Version, WriteOptions, ZstdLevel, row_group_iter};
+use polars_parquet::write::{
+    CompressedPage, CompressionOptions, Compressor, DynIter, DynStreamingIterator, Encoding, FileWriter, ParquetType,
+    StatisticsOptions, Version, WriteOptions, ZstdLevel, array_to_columns, fallible_streaming_iterator,
+    schema_to_metadata_key, to_parquet_schema,
+};
 use std::collections::BTreeMap;
 use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::io::BufWriter;
 use std::path::{Path, PathBuf};
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
 
 /// What every file of a study carries in its metadata.
 #[derive(Clone, Debug)]
@@ -33,63 +35,174 @@ pub struct TableMeta {
     pub method: String,
 }
 
-/// A file handle shared with polars' writer, so that it can be flushed and fsynced after the
-/// writer is done with it.
-#[derive(Clone)]
-struct Shared(Arc<Mutex<BufWriter<File>>>);
+/// How one column is stored.
+#[derive(Clone, Copy, Debug)]
+struct ColumnFormat {
+    encoding: Encoding,
+    compression: CompressionOptions,
+}
 
-impl Write for Shared {
-    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
-        self.0.lock().expect("file lock").write(buf)
+/// The format of one table (results or frequency responses), shared by the workers.
+#[derive(Clone, Debug)]
+struct TableFormat {
+    schema: Arc<ArrowSchema>,
+    types: Arc<Vec<ParquetType>>,
+    columns: Arc<Vec<ColumnFormat>>,
+}
+
+/// Statistics (min/max per page and column chunk) are kept for every column: readers use
+/// them to skip row groups.
+fn write_options(compression: CompressionOptions) -> WriteOptions {
+    WriteOptions { statistics: StatisticsOptions::default(), version: Version::V1, compression, data_page_size: None }
+}
+
+impl TableFormat {
+    /// The format of a table whose first columns are `leading` (name, unit) and then
+    /// `fields`. Labels (status, class, comfort) are dictionary-encoded; inputs, which
+    /// repeat, and labels are compressed with zstd (level 1); computed outputs, whose bits
+    /// hardly compress, with LZ4 (raw), which costs little. On the W1 benchmark this gives 27 MB
+    /// per million rows at the speed of uncompressed outputs (zstd everywhere: 25 MB and a
+    /// third of the run's time).
+    fn new(leading: &[(&str, &'static str)], fields: &[Field], inputs: usize) -> Result<Self, SinkError> {
+        // The second leading column is the status (a string) or, in the frequency-response
+        // table, the frequency f (a float).
+        let second = (leading[1].0 != "status").then(Vec::new);
+        let empty = frame(leading, fields, Vec::new(), &[], vec![Vec::new(); fields.len()], second)
+            .map_err(|e| SinkError::Parquet { path: PathBuf::new(), message: e.to_string() })?;
+        let mut schema = empty.schema().to_arrow(CompatLevel::newest());
+        let units = leading.iter().map(|(n, u)| (*n, *u)).chain(fields.iter().map(|f| (f.name, f.unit)));
+        for (name, unit) in units {
+            if let Some(field) = schema.get_mut(name) {
+                let mut md = BTreeMap::new();
+                md.insert(PlSmallStr::from("unit"), PlSmallStr::from(unit));
+                *field = field.clone().with_metadata(md);
+            }
+        }
+        let types = to_parquet_schema(&schema)
+            .map_err(|e| SinkError::Parquet { path: PathBuf::new(), message: e.to_string() })?
+            .fields()
+            .to_vec();
+        let zstd = CompressionOptions::Zstd(ZstdLevel::try_new(1).ok());
+        let mut columns = Vec::with_capacity(types.len());
+        for (i, (_, field)) in schema.iter().enumerate() {
+            let label =
+                matches!(field.dtype(), ArrowDataType::Utf8View | ArrowDataType::LargeUtf8 | ArrowDataType::Utf8);
+            let format = if label {
+                ColumnFormat { encoding: Encoding::RleDictionary, compression: zstd }
+            } else if i < leading.len() + inputs {
+                ColumnFormat { encoding: Encoding::Plain, compression: zstd }
+            } else {
+                ColumnFormat { encoding: Encoding::Plain, compression: CompressionOptions::Lz4Raw }
+            };
+            columns.push(format);
+        }
+        Ok(Self { schema: Arc::new(schema), types: Arc::new(types), columns: Arc::new(columns) })
     }
 
-    fn flush(&mut self) -> std::io::Result<()> {
-        self.0.lock().expect("file lock").flush()
+    /// Encodes and compresses a frame into the pages of one row group.
+    fn encode(&self, df: &DataFrame) -> PolarsResult<Vec<Vec<CompressedPage>>> {
+        let mut pages = Vec::with_capacity(self.types.len());
+        for batch in df.iter_chunks(CompatLevel::newest(), false) {
+            for ((array, type_), format) in
+                batch.into_arrays().into_iter().zip(self.types.iter()).zip(self.columns.iter())
+            {
+                let options = write_options(format.compression);
+                for column in array_to_columns(array, type_.clone(), options, &[format.encoding])? {
+                    let compressed = Compressor::new_from_vec(
+                        column.map(|r| {
+                            r.map_err(|e| polars_parquet::parquet::error::ParquetError::OutOfSpec(e.to_string()))
+                        }),
+                        format.compression,
+                        Vec::new(),
+                    )
+                    .collect::<Result<Vec<_>, _>>()?;
+                    pages.push(compressed);
+                }
+            }
+        }
+        Ok(pages)
     }
 }
 
-/// Compression of every page: zstd at level 1, nearly the size of the default level at a
-/// fraction of its cost.
-fn compression() -> ParquetCompression {
-    ParquetCompression::Zstd(ZstdLevel::try_new(1).ok())
+/// A chunk encoded on a worker: its part, its rows, its status counts and its pages.
+pub struct EncodedChunk {
+    part: u64,
+    last_in_part: bool,
+    rows: u64,
+    status: BTreeMap<String, u64>,
+    results: Vec<Vec<CompressedPage>>,
+    frf: Option<(u64, Vec<Vec<CompressedPage>>)>,
+}
+
+impl EncodedChunk {
+    /// Bytes of compressed pages (for disk estimates).
+    pub fn bytes(&self) -> usize {
+        let page_size = |p: &CompressedPage| match p {
+            CompressedPage::Data(d) => d.compressed_size(),
+            CompressedPage::Dict(_) => 0, // the dictionaries of the label columns: a few bytes
+        };
+        let size = |pages: &Vec<Vec<CompressedPage>>| pages.iter().flatten().map(page_size).sum::<usize>();
+        size(&self.results) + self.frf.as_ref().map_or(0, |(_, p)| size(p))
+    }
+}
+
+/// Encodes chunks into Parquet pages; cheap to clone, shared by the workers.
+#[derive(Clone, Debug)]
+pub struct TableEncoder {
+    layout: Arc<Layout>,
+    results: TableFormat,
+    frf: Option<TableFormat>,
+}
+
+impl TableEncoder {
+    /// The encoder of a study's layout.
+    pub fn new(layout: &Layout) -> Result<Self, SinkError> {
+        let results = TableFormat::new(&[("point", ""), ("status", "")], &layout.fields, layout.inputs.len())?;
+        let frf = match &layout.frf {
+            Some(fields) => Some(TableFormat::new(&[("point", ""), ("f", "Hz")], fields, 0)?),
+            None => None,
+        };
+        Ok(Self { layout: Arc::new(layout.clone()), results, frf })
+    }
+}
+
+impl ChunkEncoder for TableEncoder {
+    type Encoded = EncodedChunk;
+
+    fn encode(&self, chunk: Chunk) -> Result<EncodedChunk, SinkError> {
+        let err =
+            |e: PolarsError| SinkError::Parquet { path: PathBuf::from("(encoding a chunk)"), message: e.to_string() };
+        let mut status = BTreeMap::new();
+        for s in &chunk.status {
+            *status.entry(s.to_string()).or_default() += 1;
+        }
+        let rows = chunk.points.len() as u64;
+        let leading = [("point", ""), ("status", "")];
+        let df = frame(&leading, &self.layout.fields, chunk.points, &chunk.status, chunk.columns, None).map_err(err)?;
+        let results = self.results.encode(&df).map_err(err)?;
+        let frf = match (&self.frf, &self.layout.frf, chunk.frf) {
+            (Some(format), Some(fields), Some(rows)) => {
+                let n = rows.points.len() as u64;
+                let df = frf_frame(fields, rows).map_err(err)?;
+                Some((n, format.encode(&df).map_err(err)?))
+            }
+            _ => None,
+        };
+        Ok(EncodedChunk { part: chunk.part, last_in_part: chunk.last_in_part, rows, status, results, frf })
+    }
 }
 
 /// One table file being written.
 struct OpenTable {
-    writer: BatchedWriter<Shared>,
-    file: Shared,
+    writer: FileWriter<BufWriter<File>>,
     tmp: PathBuf,
     dest: PathBuf,
-    /// The Parquet type of each column, for the row-group serialiser.
-    types: Vec<ParquetType>,
-    /// The encoding tried for each column: dictionary for the label columns (status, class,
-    /// comfort), plain for the numbers. polars would otherwise estimate every column's
-    /// cardinality chunk after chunk (15 % of a quarter-car run), and zstd removes the
-    /// repetition of constant inputs as well (measured: the same file size).
-    encodings: Buffer<Vec<Encoding>>,
-}
-
-impl OpenTable {
-    /// Encodes and writes one chunk as a row group.
-    fn write(&mut self, df: &DataFrame) -> Result<(), SinkError> {
-        let options = WriteOptions {
-            statistics: StatisticsOptions::default(),
-            version: Version::V1,
-            compression: compression().into(),
-            data_page_size: None,
-        };
-        for batch in df.iter_chunks(CompatLevel::newest(), false) {
-            let group = row_group_iter(batch, self.encodings.clone(), self.types.clone(), options);
-            self.writer.write_row_groups(vec![group]).map_err(|e| parquet_error(&self.tmp, e))?;
-        }
-        Ok(())
-    }
 }
 
 /// Writes a study's chunks as Parquet parts.
 pub struct ParquetSink {
     dir: OutputDir,
-    layout: Layout,
+    encoder: TableEncoder,
     meta: TableMeta,
     results: Option<OpenTable>,
     frf: Option<OpenTable>,
@@ -110,78 +223,50 @@ impl ParquetSink {
         if layout.frf.is_some() {
             std::fs::create_dir_all(dir.frf()).map_err(SinkError::io("cannot create", dir.frf()))?;
         }
-        Ok(Self { dir, layout, meta, results: None, frf: None, counts: PartRecord::default(), on_part })
+        let encoder = TableEncoder::new(&layout)?;
+        Ok(Self { dir, encoder, meta, results: None, frf: None, counts: PartRecord::default(), on_part })
     }
 
-    fn open(
-        &self,
-        table: &Path,
-        part: u64,
-        df: &DataFrame,
-        fields: &[(String, &'static str)],
-        dictionary: &[usize],
-    ) -> Result<OpenTable, SinkError> {
+    fn open(&self, table: &Path, part: u64, format: &TableFormat) -> Result<OpenTable, SinkError> {
         let dest = OutputDir::part_file(table, part);
-        let tmp = self.dir.private().join("tmp").join(format!(
-            "{}-part-{part:05}.{}.tmp",
-            table.file_name().unwrap_or_default().to_string_lossy(),
-            std::process::id()
-        ));
+        let name = table.file_name().unwrap_or_default().to_string_lossy();
+        let tmp = self.dir.private().join("tmp").join(format!("{name}-part-{part:05}.{}.tmp", std::process::id()));
         let file = File::create(&tmp).map_err(SinkError::io("cannot create", &tmp))?;
-        let shared = Shared(Arc::new(Mutex::new(BufWriter::with_capacity(1 << 20, file))));
-        let kv = self.key_values(df, fields, &tmp)?;
-        let mut writer = ParquetWriter::new(shared.clone())
-            .with_compression(compression())
-            .with_statistics(StatisticsOptions::default())
-            .set_parallel(false)
-            .with_key_value_metadata(Some(KeyValueMetadata::from_static(kv)))
-            .batched(df.schema())
-            .map_err(|e| parquet_error(&tmp, e))?;
-        let types = writer.parquet_schema().fields().to_vec();
-        let encodings: Vec<Vec<Encoding>> = (0..types.len())
-            .map(|i| vec![if dictionary.contains(&i) { Encoding::RleDictionary } else { Encoding::Plain }])
-            .collect();
-        let encodings = Buffer::from(encodings);
-        Ok(OpenTable { writer, file: shared, tmp, dest, types, encodings })
+        let writer = FileWriter::try_new(
+            BufWriter::with_capacity(1 << 20, file),
+            (*format.schema).clone(),
+            write_options(CompressionOptions::Uncompressed),
+        )
+        .map_err(|e| parquet_error(&tmp, e))?;
+        Ok(OpenTable { writer, tmp, dest })
     }
 
-    /// File metadata: an Arrow schema with the units as field metadata, and the study.
-    fn key_values(
-        &self,
-        df: &DataFrame,
-        fields: &[(String, &'static str)],
-        path: &Path,
-    ) -> Result<Vec<(String, String)>, SinkError> {
-        let mut schema = df.schema().to_arrow(CompatLevel::newest());
-        for (name, unit) in fields {
-            if let Some(field) = schema.get_mut(name.as_str()) {
-                let mut md = BTreeMap::new();
-                md.insert(PlSmallStr::from("unit"), PlSmallStr::from(*unit));
-                *field = field.clone().with_metadata(md);
-            }
-        }
-        let arrow = polars_parquet::write::schema_to_metadata_key(&schema);
-        let Some(value) = arrow.value else {
-            return Err(SinkError::Parquet { path: path.to_path_buf(), message: "no Arrow schema".into() });
-        };
-        Ok(vec![
-            (arrow.key, value),
-            ("ridestudy.version".into(), env!("CARGO_PKG_VERSION").into()),
-            ("ridestudy.model".into(), self.meta.model.clone()),
-            ("ridestudy.study_hash".into(), self.meta.study_hash.clone()),
-            ("ridestudy.method".into(), self.meta.method.clone()),
-            ("ridestudy.study".into(), self.meta.study_text.clone()),
-        ])
+    /// File metadata: the Arrow schema (with the units) and the study.
+    fn key_values(&self, schema: &ArrowSchema) -> Vec<polars_parquet::write::KeyValue> {
+        let kv = |k: &str, v: &str| polars_parquet::write::KeyValue { key: k.into(), value: Some(v.into()) };
+        vec![
+            schema_to_metadata_key(schema),
+            kv("ridestudy.version", env!("CARGO_PKG_VERSION")),
+            kv("ridestudy.model", &self.meta.model),
+            kv("ridestudy.study_hash", &self.meta.study_hash),
+            kv("ridestudy.method", &self.meta.method),
+            kv("ridestudy.study", &self.meta.study_text),
+        ]
     }
 
-    fn finish(table: OpenTable) -> Result<(), SinkError> {
-        table.writer.finish().map_err(|e| parquet_error(&table.tmp, e))?;
-        drop(table.writer);
-        let buf = Arc::try_unwrap(table.file.0)
-            .map_err(|_| SinkError::Parquet { path: table.tmp.clone(), message: "file still shared".into() })?;
-        let file = buf
+    fn append(table: &mut OpenTable, rows: u64, pages: &[Vec<CompressedPage>]) -> Result<(), SinkError> {
+        let group =
+            DynIter::new(pages.iter().map(|column| {
+                Ok(DynStreamingIterator::new(fallible_streaming_iterator::convert(column.iter().map(Ok))))
+            }));
+        table.writer.write(rows, group).map_err(|e| parquet_error(&table.tmp, e))
+    }
+
+    fn finish(&self, mut table: OpenTable, schema: &ArrowSchema) -> Result<(), SinkError> {
+        table.writer.end(Some(self.key_values(schema))).map_err(|e| parquet_error(&table.tmp, e))?;
+        let file = table
+            .writer
             .into_inner()
-            .expect("unpoisoned")
             .into_inner()
             .map_err(|e| SinkError::io("cannot flush", &table.tmp)(e.into_error()))?;
         file.sync_all().map_err(SinkError::io("cannot sync", &table.tmp))?;
@@ -193,60 +278,45 @@ impl ParquetSink {
     /// Removes the files of an unfinished part (after a failure).
     pub fn abandon(&mut self) {
         for table in [self.results.take(), self.frf.take()].into_iter().flatten() {
-            drop(table.writer);
-            let _ = std::fs::remove_file(&table.tmp);
+            let tmp = table.tmp.clone();
+            drop(table);
+            let _ = std::fs::remove_file(&tmp);
         }
     }
 }
 
 impl Sink for ParquetSink {
-    fn write(&mut self, chunk: Chunk) -> Result<(), SinkError> {
-        let part = chunk.part;
-        let last = chunk.last_in_part;
-        for status in &chunk.status {
-            *self.counts.status.entry(status.to_string()).or_default() += 1;
+    type Encoder = TableEncoder;
+
+    fn encoder(&self) -> TableEncoder {
+        self.encoder.clone()
+    }
+
+    fn write(&mut self, chunk: EncodedChunk) -> Result<(), SinkError> {
+        for (status, n) in chunk.status {
+            *self.counts.status.entry(status).or_default() += n;
         }
-        self.counts.rows += chunk.points.len() as u64;
-        let df = results_frame(&self.layout.fields, chunk.points, &chunk.status, chunk.columns)
-            .map_err(|e| parquet_error(self.dir.results().as_path(), e))?;
+        self.counts.rows += chunk.rows;
         if self.results.is_none() {
-            let units = units(&self.layout.fields, &[("point", ""), ("status", "")]);
-            let labels = self
-                .layout
-                .fields
-                .iter()
-                .enumerate()
-                .filter(|(_, f)| matches!(f.kind, Kind::Label(_)))
-                .map(|(j, _)| 2 + j);
-            let dictionary: Vec<usize> = std::iter::once(1).chain(labels).collect();
-            self.results = Some(self.open(&self.dir.results(), part, &df, &units, &dictionary)?);
+            self.results = Some(self.open(&self.dir.results(), chunk.part, &self.encoder.results)?);
         }
-        self.results.as_mut().expect("opened").write(&df)?;
-        if let (Some(fields), Some(rows)) = (self.layout.frf.clone(), chunk.frf) {
-            let df = frf_frame(&fields, rows).map_err(|e| parquet_error(self.dir.frf().as_path(), e))?;
+        Self::append(self.results.as_mut().expect("opened"), chunk.rows, &chunk.results)?;
+        if let (Some((rows, pages)), Some(format)) = (chunk.frf, &self.encoder.frf) {
             if self.frf.is_none() {
-                let units = units(&fields, &[("point", ""), ("f", "Hz")]);
-                self.frf = Some(self.open(&self.dir.frf(), part, &df, &units, &[])?);
+                self.frf = Some(self.open(&self.dir.frf(), chunk.part, format)?);
             }
-            self.frf.as_mut().expect("opened").write(&df)?;
+            Self::append(self.frf.as_mut().expect("opened"), rows, &pages)?;
         }
-        if last {
-            if let Some(t) = self.frf.take() {
-                Self::finish(t)?;
+        if chunk.last_in_part {
+            if let (Some(t), Some(format)) = (self.frf.take(), &self.encoder.frf) {
+                self.finish(t, &format.schema)?;
             }
-            Self::finish(self.results.take().expect("opened"))?;
-            (self.on_part)(part, std::mem::take(&mut self.counts))?;
+            let t = self.results.take().expect("opened");
+            self.finish(t, &self.encoder.results.schema)?;
+            (self.on_part)(chunk.part, std::mem::take(&mut self.counts))?;
         }
         Ok(())
     }
-}
-
-fn units(fields: &[Field], leading: &[(&str, &'static str)]) -> Vec<(String, &'static str)> {
-    leading
-        .iter()
-        .map(|(n, u)| (n.to_string(), *u))
-        .chain(fields.iter().map(|f| (f.name.to_string(), f.unit)))
-        .collect()
 }
 
 fn parquet_error(path: &Path, e: PolarsError) -> SinkError {
@@ -257,47 +327,46 @@ fn parquet_error(path: &Path, e: PolarsError) -> SinkError {
 /// integers and labels).
 fn column(field: &Field, values: Vec<f64>) -> Column {
     let name = PlSmallStr::from(field.name);
+    let opt = |v: &f64| (!v.is_nan()).then_some(*v);
     match field.kind {
         Kind::F64 => Float64Chunked::from_vec(name, values).into_series().into_column(),
         Kind::Bool => {
-            BooleanChunked::from_iter_options(name, values.iter().map(|v| (!v.is_nan()).then_some(*v != 0.0)))
-                .into_series()
-                .into_column()
+            BooleanChunked::from_iter_options(name, values.iter().map(|v| opt(v).map(|v| v != 0.0))).into_column()
         }
-        Kind::U32 => UInt32Chunked::from_iter_options(name, values.iter().map(|v| (!v.is_nan()).then_some(*v as u32)))
-            .into_series()
-            .into_column(),
+        Kind::U32 => {
+            UInt32Chunked::from_iter_options(name, values.iter().map(|v| opt(v).map(|v| v as u32))).into_column()
+        }
         Kind::Label(labels) => {
-            StringChunked::from_iter_options(name, values.iter().map(|v| (!v.is_nan()).then(|| labels[*v as usize])))
-                .into_series()
+            StringChunked::from_iter_options(name, values.iter().map(|v| opt(v).map(|v| labels[v as usize])))
                 .into_column()
         }
     }
 }
 
-fn results_frame(
+/// A frame of `point`, then `status` (or a float column such as `f`), then the fields.
+fn frame(
+    leading: &[(&str, &'static str)],
     fields: &[Field],
     points: Vec<u64>,
     status: &[std::borrow::Cow<'static, str>],
     columns: Vec<Vec<f64>>,
+    second: Option<Vec<f64>>,
 ) -> PolarsResult<DataFrame> {
     let n = points.len();
     let mut cols = Vec::with_capacity(columns.len() + 2);
-    cols.push(UInt64Chunked::from_vec("point".into(), points).into_series().into_column());
-    cols.push(
-        StringChunked::from_iter_values("status".into(), status.iter().map(|s| s.as_ref())).into_series().into_column(),
-    );
+    cols.push(UInt64Chunked::from_vec(leading[0].0.into(), points).into_column());
+    match second {
+        Some(values) => cols.push(Float64Chunked::from_vec(leading[1].0.into(), values).into_column()),
+        None => cols.push(
+            StringChunked::from_iter_values(leading[1].0.into(), status.iter().map(|s| s.as_ref())).into_column(),
+        ),
+    }
     cols.extend(fields.iter().zip(columns).map(|(f, v)| column(f, v)));
     DataFrame::new(n, cols)
 }
 
 fn frf_frame(fields: &[Field], rows: FrfRows) -> PolarsResult<DataFrame> {
-    let n = rows.points.len();
-    let mut cols = Vec::with_capacity(rows.columns.len() + 2);
-    cols.push(UInt64Chunked::from_vec("point".into(), rows.points).into_series().into_column());
-    cols.push(Float64Chunked::from_vec("f".into(), rows.f).into_series().into_column());
-    cols.extend(fields.iter().zip(rows.columns).map(|(f, v)| column(f, v)));
-    DataFrame::new(n, cols)
+    frame(&[("point", ""), ("f", "Hz")], fields, rows.points, &[], rows.columns, Some(rows.f))
 }
 
 /// Reads the `point` column of a part file.
