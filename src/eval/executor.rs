@@ -4,8 +4,7 @@
 //! stays off the compute threads and the files come out the same whatever the thread count.
 
 use super::{Chunk, FrfRows, Layout, MAX_OUTPUTS, OK, PointModel};
-use crate::grid::{Grid, Part};
-use crate::params::MAX_INPUTS;
+use crate::grid::{Cursor, Grid, Part};
 use crate::sink::{ChunkEncoder, Sink, SinkError};
 use std::borrow::Cow;
 use std::collections::BTreeMap;
@@ -256,10 +255,11 @@ fn evaluate_chunk<M: PointModel>(
     let mut points = Vec::with_capacity(n);
     let mut status = Vec::with_capacity(n);
     let mut frf = layout.frf.as_ref().map(|f| FrfRows { columns: vec![Vec::new(); f.len()], ..FrfRows::default() });
-    let mut values = [f64::NAN; MAX_INPUTS];
     let mut out = [f64::NAN; MAX_OUTPUTS];
+    let mut cursor = Cursor::new(grid, spec.start);
     for point in spec.start..spec.end {
-        grid.fill(point, &mut values);
+        let mut values = *cursor.values();
+        cursor.advance();
         out.fill(f64::NAN);
         let st = model.evaluate(&mut values, ws, &mut out);
         for (col, &i) in columns.iter_mut().zip(&layout.inputs) {

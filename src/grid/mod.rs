@@ -76,6 +76,64 @@ impl Grid {
     }
 }
 
+/// Walks consecutive points of a grid like an odometer, so that the per-point cost is one
+/// increment (and a recomputed axis value only where an index changed), not a division per
+/// dimension.
+#[derive(Clone, Debug)]
+pub struct Cursor<'a> {
+    grid: &'a Grid,
+    index: Vec<u64>,
+    values: Values,
+    point: u64,
+}
+
+impl<'a> Cursor<'a> {
+    /// A cursor at `point`.
+    ///
+    /// # Panics
+    /// If `point >= grid.len()`.
+    pub fn new(grid: &'a Grid, point: u64) -> Self {
+        let mut values = [f64::NAN; crate::params::MAX_INPUTS];
+        grid.fill(point, &mut values);
+        let mut index = vec![0; grid.dims.len()];
+        let mut rest = point;
+        for (d, dim) in grid.dims.iter().enumerate().rev() {
+            index[d] = rest % dim.len;
+            rest /= dim.len;
+        }
+        Self { grid, index, values, point }
+    }
+
+    /// The current point's index.
+    pub fn point(&self) -> u64 {
+        self.point
+    }
+
+    /// The current point's given inputs (NaN where not given).
+    pub fn values(&self) -> &Values {
+        &self.values
+    }
+
+    /// Moves to the next point (the last dimension fastest); a no-op past the end.
+    pub fn advance(&mut self) {
+        self.point += 1;
+        for d in (0..self.grid.dims.len()).rev() {
+            let dim = &self.grid.dims[d];
+            self.index[d] += 1;
+            let wrapped = self.index[d] == dim.len;
+            if wrapped {
+                self.index[d] = 0;
+            }
+            for (input, axis) in &dim.members {
+                self.values[*input] = axis.value(self.index[d]);
+            }
+            if !wrapped {
+                return;
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -122,6 +180,25 @@ mod tests {
         assert_eq!(v[2].to_bits(), 1e4f64.to_bits());
         g.fill(4, &mut v);
         assert!((v[2] / (1e4 * 10f64.powf(1.0 / 6.0)) - 1.0).abs() < 1e-14);
+    }
+
+    /// The cursor visits exactly the points `fill` describes, bit for bit.
+    #[test]
+    fn cursor_agrees_with_fill() {
+        let s = study(
+            "k = [1.0, 2.0, 3.0]\nmn_ms = { linspace = [0.05, 0.2, 4] }\nb = { logspace = [1.0, 9.0, 3] }\n[grid]\nzip = [[\"k\", \"b\"]]\n",
+        );
+        let g = Grid::new(&s);
+        for start in [0, 3, 7] {
+            let mut cursor = Cursor::new(&g, start);
+            let mut v = [f64::NAN; crate::params::MAX_INPUTS];
+            for p in start..g.len() {
+                g.fill(p, &mut v);
+                assert_eq!(cursor.point(), p);
+                assert!(v.iter().zip(cursor.values()).all(|(a, b)| a.to_bits() == b.to_bits()), "point {p}");
+                cursor.advance();
+            }
+        }
     }
 
     #[test]

@@ -151,10 +151,66 @@ pub fn quarter_car_system(car: &QuarterCar) -> Result<(StateSpace, [[f64; MAX_ST
     Ok((sys, [acc, tyre, travel]))
 }
 
+/// The integral I₄ = (1/2π) ∫ |B(iω)/A(iω)|² dω over the whole real line, for
+/// B(s) = b3 s³ + b2 s² + b1 s + b0 and a stable A(s) = a4 s⁴ + … + a0 (coefficients
+/// ascending): the n = 4 entry of the table of James, Nichols and Phillips (1947), *Theory
+/// of Servomechanisms*, also in Newton, Gould and Kaiser (1957). `None` when A is not stable.
+pub fn i4(b: [f64; 4], a: [f64; 5]) -> Option<f64> {
+    let [b0, b1, b2, b3] = b;
+    let [a0, a1, a2, a3, a4] = a;
+    let hurwitz = a1 * a2 * a3 - a0 * a3 * a3 - a1 * a1 * a4;
+    if !(a0 > 0.0 && a1 > 0.0 && a3 > 0.0 && a4 > 0.0 && hurwitz > 0.0) {
+        return None;
+    }
+    let num = b3 * b3 * (a0 * a1 * a2 - a0 * a0 * a3)
+        + (b2 * b2 - 2.0 * b1 * b3) * a0 * a1 * a4
+        + (b1 * b1 - 2.0 * b0 * b2) * a0 * a3 * a4
+        + b0 * b0 * (a2 * a3 * a4 - a1 * a4 * a4);
+    Some(num / (2.0 * a0 * a4 * hurwitz))
+}
+
+/// The full-band variances of body acceleration, tyre load and travel in closed form: with
+/// road velocity v as input, each response is B(s)/A(s) with A = det(s²M + sC + K) (10.32)
+/// and, writing k_b(s) = k + cs + bs², B = p s k_b(s) (body acceleration),
+/// B = p s (a4 s² + a3 s + kM) (tyre load, since A − p(m_s s² + k_b) = s²(a4 s² + a3 s + kM))
+/// and B = −p m_s s (travel), so σ² = q I₄(B, A). Exact, and a few dozen flops: the Lyapunov
+/// solve is its cross-check (and is still needed for the Wk weighting).
+pub fn quarter_car_variances_closed(car: &QuarterCar, road_b: f64, u: f64) -> Result<[f64; 3], ModelError> {
+    if car.c == 0.0 || car.stuck() {
+        return Err(ModelError::Undefined(
+            "an undamped resonance makes the full-band variance infinite (c = 0 or c = inf)",
+        ));
+    }
+    let a = crate::models::quarter_car::characteristic_polynomial(car);
+    let q = 2.0 * std::f64::consts::PI.powi(2) * road_b * u;
+    let p = car.p;
+    let unstable = || ModelError::Undefined("the car is not asymptotically stable: its variance is infinite");
+    let acc = i4([0.0, p * car.k, p * car.c, p * car.b], a).ok_or_else(unstable)?;
+    let tyre = i4([0.0, p * car.k * car.total_mass(), p * a[3], p * a[4]], a).ok_or_else(unstable)?;
+    let travel = i4([0.0, -p * car.m_s, 0.0, 0.0], a).ok_or_else(unstable)?;
+    Ok([q * acc, q * tyre, q * travel])
+}
+
 /// Exact full-band variances of the quarter car on a road with w = 2 and roughness `b` at
-/// speed `u` (two-sided velocity intensity 2π²Bu). The Wk-weighted variance is computed only
-/// when `with_wk`.
+/// speed `u` (two-sided velocity intensity 2π²Bu). Without the Wk weighting the closed form
+/// [`quarter_car_variances_closed`] is used; with it, the Lyapunov equation of the car and
+/// the weighting's cascade.
 pub fn quarter_car_variances(
+    car: &QuarterCar,
+    b: f64,
+    u: f64,
+    with_wk: bool,
+    ws: &mut ExactWorkspace,
+) -> Result<QuarterCarVariances, ModelError> {
+    if !with_wk {
+        let [body_acc, tyre_load, travel] = quarter_car_variances_closed(car, b, u)?;
+        return Ok(QuarterCarVariances { body_acc, body_acc_wk: f64::NAN, tyre_load, travel });
+    }
+    quarter_car_variances_lyapunov(car, b, u, with_wk, ws)
+}
+
+/// [`quarter_car_variances`] by the Lyapunov equation alone (the reference path).
+pub fn quarter_car_variances_lyapunov(
     car: &QuarterCar,
     b: f64,
     u: f64,
@@ -172,4 +228,38 @@ pub fn quarter_car_variances(
         tyre_load: ws.variance(&tyre, n),
         travel: ws.variance(&travel, n),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+    use proptest::prelude::*;
+
+    /// I₄ of a known case: 1/((s + 1)⁴) has (1/2π)∫ 1/(1 + ω²)⁴ dω = 5/32.
+    #[test]
+    fn i4_of_a_quadruple_pole() {
+        assert_relative_eq!(
+            i4([1.0, 0.0, 0.0, 0.0], [1.0, 4.0, 6.0, 4.0, 1.0]).unwrap(),
+            5.0 / 32.0,
+            max_relative = 1e-14
+        );
+        assert!(i4([1.0, 0.0, 0.0, 0.0], [1.0, -4.0, 6.0, 4.0, 1.0]).is_none());
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 64, rng_seed: proptest::test_runner::RngSeed::Fixed(12), ..ProptestConfig::default() })]
+
+        /// Closed form (I₄) against the Lyapunov equation, with and without inerter.
+        #[test]
+        fn closed_form_equals_lyapunov(m_s in 300.0..2500.0f64, r in 0.03..0.3f64, k in 1e4..2e6f64, c in 0.2..4.0f64, b in 0.0..300.0f64, pk in 1.0..12.0f64) {
+            let car = QuarterCar::new(m_s, r * m_s, k, 1.0, b, pk * k).unwrap();
+            let car = car.with_c(c * car.c_opt());
+            let closed = quarter_car_variances_closed(&car, 1e-6, 20.0).unwrap();
+            let lyap = quarter_car_variances_lyapunov(&car, 1e-6, 20.0, false, &mut ExactWorkspace::default()).unwrap();
+            for (a, b) in closed.iter().zip([lyap.body_acc, lyap.tyre_load, lyap.travel]) {
+                prop_assert!((a / b - 1.0).abs() < 1e-9, "{a} vs {b}");
+            }
+        }
+    }
 }

@@ -13,8 +13,8 @@ use crate::schema::Kind;
 use polars::prelude::*;
 use polars_parquet::write::{
     CompressedPage, CompressionOptions, Compressor, DynIter, DynStreamingIterator, Encoding, FileWriter, ParquetType,
-    StatisticsOptions, Version, WriteOptions, ZstdLevel, array_to_columns, fallible_streaming_iterator,
-    schema_to_metadata_key, to_parquet_schema,
+    StatisticsOptions, Version, WriteOptions, array_to_columns, fallible_streaming_iterator, schema_to_metadata_key,
+    to_parquet_schema,
 };
 use std::collections::BTreeMap;
 use std::fs::File;
@@ -40,6 +40,8 @@ pub struct TableMeta {
 struct ColumnFormat {
     encoding: Encoding,
     compression: CompressionOptions,
+    /// Whether its pages carry min/max statistics (which end up in the row-group metadata).
+    statistics: bool,
 }
 
 /// The format of one table (results or frequency responses), shared by the workers.
@@ -50,19 +52,20 @@ struct TableFormat {
     columns: Arc<Vec<ColumnFormat>>,
 }
 
-/// Statistics (min/max per page and column chunk) are kept for every column: readers use
-/// them to skip row groups.
-fn write_options(compression: CompressionOptions) -> WriteOptions {
-    WriteOptions { statistics: StatisticsOptions::default(), version: Version::V1, compression, data_page_size: None }
+/// Options of one column's pages. Statistics (min/max, null count) are kept for `point` and
+/// the inputs, so that readers can skip row groups when they filter on them; the computed
+/// outputs go without (their min/max cost a tenth of a cheap run).
+fn write_options(compression: CompressionOptions, statistics: bool) -> WriteOptions {
+    let statistics = if statistics { StatisticsOptions::default() } else { StatisticsOptions::empty() };
+    WriteOptions { statistics, version: Version::V1, compression, data_page_size: None }
 }
 
 impl TableFormat {
     /// The format of a table whose first columns are `leading` (name, unit) and then
-    /// `fields`. Labels (status, class, comfort) are dictionary-encoded; inputs, which
-    /// repeat, and labels are compressed with zstd (level 1); computed outputs, whose bits
-    /// hardly compress, with LZ4 (raw), which costs little. On the W1 benchmark this gives 27 MB
-    /// per million rows at the speed of uncompressed outputs (zstd everywhere: 25 MB and a
-    /// third of the run's time).
+    /// `fields`. Labels (status, class, comfort) are dictionary-encoded, everything is
+    /// compressed with LZ4 (raw): on the W1 benchmark 30 MB per million rows, against 25 MB
+    /// with zstd everywhere, which took a third of the run's time (zstd allocates a context
+    /// per page).
     fn new(leading: &[(&str, &'static str)], fields: &[Field], inputs: usize) -> Result<Self, SinkError> {
         // The second leading column is the status (a string) or, in the frequency-response
         // table, the frequency f (a float).
@@ -82,17 +85,15 @@ impl TableFormat {
             .map_err(|e| SinkError::Parquet { path: PathBuf::new(), message: e.to_string() })?
             .fields()
             .to_vec();
-        let zstd = CompressionOptions::Zstd(ZstdLevel::try_new(1).ok());
+        let lz4 = CompressionOptions::Lz4Raw;
         let mut columns = Vec::with_capacity(types.len());
         for (i, (_, field)) in schema.iter().enumerate() {
             let label =
                 matches!(field.dtype(), ArrowDataType::Utf8View | ArrowDataType::LargeUtf8 | ArrowDataType::Utf8);
             let format = if label {
-                ColumnFormat { encoding: Encoding::RleDictionary, compression: zstd }
-            } else if i < leading.len() + inputs {
-                ColumnFormat { encoding: Encoding::Plain, compression: zstd }
+                ColumnFormat { encoding: Encoding::RleDictionary, compression: lz4, statistics: true }
             } else {
-                ColumnFormat { encoding: Encoding::Plain, compression: CompressionOptions::Lz4Raw }
+                ColumnFormat { encoding: Encoding::Plain, compression: lz4, statistics: i < leading.len() + inputs }
             };
             columns.push(format);
         }
@@ -106,7 +107,7 @@ impl TableFormat {
             for ((array, type_), format) in
                 batch.into_arrays().into_iter().zip(self.types.iter()).zip(self.columns.iter())
             {
-                let options = write_options(format.compression);
+                let options = write_options(format.compression, format.statistics);
                 for column in array_to_columns(array, type_.clone(), options, &[format.encoding])? {
                     let compressed = Compressor::new_from_vec(
                         column.map(|r| {
@@ -235,7 +236,8 @@ impl ParquetSink {
         let writer = FileWriter::try_new(
             BufWriter::with_capacity(1 << 20, file),
             (*format.schema).clone(),
-            write_options(CompressionOptions::Uncompressed),
+            // no page index (it would need statistics on every column)
+            write_options(CompressionOptions::Uncompressed, false),
         )
         .map_err(|e| parquet_error(&tmp, e))?;
         Ok(OpenTable { writer, tmp, dest })
