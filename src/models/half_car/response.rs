@@ -92,7 +92,40 @@ impl HalfCarFrf {
 
     /// Gains to the front and the rear input at Ω [rad/s]. NaN where K − Ω²M + iΩC is
     /// singular (an undamped car exactly at resonance).
+    ///
+    /// The wheels couple only to the body, so the dynamic stiffness D = K − Ω²M + iΩC has
+    /// the block form [[D_bb, D_bw], [D_wb, diag(d_1, d_2)]] in w = (z_s, θ | y1, y2): each
+    /// wheel is eliminated by its scalar equation and the body solves the 2×2 Schur complement
+    /// S = D_bb − D_bw diag(d)⁻¹ D_wb, for both inputs at once. About a fifth of the cost of
+    /// a pivoted 4×4 LU ([`Self::axle_inputs_lu`], its cross-check in the tests).
     pub fn axle_inputs(&self, omega: f64) -> AxleResponses {
+        let x = omega * omega;
+        let d = |i: usize, j: usize| Complex::new(self.k[(i, j)] - x * self.m[(i, j)], omega * self.c[(i, j)]);
+        let (d1, d2) = (d(2, 2), d(3, 3));
+        let (inv1, inv2) = (d1.inv(), d2.inv());
+        // Schur complement of the wheel block
+        let s00 = d(0, 0) - d(0, 2) * inv1 * d(2, 0) - d(0, 3) * inv2 * d(3, 0);
+        let s01 = d(0, 1) - d(0, 2) * inv1 * d(2, 1) - d(0, 3) * inv2 * d(3, 1);
+        let s10 = d(1, 0) - d(1, 2) * inv1 * d(2, 0) - d(1, 3) * inv2 * d(3, 0);
+        let s11 = d(1, 1) - d(1, 2) * inv1 * d(2, 1) - d(1, 3) * inv2 * d(3, 1);
+        let det = s00 * s11 - s01 * s10;
+        let solve = |axle: usize| {
+            // right-hand side p_i at wheel i; the body sees −D_bw d_i⁻¹ p_i
+            let (wheel, inv) = if axle == 0 { (2, inv1) } else { (3, inv2) };
+            let f = inv * self.p[axle];
+            let (r0, r1) = (-d(0, wheel) * f, -d(1, wheel) * f);
+            let zs = (r0 * s11 - s01 * r1) / det;
+            let th = (s00 * r1 - s10 * r0) / det;
+            let mut y = [-(d(2, 0) * zs + d(2, 1) * th) * inv1, -(d(3, 0) * zs + d(3, 1) * th) * inv2];
+            y[axle] += f;
+            Vector4::new(zs, th, y[0], y[1])
+        };
+        AxleResponses { omega, front: self.outputs(solve(0), [1.0, 0.0]), rear: self.outputs(solve(1), [0.0, 1.0]) }
+    }
+
+    /// [`Self::axle_inputs`] by a pivoted 4×4 complex LU of the whole dynamic stiffness (the
+    /// reference path).
+    pub fn axle_inputs_lu(&self, omega: f64) -> AxleResponses {
         let x = omega * omega;
         let dynamic =
             Matrix4::from_fn(|i, j| Complex::new(self.k[(i, j)] - x * self.m[(i, j)], omega * self.c[(i, j)]));

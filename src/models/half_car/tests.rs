@@ -236,3 +236,29 @@ fn bad_input_names_the_parameter() {
     let stuck = HalfCar { c1: f64::INFINITY, ..ok }.validated().unwrap_err().to_string();
     assert!(stuck.contains("stuck damper"), "{stuck}");
 }
+
+/// The wheel-eliminating solve equals the pivoted 4×4 LU of the whole dynamic stiffness, for
+/// inerters, asymmetric axles and frequencies from 0.01 to 300 Hz.
+#[test]
+fn schur_solve_equals_full_lu() {
+    let front = Axle { m_n: 52.0, k: 31500.0, c: 2900.0, b: 20.0, p: 250e3 };
+    let rear = Axle { m_n: 41.0, k: 26000.0, c: 2300.0, b: 0.0, p: 200e3 };
+    for car in [road_car(), HalfCar::new(950.0, 1700.0, 1.1, 1.6, front, rear, -0.4).unwrap()] {
+        let frf = car.frf();
+        for f in [0.01, 0.5, 1.2, 3.0, 11.0, 40.0, 300.0] {
+            let (a, b) = (frf.axle_inputs(TAU * f), frf.axle_inputs_lu(TAU * f));
+            for (x, y) in [(a.front, b.front), (a.rear, b.rear)] {
+                let pairs =
+                    [(x.z_s, y.z_s), (x.theta, y.theta), (x.travel[0], y.travel[0]), (x.travel[1], y.travel[1])];
+                for (u, v) in pairs {
+                    // displacements per unit road input are O(1): travel at 0.01 Hz is a
+                    // difference of such numbers, exact only to ~1e-16 absolute
+                    assert!((u - v).norm() <= 1e-10 * v.norm() + 1e-14, "f = {f}: {u} vs {v}");
+                }
+                for i in 0..2 {
+                    assert!((x.tyre_load[i] - y.tyre_load[i]).norm() <= 1e-10 * y.tyre_load[i].norm() + 1e-14 * car.p1);
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,92 @@
+//! Criterion benchmarks, one group per model kernel, so that regressions show up per kernel:
+//! `cargo bench --bench kernels`. The whole-run workloads W1–W4 are in `benches/README.md`.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use ridestudy::models::half_car::{Axle, HalfCar};
+use ridestudy::models::pitch_plane::PitchPlane;
+use ridestudy::models::quarter_car::{PeakWorkspace, QuarterCar, Response};
+use ridestudy::road::exact::{ExactWorkspace, quarter_car_variances_closed, quarter_car_variances_lyapunov};
+use ridestudy::road::quadrature::FrequencyGrid;
+use ridestudy::road::{RoadPoint, RoadSetup, kernel};
+use ridestudy::study::{Band, Method, Road};
+use std::f64::consts::TAU;
+use std::hint::black_box;
+
+fn road_car() -> QuarterCar {
+    let car = QuarterCar::new(1000.0, 100.0, 70e3, 1.0, 40.0, 560e3).unwrap();
+    car.with_c(car.c_opt())
+}
+
+const ROAD: RoadPoint = RoadPoint { b: 1e-6, w: 2.0, u: 25.0 };
+
+fn quarter_car(c: &mut Criterion) {
+    let mut g = c.benchmark_group("quarter_car");
+    let car = road_car();
+    let grid = FrequencyGrid::new(0.5, 50.0, 512, false);
+    g.bench_function("complex gains at 512 frequencies", |b| {
+        b.iter(|| grid.f.iter().map(|&f| black_box(&car).gains(TAU * f).body_acc.norm()).sum::<f64>())
+    });
+    let mut eig = QuarterCar::eigen_workspace();
+    g.bench_function("damped modes (faer, 4x4 state space)", |b| {
+        b.iter(|| black_box(&car).damped_modes(&mut eig).unwrap())
+    });
+    let mut peaks = PeakWorkspace::new(0.1, 100.0, 241);
+    g.bench_function("peak of body acceleration (scan + Brent)", |b| {
+        b.iter(|| black_box(&car).peak(Response::BodyAcc, &mut peaks))
+    });
+    g.bench_function("c_tangent (10.42 exact)", |b| b.iter(|| black_box(&car).c_tangent().unwrap()));
+    g.finish();
+}
+
+fn road(c: &mut Criterion) {
+    let mut g = c.benchmark_group("road");
+    let car = road_car();
+    let setup = RoadSetup::new(&Road { band: Band::Hz(0.5, 50.0), points: 512, method: Method::Quadrature }, &[2.0]);
+    let weights = setup.grid.road_weights(2.0);
+    g.bench_function("quadrature kernel, 512 frequencies", |b| {
+        b.iter(|| kernel::sums(black_box(&car), &setup.grid.x, &weights, &setup.grid.wk2, false))
+    });
+    g.bench_function("quadrature kernel, 512 frequencies, with Wk", |b| {
+        b.iter(|| kernel::sums(black_box(&car), &setup.grid.x, &weights, &setup.grid.wk2, true))
+    });
+    g.bench_function("exact variances, closed form (I4)", |b| {
+        b.iter(|| quarter_car_variances_closed(black_box(&car), 1e-6, 25.0))
+    });
+    let mut ws = ExactWorkspace::default();
+    g.bench_function("exact variances, Lyapunov (4 states)", |b| {
+        b.iter(|| quarter_car_variances_lyapunov(black_box(&car), 1e-6, 25.0, false, &mut ws))
+    });
+    g.bench_function("exact variances with Wk, Lyapunov (12 states)", |b| {
+        b.iter(|| quarter_car_variances_lyapunov(black_box(&car), 1e-6, 25.0, true, &mut ws))
+    });
+    g.finish();
+}
+
+fn pitch_plane(c: &mut Criterion) {
+    let mut g = c.benchmark_group("pitch_plane");
+    let car = PitchPlane::new(1000.0, 1620.0, 1.2, 1.5, 31500.0, 28000.0, 0.0936 * 31500.0, 0.0936 * 28000.0).unwrap();
+    g.bench_function("undamped modes and nodes", |b| b.iter(|| black_box(&car).undamped_modes()));
+    let mut eig = PitchPlane::eigen_workspace();
+    g.bench_function("damped modes with moving nodes (faer)", |b| {
+        b.iter(|| black_box(&car).damped_modes(&mut eig).unwrap())
+    });
+    g.finish();
+}
+
+fn half_car(c: &mut Criterion) {
+    let mut g = c.benchmark_group("half_car");
+    let axle = |m_n: f64, k: f64| Axle { m_n, k, c: 0.0936 * k, b: 0.0, p: 8.0 * k };
+    let car = HalfCar::new(1000.0, 1620.0, 1.2, 1.5, axle(55.6, 31500.0), axle(44.4, 28000.0), -0.3).unwrap();
+    let setup = RoadSetup::new(&Road { band: Band::Hz(0.5, 80.0), points: 512, method: Method::Quadrature }, &[2.0]);
+    g.bench_function("RMS by quadrature with the wheelbase delay, 512 frequencies", |b| {
+        b.iter(|| setup.half_car(black_box(&car), ROAD).unwrap())
+    });
+    let mut eig = HalfCar::eigen_workspace();
+    g.bench_function("damped modes (faer, 8x8 state space)", |b| {
+        b.iter(|| black_box(&car).damped_modes(&mut eig).unwrap())
+    });
+    g.finish();
+}
+
+criterion_group!(benches, quarter_car, road, pitch_plane, half_car);
+criterion_main!(benches);
