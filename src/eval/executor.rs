@@ -261,7 +261,14 @@ fn evaluate_chunk<M: PointModel>(
         let mut values = *cursor.values();
         cursor.advance();
         out.fill(f64::NAN);
-        let st = model.evaluate(&mut values, ws, &mut out);
+        let mut st = model.evaluate(&mut values, ws, &mut out);
+        if st.is_ok()
+            && let Some(&c) = layout.outputs.iter().find(|&&c| out[c].is_nan())
+        {
+            // Never a silent NaN: a point whose requested output is not a number says so.
+            st =
+                Err(Cow::Owned(format!("undefined: `{}` is not a number for these parameters", layout.output_name(c))));
+        }
         for (col, &i) in columns.iter_mut().zip(&layout.inputs) {
             col.push(values[i]);
         }

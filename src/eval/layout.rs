@@ -57,6 +57,11 @@ impl Layout {
         Self { inputs, outputs, fields, frf }
     }
 
+    /// Name of output column `c` (a position in the model's output list).
+    pub fn output_name(&self, c: usize) -> &'static str {
+        self.fields[self.inputs.len() + self.outputs.iter().position(|&o| o == c).expect("a written output")].name
+    }
+
     /// The model's output columns that are written.
     pub fn output_names(&self, model: ModelKind) -> Vec<&'static str> {
         self.outputs.iter().map(|&c| model.outputs()[c].name).collect()

@@ -75,11 +75,17 @@ pub enum RunFailure {
     #[error(transparent)]
     Locked(#[from] crate::sink::LockError),
     /// Writing failed.
-    #[error(transparent)]
-    Sink(#[from] SinkError),
+    #[error("{0}\n  (completed parts are kept: fix the cause and run again with --resume)")]
+    Sink(SinkError),
     /// Evaluation stopped.
     #[error(transparent)]
     Run(#[from] RunError),
+}
+
+impl From<SinkError> for RunFailure {
+    fn from(e: SinkError) -> Self {
+        RunFailure::Sink(e)
+    }
 }
 
 /// The outcome of a run.
@@ -386,6 +392,9 @@ impl ModelVisitor for Evaluate<'_> {
         if result.is_err() {
             sink.abandon();
         }
-        Ok(result?)
+        match result {
+            Err(RunError::Sink(e)) => Err(RunFailure::Sink(e)),
+            other => Ok(other?),
+        }
     }
 }

@@ -27,12 +27,12 @@ pub enum LockError {
         holder: String,
     },
     /// The lock file could not be used.
-    #[error("cannot use the lock file {path}: {source}")]
+    #[error("cannot use the lock file {path}: {cause}")]
     Io {
         /// The lock file.
         path: PathBuf,
         /// The cause.
-        source: std::io::Error,
+        cause: std::io::Error,
     },
 }
 
@@ -48,7 +48,7 @@ impl RunLock {
     /// Takes the lock of `shard` in `dir` (whose private folder must exist).
     pub fn acquire(dir: &OutputDir, shard: Shard) -> Result<RunLock, LockError> {
         let path = dir.private().join(format!("lock-{}-of-{}", shard.index, shard.count));
-        let io = |source| LockError::Io { path: path.clone(), source };
+        let io = |cause| LockError::Io { path: path.clone(), cause };
         let mut file =
             OpenOptions::new().read(true).write(true).create(true).truncate(false).open(&path).map_err(io)?;
         let mut previous = String::new();

@@ -21,14 +21,14 @@ use std::path::PathBuf;
 #[non_exhaustive]
 pub enum SinkError {
     /// A file operation failed (a full disk, a read-only folder, …).
-    #[error("{action} {path}: {source}")]
+    #[error("{action} {path}: {cause}")]
     Io {
         /// What was being done.
         action: &'static str,
         /// The file or folder.
         path: PathBuf,
         /// The cause.
-        source: std::io::Error,
+        cause: std::io::Error,
     },
     /// polars could not encode or write a table.
     #[error("writing {path}: {message}")]
@@ -46,7 +46,7 @@ pub enum SinkError {
 impl SinkError {
     pub(crate) fn io(action: &'static str, path: impl Into<PathBuf>) -> impl FnOnce(std::io::Error) -> SinkError {
         let path = path.into();
-        move |source| SinkError::Io { action, path, source }
+        move |cause| SinkError::Io { action, path, cause }
     }
 }
 

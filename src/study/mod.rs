@@ -17,12 +17,12 @@ pub use validate::{from_text, is_valid_name};
 #[non_exhaustive]
 pub enum StudyError {
     /// The file could not be read.
-    #[error("cannot read study file {path}: {source}")]
+    #[error("cannot read study file {path}: {cause}")]
     Io {
         /// The study file.
         path: PathBuf,
         /// The cause.
-        source: std::io::Error,
+        cause: std::io::Error,
     },
     /// The TOML does not parse, or does not have the shape of a study (unknown key, wrong
     /// type); the message names the line and column.
@@ -205,8 +205,7 @@ pub struct Study {
 impl Study {
     /// Reads and validates a study file.
     pub fn load(path: &Path) -> Result<Study, StudyError> {
-        let text =
-            std::fs::read_to_string(path).map_err(|source| StudyError::Io { path: path.to_path_buf(), source })?;
+        let text = std::fs::read_to_string(path).map_err(|cause| StudyError::Io { path: path.to_path_buf(), cause })?;
         from_text(path, &text)
     }
 

@@ -1,0 +1,140 @@
+//! Physics edge cases never panic or print a silent NaN: η = 1, η = ρ = 1, c = 0, c = ∞, an
+//! inertance large enough that k − bΩ² changes sign in the band, overdamped modes, p → ∞,
+//! masses near zero and values at 1e±300. Every row either has finite (or meaningfully
+//! infinite) outputs or a status that says why not.
+
+mod common;
+
+use common::*;
+use polars::prelude::*;
+
+fn run_and_check(name: &str, text: &str) -> DataFrame {
+    let tmp = tempfile::tempdir().unwrap();
+    write_study(tmp.path(), "edge.toml", text);
+    let out = ridestudy(tmp.path()).args(["run", "edge.toml", "-q"]).output().unwrap();
+    assert!(out.status.success(), "{name}: {}", String::from_utf8_lossy(&out.stderr));
+    let df = read_table(&tmp.path().join(format!("outputs/{name}/results")));
+    let status: Vec<String> =
+        df.column("status").unwrap().str().unwrap().iter().map(|s| s.unwrap().to_string()).collect();
+    for col in df.columns() {
+        let Ok(values) = col.f64() else { continue };
+        for (row, v) in values.iter().enumerate() {
+            if v.is_some_and(f64::is_nan) && status[row] == "ok" && !is_input(name, col.name()) {
+                panic!("{name}: row {row} has NaN in `{}` with status ok", col.name());
+            }
+        }
+    }
+    df
+}
+
+/// Inputs may legitimately be NaN (a ratio that does not exist, such as β of a car that is
+/// not proportionally damped).
+fn is_input(name: &str, column: &str) -> bool {
+    let model = match name {
+        "edge-qc" => ridestudy::schema::ModelKind::QuarterCar,
+        "edge-pp" => ridestudy::schema::ModelKind::PitchPlane,
+        _ => ridestudy::schema::ModelKind::HalfCar,
+    };
+    model.input_index(column).is_some()
+}
+
+fn statuses(df: &DataFrame) -> Vec<String> {
+    df.column("status").unwrap().str().unwrap().iter().map(|s| s.unwrap().to_string()).collect()
+}
+
+#[test]
+fn quarter_car_edges() {
+    let df = run_and_check(
+        "edge-qc",
+        r#"
+name = "edge-qc"
+model = "quarter_car"
+[fixed]
+k = 70000.0
+[axes]
+m_s = [1e-300, 1e-3, 1000.0, 1e300]
+mn_ms = [1e-12, 0.1]
+p_k = [1.0, 8.0, 1e12]
+c_copt = [0.0, 1.0, 50.0, inf]
+b = [0.0, 10000.0]
+[road]
+B = 1e-6
+u = 20.0
+band = [0.5, 80.0]
+"#,
+    );
+    assert_eq!(df.height(), 4 * 2 * 3 * 4 * 2);
+    let s = statuses(&df);
+    assert!(s.iter().filter(|s| *s == "ok").count() > 20, "the plausible cars compute: {s:?}");
+}
+
+#[test]
+fn quarter_car_full_band_edges() {
+    run_and_check(
+        "edge-qc",
+        r#"
+name = "edge-qc"
+model = "quarter_car"
+[fixed]
+m_s = 1000.0
+mn_ms = 0.1
+k = 70000.0
+[axes]
+p_k = [1.0, 8.0, 1e15]
+c_copt = [0.0, 1e-9, 1.0, 1e9, inf]
+b = [0.0, 1e6]
+[road]
+B = 1e-6
+u = 20.0
+band = "full"
+"#,
+    );
+}
+
+#[test]
+fn pitch_plane_edges() {
+    let df = run_and_check(
+        "edge-pp",
+        r#"
+name = "edge-pp"
+model = "pitch_plane"
+[fixed]
+l = 2.6
+chi = 0.5
+k2 = 28000.0
+[axes]
+m_s = [1e-300, 1000.0, 1e300]
+eta = [0.5, 1.0, 1.5]
+rho = [0.5, 1.0, 1.5]
+beta = [0.0, 0.09, 5.0]
+"#,
+    );
+    let s = statuses(&df);
+    assert!(s.iter().any(|s| s.contains("every point a node")), "eta = rho = 1 is reported");
+}
+
+#[test]
+fn half_car_edges() {
+    run_and_check(
+        "edge-hc",
+        r#"
+name = "edge-hc"
+model = "half_car"
+[fixed]
+l = 2.7
+chi = 0.55
+k2 = 28000.0
+x_seat = -0.3
+mn_ms = 0.1
+[axes]
+m_s = [1e-300, 1000.0, 1e300]
+eta = [1.0, 0.9]
+rho = [1.0, 0.9]
+beta = [0.0, 0.09, 5.0]
+p_k = [8.0, 1e12]
+[road]
+class = "C"
+u = 20.0
+"#,
+    );
+}

@@ -1,0 +1,173 @@
+//! Faults and misuse: a full disk, a read-only output folder, a missing study file, two runs
+//! into one folder, a grid too large to start without asking. Each gives a clear error and
+//! leaves earlier results intact.
+//!
+//! The disk tests mount small tmpfs file systems and so need root (CI runs as root); set
+//! RIDESTUDY_SKIP_MOUNT_TESTS=1 to skip them elsewhere.
+
+mod common;
+
+use common::*;
+use std::path::Path;
+use std::process::Command;
+
+const SMALL: &str = r#"
+name = "small"
+model = "quarter_car"
+[fixed]
+m_s = 1000.0
+m_n = 100.0
+k = 70000.0
+p = 560000.0
+[axes]
+c_copt = { linspace = [0.5, 2.0, 20] }
+"#;
+
+/// About 6 MB of results: more than the 2 MB disk below.
+const BIG: &str = r#"
+name = "big"
+model = "quarter_car"
+[fixed]
+m_s = 1000.0
+k = 70000.0
+[axes]
+mn_ms = { linspace = [0.05, 0.2, 20] }
+p_k = { linspace = [4.0, 12.0, 20] }
+c_copt = { linspace = [0.3, 3.0, 100] }
+b = { linspace = [0.0, 100.0, 20] }
+[road]
+B = 1e-6
+u = 25.0
+band = "full"
+[output]
+columns = ["c_opt", "rms_body_acc", "rms_tyre_load", "rms_travel"]
+"#;
+
+/// A tmpfs of `size` at a fresh folder, unmounted on drop.
+struct Mount(tempfile::TempDir);
+
+impl Mount {
+    fn new(size: &str) -> Option<Mount> {
+        if std::env::var_os("RIDESTUDY_SKIP_MOUNT_TESTS").is_some() {
+            eprintln!("skipped: RIDESTUDY_SKIP_MOUNT_TESTS is set");
+            return None;
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let ok = Command::new("mount")
+            .args(["-t", "tmpfs", "-o", &format!("size={size}"), "tmpfs"])
+            .arg(dir.path())
+            .status()
+            .unwrap()
+            .success();
+        assert!(ok, "cannot mount a tmpfs (these tests need root; set RIDESTUDY_SKIP_MOUNT_TESTS=1 to skip them)");
+        Some(Mount(dir))
+    }
+
+    fn path(&self) -> &Path {
+        self.0.path()
+    }
+
+    fn remount(&self, options: &str) {
+        assert!(
+            Command::new("mount")
+                .args(["-o", &format!("remount,{options}")])
+                .arg(self.path())
+                .status()
+                .unwrap()
+                .success()
+        );
+    }
+}
+
+impl Drop for Mount {
+    fn drop(&mut self) {
+        let _ = Command::new("umount").arg(self.0.path()).status();
+    }
+}
+
+fn run(dir: &Path, study: &str, out: &Path, extra: &[&str]) -> std::process::Output {
+    ridestudy(dir).args(["run", study, "-q", "--out"]).arg(out).args(extra).output().unwrap()
+}
+
+#[test]
+fn full_disk_fails_clearly_and_keeps_earlier_results() {
+    let Some(disk) = Mount::new("2m") else { return };
+    let tmp = tempfile::tempdir().unwrap();
+    write_study(tmp.path(), "small.toml", SMALL);
+    write_study(tmp.path(), "big.toml", BIG);
+    assert!(run(tmp.path(), "small.toml", disk.path(), &[]).status.success());
+    let before = read_table(&disk.path().join("small/results"));
+    let out = run(tmp.path(), "big.toml", disk.path(), &[]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("No space left on device") && err.contains("big"), "{err}");
+    assert_tables_identical(&before, &read_table(&disk.path().join("small/results")));
+    // no half-written file at a final name
+    for entry in std::fs::read_dir(disk.path().join("big/results")).unwrap().flatten() {
+        ridestudy::sink::read_points(&entry.path()).unwrap();
+    }
+}
+
+#[test]
+fn read_only_folder_fails_clearly_and_keeps_earlier_results() {
+    let Some(disk) = Mount::new("8m") else { return };
+    let tmp = tempfile::tempdir().unwrap();
+    write_study(tmp.path(), "small.toml", SMALL);
+    assert!(run(tmp.path(), "small.toml", disk.path(), &[]).status.success());
+    let before = read_table(&disk.path().join("small/results"));
+    disk.remount("ro");
+    let out = run(tmp.path(), "small.toml", disk.path(), &["--force"]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("Read-only file system"), "{err}");
+    assert_tables_identical(&before, &read_table(&disk.path().join("small/results")));
+    disk.remount("rw");
+}
+
+#[test]
+fn missing_study_file() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = ridestudy(tmp.path()).args(["run", "nowhere.toml"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no study file or folder at nowhere.toml"));
+    let out = ridestudy(tmp.path()).args(["check", "nowhere.toml"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("cannot read study file nowhere.toml"));
+}
+
+/// A second run into the folder of a running one is refused, naming the holder (here the
+/// test itself holds the run lock, as a running `ridestudy run` would).
+#[test]
+fn second_run_into_the_same_folder_is_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    write_study(tmp.path(), "small.toml", SMALL);
+    let dir = ridestudy::sink::OutputDir::new(&tmp.path().join("outputs"), "small");
+    dir.create().unwrap();
+    let held = ridestudy::sink::RunLock::acquire(&dir, ridestudy::grid::Shard::ALL).unwrap();
+    let second = ridestudy(tmp.path()).args(["run", "small.toml", "-q"]).output().unwrap();
+    assert_eq!(second.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&second.stderr);
+    assert!(
+        err.contains("another run is already writing shard 0/1")
+            && err.contains(&format!("pid {}", std::process::id())),
+        "{err}"
+    );
+    drop(held);
+    assert!(ridestudy(tmp.path()).args(["run", "small.toml", "-q"]).status().unwrap().success());
+}
+
+/// Above 10⁹ points a run asks for --yes, with the count and the estimated time and size.
+#[test]
+fn huge_grid_needs_yes() {
+    let tmp = tempfile::tempdir().unwrap();
+    let text = SMALL.replace("name = \"small\"", "name = \"huge\"").replace(
+        "c_copt = { linspace = [0.5, 2.0, 20] }",
+        "c_copt = { linspace = [0.5, 2.0, 1001] }\nb = { linspace = [0.0, 100.0, 1001] }\nk = { linspace = [5e4, 9e4, 1001] }",
+    );
+    write_study(tmp.path(), "huge.toml", &text.replace("k = 70000.0\n", ""));
+    let out = ridestudy(tmp.path()).args(["run", "huge.toml"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("1003003001 points") && err.contains("GB of Parquet") && err.contains("--yes"), "{err}");
+    assert!(!tmp.path().join("outputs/huge/results").exists());
+}
