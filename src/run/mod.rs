@@ -24,6 +24,18 @@ use std::time::{Duration, Instant};
 /// for a smooth progress display and little memory.
 pub const CHUNK_POINTS: u64 = 16384;
 
+/// Frequency-response rows a chunk may hold (about 100 MB in memory for the quarter car).
+const MAX_FRF_ROWS: u64 = 1 << 20;
+
+/// Points per chunk of a study: [`CHUNK_POINTS`], fewer when each point brings many
+/// frequency-response rows, so that memory stays bounded whatever `frf_points` is.
+pub fn chunk_points(study: &Study) -> u64 {
+    match study.output.frf {
+        Some((_, _, n)) => (MAX_FRF_ROWS / n as u64).clamp(1, CHUNK_POINTS),
+        None => CHUNK_POINTS,
+    }
+}
+
 /// How a run treats what is already in its folder.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct RunOptions {
@@ -179,7 +191,7 @@ pub fn run_study(study: &Study, opts: &RunOptions, observer: &mut dyn RunObserve
     let todo_points: u64 = todo.iter().map(Part::len).sum();
     observer.start(study, todo_points);
     let progress = Progress::default();
-    let executor = Executor::new(opts.threads, CHUNK_POINTS, opts.fail_fast)?;
+    let executor = Executor::new(opts.threads, chunk_points(study), opts.fail_fast)?;
     let outcome = Evaluate { study, dir: &dir, parts: &todo, executor: &executor, progress: &progress, observer }.run();
     let computed = progress.done.load(std::sync::atomic::Ordering::Relaxed);
     let state = if outcome.is_ok() { "done" } else { "failed" };

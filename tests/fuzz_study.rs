@@ -1,0 +1,229 @@
+//! Hostile input for the study parser and the grid: arbitrary bytes and arbitrary TOML built
+//! from the study format's own keys and from wrong ones, with hostile values (nan, ±inf,
+//! 1e±300, empty and huge axes, wrong types). Parsing never panics, hangs or allocates without
+//! bound; every rejection names a key (or a line); every accepted study can be expanded.
+//!
+//! CI runs a short seeded pass. The long run (README, "Development"):
+//! `PROPTEST_CASES=200000 RIDESTUDY_FUZZ_SEED=$RANDOM cargo test --release --test fuzz_study`.
+
+use proptest::prelude::*;
+use proptest::test_runner::{Config, RngSeed};
+use ridestudy::grid::{Grid, Parts};
+use ridestudy::params::MAX_INPUTS;
+use ridestudy::study::{StudyError, from_text};
+use std::path::Path;
+
+fn config() -> Config {
+    let seed = std::env::var("RIDESTUDY_FUZZ_SEED").ok().and_then(|s| s.parse().ok()).unwrap_or(2026);
+    Config { rng_seed: RngSeed::Fixed(seed), failure_persistence: None, ..Config::default() }
+}
+
+/// Checks what parsing `text` gives: an error that locates itself, or a study whose grid can
+/// be walked at its ends.
+fn check(text: &str) {
+    match from_text(Path::new("fuzz.toml"), text) {
+        Err(StudyError::Syntax { message, .. }) => assert!(!message.is_empty()),
+        Err(StudyError::Invalid { key, problem, hint, .. }) => {
+            assert!(!problem.is_empty() && !hint.is_empty(), "an empty message for `{key}`");
+        }
+        Err(e) => panic!("unexpected error kind: {e}"),
+        Ok(study) => {
+            let grid = Grid::new(&study);
+            let mut v = [f64::NAN; MAX_INPUTS];
+            grid.fill(0, &mut v);
+            grid.fill(grid.len() - 1, &mut v);
+            let parts = Parts::new(study.points(), ridestudy::run::max_part_points(&study));
+            assert!(parts.count() >= 1);
+            let _ = ridestudy::params::resolve(study.model, &mut v);
+        }
+    }
+}
+
+const KEYS: &[&str] = &[
+    "m_s",
+    "m_n",
+    "k",
+    "c",
+    "b",
+    "p",
+    "mn_ms",
+    "p_k",
+    "c_copt",
+    "J_y",
+    "a1",
+    "a2",
+    "k1",
+    "k2",
+    "c1",
+    "c2",
+    "k3",
+    "c3",
+    "rho",
+    "eta",
+    "l",
+    "chi",
+    "beta",
+    "k_zz",
+    "k_ztheta",
+    "k_thetatheta",
+    "m_n1",
+    "m_n2",
+    "b1",
+    "b2",
+    "p1",
+    "p2",
+    "x_seat",
+    "u",
+    "B",
+    "w",
+    "class",
+    "bogus",
+    "",
+    "a b",
+    "é",
+];
+
+fn scalar() -> impl Strategy<Value = String> {
+    prop_oneof![
+        (-1e6..1e6f64).prop_map(|x| format!("{x:?}")),
+        (0u32..1_000_000).prop_map(|x| x.to_string()),
+        Just("nan".to_string()),
+        Just("inf".to_string()),
+        Just("-inf".to_string()),
+        Just("1e300".to_string()),
+        Just("1e-300".to_string()),
+        Just("-0.0".to_string()),
+        Just("\"C\"".to_string()),
+        Just("\"Z\"".to_string()),
+        Just("\"inf\"".to_string()),
+        Just("true".to_string()),
+        Just("1979-05-27".to_string()),
+    ]
+}
+
+fn axis() -> impl Strategy<Value = String> {
+    prop_oneof![
+        scalar(),
+        prop::collection::vec(scalar(), 0..6).prop_map(|v| format!("[{}]", v.join(", "))),
+        (
+            scalar(),
+            scalar(),
+            prop_oneof![
+                Just("0".to_string()),
+                Just("1".to_string()),
+                Just("7".to_string()),
+                Just("1000000000000000".to_string()),
+                Just("-3".to_string()),
+                Just("2.5".to_string())
+            ]
+        )
+            .prop_map(|(a, b, n)| format!("{{ linspace = [{a}, {b}, {n}] }}")),
+        (scalar(), scalar(), prop_oneof![Just("3".to_string()), Just("9999999999".to_string())])
+            .prop_map(|(a, b, n)| format!("{{ logspace = [{a}, {b}, {n}] }}")),
+        Just("{ linspace = [1, 2] }".to_string()),
+        Just("{ other = 1 }".to_string()),
+        Just("{}".to_string()),
+    ]
+}
+
+fn entries(values: impl Strategy<Value = String>) -> impl Strategy<Value = String> {
+    prop::collection::vec((prop::sample::select(KEYS), values), 0..8).prop_map(|kv| {
+        kv.into_iter()
+            .map(|(k, v)| {
+                format!(
+                    "{} = {v}\n",
+                    if k.is_empty() || k.contains(' ') || !k.is_ascii() { format!("\"{k}\"") } else { k.to_string() }
+                )
+            })
+            .collect()
+    })
+}
+
+fn study_text() -> impl Strategy<Value = String> {
+    let model = prop::sample::select(vec!["quarter_car", "pitch_plane", "half_car", "quarter car", ""]);
+    let name = prop::sample::select(vec!["s", "a-b_1", "../x", "/etc", "UPPER", "", "x".repeat(80).leak() as &str]);
+    let road = prop::option::of(entries(scalar()).prop_map(|e| format!("[road]\n{e}band = [0.5, 80.0]\n")));
+    let output = prop::option::of(prop::sample::select(vec![
+        "[output]\ncolumns = [\"rms_body_acc\", \"f_1\"]\n",
+        "[output]\nplots = [\"heatmap\", \"nope\"]\n",
+        "[output]\nfrf = true\nfrf_points = 100000000\n",
+        "[output]\nsummary = [\"eta\"]\n[output.reference]\neta = [1.0]\n",
+        "[output]\npeak_band = [100.0, 1.0]\n",
+    ]));
+    let zip = prop::option::of(prop::sample::select(vec![
+        "[grid]\nzip = [[\"eta\", \"rho\"]]\n",
+        "[grid]\nzip = [[\"nope\"]]\n",
+        "[grid]\nzip = [[\"k\", \"k\"]]\n",
+    ]));
+    (name, model, entries(scalar()), entries(axis()), road, output, zip).prop_map(
+        |(name, model, fixed, axes, road, output, zip)| {
+            format!(
+                "name = \"{name}\"\nmodel = \"{model}\"\n[fixed]\n{fixed}[axes]\n{axes}{}{}{}",
+                road.unwrap_or_default(),
+                output.unwrap_or_default(),
+                zip.unwrap_or_default()
+            )
+        },
+    )
+}
+
+/// Valid studies of each model with one key given a hostile value (fixed or swept).
+fn mutated_valid_study() -> impl Strategy<Value = String> {
+    let bases = vec![
+        "name = \"q\"\nmodel = \"quarter_car\"\n[fixed]\nm_s = 1000.0\nmn_ms = 0.1\nk = 70000.0\np_k = 8.0\nc_copt = 1.0\n[road]\nclass = \"B\"\nu = 20.0\n",
+        "name = \"pp\"\nmodel = \"pitch_plane\"\n[fixed]\nl = 2.6\nchi = 0.5\nm_s = 1000.0\nk2 = 28000.0\nbeta = 0.09\neta = 0.95\nrho = 0.95\n",
+        "name = \"hc\"\nmodel = \"half_car\"\n[fixed]\nm_s = 1000.0\nJ_y = 1620.0\na1 = 1.2\na2 = 1.5\nk1 = 31500.0\nk2 = 28000.0\nbeta = 0.09\nmn_ms = 0.1\np_k = 8.0\nx_seat = -0.3\n[road]\nclass = \"C\"\nu = 20.0\n",
+    ];
+    (prop::sample::select(bases), prop::sample::select(KEYS), axis(), any::<bool>()).prop_map(
+        |(base, key, value, swept)| {
+            // replace the key's line if the base has it, then add it fixed or as an axis
+            let mut text: String =
+                base.lines().filter(|l| !l.starts_with(&format!("{key} ="))).map(|l| format!("{l}\n")).collect();
+            let key = if key.is_empty() || key.contains(' ') || !key.is_ascii() {
+                format!("\"{key}\"")
+            } else {
+                key.to_string()
+            };
+            if swept {
+                text.push_str(&format!("[axes]\n{key} = {value}\n"));
+            } else {
+                text = text.replacen("[fixed]\n", &format!("[fixed]\n{key} = {value}\n"), 1);
+            }
+            text
+        },
+    )
+}
+
+proptest! {
+    #![proptest_config(config())]
+
+    #[test]
+    fn mutated_valid_studies_never_panic(text in mutated_valid_study()) {
+        check(&text);
+    }
+
+    #[test]
+    fn arbitrary_bytes_never_panic(bytes in prop::collection::vec(any::<u8>(), 0..2000)) {
+        check(&String::from_utf8_lossy(&bytes));
+    }
+
+    #[test]
+    fn arbitrary_studies_never_panic(text in study_text()) {
+        check(&text);
+    }
+}
+
+/// Regression: an axis of 10¹⁵ values is refused before anything is allocated, and a grid of
+/// more than 2⁶⁴ points is an error, not an overflow.
+#[test]
+fn huge_axes_are_refused_without_allocating() {
+    let base = "name = \"h\"\nmodel = \"quarter_car\"\n[fixed]\nm_s = 1.0\nm_n = 0.1\np = 8.0\nc = 0.5\n[axes]\n";
+    let err = from_text(Path::new("h.toml"), &format!("{base}k = {{ linspace = [1.0, 2.0, 1000000000000000] }}\n"))
+        .unwrap_err();
+    assert!(err.to_string().contains("axes.k"), "{err}");
+    let text = format!(
+        "{base}k = {{ linspace = [1.0, 2.0, 1000000000] }}\nb = {{ linspace = [0.0, 1.0, 1000000000] }}\nm_s = {{ linspace = [1.0, 2.0, 100000] }}\n"
+    );
+    let err = from_text(Path::new("h.toml"), &text.replace("m_s = 1.0\n", "")).unwrap_err();
+    assert!(err.to_string().contains("2^64"), "{err}");
+}
