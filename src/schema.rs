@@ -80,6 +80,9 @@ pub enum Kind {
     U32,
     /// A label from a fixed list (stored as its index while computing, written as a string).
     Label(&'static [&'static str]),
+    /// A suspension layout expression (section 10.4); the study keeps the list of its
+    /// layouts, and the column is written as the expression.
+    Layout,
 }
 
 /// An input parameter of a model.
@@ -169,6 +172,19 @@ const QUARTER_CAR_INPUTS: &[Input] = &[
     ROAD_INPUTS[1],
     ROAD_INPUTS[2],
     ROAD_INPUTS[3],
+    Input {
+        name: "layout",
+        unit: "",
+        doc: "suspension layout, e.g. \"k | (c_s - b_s)\" (section 10.4)",
+        kind: Kind::Layout,
+        road: false,
+    },
+    input("k_s", "N/m", "a layout's second spring"),
+    input("c_s", "N s/m", "a layout's second damper"),
+    input("b_s", "kg", "a layout's second inerter"),
+    input("k_n", "N/m", "a layout's third spring"),
+    input("c_n", "N s/m", "a layout's third damper"),
+    input("b_n", "kg", "a layout's third inerter"),
 ];
 
 const PITCH_PLANE_INPUTS: &[Input] = &[
@@ -259,6 +275,24 @@ const QUARTER_CAR_OUTPUTS: &[Column] = &[
     extra("c_min_rms_body_acc", "N s/m", "damping minimising rms_body_acc", true),
     extra("c_min_rms_body_acc_wk", "N s/m", "damping minimising rms_body_acc_wk", true),
     extra("c_min_rms_tyre_load", "N s/m", "damping minimising rms_tyre_load", true),
+    extra("best_rms_body_acc_wk", "m/s^2", "least rms_body_acc_wk over the layout's element values (k fixed)", true),
+    extra("best_rms_tyre_load", "N", "least rms_tyre_load over the layout's element values (k fixed)", true),
+];
+
+/// Quarter-car outputs that exist for the chapter's `k | c | b` only (undamped frequencies of
+/// 10.37, the tangent of 10.42, the optimisers of c), not for a general layout.
+pub const PLAIN_ONLY: &[&str] = &[
+    "f_u1",
+    "f_u2",
+    "f_u1_approx",
+    "f_u2_approx",
+    "f_c",
+    "c_tangent",
+    "c_road_holding",
+    "peak_tyre_load_min",
+    "c_min_rms_body_acc",
+    "c_min_rms_body_acc_wk",
+    "c_min_rms_tyre_load",
 ];
 
 const PITCH_PLANE_OUTPUTS: &[Column] = &[

@@ -190,3 +190,76 @@ frf_points = 50
         assert_relative_eq!(acc[row], g.body_acc.norm(), max_relative = 1e-12);
     }
 }
+
+/// The default layout, given explicitly, computes exactly what the plain model does.
+#[test]
+fn default_layout_equals_no_layout() {
+    let tmp = tempfile::tempdir().unwrap();
+    write_study(tmp.path(), "qc.toml", QUARTER);
+    let with = QUARTER
+        .replace("name = \"qc\"", "name = \"qc-layout\"")
+        .replace("p_k = 8.0", "p_k = 8.0\nlayout = \"k | c | b\"");
+    write_study(tmp.path(), "with.toml", &with);
+    for file in ["qc.toml", "with.toml"] {
+        let out = ridestudy(tmp.path()).args(["run", file, "-q"]).output().unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    }
+    let mut a = read_table(&tmp.path().join("outputs/qc/results"));
+    let b = read_table(&tmp.path().join("outputs/qc-layout/results")).drop("layout").unwrap();
+    a = a.select(b.get_column_names().iter().map(|s| s.to_string()).collect::<Vec<_>>()).unwrap();
+    assert_tables_identical(&a, &b);
+}
+
+/// A layout study: a row against the layout model itself, and the documented errors.
+#[test]
+fn layout_studies() {
+    let tmp = tempfile::tempdir().unwrap();
+    let base = r#"
+name = "lay"
+model = "quarter_car"
+[fixed]
+m_s = 1000.0
+m_n = 100.0
+k = 70000.0
+p = 560000.0
+c_s = 8000.0
+b_s = 800.0
+[axes]
+layout = ["k | (c_s - b_s)"]
+[road]
+B = 1e-6
+u = 20.0
+band = "full"
+"#;
+    write_study(tmp.path(), "lay.toml", base);
+    let out = ridestudy(tmp.path()).args(["run", "lay.toml", "-q"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let df = read_table(&tmp.path().join("outputs/lay/results"));
+    let net = ridestudy::models::network::Network::parse("k | (c_s - b_s)").unwrap();
+    let mut values = [0.0; 9];
+    values[0] = 70e3;
+    values[4] = 8000.0;
+    values[5] = 800.0;
+    let car = ridestudy::models::quarter_car::LayoutCar::new(1000.0, 100.0, 560e3, &net, values).unwrap();
+    let q = 2.0 * std::f64::consts::PI.powi(2) * 1e-6 * 20.0;
+    let v = car.variances(q, true, &mut ridestudy::road::exact::ExactWorkspace::default()).unwrap();
+    assert_relative_eq!(floats(&df, "rms_body_acc_wk")[0], v.body_acc_wk.sqrt(), max_relative = 1e-12);
+    assert_relative_eq!(floats(&df, "rms_tyre_load")[0], v.tyre_load.sqrt(), max_relative = 1e-12);
+    assert!(!df.get_column_names().iter().any(|c| c.as_str() == "f_u1"), "plain-only columns are not written");
+    let cases = [
+        (base.replace("k | (c_s - b_s)", "k | (x_s - b_s)"), "first letter must be k"),
+        (base.replace("k | (c_s - b_s)", "k | (c_q - b_s)"), "unknown element `c_q`"),
+        (base.replace("k | (c_s - b_s)", "k - (c_s | b_s)"), "no path of springs"),
+        (base.replace("k | (c_s - b_s)", "k_s | (c_s - b_s)"), "no main spring `k`"),
+        (base.replace("c_s = 8000.0", "c_s = 0.0"), "`c_s`"),
+        (base.replace("b_s = 800.0\n", ""), "uses element `b_s` but no value is given"),
+        (base.replace("b_s = 800.0", "b_s = 800.0\nk_n = 1.0"), "`k_n` is not in any of the study's layouts"),
+        (base.replace("band = \"full\"", "band = \"full\"\n[output]\ncolumns = [\"f_u1\"]"), "k | c | b layout only"),
+    ];
+    for (text, needle) in cases {
+        write_study(tmp.path(), "bad.toml", &text);
+        let (code, err) = stderr_of(&["check", "bad.toml"], tmp.path());
+        assert_eq!(code, 2, "{needle}: {err}");
+        assert!(err.contains(needle), "expected {needle:?} in:\n{err}");
+    }
+}

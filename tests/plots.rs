@@ -127,6 +127,7 @@ fn maps_of_the_other_studies() {
     check_svg(&plots.join("heatmap-rms_body_acc_wk.svg"), &iso);
     run_and_redraw("inerter-map", &["heatmap-dlc", "heatmap-rms_body_acc_wk"], &["b [kg]", "k [N/m]"]);
     run_and_redraw("half-car-seat", &["heatmap-rms_seat_acc_wk"], &["x_seat [m]", "rms_seat_acc_wk [m/s²]"]);
+    run_and_redraw("layouts", &["layouts"], &["k | (c_s - b_s)", "m_s = 700 kg", "(road holding)"]);
 }
 
 #[test]

@@ -198,7 +198,7 @@ pub fn check(path: &Path) -> Result<ExitCode> {
 }
 
 fn input_text(study: &Study, i: usize, v: f64) -> String {
-    match study.model.inputs()[i].kind {
+    match study.input_kind(i) {
         Kind::Label(labels) if !v.is_nan() => labels[v as usize].to_string(),
         _ => run::format_number(v),
     }

@@ -38,6 +38,11 @@ impl Layout {
             .filter(|&i| {
                 let input = &model.inputs()[i];
                 let is_class = matches!(input.kind, Kind::Label(_));
+                let layout_only =
+                    matches!(input.kind, Kind::Layout) || crate::models::network::ELEMENTS[3..].contains(&input.name);
+                if layout_only {
+                    return study.given(i);
+                }
                 !input.road || (road && (!is_class || study.given(i)))
             })
             .collect();
@@ -46,7 +51,7 @@ impl Layout {
             .iter()
             .map(|&i| {
                 let x = &model.inputs()[i];
-                Field { name: x.name, unit: x.unit, kind: x.kind }
+                Field { name: x.name, unit: x.unit, kind: study.input_kind(i) }
             })
             .collect();
         fields.extend(outputs.iter().map(|&c| {

@@ -84,9 +84,9 @@ pub fn with_model<R>(study: &Study, f: impl ModelVisitor<Output = R>) -> R {
 }
 
 /// Checks that a resolved point describes a valid car (the model's own validation).
-pub fn check_car(model: crate::schema::ModelKind, values: &Values) -> Result<(), crate::models::ModelError> {
-    match model {
-        crate::schema::ModelKind::QuarterCar => quarter_car::car(values).map(|_| ()),
+pub fn check_car(study: &Study, values: &Values) -> Result<(), crate::models::ModelError> {
+    match study.model {
+        crate::schema::ModelKind::QuarterCar => quarter_car::check(study, values),
         crate::schema::ModelKind::PitchPlane => pitch_plane::car(values).map(|_| ()),
         crate::schema::ModelKind::HalfCar => half_car::car(values).map(|_| ()),
     }

@@ -4,8 +4,9 @@
 
 use super::{FrfGrid, FrfRows, MAX_OUTPUTS, PointModel, Status};
 use crate::models::ModelError;
-use crate::models::quarter_car::{PeakWorkspace, QuarterCar, Response};
-use crate::numeric::eig::EigenWorkspace;
+use crate::models::network::{DEFAULT_LAYOUT, ELEMENTS, Network};
+use crate::models::quarter_car::{LayoutCar, PeakWorkspace, QuarterCar, Response};
+use crate::numeric::eig::{DampedMode, EigenWorkspace};
 use crate::params::{self, Values};
 use crate::road::exact::ExactWorkspace;
 use crate::road::iso2631::comfort_label;
@@ -25,6 +26,8 @@ const P: usize = 5;
 const U: usize = 9;
 const ROAD_B: usize = 10;
 const ROAD_W: usize = 11;
+const LAYOUT: usize = 13;
+const K_S: usize = 14;
 
 // Outputs, as in `schema` (checked by a test).
 const F_U1: usize = 0;
@@ -38,6 +41,8 @@ const COMFORT: usize = 24;
 const C_ROAD_HOLDING: usize = 25;
 const C_MIN_RMS_BODY_ACC: usize = 27;
 const C_MIN_RMS_TYRE_LOAD: usize = 29;
+const BEST_RMS_BODY_ACC_WK: usize = 30;
+const BEST_RMS_TYRE_LOAD: usize = 31;
 
 /// Standard gravity for the dynamic load coefficient [m/s²] (conventions).
 pub const G: f64 = 9.81;
@@ -48,6 +53,10 @@ pub struct QuarterCarPoints {
     road: Option<RoadSetup>,
     peak_band: (f64, f64),
     frf: Option<FrfGrid>,
+    /// The study's layouts, parsed; empty for the chapter's `k | c | b`.
+    networks: Vec<Network>,
+    /// `k | c | b`, for the optimisers of the plain car.
+    default_network: Network,
 }
 
 /// Per-thread storage.
@@ -63,7 +72,22 @@ impl QuarterCarPoints {
         let want = study.output.columns.iter().fold(0u64, |m, &c| m | 1 << c);
         let road = study.road.as_ref().map(|r| RoadSetup::new(r, &w_values(study, ROAD_W)));
         let frf = study.output.frf.map(|(lo, hi, n)| FrfGrid::new(lo, hi, n));
-        Self { want, road, peak_band: study.output.peak_band, frf }
+        let networks = study.layouts.iter().map(|l| Network::parse(l).expect("validated layout")).collect();
+        let default_network = Network::parse(DEFAULT_LAYOUT).expect("the default layout parses");
+        Self { want, road, peak_band: study.output.peak_band, frf, networks, default_network }
+    }
+
+    /// The network of a resolved point, unless it is the chapter's `k | c | b`.
+    fn general_network(&self, v: &Values) -> Option<&Network> {
+        let i = v[LAYOUT];
+        (!i.is_nan()).then(|| &self.networks[i as usize]).filter(|n| !n.is_default())
+    }
+
+    /// The element values of a resolved point, indexed like [`ELEMENTS`].
+    fn element_values(v: &Values) -> [f64; ELEMENTS.len()] {
+        let mut e = [v[K], v[C], v[B], 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        e[3..].copy_from_slice(&v[K_S..K_S + 6]);
+        e
     }
 
     fn wants(&self, lo: usize, hi: usize) -> bool {
@@ -88,6 +112,17 @@ pub(super) fn car(v: &Values) -> Result<QuarterCar, ModelError> {
     QuarterCar::new(v[M_S], v[M_N], v[K], v[C], v[B], v[P])
 }
 
+/// Checks the car of a resolved point, with its layout when it has one.
+pub(super) fn check(study: &Study, v: &Values) -> Result<(), ModelError> {
+    let i = v[LAYOUT];
+    match (!i.is_nan()).then(|| Network::parse(study.layouts[i as usize])) {
+        Some(Ok(net)) if !net.is_default() => {
+            LayoutCar::new(v[M_S], v[M_N], v[P], &net, QuarterCarPoints::element_values(v)).map(|_| ())
+        }
+        _ => car(v).map(|_| ()),
+    }
+}
+
 fn note(status: &mut Status, result: Result<(), ModelError>) {
     if let (Ok(()), Err(e)) = (&*status, result) {
         *status = Err(Cow::Owned(e.status()));
@@ -108,6 +143,9 @@ impl PointModel for QuarterCarPoints {
 
     fn evaluate(&self, v: &mut Values, ws: &mut Workspace, out: &mut [f64; MAX_OUTPUTS]) -> Status {
         params::resolve(ModelKind::QuarterCar, v).map_err(|e| Cow::Owned(e.status))?;
+        if let Some(net) = self.general_network(v) {
+            return self.evaluate_layout(net, v, ws, out);
+        }
         let car = car(v).map_err(|e| Cow::Owned(e.status()))?;
         let mut status = Ok(());
         if self.wants(F_U1, F_U1 + 4) {
@@ -140,16 +178,29 @@ impl PointModel for QuarterCarPoints {
             if self.wants(C_MIN_RMS_BODY_ACC, C_MIN_RMS_TYRE_LOAD) {
                 note(&mut status, self.optimal_dampers(road, &car, point, ws, out));
             }
+            if self.wants(BEST_RMS_BODY_ACC_WK, BEST_RMS_TYRE_LOAD) {
+                let values = Self::element_values(v);
+                let layout = LayoutCar { m_s: car.m_s, m_n: car.m_n, p: car.p, network: &self.default_network, values };
+                note(&mut status, self.best(road, &layout, point, out));
+            }
         }
         status
     }
 
     fn frf(&self, point: u64, v: &Values, _ws: &mut Workspace, rows: &mut FrfRows) {
-        let (Some(grid), Ok(car)) = (&self.frf, car(v)) else {
-            return;
+        let Some(grid) = &self.frf else { return };
+        let gains: Box<dyn Fn(f64) -> crate::models::quarter_car::Gains + '_> = match self.general_network(v) {
+            Some(net) => match LayoutCar::new(v[M_S], v[M_N], v[P], net, Self::element_values(v)) {
+                Ok(car) => Box::new(move |omega| car.gains(omega)),
+                Err(_) => return,
+            },
+            None => match car(v) {
+                Ok(car) => Box::new(move |omega| car.gains(omega)),
+                Err(_) => return,
+            },
         };
         for &f in &grid.f {
-            let g = car.gains(TAU * f);
+            let g = gains(TAU * f);
             rows.points.push(point);
             rows.f.push(f);
             for (pair, gain) in rows.columns.chunks_exact_mut(2).zip([g.body_acc, g.tyre_load, g.travel, g.z, g.y]) {
@@ -161,6 +212,79 @@ impl PointModel for QuarterCarPoints {
 }
 
 impl QuarterCarPoints {
+    /// A point with a general layout: the outputs that exist for any network.
+    fn evaluate_layout(&self, net: &Network, v: &Values, ws: &mut Workspace, out: &mut [f64; MAX_OUTPUTS]) -> Status {
+        let car =
+            LayoutCar::new(v[M_S], v[M_N], v[P], net, Self::element_values(v)).map_err(|e| Cow::Owned(e.status()))?;
+        let mut status = Ok(());
+        out[C_OPT] = crate::models::quarter_car::c_opt(v[M_S], v[K], v[P]);
+        if self.wants(ZETA_1, ZETA_1 + 7) {
+            note(&mut status, self.layout_modes(&car, ws, out));
+        }
+        if self.wants(PEAK_BODY_ACC, PEAK_BODY_ACC + 3) {
+            let acc = car.peak(Response::BodyAcc, &mut ws.peaks);
+            let tyre = car.peak(Response::TyreLoad, &mut ws.peaks);
+            out[PEAK_BODY_ACC..PEAK_BODY_ACC + 4].copy_from_slice(&[acc.value, acc.f, tyre.value, tyre.f]);
+        }
+        if let Some(road) = &self.road {
+            let point = RoadPoint { b: v[ROAD_B], w: v[ROAD_W], u: v[U] };
+            if self.wants(RMS_BODY_ACC, COMFORT) {
+                let with_wk = self.wants(RMS_BODY_ACC_WK, RMS_BODY_ACC_WK) || self.wants(COMFORT, COMFORT);
+                let r = road.layout_car(&car, point, with_wk, &mut ws.eig, &mut ws.exact).map(|r| {
+                    let dlc = r.tyre_load / ((car.m_s + car.m_n) * G);
+                    out[RMS_BODY_ACC..COMFORT].copy_from_slice(&[
+                        r.body_acc,
+                        r.body_acc_wk,
+                        r.tyre_load,
+                        r.travel,
+                        dlc,
+                    ]);
+                    if with_wk {
+                        out[COMFORT] = comfort_label(r.body_acc_wk) as f64;
+                    }
+                });
+                note(&mut status, r);
+            }
+            if self.wants(BEST_RMS_BODY_ACC_WK, BEST_RMS_TYRE_LOAD) {
+                note(&mut status, self.best(road, &car, point, out));
+            }
+        }
+        status
+    }
+
+    fn layout_modes(
+        &self,
+        car: &LayoutCar,
+        ws: &mut Workspace,
+        out: &mut [f64; MAX_OUTPUTS],
+    ) -> Result<(), ModelError> {
+        let mut modes =
+            [DampedMode { mu: nalgebra::Complex::new(0.0, 0.0), omega: 0.0, zeta: 0.0, omega_d: 0.0, index: 0 }; 12];
+        let n = car.damped_modes(&mut ws.eig, &mut modes)?;
+        if n < 2 {
+            return Err(ModelError::Numerical("fewer than two modes"));
+        }
+        let [m1, m2] = [modes[0], modes[1]];
+        let (s1, s2) = (car.shape(m1.mu), 1.0 / car.shape(m2.mu));
+        out[ZETA_1..ZETA_1 + 8].copy_from_slice(&[m1.zeta, m2.zeta, m1.omega, m2.omega, m1.f_d(), m2.f_d(), s1, s2]);
+        Ok(())
+    }
+
+    fn best(
+        &self,
+        road: &RoadSetup,
+        car: &LayoutCar,
+        point: RoadPoint,
+        out: &mut [f64; MAX_OUTPUTS],
+    ) -> Result<(), ModelError> {
+        for (slot, target) in [(BEST_RMS_BODY_ACC_WK, Target::BodyAccWk), (BEST_RMS_TYRE_LOAD, Target::TyreLoad)] {
+            if self.wants(slot, slot) {
+                out[slot] = road.layout_optimum(car, point, target)?;
+            }
+        }
+        Ok(())
+    }
+
     fn modes(&self, car: &QuarterCar, ws: &mut Workspace, out: &mut [f64; MAX_OUTPUTS]) -> Result<(), ModelError> {
         let m = car.damped_modes(&mut ws.eig)?;
         let [m1, m2] = m.modes;
@@ -243,6 +367,8 @@ mod tests {
             (C_ROAD_HOLDING, "c_road_holding"),
             (C_MIN_RMS_BODY_ACC, "c_min_rms_body_acc"),
             (C_MIN_RMS_TYRE_LOAD, "c_min_rms_tyre_load"),
+            (BEST_RMS_BODY_ACC_WK, "best_rms_body_acc_wk"),
+            (BEST_RMS_TYRE_LOAD, "best_rms_tyre_load"),
         ] {
             assert_eq!(m.outputs()[i].name, name);
         }

@@ -4,6 +4,7 @@
 //! Models map parameters to outputs; they know nothing of grids, threads or files.
 
 pub mod half_car;
+pub mod network;
 pub mod pitch_plane;
 pub mod quarter_car;
 

@@ -16,9 +16,11 @@
 //! (Z − Y)/H = p m_s Ω²/(d + icΩe) and the body acceleration z̈/H = −Ω² G_z (the book plots
 //! its amplitude Ω²|G_z|). c = +∞ is the stuck damper of section 10.2.2.2.
 
+mod layout;
 mod modes;
 mod peaks;
 
+pub use layout::{LayoutCar, LayoutVariances};
 pub use modes::{QuarterCarModes, characteristic_polynomial};
 pub use peaks::{Peak, PeakWorkspace, Response};
 

@@ -32,6 +32,25 @@ pub fn mul_into(a: &[f64], b: &[f64], out: &mut [f64]) {
     }
 }
 
+/// Product of two polynomials.
+pub fn mul(a: &[f64], b: &[f64]) -> Vec<f64> {
+    let mut out = vec![0.0; a.len() + b.len() - 1];
+    mul_into(a, b, &mut out);
+    out
+}
+
+/// Sum of two polynomials.
+pub fn add(a: &[f64], b: &[f64]) -> Vec<f64> {
+    let mut out = vec![0.0; a.len().max(b.len())];
+    for (i, v) in a.iter().enumerate() {
+        out[i] += v;
+    }
+    for (i, v) in b.iter().enumerate() {
+        out[i] += v;
+    }
+    out
+}
+
 /// Real roots of `a x² + b x + c = 0`, ascending, computed in the form that avoids
 /// cancellation (the small root from the product of the roots). `None` when the roots are
 /// complex or `a == 0 && b == 0`.

@@ -21,7 +21,12 @@ pub(super) fn check(has: &dyn Fn(&str) -> bool) -> Result<(), ResolveError> {
     need(has("k"), &["k"], "give the suspension stiffness `k`")?;
     need(has("m_n") || has("mn_ms"), &["m_n", "mn_ms"], "give `m_n` or `mn_ms`")?;
     need(has("p") || has("p_k"), &["p", "p_k"], "give `p` or `p_k`")?;
-    need(has("c") || has("c_copt"), &["c", "c_copt"], "give `c` or `c_copt` (c = inf is a stuck damper)")
+    // with layouts, whether the damper `c` is needed is checked against the layouts
+    need(
+        has("c") || has("c_copt") || has("layout"),
+        &["c", "c_copt"],
+        "give `c` or `c_copt` (c = inf is a stuck damper)",
+    )
 }
 
 pub(super) fn resolve(v: &mut Values) -> Result<(), ResolveError> {
@@ -29,7 +34,12 @@ pub(super) fn resolve(v: &mut Values) -> Result<(), ResolveError> {
     let m_n = one_of("m_n", v[M_N], given(v[MN_MS]).map(|r| r * m_s), "`mn_ms`·`m_s`", &["m_n", "mn_ms"])?;
     let p = one_of("p", v[P], given(v[P_K]).map(|r| r * k), "`p_k`·`k`", &["p", "p_k"])?;
     let c_opt = crate::models::quarter_car::c_opt(m_s, k, p);
-    let c = one_of("c", v[C], given(v[C_COPT]).map(|r| r * c_opt), "`c_copt`·c_opt", &["c", "c_copt"])?;
+    // a layout without the damper `c` leaves it undetermined (NaN), which is fine
+    let c = if v[C].is_nan() && v[C_COPT].is_nan() {
+        f64::NAN
+    } else {
+        one_of("c", v[C], given(v[C_COPT]).map(|r| r * c_opt), "`c_copt`·c_opt", &["c", "c_copt"])?
+    };
     v[M_N] = m_n;
     v[P] = p;
     v[C] = c;

@@ -10,6 +10,7 @@
 //! | `nodes` | pitch plane | `nodes.*` |
 //! | `pareto` | quarter car with a road | `pareto.*` |
 //! | `free_oscillation` | pitch plane | `free_oscillation-<point>.*` |
+//! | `layouts` | quarter car sweeping `layout` | `layouts.*` |
 //!
 //! The choices, plot by plot:
 //! - frequency responses: up to 10 curves (evenly chosen points), legend naming the swept
@@ -42,6 +43,7 @@ mod free;
 mod frf;
 mod heatmap;
 mod label;
+mod layouts;
 mod nodes;
 mod pareto;
 mod read;
@@ -56,7 +58,8 @@ use read::Table;
 use std::path::{Path, PathBuf};
 
 /// The plots a study can ask for in `[output] plots`.
-pub const PLOT_KINDS: &[&str] = &["frf_body_acc", "frf_tyre_load", "heatmap", "nodes", "pareto", "free_oscillation"];
+pub const PLOT_KINDS: &[&str] =
+    &["frf_body_acc", "frf_tyre_load", "heatmap", "nodes", "pareto", "free_oscillation", "layouts"];
 
 /// What a plot needs: the study and its output folder.
 pub(crate) struct Plots<'a> {
@@ -134,6 +137,7 @@ pub fn draw(study: &Study, dir: &OutputDir) -> Result<Vec<PathBuf>, PlotError> {
             "nodes" => nodes::draw(&p)?,
             "pareto" => pareto::draw(&p)?,
             "free_oscillation" => free::draw(&p)?,
+            "layouts" => layouts::draw(&p)?,
             other => {
                 return Err(p.unsuitable("plots", format!("unknown plot {other:?}; known: {}", PLOT_KINDS.join(", "))));
             }

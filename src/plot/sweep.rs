@@ -42,7 +42,7 @@ impl Sweep {
         let axis = &study.axes[study.dims[dim][0]];
         let input = &study.model.inputs()[axis.input];
         let values: Vec<f64> = (0..axis.values.len()).map(|i| axis.values.value(i)).collect();
-        let spacing = match (&input.kind, &axis.values) {
+        let spacing = match (&study.input_kind(axis.input), &axis.values) {
             (Kind::Label(labels), _) => Spacing::Categories(
                 values.iter().map(|&v| labels.get(v as usize).unwrap_or(&"?").to_string()).collect(),
             ),

@@ -42,8 +42,19 @@ impl StateSpace {
     /// Appends the ISO 2631-1 Wk cascade driven by the output row `input` (which must not
     /// depend on the input v), and returns the output row of the weighted signal.
     pub fn append_wk(&mut self, input: &[f64; MAX_STATES]) -> [f64; MAX_STATES] {
+        self.append_wk_scaled(input, 1.0)
+    }
+
+    /// [`Self::append_wk`] for a system written in the scaled time τ = ω₀t (s = ω₀σ): each
+    /// section (b2 s² + b1 s + b0)/(s² + a1 s + a0) becomes, in σ,
+    /// (b2 σ² + (b1/ω₀) σ + b0/ω₀²)/(σ² + (a1/ω₀) σ + a0/ω₀²).
+    pub fn append_wk_scaled(&mut self, input: &[f64; MAX_STATES], w0: f64) -> [f64; MAX_STATES] {
         let mut signal = *input;
-        for sec in SECTIONS {
+        for raw in SECTIONS {
+            let sec = super::iso2631::Section {
+                b: [raw.b[0] / (w0 * w0), raw.b[1] / w0, raw.b[2]],
+                a: [raw.a[0] / (w0 * w0), raw.a[1] / w0],
+            };
             let (i1, i2) = (self.n, self.n + 1);
             // controllable canonical form: q̇1 = q2, q̇2 = −a0 q1 − a1 q2 + u
             self.a[i1][i2] = 1.0;

@@ -11,6 +11,7 @@ pub mod exact;
 mod half_car;
 pub mod iso2631;
 pub mod kernel;
+pub mod layout;
 pub mod quadrature;
 
 use crate::models::ModelError;

@@ -331,7 +331,9 @@ fn column(field: &Field, values: Vec<f64>) -> Column {
     let name = PlSmallStr::from(field.name);
     let opt = |v: &f64| (!v.is_nan()).then_some(*v);
     match field.kind {
-        Kind::F64 => Float64Chunked::from_vec(name, values).into_series().into_column(),
+        // a layout field is turned into a label by the layout of the study; as a fallback its
+        // index is written
+        Kind::F64 | Kind::Layout => Float64Chunked::from_vec(name, values).into_series().into_column(),
         Kind::Bool => {
             BooleanChunked::from_iter_options(name, values.iter().map(|v| opt(v).map(|v| v != 0.0))).into_column()
         }

@@ -7,7 +7,7 @@
 pub mod raw;
 mod validate;
 
-use crate::schema::ModelKind;
+use crate::schema::{Kind, ModelKind};
 use std::path::{Path, PathBuf};
 
 pub use validate::{from_text, is_valid_name};
@@ -200,6 +200,10 @@ pub struct Study {
     pub road: Option<Road>,
     /// Outputs.
     pub output: Output,
+    /// The suspension layouts the study uses (quarter car), in order of appearance: the
+    /// `layout` input's values index this list. Empty when the study gives no layout (the
+    /// chapter's `k | c | b`).
+    pub layouts: &'static [&'static str],
 }
 
 impl Study {
@@ -219,6 +223,15 @@ impl Study {
         self.inputs[i].is_some()
     }
 
+    /// How input `i` is stored: its schema kind, with a layout input as a label from the
+    /// study's own list of layouts.
+    pub fn input_kind(&self, i: usize) -> Kind {
+        match self.model.inputs()[i].kind {
+            Kind::Layout => Kind::Label(self.layouts),
+            kind => kind,
+        }
+    }
+
     /// A stable 64-bit hash of what determines the results (model, inputs, grid, road,
     /// columns; not the description, plots or comments), hex-encoded.
     pub fn hash(&self) -> String {
@@ -232,7 +245,7 @@ impl Study {
             self.output.columns,
             self.output.frf,
             self.output.peak_band
-        );
+        ) + &format!("|{:?}", self.layouts);
         format!("{:016x}", fnv1a(canonical.as_bytes()))
     }
 }

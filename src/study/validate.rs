@@ -3,8 +3,12 @@
 
 use super::raw::{self, RawOutput, RawRoad, RawStudy};
 use super::{Axis, AxisValues, Band, Method, Output, Road, Source, Study, StudyError};
+use crate::models::network::{DEFAULT_LAYOUT, ELEMENTS, Network};
 use crate::params;
-use crate::schema::{Kind, ModelKind};
+use crate::schema::{Kind, ModelKind, PLAIN_ONLY};
+
+/// What a layout looks like, for errors.
+const LAYOUT_HINT: &str = "a layout such as \"k | c | b\" or \"k | (c_s - b_s)\": `|` parallel, `-` series (tighter), parentheses; elements k, c, b, k_s, c_s, b_s, k_n, c_n, b_n (first letter: k spring, c damper, b inerter)";
 use std::path::Path;
 use toml::Spanned;
 
@@ -31,12 +35,14 @@ pub fn is_valid_name(name: &str) -> bool {
 /// Validates the text of a study file read from `path`.
 pub fn from_text(path: &Path, text: &str) -> Result<Study, StudyError> {
     let raw = raw::parse(text).map_err(|e| StudyError::Syntax { path: path.to_path_buf(), message: e.to_string() })?;
-    Validator { path, text }.study(raw)
+    Validator { path, text, layouts: Default::default() }.study(raw)
 }
 
 struct Validator<'a> {
     path: &'a Path,
     text: &'a str,
+    /// The layout expressions met so far (the `layout` input's values index this list).
+    layouts: std::cell::RefCell<Vec<String>>,
 }
 
 impl Validator<'_> {
@@ -98,7 +104,10 @@ impl Validator<'_> {
         };
         let dims = self.dims(&raw, &axes)?;
         let points = self.count_points(&axes, &dims, &raw)?;
-        let output = self.output(model, raw.output.as_ref(), road.is_some(), points)?;
+        let layouts: Vec<String> = self.layouts.borrow().clone();
+        let general = layouts.iter().any(|l| !Network::parse(l).is_ok_and(|n| n.is_default()));
+        self.check_layout_elements(model, &layouts, &inputs, &spans)?;
+        let output = self.output(model, raw.output.as_ref(), road.is_some(), points, general)?;
         let given: Vec<bool> = inputs.iter().map(Option::is_some).collect();
         if let Err(e) = params::check(model, &given, road.is_some()) {
             let key = e.keys.first().copied().unwrap_or("");
@@ -118,6 +127,15 @@ impl Validator<'_> {
             dims,
             road,
             output,
+            // leaked once per study read: a few strings, kept for the process's life so that
+            // the layout column can be a label column like the others
+            layouts: Box::leak(
+                layouts
+                    .into_iter()
+                    .map(|l| &*Box::leak(l.into_boxed_str()))
+                    .collect::<Vec<&'static str>>()
+                    .into_boxed_slice(),
+            ),
         };
         self.check_fixed_resolution(&study, &spans)?;
         Ok(study)
@@ -156,7 +174,7 @@ impl Validator<'_> {
             }
             Ok(()) => {
                 if let Err(crate::models::ModelError::InvalidParameter { name, value, requirement }) =
-                    crate::eval::check_car(study.model, &values)
+                    crate::eval::check_car(study, &values)
                     && (is_fixed(name) || study.axes.is_empty())
                 {
                     return self.err(
@@ -166,6 +184,77 @@ impl Validator<'_> {
                         "every point has this value: correct it",
                     );
                 }
+            }
+        }
+        Ok(())
+    }
+
+    /// Parses a layout value; returns its index in the study's list of layouts.
+    fn layout(&self, text: &str, span: std::ops::Range<usize>, key: &str) -> Result<f64, StudyError> {
+        let net = match Network::parse(text) {
+            Ok(net) => net,
+            Err(e) => return self.err(span, key, e.problem, LAYOUT_HINT),
+        };
+        if !net.elements().contains(&0) {
+            return self.err(
+                span,
+                key,
+                format!("layout {text:?} has no main spring `k`"),
+                "every layout keeps the main spring k (it sets c_opt and p/k); add `k |`",
+            );
+        }
+        let mut layouts = self.layouts.borrow_mut();
+        let index = layouts.iter().position(|l| l == text).unwrap_or_else(|| {
+            layouts.push(text.to_string());
+            layouts.len() - 1
+        });
+        Ok(index as f64)
+    }
+
+    /// Every element the layouts use is given, and every element given is used.
+    fn check_layout_elements(
+        &self,
+        model: ModelKind,
+        layouts: &[String],
+        inputs: &[Option<Source>],
+        spans: &[std::ops::Range<usize>],
+    ) -> Result<(), StudyError> {
+        if model != ModelKind::QuarterCar {
+            return Ok(());
+        }
+        let default = [DEFAULT_LAYOUT.to_string()];
+        let layouts = if layouts.is_empty() { &default[..] } else { layouts };
+        let mut used = [false; ELEMENTS.len()];
+        for l in layouts {
+            for e in Network::parse(l).expect("validated").elements() {
+                used[e] = true;
+            }
+        }
+        let given = |name: &str| model.input_index(name).is_some_and(|i| inputs[i].is_some());
+        let span = |name: &str| model.input_index(name).map(|i| spans[i].clone()).unwrap_or(0..0);
+        for (e, name) in ELEMENTS.iter().enumerate() {
+            let is_given = match *name {
+                "c" => given("c") || given("c_copt"),
+                "b" => true, // defaults to 0
+                _ => given(name),
+            };
+            if used[e] && !is_given {
+                return self.err(
+                    span("layout"),
+                    name,
+                    format!("the layout uses element `{name}` but no value is given"),
+                    format!("give `{name}` in [fixed] or [axes]"),
+                );
+            }
+            let explicitly = if *name == "c" { given("c") || given("c_copt") } else { given(name) };
+            if !used[e] && explicitly {
+                let key = if *name == "c" && !given("c") { "c_copt" } else { name };
+                return self.err(
+                    span(key),
+                    key,
+                    format!("`{name}` is not in any of the study's layouts"),
+                    format!("remove it, or use it in the layout (layouts: {})", layouts.join("; ")),
+                );
             }
         }
         Ok(())
@@ -230,6 +319,8 @@ impl Validator<'_> {
             (Kind::Label(labels), _) => {
                 self.err(value.span(), key, "expected a string", format!("one of {}", labels.join(", ")))
             }
+            (Kind::Layout, toml::Value::String(s)) => self.layout(s, value.span(), key),
+            (Kind::Layout, _) => self.err(value.span(), key, "expected a layout string", LAYOUT_HINT),
             (_, toml::Value::Float(x)) if x.is_nan() => {
                 self.err(value.span(), key, "nan is not a value", format!("a number in {}", input.unit))
             }
@@ -548,10 +639,14 @@ impl Validator<'_> {
         raw: Option<&Spanned<RawOutput>>,
         road: bool,
         points: u64,
+        general_layout: bool,
     ) -> Result<Output, StudyError> {
+        let plain_only = |c: usize| general_layout && PLAIN_ONLY.contains(&model.outputs()[c].name);
         let default_columns = || -> Vec<usize> {
             (0..model.outputs().len())
-                .filter(|&c| !model.outputs()[c].on_request && (road || !model.outputs()[c].needs_road))
+                .filter(|&c| {
+                    !model.outputs()[c].on_request && (road || !model.outputs()[c].needs_road) && !plain_only(c)
+                })
                 .collect()
         };
         let Some(raw) = raw else {
@@ -585,6 +680,14 @@ impl Validator<'_> {
                             "output.columns",
                             format!("`{}` needs a random road", name.get_ref()),
                             "add a [road] table (class or B, and u)",
+                        );
+                    }
+                    if plain_only(c) {
+                        return self.err(
+                            name.span(),
+                            "output.columns",
+                            format!("`{}` is defined for the chapter's k | c | b layout only", name.get_ref()),
+                            "remove it, or run the other layouts in a study of their own",
                         );
                     }
                     if !cols.contains(&c) {

@@ -55,6 +55,31 @@ impl PeakWorkspace {
     pub fn band(&self) -> (f64, f64) {
         (self.f_lo, self.f_hi)
     }
+
+    /// The continuous maximum over the band of a function of frequency [Hz]: the scan
+    /// brackets every local maximum and Brent refines, in ln f, those that could be the
+    /// global one.
+    pub fn continuous_max(&mut self, value: impl Fn(f64) -> f64) -> Peak {
+        let n = self.u.len();
+        for i in 0..n {
+            self.values[i] = value(self.u[i].exp());
+        }
+        let top = self.values.iter().copied().fold(0.0f64, f64::max);
+        let mut best = Peak { value: self.values[0], f: self.f_lo };
+        if self.values[n - 1] > best.value {
+            best = Peak { value: self.values[n - 1], f: self.f_hi };
+        }
+        for i in 1..n - 1 {
+            let v = self.values[i];
+            if v >= self.values[i - 1] && v >= self.values[i + 1] && v >= 0.5 * top {
+                let m = brent_max(|u| value(u.exp()), self.u[i - 1], self.u[i + 1], 1e-10);
+                if m.value > best.value {
+                    best = Peak { value: m.value, f: m.x.exp() };
+                }
+            }
+        }
+        best
+    }
 }
 
 impl QuarterCar {
@@ -80,26 +105,7 @@ impl QuarterCar {
         if let Some(peak) = self.resonant_peak(ws.band()) {
             return peak;
         }
-        let n = ws.u.len();
-        for i in 0..n {
-            ws.values[i] = self.response(response, ws.u[i].exp());
-        }
-        let top = ws.values.iter().copied().fold(0.0f64, f64::max);
-        let mut best = Peak { value: ws.values[0], f: ws.f_lo };
-        if ws.values[n - 1] > best.value {
-            best = Peak { value: ws.values[n - 1], f: ws.f_hi };
-        }
-        for i in 1..n - 1 {
-            let v = ws.values[i];
-            // Refine every interior local maximum that could be the global one.
-            if v >= ws.values[i - 1] && v >= ws.values[i + 1] && v >= 0.5 * top {
-                let m = brent_max(|u| self.response(response, u.exp()), ws.u[i - 1], ws.u[i + 1], 1e-10);
-                if m.value > best.value {
-                    best = Peak { value: m.value, f: m.x.exp() };
-                }
-            }
-        }
-        best
+        ws.continuous_max(|f| self.response(response, f))
     }
 
     /// With c = 0 or c = ∞ a resonance in the band makes the peak infinite.
