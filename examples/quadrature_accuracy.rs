@@ -7,8 +7,9 @@
 //! car at c_opt/4, c_opt/2, c_opt and 2 c_opt, and with an 80 kg inerter; the Formula car of
 //! `studies/fig-10-12.toml` at c_opt. Road: B = 1e-6, w = 2, u = 20 m/s.
 
-use ridestudy::models::quarter_car::QuarterCar;
+use ridestudy::models::quarter_car::{QuarterCar, SquaredGains};
 use ridestudy::road::exact::ExactWorkspace;
+use ridestudy::road::quadrature::reference_integral;
 use ridestudy::road::{RoadPoint, RoadSetup, road_psd};
 use ridestudy::study::{Band, Method, Road};
 use std::f64::consts::TAU;
@@ -16,27 +17,14 @@ use std::f64::consts::TAU;
 const ROAD: RoadPoint = RoadPoint { b: 1e-6, w: 2.0, u: 20.0 };
 
 fn reference(car: &QuarterCar, lo: f64, hi: f64) -> [f64; 3] {
-    let gl = [
-        (-0.861_136_311_594_053, 0.347_854_845_137_454),
-        (-0.339_981_043_584_856, 0.652_145_154_862_546),
-        (0.339_981_043_584_856, 0.652_145_154_862_546),
-        (0.861_136_311_594_053, 0.347_854_845_137_454),
-    ];
-    let panels = 200_000;
-    let h = (hi - lo) / panels as f64;
-    let mut out = [0.0; 3];
-    for j in 0..panels {
-        let mid = lo + h * (j as f64 + 0.5);
-        for (t, w) in gl {
-            let f = mid + 0.5 * h * t;
-            let g = car.squared_gains((TAU * f).powi(2));
-            let s = road_psd(ROAD.b, ROAD.w, ROAD.u, f) * 0.5 * h * w;
-            out[0] += g.body_acc * s;
-            out[1] += g.tyre_load * s;
-            out[2] += g.travel * s;
-        }
-    }
-    out
+    let integrand = |pick: fn(&SquaredGains) -> f64| {
+        move |f: f64| pick(&car.squared_gains((TAU * f).powi(2))) * road_psd(ROAD.b, ROAD.w, ROAD.u, f)
+    };
+    [
+        reference_integral(integrand(|g| g.body_acc), lo, hi, 200_000),
+        reference_integral(integrand(|g| g.tyre_load), lo, hi, 200_000),
+        reference_integral(integrand(|g| g.travel), lo, hi, 200_000),
+    ]
 }
 
 fn main() {

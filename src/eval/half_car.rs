@@ -14,25 +14,10 @@ use crate::study::Study;
 use std::borrow::Cow;
 use std::f64::consts::TAU;
 
-// Inputs, as in `schema` (checked by a test).
-const M_S: usize = 0;
-const J_Y: usize = 1;
-const A1: usize = 2;
-const A2: usize = 3;
-const M_N1: usize = 4;
-const M_N2: usize = 5;
-const K1: usize = 6;
-const K2: usize = 7;
-const C1: usize = 8;
-const C2: usize = 9;
-const B1: usize = 10;
-const B2: usize = 11;
-const P1: usize = 12;
-const P2: usize = 13;
-const X_SEAT: usize = 14;
-const U: usize = 22;
-const ROAD_B: usize = 23;
-const ROAD_W: usize = 24;
+// Inputs: the positions defined with their resolution in `params::half_car`.
+use crate::params::half_car::{
+    A1, A2, B1, B2, C1, C2, J_Y, K1, K2, M_N1, M_N2, M_S, P1, P2, ROAD_B, ROAD_W, U, X_SEAT,
+};
 
 // Outputs, as in `schema` (checked by a test).
 const F_D1: usize = 0;
@@ -140,30 +125,8 @@ mod tests {
     use super::*;
 
     #[test]
-    fn indices_match_schema() {
+    fn output_indices_match_schema() {
         let m = ModelKind::HalfCar;
-        for (i, name) in [
-            (M_S, "m_s"),
-            (J_Y, "J_y"),
-            (A1, "a1"),
-            (A2, "a2"),
-            (M_N1, "m_n1"),
-            (M_N2, "m_n2"),
-            (K1, "k1"),
-            (K2, "k2"),
-            (C1, "c1"),
-            (C2, "c2"),
-            (B1, "b1"),
-            (B2, "b2"),
-            (P1, "p1"),
-            (P2, "p2"),
-            (X_SEAT, "x_seat"),
-            (U, "u"),
-            (ROAD_B, "B"),
-            (ROAD_W, "w"),
-        ] {
-            assert_eq!(m.inputs()[i].name, name);
-        }
         for (i, name) in [
             (F_D1, "f_d1"),
             (ZETA_1, "zeta_1"),

@@ -11,17 +11,8 @@ use crate::study::Study;
 use std::borrow::Cow;
 use std::f64::consts::TAU;
 
-// Inputs, as in `schema` (checked by a test).
-const M_S: usize = 0;
-const J_Y: usize = 1;
-const A1: usize = 2;
-const A2: usize = 3;
-const K1: usize = 4;
-const K2: usize = 5;
-const C1: usize = 6;
-const C2: usize = 7;
-const K3: usize = 8;
-const C3: usize = 9;
+// Inputs: the positions defined with their resolution in `params::pitch_plane`.
+use crate::params::pitch_plane::{A1, A2, C1, C2, C3, J_Y, K1, K2, K3, M_S};
 
 // Outputs, as in `schema` (checked by a test).
 const F_1: usize = 0;
@@ -109,22 +100,8 @@ mod tests {
     use super::*;
 
     #[test]
-    fn indices_match_schema() {
+    fn output_indices_match_schema() {
         let m = ModelKind::PitchPlane;
-        for (i, name) in [
-            (M_S, "m_s"),
-            (J_Y, "J_y"),
-            (A1, "a1"),
-            (A2, "a2"),
-            (K1, "k1"),
-            (K2, "k2"),
-            (C1, "c1"),
-            (C2, "c2"),
-            (K3, "k3"),
-            (C3, "c3"),
-        ] {
-            assert_eq!(m.inputs()[i].name, name);
-        }
         for (i, name) in [
             (F_1, "f_1"),
             (D_1, "d_1"),

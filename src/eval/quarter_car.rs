@@ -16,18 +16,8 @@ use crate::study::Study;
 use std::borrow::Cow;
 use std::f64::consts::TAU;
 
-// Inputs, as in `schema` (checked by a test).
-const M_S: usize = 0;
-const M_N: usize = 1;
-const K: usize = 2;
-const C: usize = 3;
-const B: usize = 4;
-const P: usize = 5;
-const U: usize = 9;
-const ROAD_B: usize = 10;
-const ROAD_W: usize = 11;
-const LAYOUT: usize = 13;
-const K_S: usize = 14;
+// Inputs: the positions defined with their resolution in `params::quarter_car`.
+use crate::params::quarter_car::{B, C, K, K_S, LAYOUT, M_N, M_S, P, ROAD_B, ROAD_W, U};
 
 // Outputs, as in `schema` (checked by a test).
 const F_U1: usize = 0;
@@ -345,13 +335,8 @@ mod tests {
     use super::*;
 
     #[test]
-    fn indices_match_schema() {
+    fn output_indices_match_schema() {
         let m = ModelKind::QuarterCar;
-        for (i, name) in
-            [(M_S, "m_s"), (M_N, "m_n"), (K, "k"), (C, "c"), (B, "b"), (P, "p"), (U, "u"), (ROAD_B, "B"), (ROAD_W, "w")]
-        {
-            assert_eq!(m.inputs()[i].name, name);
-        }
         for (i, name) in [
             (F_U1, "f_u1"),
             (C_OPT, "c_opt"),

@@ -6,30 +6,32 @@
 use super::two_axle::{self, axle_stiffness, dampers, geometry, inertia};
 use super::{ResolveError, Values, given, need, one_of, road};
 
-const M_S: usize = 0;
-const J_Y: usize = 1;
-const A1: usize = 2;
-const A2: usize = 3;
-const M_N1: usize = 4;
-const M_N2: usize = 5;
-const K1: usize = 6;
-const K2: usize = 7;
-const C1: usize = 8;
-const C2: usize = 9;
-const B1: usize = 10;
-const B2: usize = 11;
-const P1: usize = 12;
-const P2: usize = 13;
-const RHO: usize = 15;
-const ETA: usize = 16;
-const L: usize = 17;
-const CHI: usize = 18;
-const BETA: usize = 19;
-const MN_MS: usize = 20;
-const P_K: usize = 21;
-const ROAD_B: usize = 23;
-const ROAD_W: usize = 24;
-const ROAD_CLASS: usize = 25;
+pub(crate) const M_S: usize = 0;
+pub(crate) const J_Y: usize = 1;
+pub(crate) const A1: usize = 2;
+pub(crate) const A2: usize = 3;
+pub(crate) const M_N1: usize = 4;
+pub(crate) const M_N2: usize = 5;
+pub(crate) const K1: usize = 6;
+pub(crate) const K2: usize = 7;
+pub(crate) const C1: usize = 8;
+pub(crate) const C2: usize = 9;
+pub(crate) const B1: usize = 10;
+pub(crate) const B2: usize = 11;
+pub(crate) const P1: usize = 12;
+pub(crate) const P2: usize = 13;
+pub(crate) const X_SEAT: usize = 14;
+pub(crate) const RHO: usize = 15;
+pub(crate) const ETA: usize = 16;
+pub(crate) const L: usize = 17;
+pub(crate) const CHI: usize = 18;
+pub(crate) const BETA: usize = 19;
+pub(crate) const MN_MS: usize = 20;
+pub(crate) const P_K: usize = 21;
+pub(crate) const U: usize = 22;
+pub(crate) const ROAD_B: usize = 23;
+pub(crate) const ROAD_W: usize = 24;
+pub(crate) const ROAD_CLASS: usize = 25;
 
 pub(super) fn check(has: &dyn Fn(&str) -> bool) -> Result<(), ResolveError> {
     need(has("m_s"), &["m_s"], "give the sprung mass `m_s`")?;
@@ -106,6 +108,8 @@ mod tests {
             (ROAD_B, "B"),
             (ROAD_W, "w"),
             (ROAD_CLASS, "class"),
+            (X_SEAT, "x_seat"),
+            (U, "u"),
         ] {
             assert_eq!(names[i].name, name);
         }

@@ -6,9 +6,9 @@
 //! over-determined; a parameter given no way is under-determined. The structure (which keys
 //! are given) is checked once per study by [`check`]; values per point by [`resolve`].
 
-mod half_car;
-mod pitch_plane;
-mod quarter_car;
+pub(crate) mod half_car;
+pub(crate) mod pitch_plane;
+pub(crate) mod quarter_car;
 mod road;
 mod two_axle;
 

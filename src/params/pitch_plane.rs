@@ -5,24 +5,24 @@
 use super::two_axle::{self, axle_stiffness, dampers, geometry, inertia};
 use super::{ResolveError, Values, given, need, one_of};
 
-const M_S: usize = 0;
-const J_Y: usize = 1;
-const A1: usize = 2;
-const A2: usize = 3;
-const K1: usize = 4;
-const K2: usize = 5;
-const C1: usize = 6;
-const C2: usize = 7;
-const K3: usize = 8;
-const C3: usize = 9;
-const RHO: usize = 10;
-const ETA: usize = 11;
-const L: usize = 12;
-const CHI: usize = 13;
-const BETA: usize = 14;
-const K_ZZ: usize = 15;
-const K_ZT: usize = 16;
-const K_TT: usize = 17;
+pub(crate) const M_S: usize = 0;
+pub(crate) const J_Y: usize = 1;
+pub(crate) const A1: usize = 2;
+pub(crate) const A2: usize = 3;
+pub(crate) const K1: usize = 4;
+pub(crate) const K2: usize = 5;
+pub(crate) const C1: usize = 6;
+pub(crate) const C2: usize = 7;
+pub(crate) const K3: usize = 8;
+pub(crate) const C3: usize = 9;
+pub(crate) const RHO: usize = 10;
+pub(crate) const ETA: usize = 11;
+pub(crate) const L: usize = 12;
+pub(crate) const CHI: usize = 13;
+pub(crate) const BETA: usize = 14;
+pub(crate) const K_ZZ: usize = 15;
+pub(crate) const K_ZT: usize = 16;
+pub(crate) const K_TT: usize = 17;
 
 const MATRIX: [&str; 3] = ["k_zz", "k_ztheta", "k_thetatheta"];
 

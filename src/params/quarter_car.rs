@@ -3,18 +3,22 @@
 
 use super::{ResolveError, Values, given, need, one_of, road};
 
-pub(super) const M_S: usize = 0;
-pub(super) const M_N: usize = 1;
-pub(super) const K: usize = 2;
-pub(super) const C: usize = 3;
-pub(super) const B: usize = 4;
-pub(super) const P: usize = 5;
-pub(super) const MN_MS: usize = 6;
-pub(super) const P_K: usize = 7;
-pub(super) const C_COPT: usize = 8;
-pub(super) const ROAD_B: usize = 10;
-pub(super) const ROAD_W: usize = 11;
-pub(super) const ROAD_CLASS: usize = 12;
+pub(crate) const M_S: usize = 0;
+pub(crate) const M_N: usize = 1;
+pub(crate) const K: usize = 2;
+pub(crate) const C: usize = 3;
+pub(crate) const B: usize = 4;
+pub(crate) const P: usize = 5;
+pub(crate) const MN_MS: usize = 6;
+pub(crate) const P_K: usize = 7;
+pub(crate) const C_COPT: usize = 8;
+pub(crate) const U: usize = 9;
+pub(crate) const ROAD_B: usize = 10;
+pub(crate) const ROAD_W: usize = 11;
+pub(crate) const ROAD_CLASS: usize = 12;
+pub(crate) const LAYOUT: usize = 13;
+/// The first of the layout elements k_s, c_s, b_s, k_n, c_n, b_n.
+pub(crate) const K_S: usize = 14;
 
 pub(super) fn check(has: &dyn Fn(&str) -> bool) -> Result<(), ResolveError> {
     need(has("m_s"), &["m_s"], "give the sprung mass `m_s`")?;
@@ -72,6 +76,10 @@ mod tests {
             (ROAD_B, "B"),
             (ROAD_W, "w"),
             (ROAD_CLASS, "class"),
+            (U, "u"),
+            (LAYOUT, "layout"),
+            (K_S, "k_s"),
+            (K_S + 5, "b_n"),
         ] {
             assert_eq!(m.inputs()[i].name, name);
         }

@@ -2,7 +2,7 @@
 //! can do: the least RMS body acceleration (Wk-weighted) or tyre load over the values of its
 //! elements, by a bounded Nelder–Mead minimisation (argmin) in the logarithms of the values.
 
-use super::{QuarterCarRms, RoadPoint, RoadSetup, Target, road_psd};
+use super::{QuarterCarRms, RoadPoint, RoadSetup, Target};
 use crate::models::ModelError;
 use crate::models::network::ELEMENTS;
 use crate::models::quarter_car::LayoutCar;
@@ -12,7 +12,7 @@ use argmin::core::{CostFunction, Error as ArgminError, Executor};
 use argmin::solver::neldermead::NelderMead;
 use nalgebra::Complex;
 use std::cell::RefCell;
-use std::f64::consts::{PI, TAU};
+use std::f64::consts::PI;
 
 /// How far the optimiser may move each element from its given value: a factor 30 either way.
 const SEARCH: f64 = 3.401_197_381_662_155; // ln 30
@@ -40,7 +40,7 @@ impl RoadSetup {
             let v = car.variances(2.0 * PI * PI * road.b * road.u, with_wk, ws)?;
             [v.body_acc, v.body_acc_wk, v.tyre_load, v.travel]
         } else {
-            self.layout_quadrature(car, road, with_wk)?
+            self.sampled_variances(|omega| car.gains(omega), car.p, road, with_wk)?
         };
         Ok(QuarterCarRms {
             body_acc: acc.sqrt(),
@@ -48,29 +48,6 @@ impl RoadSetup {
             tyre_load: tyre.sqrt(),
             travel: travel.sqrt(),
         })
-    }
-
-    fn layout_quadrature(&self, car: &LayoutCar, road: RoadPoint, with_wk: bool) -> Result<[f64; 4], ModelError> {
-        let g = &self.grid;
-        let mut out = [f64::NAN; 4];
-        for (r, slot) in out.iter_mut().enumerate() {
-            if r == 1 && !with_wk {
-                continue;
-            }
-            let integrand = |i: usize| {
-                let gains = car.gains(TAU * g.f[i]);
-                let h2 = match r {
-                    0 => gains.body_acc.norm_sqr(),
-                    1 => gains.body_acc.norm_sqr() * g.wk2[i],
-                    2 => (gains.tyre_load * car.p).norm_sqr(),
-                    _ => gains.travel.norm_sqr(),
-                };
-                h2 * road_psd(road.b, road.w, road.u, g.f[i])
-            };
-            *slot =
-                g.integrate(integrand).ok_or(ModelError::Undefined("the full-band integral diverges for this w"))?;
-        }
-        Ok(out)
     }
 
     /// The least RMS response (`Target::BodyAccWk` or `Target::TyreLoad`) a layout reaches

@@ -15,7 +15,7 @@ pub mod layout;
 pub mod quadrature;
 
 use crate::models::ModelError;
-use crate::models::quarter_car::QuarterCar;
+use crate::models::quarter_car::{Gains, QuarterCar};
 use crate::numeric::minimize::minimize_log_scan;
 use crate::study::{Band, Method, Road};
 use exact::{ExactWorkspace, quarter_car_variances};
@@ -169,6 +169,19 @@ impl RoadSetup {
     }
 
     fn quarter_car_sampled(&self, car: &QuarterCar, road: RoadPoint, with_wk: bool) -> Result<[f64; 4], ModelError> {
+        self.sampled_variances(|omega| car.gains(omega), car.p, road, with_wk)
+    }
+
+    /// Variances of body acceleration (plain and, when `with_wk`, Wk-weighted), tyre load and
+    /// travel by quadrature of the complex gains at the grid's nodes (tails added for a full
+    /// band): the general path, for the stuck damper, full bands and suspension layouts.
+    pub(crate) fn sampled_variances(
+        &self,
+        gains: impl Fn(f64) -> Gains,
+        p: f64,
+        road: RoadPoint,
+        with_wk: bool,
+    ) -> Result<[f64; 4], ModelError> {
         let g = &self.grid;
         let mut out = [f64::NAN; 4];
         for (r, slot) in out.iter_mut().enumerate() {
@@ -176,11 +189,11 @@ impl RoadSetup {
                 continue;
             }
             let integrand = |i: usize| {
-                let gains = car.gains(TAU * g.f[i]);
+                let gains = gains(TAU * g.f[i]);
                 let h2 = match r {
                     0 => gains.body_acc.norm_sqr(),
                     1 => gains.body_acc.norm_sqr() * g.wk2[i],
-                    2 => (gains.tyre_load * car.p).norm_sqr(),
+                    2 => (gains.tyre_load * p).norm_sqr(),
                     _ => gains.travel.norm_sqr(),
                 };
                 h2 * road_psd(road.b, road.w, road.u, g.f[i])

@@ -143,6 +143,25 @@ impl FrequencyGrid {
     }
 }
 
+/// A slow, independent reference for band integrals: ∫ g(f) df over [lo, hi] by 4-point
+/// Gauss–Legendre on `panels` panels uniform in f (a different rule on different nodes from
+/// [`FrequencyGrid`]'s), for the accuracy tests and `examples/quadrature_accuracy.rs`.
+pub fn reference_integral(g: impl Fn(f64) -> f64, lo: f64, hi: f64, panels: usize) -> f64 {
+    const NODES: [(f64, f64); 4] = [
+        (-0.861_136_311_594_053, 0.347_854_845_137_454),
+        (-0.339_981_043_584_856, 0.652_145_154_862_546),
+        (0.339_981_043_584_856, 0.652_145_154_862_546),
+        (0.861_136_311_594_053, 0.347_854_845_137_454),
+    ];
+    let h = (hi - lo) / panels as f64;
+    (0..panels)
+        .map(|j| {
+            let mid = lo + h * (j as f64 + 0.5);
+            NODES.iter().map(|&(t, w)| 0.5 * h * w * g(mid + 0.5 * h * t)).sum::<f64>()
+        })
+        .sum()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -79,29 +79,16 @@ fn exact_against_quadrature_with_inerter() {
 }
 
 /// The band integral by an independent, slow rule: 4-point Gauss–Legendre on 20 000 panels
-/// uniform in f.
+/// uniform in f ([`quadrature::reference_integral`]).
 fn band_reference(car: &QuarterCar, lo: f64, hi: f64) -> [f64; 3] {
-    let nodes = [
-        (-0.861_136_311_594_053, 0.347_854_845_137_454),
-        (-0.339_981_043_584_856, 0.652_145_154_862_546),
-        (0.339_981_043_584_856, 0.652_145_154_862_546),
-        (0.861_136_311_594_053, 0.347_854_845_137_454),
-    ];
-    let panels = 20_000;
-    let h = (hi - lo) / panels as f64;
-    let mut out = [0.0; 3];
-    for j in 0..panels {
-        let mid = lo + h * (j as f64 + 0.5);
-        for (t, wgt) in nodes {
-            let f = mid + 0.5 * h * t;
-            let g = car.squared_gains((TAU * f).powi(2));
-            let s = road_psd(ROAD.b, ROAD.w, ROAD.u, f) * 0.5 * h * wgt;
-            out[0] += g.body_acc * s;
-            out[1] += g.tyre_load * s;
-            out[2] += g.travel * s;
-        }
-    }
-    out
+    let integrand = |pick: fn(&crate::models::quarter_car::SquaredGains) -> f64| {
+        move |f: f64| pick(&car.squared_gains((TAU * f).powi(2))) * road_psd(ROAD.b, ROAD.w, ROAD.u, f)
+    };
+    [
+        quadrature::reference_integral(integrand(|g| g.body_acc), lo, hi, 20_000),
+        quadrature::reference_integral(integrand(|g| g.tyre_load), lo, hi, 20_000),
+        quadrature::reference_integral(integrand(|g| g.travel), lo, hi, 20_000),
+    ]
 }
 
 /// The default setting (512 points) against the independent band integral: 1e-6 relative.
