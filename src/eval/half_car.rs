@@ -4,6 +4,7 @@
 use super::quarter_car::{G, w_values};
 use super::{FrfGrid, FrfRows, MAX_OUTPUTS, PointModel, Status};
 use crate::models::ModelError;
+use crate::models::TwoAxle;
 use crate::models::half_car::{Axle, HalfCar};
 use crate::numeric::eig::EigenWorkspace;
 use crate::params::{self, Values};

@@ -22,6 +22,7 @@ pub use response::{AxleResponses, HalfCarFrf, Outputs};
 use super::pitch_plane::PitchPlane;
 use super::quarter_car::QuarterCar;
 use super::{ModelError, non_negative, positive};
+use crate::models::TwoAxle;
 use nalgebra::{Matrix4, Vector4};
 
 /// The parameters of one axle, as [`HalfCar::new`] takes them.
@@ -144,26 +145,6 @@ impl HalfCar {
         }
     }
 
-    /// Wheelbase l = a1 + a2 [m].
-    pub fn l(&self) -> f64 {
-        self.a1 + self.a2
-    }
-
-    /// Dynamic index ρ = J_y/(m_s a1 a2) (10.80) [-].
-    pub fn rho(&self) -> f64 {
-        self.j_y / (self.m_s * self.a1 * self.a2)
-    }
-
-    /// Stiffness ratio η = k1 a1/(k2 a2) (10.81) [-].
-    pub fn eta(&self) -> f64 {
-        self.k1 * self.a1 / (self.k2 * self.a2)
-    }
-
-    /// χ = a2/l [-].
-    pub fn chi(&self) -> f64 {
-        self.a2 / self.l()
-    }
-
     /// t_i with δ_i = z_i − y_i = t_iᵀ w (10.2): the suspension travel of axle i (0 front).
     pub fn travel_gather(&self, i: usize) -> Vector4<f64> {
         match i {
@@ -218,3 +199,13 @@ impl HalfCar {
 
 #[cfg(test)]
 mod tests;
+
+impl super::TwoAxle for HalfCar {
+    fn body(&self) -> (f64, f64, f64, f64) {
+        (self.m_s, self.j_y, self.a1, self.a2)
+    }
+
+    fn axle_stiffness(&self) -> (f64, f64) {
+        (self.k1, self.k2)
+    }
+}

@@ -8,6 +8,39 @@ pub mod network;
 pub mod pitch_plane;
 pub mod quarter_car;
 
+/// The ratios of a two-axle car (sections 10.6.5 and 10.7), shared by the pitch plane and the
+/// half car.
+pub trait TwoAxle {
+    /// (m_s [kg], J_y [kg m²], a1 [m], a2 [m]).
+    fn body(&self) -> (f64, f64, f64, f64);
+    /// (k1, k2) [N/m].
+    fn axle_stiffness(&self) -> (f64, f64);
+
+    /// Wheelbase l = a1 + a2 [m].
+    fn l(&self) -> f64 {
+        let (_, _, a1, a2) = self.body();
+        a1 + a2
+    }
+
+    /// Dynamic index ρ = J_y/(m_s a1 a2) (10.80) [-].
+    fn rho(&self) -> f64 {
+        let (m_s, j_y, a1, a2) = self.body();
+        j_y / (m_s * a1 * a2)
+    }
+
+    /// Stiffness ratio η = k1 a1/(k2 a2) (10.81) [-].
+    fn eta(&self) -> f64 {
+        let ((_, _, a1, a2), (k1, k2)) = (self.body(), self.axle_stiffness());
+        k1 * a1 / (k2 * a2)
+    }
+
+    /// χ = a2/l (10.97) [-].
+    fn chi(&self) -> f64 {
+        let (_, _, _, a2) = self.body();
+        a2 / self.l()
+    }
+}
+
 /// Why a model refused its parameters or could not produce an output.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[non_exhaustive]

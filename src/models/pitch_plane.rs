@@ -32,6 +32,7 @@ pub use proportional::{PROPORTIONAL_RTOL, PrincipalCoordinates};
 pub use undamped::{DEGENERATE_GAP, ModeShapes, UndampedModes, nodes_closed_form};
 
 use super::{ModelError, non_negative, positive};
+use crate::models::TwoAxle;
 use nalgebra::Matrix2;
 
 /// A pitch-plane car. Build it with [`PitchPlane::new`] (or [`PitchPlane::validated`] after
@@ -164,26 +165,6 @@ impl PitchPlane {
         Self { m_s, j_y, a1, a2, k1, k2, c1: 0.0, c2: 0.0, k3: k3.max(0.0), c3: 0.0 }.validated()
     }
 
-    /// Wheelbase l = a1 + a2 [m].
-    pub fn l(&self) -> f64 {
-        self.a1 + self.a2
-    }
-
-    /// Dynamic index ρ = J_y/(m_s a1 a2) (10.80) [-].
-    pub fn rho(&self) -> f64 {
-        self.j_y / (self.m_s * self.a1 * self.a2)
-    }
-
-    /// Stiffness ratio η = k1 a1/(k2 a2) (10.81) [-].
-    pub fn eta(&self) -> f64 {
-        self.k1 * self.a1 / (self.k2 * self.a2)
-    }
-
-    /// χ = a2/l (10.97) [-].
-    pub fn chi(&self) -> f64 {
-        self.a2 / self.l()
-    }
-
     /// The entries k_zz, k_zθ, k_θθ of K (10.59 with k3; the k's of 10.111–10.112).
     pub fn stiffness_entries(&self) -> StiffnessMatrix {
         let (a1, a2) = (self.a1, self.a2);
@@ -227,3 +208,13 @@ impl PitchPlane {
 
 #[cfg(test)]
 mod tests;
+
+impl super::TwoAxle for PitchPlane {
+    fn body(&self) -> (f64, f64, f64, f64) {
+        (self.m_s, self.j_y, self.a1, self.a2)
+    }
+
+    fn axle_stiffness(&self) -> (f64, f64) {
+        (self.k1, self.k2)
+    }
+}

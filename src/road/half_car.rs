@@ -5,6 +5,7 @@
 
 use super::{RoadPoint, RoadSetup};
 use crate::models::ModelError;
+use crate::models::TwoAxle;
 use crate::models::half_car::HalfCar;
 use crate::study::Method;
 use std::f64::consts::TAU;

@@ -3,6 +3,7 @@
 //! rigid-tyre pitch plane as p → ∞ (Fig. 10.3), and static and symmetry limits.
 
 use super::*;
+use crate::models::TwoAxle;
 use crate::numeric::eig::{DampedMode, EigenWorkspace};
 use approx::assert_relative_eq;
 use nalgebra::{Complex, Matrix4, Vector4};

@@ -14,6 +14,7 @@
 
 use super::PitchPlane;
 use crate::models::ModelError;
+use crate::models::TwoAxle;
 use crate::numeric::eig::{DampedMode, EigenWorkspace, damped_modes};
 use nalgebra::Complex;
 use std::f64::consts::PI;

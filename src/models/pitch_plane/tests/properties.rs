@@ -1,6 +1,7 @@
 //! Invariants over plausible cars (proptest, fixed seeds).
 
 use super::*;
+use crate::models::TwoAxle;
 use proptest::prelude::*;
 
 /// Plausible road and old cars: m_s 300–3000 kg, ρ 0.6–1.4 (kept 0.03 away from 1, where

@@ -2,6 +2,7 @@
 //! `reference/errata.md`, and the special cases of section 10.6.5.
 
 use super::*;
+use crate::models::TwoAxle;
 use std::f64::consts::TAU;
 
 /// Errata, pitch-plane table: A (10.103) = −[59.5, −4.2; −2.592593, 66.8889] (the printed
