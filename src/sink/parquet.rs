@@ -173,10 +173,12 @@ impl ChunkEncoder for TableEncoder {
     fn encode(&self, chunk: Chunk) -> Result<EncodedChunk, SinkError> {
         let err =
             |e: PolarsError| SinkError::Parquet { path: PathBuf::from("(encoding a chunk)"), message: e.to_string() };
-        let mut status = BTreeMap::new();
+        // Counted by reference, so that no row allocates.
+        let mut counts: BTreeMap<&str, u64> = BTreeMap::new();
         for s in &chunk.status {
-            *status.entry(s.to_string()).or_default() += 1;
+            *counts.entry(s.as_ref()).or_default() += 1;
         }
+        let status: BTreeMap<String, u64> = counts.into_iter().map(|(s, n)| (s.to_string(), n)).collect();
         let rows = chunk.points.len() as u64;
         let leading = [("point", ""), ("status", "")];
         let df = frame(&leading, &self.layout.fields, chunk.points, &chunk.status, chunk.columns, None).map_err(err)?;
