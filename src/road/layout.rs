@@ -40,7 +40,8 @@ impl RoadSetup {
             let v = car.variances(2.0 * PI * PI * road.b * road.u, with_wk, ws)?;
             [v.body_acc, v.body_acc_wk, v.tyre_load, v.travel]
         } else {
-            self.sampled_variances(|omega| car.gains(omega), car.p, road, with_wk)?
+            let spectrum = car.spectrum();
+            self.sampled_variances(|omega| spectrum.squared_gains(omega), road, with_wk)?
         };
         Ok(QuarterCarRms {
             body_acc: acc.sqrt(),

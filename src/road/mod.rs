@@ -15,7 +15,7 @@ pub mod layout;
 pub mod quadrature;
 
 use crate::models::ModelError;
-use crate::models::quarter_car::{Gains, QuarterCar};
+use crate::models::quarter_car::QuarterCar;
 use crate::numeric::minimize::minimize_log_scan;
 use crate::study::{Band, Method, Road};
 use exact::{ExactWorkspace, quarter_car_variances};
@@ -70,14 +70,25 @@ pub enum Target {
     TyreLoad,
 }
 
+/// The quadrature weights of one value of w, computed once per study.
+#[derive(Clone, Debug)]
+struct WeightsOfW {
+    w: f64,
+    /// q_i f_i^−w Ω_i⁴, for the quarter-car kernel.
+    kernel: Vec<f64>,
+    /// q_i f_i^−w, for the half car.
+    shape: Vec<f64>,
+    /// f_i^−w, for the integrands sampled directly (layouts, the stuck damper, full bands).
+    f_w: Vec<f64>,
+}
+
 /// Everything about the road statistics that one study shares between its points.
 #[derive(Clone, Debug)]
 pub struct RoadSetup {
     /// Quadrature nodes and weights.
     pub grid: FrequencyGrid,
-    /// Weights per distinct w of the study: (w, q f^−w Ω⁴ for the quarter-car kernel,
-    /// q f^−w for everything else).
-    weights: Vec<(f64, Vec<f64>, Vec<f64>)>,
+    /// Weights per distinct w of the study.
+    weights: Vec<WeightsOfW>,
     band: Band,
     method: Method,
 }
@@ -91,11 +102,12 @@ impl RoadSetup {
         };
         let points = if full { road.points.max(1024) } else { road.points };
         let grid = FrequencyGrid::new(lo, hi, points, full);
-        let mut weights: Vec<(f64, Vec<f64>, Vec<f64>)> = Vec::new();
+        let mut weights: Vec<WeightsOfW> = Vec::new();
         for &w in w_values {
-            if !weights.iter().any(|(v, _, _)| v.to_bits() == w.to_bits()) {
-                let shape: Vec<f64> = grid.q.iter().zip(&grid.f).map(|(q, f)| q * f.powf(-w)).collect();
-                weights.push((w, grid.road_weights(w), shape));
+            if !weights.iter().any(|e| e.w.to_bits() == w.to_bits()) {
+                let f_w: Vec<f64> = grid.f.iter().map(|f| f.powf(-w)).collect();
+                let shape = grid.q.iter().zip(&grid.f).map(|(q, f)| q * f.powf(-w)).collect();
+                weights.push(WeightsOfW { w, kernel: grid.road_weights(w), shape, f_w });
             }
         }
         Self { grid, weights, band: road.band, method: road.method }
@@ -107,18 +119,18 @@ impl RoadSetup {
     }
 
     fn weights(&self, w: f64) -> Result<&[f64], ModelError> {
-        self.entry(w).map(|e| e.1.as_slice())
+        self.entry(w).map(|e| e.kernel.as_slice())
     }
 
     /// q_i f_i^−w: with them σ² = B u^(w−1) Σ shape_i |H_i|² over a band.
     pub(crate) fn shape_weights(&self, w: f64) -> Result<&[f64], ModelError> {
-        self.entry(w).map(|e| e.2.as_slice())
+        self.entry(w).map(|e| e.shape.as_slice())
     }
 
-    fn entry(&self, w: f64) -> Result<&(f64, Vec<f64>, Vec<f64>), ModelError> {
+    fn entry(&self, w: f64) -> Result<&WeightsOfW, ModelError> {
         self.weights
             .iter()
-            .find(|(v, _, _)| v.to_bits() == w.to_bits())
+            .find(|e| e.w.to_bits() == w.to_bits())
             .ok_or(ModelError::Undefined("internal: no road weights for this w"))
     }
 
@@ -169,37 +181,42 @@ impl RoadSetup {
     }
 
     fn quarter_car_sampled(&self, car: &QuarterCar, road: RoadPoint, with_wk: bool) -> Result<[f64; 4], ModelError> {
-        self.sampled_variances(|omega| car.gains(omega), car.p, road, with_wk)
+        let p = car.p;
+        self.sampled_variances(
+            |omega| {
+                let g = car.gains(omega);
+                [g.body_acc.norm_sqr(), (g.tyre_load * p).norm_sqr(), g.travel.norm_sqr()]
+            },
+            road,
+            with_wk,
+        )
     }
 
     /// Variances of body acceleration (plain and, when `with_wk`, Wk-weighted), tyre load and
-    /// travel by quadrature of the complex gains at the grid's nodes (tails added for a full
-    /// band): the general path, for the stuck damper, full bands and suspension layouts.
+    /// travel by quadrature at the grid's nodes (tails added for a full band) of the squared
+    /// gains `[|z̈/h|², |N/h|², |(z − y)/h|²]` at Ω: the general path, for the stuck damper,
+    /// full bands and suspension layouts.
     pub(crate) fn sampled_variances(
         &self,
-        gains: impl Fn(f64) -> Gains,
-        p: f64,
+        squared_gains: impl Fn(f64) -> [f64; 3],
         road: RoadPoint,
         with_wk: bool,
     ) -> Result<[f64; 4], ModelError> {
         let g = &self.grid;
+        // S_h(f_i) = B u^(w−1) f_i^−w (10.51) from the study's f_i^−w
+        let (f_w, scale) = (&self.entry(road.w)?.f_w, road.b * road.u.powf(road.w - 1.0));
+        // The gains and the road PSD once per node, for the four integrands together.
+        let sums = g.integrate_many(|i| {
+            let [acc, tyre, travel] = squared_gains(TAU * g.f[i]);
+            let psd = scale * f_w[i];
+            [acc * psd, acc * g.wk2[i] * psd, tyre * psd, travel * psd]
+        });
         let mut out = [f64::NAN; 4];
-        for (r, slot) in out.iter_mut().enumerate() {
+        for (r, (slot, sum)) in out.iter_mut().zip(sums).enumerate() {
             if r == 1 && !with_wk {
                 continue;
             }
-            let integrand = |i: usize| {
-                let gains = gains(TAU * g.f[i]);
-                let h2 = match r {
-                    0 => gains.body_acc.norm_sqr(),
-                    1 => gains.body_acc.norm_sqr() * g.wk2[i],
-                    2 => (gains.tyre_load * p).norm_sqr(),
-                    _ => gains.travel.norm_sqr(),
-                };
-                h2 * road_psd(road.b, road.w, road.u, g.f[i])
-            };
-            *slot =
-                g.integrate(integrand).ok_or(ModelError::Undefined("the full-band integral diverges for this w"))?;
+            *slot = sum.ok_or(ModelError::Undefined("the full-band integral diverges for this w"))?;
         }
         Ok(out)
     }

@@ -105,22 +105,29 @@ impl FrequencyGrid {
     /// adding the power-law tails of a full band. `None` when a tail does not decay (the
     /// full-band integral diverges).
     pub fn integrate(&self, mut g: impl FnMut(usize) -> f64) -> Option<f64> {
+        let [v] = self.integrate_many(|i| [g(i)]);
+        v
+    }
+
+    /// [`integrate`](Self::integrate) of `N` integrands at once, for integrands that share
+    /// their costly part (the complex gains at a node): each is summed in the same order with
+    /// the same operations as alone, so the results are bit-identical.
+    pub fn integrate_many<const N: usize>(&self, mut g: impl FnMut(usize) -> [f64; N]) -> [Option<f64>; N] {
         let n = self.len();
-        let (mut body, mut ends) = (0.0, [0.0; 4]);
+        let (mut body, mut ends) = ([0.0; N], [[0.0; 4]; N]);
         for i in 0..n {
             let v = g(i);
-            body += self.q[i] * v;
-            match i {
-                0 | 1 => ends[i] = v,
-                _ if i + 2 == n => ends[2] = v,
-                _ if i + 1 == n => ends[3] = v,
-                _ => {}
+            for r in 0..N {
+                body[r] += self.q[i] * v[r];
+                match i {
+                    0 | 1 => ends[r][i] = v[r],
+                    _ if i + 2 == n => ends[r][2] = v[r],
+                    _ if i + 1 == n => ends[r][3] = v[r],
+                    _ => {}
+                }
             }
         }
-        if !self.full {
-            return Some(body);
-        }
-        Some(body + self.tails(ends)?)
+        std::array::from_fn(|r| if self.full { self.tails(ends[r]).map(|t| body[r] + t) } else { Some(body[r]) })
     }
 
     /// The two power-law tails of a full band from the integrand at the first two and the

@@ -108,6 +108,15 @@ impl<'a> LayoutCar<'a> {
         (big_p, [acc, tyre, travel])
     }
 
+    /// The squared moduli of the responses to road displacement as real polynomials in
+    /// X = Ω², for quadrature: body acceleration, tyre load [N/m] and travel, each
+    /// Ω²|B(iΩ)|²/|P(iΩ)|² (the responses to road velocity, times Ω²). One division per
+    /// frequency and no complex arithmetic, where [`gains`](Self::gains) walks the network.
+    pub fn spectrum(&self) -> LayoutSpectrum {
+        let (big_p, [acc, tyre, travel]) = self.polynomials();
+        LayoutSpectrum { p: Split::of(&big_p), responses: [Split::of(&acc), Split::of(&tyre), Split::of(&travel)] }
+    }
+
     /// The controllable canonical realisation of 1/P in the scaled time τ = ω₀t (so that
     /// ds = ω₀ dσ), with the output rows of the three responses; `None` when P has degree
     /// above the state capacity or a vanishing leading coefficient.
@@ -182,6 +191,46 @@ impl<'a> LayoutCar<'a> {
             tyre_load: v(&tyre),
             travel: v(&travel),
         })
+    }
+}
+
+/// A real polynomial a(s) split for evaluation on the imaginary axis:
+/// a(iΩ) = E(X) + iΩ O(X) with X = Ω², so |a(iΩ)|² = E² + X O².
+#[derive(Clone, Debug, PartialEq)]
+struct Split {
+    even: Vec<f64>,
+    odd: Vec<f64>,
+}
+
+impl Split {
+    fn of(a: &[f64]) -> Self {
+        // a_j (iΩ)^j: the even powers give (−X)^(j/2), the odd ones iΩ (−X)^((j−1)/2)
+        let sign = |k: usize| if k.is_multiple_of(2) { 1.0 } else { -1.0 };
+        let even = a.iter().step_by(2).enumerate().map(|(k, v)| sign(k) * v).collect();
+        let odd = a.iter().skip(1).step_by(2).enumerate().map(|(k, v)| sign(k) * v).collect();
+        Self { even, odd }
+    }
+
+    fn norm_sqr(&self, x: f64) -> f64 {
+        let e = crate::numeric::poly::eval(&self.even, x);
+        let o = crate::numeric::poly::eval(&self.odd, x);
+        e * e + x * o * o
+    }
+}
+
+/// The responses of a [`LayoutCar`] as ratios of real polynomials ([`LayoutCar::spectrum`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct LayoutSpectrum {
+    p: Split,
+    responses: [Split; 3],
+}
+
+impl LayoutSpectrum {
+    /// |body acceleration/H|² [1/s⁴], |tyre load/H|² [N²/m²] and |travel/H|² at Ω [rad/s].
+    pub fn squared_gains(&self, omega: f64) -> [f64; 3] {
+        let x = omega * omega;
+        let scale = x / self.p.norm_sqr(x);
+        self.responses.each_ref().map(|b| b.norm_sqr(x) * scale)
     }
 }
 

@@ -124,3 +124,23 @@ fn undamped_layout_has_no_variance() {
     let car = LayoutCar::new(1000.0, 100.0, 560e3, &net, values(&[("k", 70e3), ("k_s", 2e4), ("b_s", 50.0)])).unwrap();
     assert!(car.variances(Q, false, &mut ExactWorkspace::default()).is_err());
 }
+
+/// The real-polynomial spectrum equals the squared moduli of the complex gains.
+#[test]
+fn spectrum_equals_the_squared_gains() {
+    let more = [
+        (Network::parse("k | c | b").unwrap(), values(&[("k", 70e3), ("c", 6614.4), ("b", 60.0)])),
+        (Network::parse("k | (k_s - c_s)").unwrap(), values(&[("k", 70e3), ("k_s", 35e3), ("c_s", 6614.0)])),
+    ];
+    for (net, v) in layouts().into_iter().chain(more) {
+        let car = LayoutCar::new(1000.0, 100.0, 560e3, &net, v).unwrap();
+        let spectrum = car.spectrum();
+        for f in [0.05, 0.5, 1.0, 1.25, 3.0, 8.0, 12.6, 30.0, 100.0, 400.0] {
+            let g = car.gains(TAU * f);
+            let want = [g.body_acc.norm_sqr(), (g.tyre_load * car.p).norm_sqr(), g.travel.norm_sqr()];
+            for (got, want) in spectrum.squared_gains(TAU * f).into_iter().zip(want) {
+                assert_relative_eq!(got, want, max_relative = 1e-10);
+            }
+        }
+    }
+}
