@@ -15,6 +15,7 @@
 //! static equilibrium ("dampers and inerters always need a spring in parallel").
 
 use super::ModelError;
+use crate::numeric::poly::Poly;
 use nalgebra::Complex;
 
 /// Element names a layout may use, each a study parameter of the quarter car.
@@ -178,32 +179,32 @@ impl Network {
 
     /// S(s) = sY(s) as a ratio of real polynomials (ascending coefficients), with the
     /// common powers of s cancelled exactly.
-    pub fn stiffness_polynomials(&self, values: &[f64; ELEMENTS.len()]) -> (Vec<f64>, Vec<f64>) {
+    pub fn stiffness_polynomials(&self, values: &[f64; ELEMENTS.len()]) -> (Poly, Poly) {
         let (n, d) = self.admittance_polynomials(values);
-        strip_common_s(&crate::numeric::poly::mul(&n, &[0.0, 1.0]), &d)
+        strip_common_s(&n.mul(&Poly::new(&[0.0, 1.0])), &d)
     }
 
     /// Y(s) = N(s)/D(s).
-    fn admittance_polynomials(&self, values: &[f64; ELEMENTS.len()]) -> (Vec<f64>, Vec<f64>) {
-        use crate::numeric::poly::{add, mul};
+    fn admittance_polynomials(&self, values: &[f64; ELEMENTS.len()]) -> (Poly, Poly) {
+        let one = Poly::new(&[1.0]);
         match self {
-            Network::Element(ElementKind::Spring, i) => (vec![values[*i]], vec![0.0, 1.0]),
-            Network::Element(ElementKind::Damper, i) => (vec![values[*i]], vec![1.0]),
-            Network::Element(ElementKind::Inerter, i) => (vec![0.0, values[*i]], vec![1.0]),
+            Network::Element(ElementKind::Spring, i) => (Poly::new(&[values[*i]]), Poly::new(&[0.0, 1.0])),
+            Network::Element(ElementKind::Damper, i) => (Poly::new(&[values[*i]]), one),
+            Network::Element(ElementKind::Inerter, i) => (Poly::new(&[0.0, values[*i]]), one),
             Network::Parallel(v) => {
-                let mut acc = (vec![0.0], vec![1.0]);
+                let mut acc = (Poly::new(&[0.0]), one);
                 for n in v {
                     let (a, b) = n.admittance_polynomials(values);
-                    acc = strip_common_s(&add(&mul(&acc.0, &b), &mul(&a, &acc.1)), &mul(&acc.1, &b));
+                    acc = strip_common_s(&acc.0.mul(&b).add(&a.mul(&acc.1)), &acc.1.mul(&b));
                 }
                 acc
             }
             Network::Series(v) => {
                 // 1/Y = Σ D_i/N_i, accumulated as an impedance P/Q
-                let mut acc = (vec![0.0], vec![1.0]);
+                let mut acc = (Poly::new(&[0.0]), one);
                 for n in v {
                     let (a, b) = n.admittance_polynomials(values);
-                    acc = strip_common_s(&add(&mul(&acc.0, &a), &mul(&b, &acc.1)), &mul(&acc.1, &a));
+                    acc = strip_common_s(&acc.0.mul(&a).add(&b.mul(&acc.1)), &acc.1.mul(&a));
                 }
                 (acc.1, acc.0)
             }
@@ -212,17 +213,10 @@ impl Network {
 }
 
 /// Cancels the common factors s^j of a ratio and trims zero leading coefficients.
-fn strip_common_s(n: &[f64], d: &[f64]) -> (Vec<f64>, Vec<f64>) {
-    let low = |p: &[f64]| p.iter().position(|&c| c != 0.0).unwrap_or(p.len());
+fn strip_common_s(n: &Poly, d: &Poly) -> (Poly, Poly) {
+    let low = |p: &Poly| p.coeffs().iter().position(|&c| c != 0.0).unwrap_or(p.coeffs().len());
     let j = low(n).min(low(d));
-    let trim = |p: &[f64]| {
-        let mut v = p[j.min(p.len())..].to_vec();
-        while v.len() > 1 && v.last() == Some(&0.0) {
-            v.pop();
-        }
-        if v.is_empty() { vec![0.0] } else { v }
-    };
-    (trim(n), trim(d))
+    (n.shifted_trimmed(j), d.shifted_trimmed(j))
 }
 
 fn tokenize(text: &str) -> Result<Vec<String>, String> {
@@ -347,8 +341,8 @@ mod tests {
             assert_relative_eq!(s.im, 6600.0 * omega, max_relative = 1e-13);
         }
         let (n, d) = net.stiffness_polynomials(&v);
-        assert_eq!(d, vec![1.0]);
-        assert_eq!(n, vec![7e4, 6600.0, 40.0]);
+        assert_eq!(d.coeffs(), [1.0]);
+        assert_eq!(n.coeffs(), [7e4, 6600.0, 40.0]);
     }
 
     /// A Maxwell element (spring in series with a damper) has Y = kc/(cs + k).
@@ -366,9 +360,8 @@ mod tests {
         let (n, d) = net.stiffness_polynomials(&v);
         let s = Complex::new(0.0, 7.0);
         let eval = |p: &[f64]| p.iter().rev().fold(Complex::new(0.0, 0.0), |acc, &c| acc * s + c);
-        assert!(
-            (eval(&n) / eval(&d) - net.dynamic_stiffness(&v, 7.0)).norm() < 1e-9 * eval(&n).norm() / eval(&d).norm()
-        );
+        let (n, d) = (n.coeffs(), d.coeffs());
+        assert!((eval(n) / eval(d) - net.dynamic_stiffness(&v, 7.0)).norm() < 1e-9 * eval(n).norm() / eval(d).norm());
     }
 
     #[test]
@@ -404,6 +397,6 @@ mod tests {
     fn common_powers_of_s_cancel() {
         let net = Network::parse("k | k_s | c").unwrap();
         let (n, d) = net.stiffness_polynomials(&values(&[("k", 1.0), ("k_s", 2.0), ("c", 0.5)]));
-        assert_eq!((n, d), (vec![3.0, 0.5], vec![1.0]));
+        assert_eq!((n.coeffs(), d.coeffs()), (&[3.0, 0.5][..], &[1.0][..]));
     }
 }

@@ -32,23 +32,64 @@ pub fn mul_into(a: &[f64], b: &[f64], out: &mut [f64]) {
     }
 }
 
-/// Product of two polynomials.
-pub fn mul(a: &[f64], b: &[f64]) -> Vec<f64> {
-    let mut out = vec![0.0; a.len() + b.len() - 1];
-    mul_into(a, b, &mut out);
-    out
+/// Capacity of [`Poly`] in coefficients (degree 23). A layout of the nine distinct elements
+/// reaches degree 11 in its admittance and 15 in the car's characteristic polynomial.
+pub const POLY_CAP: usize = 24;
+
+/// A real polynomial in ascending powers with a fixed capacity, `Copy`, so that the
+/// polynomials of a suspension layout are built per point without allocating.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Poly {
+    c: [f64; POLY_CAP],
+    len: usize,
 }
 
-/// Sum of two polynomials.
-pub fn add(a: &[f64], b: &[f64]) -> Vec<f64> {
-    let mut out = vec![0.0; a.len().max(b.len())];
-    for (i, v) in a.iter().enumerate() {
-        out[i] += v;
+impl Poly {
+    /// The polynomial with these coefficients.
+    ///
+    /// # Panics
+    /// With more than [`POLY_CAP`] coefficients (a layout cannot produce them).
+    pub fn new(coeffs: &[f64]) -> Self {
+        assert!(coeffs.len() <= POLY_CAP, "polynomial of degree {} above the capacity", coeffs.len() - 1);
+        let mut c = [0.0; POLY_CAP];
+        c[..coeffs.len()].copy_from_slice(coeffs);
+        Self { c, len: coeffs.len() }
     }
-    for (i, v) in b.iter().enumerate() {
-        out[i] += v;
+
+    /// The coefficients, ascending.
+    pub fn coeffs(&self) -> &[f64] {
+        &self.c[..self.len]
     }
-    out
+
+    /// The product.
+    pub fn mul(&self, other: &Poly) -> Poly {
+        let mut out = Poly { c: [0.0; POLY_CAP], len: self.len + other.len - 1 };
+        assert!(out.len <= POLY_CAP, "product of degree {} above the capacity", out.len - 1);
+        mul_into(self.coeffs(), other.coeffs(), &mut out.c[..out.len]);
+        out
+    }
+
+    /// The sum.
+    pub fn add(&self, other: &Poly) -> Poly {
+        let mut out = Poly { c: [0.0; POLY_CAP], len: self.len.max(other.len) };
+        for (o, (a, b)) in out.c.iter_mut().zip(self.c.iter().zip(&other.c)) {
+            *o = a + b;
+        }
+        out
+    }
+
+    /// The coefficients from `j` on (the polynomial divided by s^j), with zero leading
+    /// coefficients trimmed; at least one coefficient is kept.
+    pub fn shifted_trimmed(&self, j: usize) -> Poly {
+        let mut p = Poly::new(&self.coeffs()[j.min(self.len)..]);
+        while p.len > 1 && p.c[p.len - 1] == 0.0 {
+            p.len -= 1;
+        }
+        if p.len == 0 {
+            p.len = 1;
+        }
+        p
+    }
 }
 
 /// Real roots of `a x² + b x + c = 0`, ascending, computed in the form that avoids
@@ -100,5 +141,15 @@ mod tests {
         for (got, want) in out.iter().zip([-1.0, 0.0, 1.0]) {
             assert_relative_eq!(*got, want);
         }
+    }
+
+    #[test]
+    fn fixed_capacity_polynomials() {
+        let (a, b) = (Poly::new(&[1.0, 2.0]), Poly::new(&[0.0, 0.0, 3.0]));
+        assert_eq!(a.mul(&b).coeffs(), [0.0, 0.0, 3.0, 6.0]);
+        assert_eq!(a.add(&b).coeffs(), [1.0, 2.0, 3.0]);
+        assert_eq!(a.mul(&b).shifted_trimmed(2).coeffs(), [3.0, 6.0]);
+        assert_eq!(Poly::new(&[0.0, 0.0]).shifted_trimmed(1).coeffs(), [0.0]);
+        assert_eq!(Poly::new(&[5.0, 0.0, 0.0]).shifted_trimmed(0).coeffs(), [5.0]);
     }
 }

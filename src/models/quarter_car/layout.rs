@@ -15,7 +15,7 @@ use super::{Gains, Peak, PeakWorkspace, Response};
 use crate::models::ModelError;
 use crate::models::network::{ELEMENTS, Network};
 use crate::numeric::eig::{DampedMode, EigenWorkspace, damped_modes};
-use crate::numeric::poly::{add, mul};
+use crate::numeric::poly::{POLY_CAP, Poly};
 use crate::road::exact::{ExactWorkspace, MAX_STATES, StateSpace};
 use nalgebra::Complex;
 use std::f64::consts::TAU;
@@ -97,14 +97,15 @@ impl<'a> LayoutCar<'a> {
 
     /// P(s) and the numerators of body acceleration, tyre load and travel (ascending
     /// coefficients in s).
-    pub fn polynomials(&self) -> (Vec<f64>, [Vec<f64>; 3]) {
+    pub fn polynomials(&self) -> (Poly, [Poly; 3]) {
         let (n, d) = self.network.stiffness_polynomials(&self.values);
         let (ms, mn, p, mt) = (self.m_s, self.m_n, self.p, self.total_mass());
-        let car = [0.0, 0.0, ms * p, 0.0, ms * mn];
-        let big_p = add(&mul(&d, &car), &mul(&n, &[p, 0.0, mt]));
-        let acc = mul(&n, &[0.0, p]);
-        let tyre = mul(&add(&mul(&d, &[0.0, 0.0, ms * mn]), &mul(&n, &[mt])), &[0.0, p]);
-        let travel = mul(&d, &[0.0, -p * ms]);
+        let car = Poly::new(&[0.0, 0.0, ms * p, 0.0, ms * mn]);
+        let big_p = d.mul(&car).add(&n.mul(&Poly::new(&[p, 0.0, mt])));
+        let ps = Poly::new(&[0.0, p]);
+        let acc = n.mul(&ps);
+        let tyre = d.mul(&Poly::new(&[0.0, 0.0, ms * mn])).add(&n.mul(&Poly::new(&[mt]))).mul(&ps);
+        let travel = d.mul(&Poly::new(&[0.0, -p * ms]));
         (big_p, [acc, tyre, travel])
     }
 
@@ -114,7 +115,7 @@ impl<'a> LayoutCar<'a> {
     /// frequency and no complex arithmetic, where [`gains`](Self::gains) walks the network.
     pub fn spectrum(&self) -> LayoutSpectrum {
         let (big_p, [acc, tyre, travel]) = self.polynomials();
-        LayoutSpectrum { p: Split::of(&big_p), responses: [Split::of(&acc), Split::of(&tyre), Split::of(&travel)] }
+        LayoutSpectrum { p: Split::of(&big_p), responses: [&acc, &tyre, &travel].map(Split::of) }
     }
 
     /// The controllable canonical realisation of 1/P in the scaled time τ = ω₀t (so that
@@ -123,11 +124,17 @@ impl<'a> LayoutCar<'a> {
     fn realisation(&self) -> Option<(StateSpace, [[f64; MAX_STATES]; 3])> {
         let (big_p, outputs) = self.polynomials();
         let w0 = self.omega0();
-        let n = big_p.len() - 1;
+        let n = big_p.coeffs().len() - 1;
         if n == 0 || n + 8 > MAX_STATES {
             return None;
         }
-        let scale = |c: &[f64]| -> Vec<f64> { c.iter().enumerate().map(|(j, v)| v * w0.powi(j as i32)).collect() };
+        let scale = |p: &Poly| {
+            let mut c = [0.0; POLY_CAP];
+            for (j, (out, v)) in c.iter_mut().zip(p.coeffs()).enumerate() {
+                *out = v * w0.powi(j as i32);
+            }
+            c
+        };
         let a = scale(&big_p);
         let lead = a[n];
         if !(lead.is_finite() && lead != 0.0) {
@@ -196,24 +203,31 @@ impl<'a> LayoutCar<'a> {
 
 /// A real polynomial a(s) split for evaluation on the imaginary axis:
 /// a(iΩ) = E(X) + iΩ O(X) with X = Ω², so |a(iΩ)|² = E² + X O².
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 struct Split {
-    even: Vec<f64>,
-    odd: Vec<f64>,
+    even: Poly,
+    odd: Poly,
 }
 
 impl Split {
-    fn of(a: &[f64]) -> Self {
+    fn of(a: &Poly) -> Self {
         // a_j (iΩ)^j: the even powers give (−X)^(j/2), the odd ones iΩ (−X)^((j−1)/2)
-        let sign = |k: usize| if k.is_multiple_of(2) { 1.0 } else { -1.0 };
-        let even = a.iter().step_by(2).enumerate().map(|(k, v)| sign(k) * v).collect();
-        let odd = a.iter().skip(1).step_by(2).enumerate().map(|(k, v)| sign(k) * v).collect();
-        Self { even, odd }
+        let a = a.coeffs();
+        let half = |first: usize| {
+            let mut c = [0.0; POLY_CAP / 2];
+            let mut len = 0;
+            for (k, v) in a.iter().skip(first).step_by(2).enumerate() {
+                c[k] = if k.is_multiple_of(2) { *v } else { -v };
+                len = k + 1;
+            }
+            Poly::new(&c[..len.max(1)])
+        };
+        Self { even: half(0), odd: half(1) }
     }
 
     fn norm_sqr(&self, x: f64) -> f64 {
-        let e = crate::numeric::poly::eval(&self.even, x);
-        let o = crate::numeric::poly::eval(&self.odd, x);
+        let e = crate::numeric::poly::eval(self.even.coeffs(), x);
+        let o = crate::numeric::poly::eval(self.odd.coeffs(), x);
         e * e + x * o * o
     }
 }
