@@ -32,8 +32,9 @@ pub fn mul_into(a: &[f64], b: &[f64], out: &mut [f64]) {
     }
 }
 
-/// Capacity of [`Poly`] in coefficients (degree 23). A layout of the nine distinct elements
-/// reaches degree 11 in its admittance and 15 in the car's characteristic polynomial.
+/// Capacity of [`Poly`] in coefficients (degree 23), well above what a layout reaches: each of
+/// its at most six springs and inerters raises the degrees by one at most, so its dynamic
+/// stiffness has degree ≤ 7 and the car's characteristic polynomial ≤ 11.
 pub const POLY_CAP: usize = 24;
 
 /// A real polynomial in ascending powers with a fixed capacity, `Copy`, so that the
