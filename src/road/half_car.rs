@@ -39,7 +39,7 @@ impl RoadSetup {
         }
         let frf = car.frf();
         let tau = car.l() / road.u;
-        let scale = road.b * road.u.powf(road.w - 1.0);
+        let scale = road.psd_scale();
         let g = &self.grid;
         let shape = self.shape_weights(road.w)?;
         let mut sums = [0.0; RESPONSES];

@@ -26,7 +26,7 @@ use std::f64::consts::TAU;
 /// One-sided time-frequency PSD of the road profile at speed u, S_h(f) = B u^(w−1) f^−w
 /// (10.51) [m²/Hz].
 pub fn road_psd(b: f64, w: f64, u: f64, f: f64) -> f64 {
-    b * u.powf(w - 1.0) * f.powf(-w)
+    RoadPoint { b, w, u }.psd_scale() * f.powf(-w)
 }
 
 /// Whether the waviness makes the road velocity white (w = 2), the case with an exact
@@ -44,6 +44,13 @@ pub struct RoadPoint {
     pub w: f64,
     /// Speed u [m/s].
     pub u: f64,
+}
+
+impl RoadPoint {
+    /// B u^(w−1), the factor of the time-frequency PSD S_h(f) = B u^(w−1) f^−w (10.51).
+    pub fn psd_scale(&self) -> f64 {
+        self.b * self.u.powf(self.w - 1.0)
+    }
 }
 
 /// RMS values of the quarter car's responses.
@@ -106,7 +113,7 @@ impl RoadSetup {
         for &w in w_values {
             if !weights.iter().any(|e| e.w.to_bits() == w.to_bits()) {
                 let f_w: Vec<f64> = grid.f.iter().map(|f| f.powf(-w)).collect();
-                let shape = grid.q.iter().zip(&grid.f).map(|(q, f)| q * f.powf(-w)).collect();
+                let shape = grid.q.iter().zip(&f_w).map(|(q, f_w)| q * f_w).collect();
                 weights.push(WeightsOfW { w, kernel: grid.road_weights(w), shape, f_w });
             }
         }
@@ -174,7 +181,7 @@ impl RoadSetup {
             // Rare paths (stuck damper, full band with tails): sample the integrands directly.
             return self.quarter_car_sampled(car, road, with_wk);
         }
-        let scale = road.b * road.u.powf(road.w - 1.0);
+        let scale = road.psd_scale();
         let s = kernel::sums(car, &self.grid.x, self.weights(road.w)?, &self.grid.wk2, with_wk);
         let p2 = car.p * car.p * scale;
         Ok([s.body_acc * p2, s.body_acc_wk * p2, s.tyre_load * p2, s.travel * p2 * car.m_s * car.m_s])
@@ -204,7 +211,7 @@ impl RoadSetup {
     ) -> Result<[f64; 4], ModelError> {
         let g = &self.grid;
         // S_h(f_i) = B u^(w−1) f_i^−w (10.51) from the study's f_i^−w
-        let (f_w, scale) = (&self.entry(road.w)?.f_w, road.b * road.u.powf(road.w - 1.0));
+        let (f_w, scale) = (&self.entry(road.w)?.f_w, road.psd_scale());
         // The gains and the road PSD once per node, for the four integrands together.
         let sums = g.integrate_many(|i| {
             let [acc, tyre, travel] = squared_gains(TAU * g.f[i]);
