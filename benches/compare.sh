@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Side-by-side benchmark of the W1 workload (benches/README.md): ridestudy against the numpy
 # baseline a user would otherwise write, in one run on the same machine; medians of RUNS runs.
-# Also W2 (exact), W3 (pitch plane), W4 (half car), one thread against two, and peak RSS at
+# W1 runs with the certified default (every RMS within 1e-8), beside the fixed 512-point grid
+# it replaced (w1-grid) and a lightly damped variant (w1-light, c/c_opt from 0.01). Also W2
+# (exact full band), W3 (pitch plane), W4 (half car), one thread against two, and peak RSS at
 # 1/16 and full size.
 #
 # usage: benches/compare.sh [RUNS]     (BASELINE=path/to/numpy_quarter_car_sweep.py to override)
@@ -25,6 +27,8 @@ peak_rss() { /usr/bin/time -f %M "$BIN" run "$1" --out "$OUT" --force -q --threa
 # The baseline on a subset of the same grid (16^4 = 65 536 designs); its figure counts compute only.
 base=$(for _ in $(seq "$RUNS"); do python3 "$BASELINE" 16 16 16 16 512 "$OUT/base.parquet" | sed -n 's/.*designs_per_s=\([0-9]*\).*/\1/p'; done | median)
 w1_2=$(for _ in $(seq "$RUNS"); do rate benches/w1.toml 2; done | median)
+w1g_2=$(for _ in $(seq "$RUNS"); do rate benches/w1-grid.toml 2; done | median)
+w1l_2=$(for _ in $(seq "$RUNS"); do rate benches/w1-light.toml 2; done | median)
 w1_1=$(for _ in $(seq "$RUNS"); do rate benches/w1.toml 1; done | median)
 w2_2=$(for _ in $(seq "$RUNS"); do rate benches/w2.toml 2; done | median)
 w3_2=$(for _ in $(seq "$RUNS"); do rate benches/w3.toml 2; done | median)
@@ -38,14 +42,17 @@ echo
 echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'); medians of $RUNS runs"
 printf '%-44s %14s\n' "workload" "points/s"
 printf '%-44s %14s\n' "numpy baseline, W1 grid subset (compute only)" "$base"
-printf '%-44s %14s\n' "W1 quadrature, 2 threads (Parquet written)" "$w1_2"
-printf '%-44s %14s\n' "W1 quadrature, 1 thread" "$w1_1"
+printf '%-44s %14s\n' "W1 certified, 2 threads (Parquet written)" "$w1_2"
+printf '%-44s %14s\n' "W1 fixed 512-point grid, 2 threads" "$w1g_2"
+printf '%-44s %14s\n' "W1 lightly damped, certified, 2 threads" "$w1l_2"
+printf '%-44s %14s\n' "W1 certified, 1 thread" "$w1_1"
 printf '%-44s %14s\n' "W2 exact (closed form), 2 threads" "$w2_2"
 printf '%-44s %14s\n' "W3 pitch plane, 2 threads" "$w3_2"
 printf '%-44s %14s\n' "W4 half car with delay, 2 threads" "$w4_2"
 awk -v a="$w1_2" -v b="$base" 'BEGIN {printf "W1 / baseline: %.0fx (target 100x)\n", a / b}'
+awk -v a="$w1_2" -v b="$w1g_2" 'BEGIN {printf "W1 certified / W1 fixed grid with its estimate: %.2fx\n", a / b}'
 awk -v a="$w2_2" -v b="$w1_2" 'BEGIN {printf "W2 / W1: %.2fx (target 3x)\n", a / b}'
 awk -v a="$w1_2" -v b="$w1_1" 'BEGIN {printf "W1, 2 threads / 1 thread: %.2fx (target 1.8x)\n", a / b}'
 awk -v s="$rss_small" -v f="$rss_full" 'BEGIN {printf "W1 peak RSS: %.0f MiB at 1/16 size, %.0f MiB at full size (target < 300 MiB)\n", s / 1024, f / 1024}'
 # 26 floating-point operations per point and frequency (benches/README.md), 512 frequencies
-awk -v a="$w1_2" 'BEGIN {printf "W1 floating-point rate: %.1f GFLOP/s (26 flops x 512 frequencies per point)\n", a * 26 * 512 / 1e9}'
+awk -v a="$w1g_2" 'BEGIN {printf "W1 fixed-grid floating-point rate: %.1f GFLOP/s (26 flops x 513 frequencies per point, plus the coarse rule)\n", a * 26 * 513 * 1.5 / 1e9}'

@@ -5,10 +5,10 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use ridestudy::models::half_car::{Axle, HalfCar};
 use ridestudy::models::pitch_plane::PitchPlane;
 use ridestudy::models::quarter_car::{PeakWorkspace, QuarterCar, Response};
+use ridestudy::numeric::roots::quartic;
 use ridestudy::road::exact::{ExactWorkspace, quarter_car_variances_closed, quarter_car_variances_lyapunov};
 use ridestudy::road::quadrature::FrequencyGrid;
-use ridestudy::road::{RoadPoint, RoadSetup, kernel};
-use ridestudy::study::{Band, Method, Road};
+use ridestudy::road::{Band, DEFAULT_RTOL, Method, Road, RoadPoint, RoadSetup, RoadWorkspace, kernel};
 use std::f64::consts::TAU;
 use std::hint::black_box;
 
@@ -38,17 +38,35 @@ fn quarter_car(c: &mut Criterion) {
     g.finish();
 }
 
+fn road_setup(band: Band, method: Method, w: f64) -> RoadSetup {
+    RoadSetup::new(&Road { band, points: 512, method, rtol: DEFAULT_RTOL }, &[w])
+}
+
 fn road(c: &mut Criterion) {
     let mut g = c.benchmark_group("road");
     let car = road_car();
-    let setup = RoadSetup::new(&Road { band: Band::Hz(0.5, 50.0), points: 512, method: Method::Quadrature }, &[2.0]);
-    let weights = setup.grid.road_weights(2.0);
+    let grid = FrequencyGrid::new(0.5, 50.0, 512, false);
+    let (weights, _) = grid.road_weights(2.0);
     g.bench_function("quadrature kernel, 512 frequencies", |b| {
-        b.iter(|| kernel::sums(black_box(&car), &setup.grid.x, &weights, &setup.grid.wk2, false))
+        b.iter(|| kernel::sums(black_box(&car), &grid.x, &weights, &grid.wk2, false))
     });
     g.bench_function("quadrature kernel, 512 frequencies, with Wk", |b| {
-        b.iter(|| kernel::sums(black_box(&car), &setup.grid.x, &weights, &setup.grid.wk2, true))
+        b.iter(|| kernel::sums(black_box(&car), &grid.x, &weights, &grid.wk2, true))
     });
+    let a = ridestudy::models::quarter_car::characteristic_polynomial(&car);
+    g.bench_function("quartic roots with bounds", |b| b.iter(|| quartic(black_box(a))));
+    let mut ws = RoadWorkspace::default();
+    for (label, band, method, w, with_wk) in [
+        ("certified, band, w = 2 (partial fractions)", Band::Hz(0.5, 50.0), Method::Auto, 2.0, false),
+        ("certified, band, w = 2, with Wk (partial fractions)", Band::Hz(0.5, 50.0), Method::Auto, 2.0, true),
+        ("certified, band, w = 2.5 (adaptive Gauss-Kronrod)", Band::Hz(0.5, 50.0), Method::Auto, 2.5, false),
+        ("fixed grid with its estimate, 513 frequencies", Band::Hz(0.5, 50.0), Method::Quadrature, 2.0, false),
+        ("certified, full band, w = 2 (I4)", Band::Full, Method::Auto, 2.0, false),
+    ] {
+        let setup = road_setup(band, method, w);
+        let road = RoadPoint { w, ..ROAD };
+        g.bench_function(label, |b| b.iter(|| setup.quarter_car(black_box(&car), road, with_wk, &mut ws).unwrap()));
+    }
     g.bench_function("exact variances, closed form (I4)", |b| {
         b.iter(|| quarter_car_variances_closed(black_box(&car), 1e-6, 25.0))
     });
@@ -77,11 +95,15 @@ fn half_car(c: &mut Criterion) {
     let mut g = c.benchmark_group("half_car");
     let axle = |m_n: f64, k: f64| Axle { m_n, k, c: 0.0936 * k, b: 0.0, p: 8.0 * k };
     let car = HalfCar::new(1000.0, 1620.0, 1.2, 1.5, axle(55.6, 31500.0), axle(44.4, 28000.0), -0.3).unwrap();
-    let setup = RoadSetup::new(&Road { band: Band::Hz(0.5, 80.0), points: 512, method: Method::Quadrature }, &[2.0]);
-    g.bench_function("RMS by quadrature with the wheelbase delay, 512 frequencies", |b| {
-        b.iter(|| setup.half_car(black_box(&car), ROAD).unwrap())
-    });
     let mut eig = HalfCar::eigen_workspace();
+    let mut ws = RoadWorkspace::default();
+    for (label, method) in [
+        ("certified RMS with the wheelbase delay (adaptive)", Method::Auto),
+        ("RMS on the fixed grid, 513 frequencies", Method::Quadrature),
+    ] {
+        let setup = road_setup(Band::Hz(0.5, 80.0), method, 2.0);
+        g.bench_function(label, |b| b.iter(|| setup.half_car(black_box(&car), ROAD, &mut eig, &mut ws).unwrap()));
+    }
     g.bench_function("damped modes (faer, 8x8 state space)", |b| {
         b.iter(|| black_box(&car).damped_modes(&mut eig).unwrap())
     });

@@ -277,6 +277,7 @@ const QUARTER_CAR_OUTPUTS: &[Column] = &[
     extra("c_min_rms_tyre_load", "N s/m", "damping minimising rms_tyre_load", true),
     extra("best_rms_body_acc_wk", "m/s^2", "least rms_body_acc_wk over the layout's element values (k fixed)", true),
     extra("best_rms_tyre_load", "N", "least rms_tyre_load over the layout's element values (k fixed)", true),
+    extra("rms_error", "1", "estimated relative error of the row's least accurate RMS", true),
 ];
 
 /// Quarter-car outputs that exist for the chapter's `k | c | b` only (undamped frequencies of
@@ -358,6 +359,7 @@ const HALF_CAR_OUTPUTS: &[Column] = &[
         needs_road: true,
         on_request: false,
     },
+    extra("rms_error", "1", "estimated relative error of the row's least accurate RMS", true),
 ];
 
 #[cfg(test)]

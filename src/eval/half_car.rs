@@ -9,7 +9,7 @@ use crate::models::half_car::{Axle, HalfCar};
 use crate::numeric::eig::EigenWorkspace;
 use crate::params::{self, Values};
 use crate::road::iso2631::comfort_label;
-use crate::road::{RoadPoint, RoadSetup};
+use crate::road::{RoadPoint, RoadSetup, RoadWorkspace};
 use crate::schema::ModelKind;
 use crate::study::Study;
 use std::borrow::Cow;
@@ -25,6 +25,7 @@ const F_D1: usize = 0;
 const ZETA_1: usize = 4;
 const RMS_SEAT_ACC: usize = 8;
 const COMFORT: usize = 17;
+const RMS_ERROR: usize = 18;
 
 /// The half car of one study.
 pub struct HalfCarPoints {
@@ -54,19 +55,25 @@ impl HalfCarPoints {
     }
 }
 
-impl PointModel for HalfCarPoints {
-    type Workspace = EigenWorkspace;
+/// Per-thread storage.
+pub struct Workspace {
+    eig: EigenWorkspace,
+    road: RoadWorkspace,
+}
 
-    fn workspace(&self) -> EigenWorkspace {
-        HalfCar::eigen_workspace()
+impl PointModel for HalfCarPoints {
+    type Workspace = Workspace;
+
+    fn workspace(&self) -> Workspace {
+        Workspace { eig: HalfCar::eigen_workspace(), road: RoadWorkspace::default() }
     }
 
-    fn evaluate(&self, v: &mut Values, ws: &mut EigenWorkspace, out: &mut [f64; MAX_OUTPUTS]) -> Status {
+    fn evaluate(&self, v: &mut Values, ws: &mut Workspace, out: &mut [f64; MAX_OUTPUTS]) -> Status {
         params::resolve(ModelKind::HalfCar, v).map_err(|e| Cow::Owned(e.status))?;
         let car = car(v).map_err(|e| Cow::Owned(e.status()))?;
         let mut status: Status = Ok(());
         if self.wants(F_D1, ZETA_1 + 3) {
-            match car.damped_modes(ws) {
+            match car.damped_modes(&mut ws.eig) {
                 Ok(modes) => {
                     for (j, m) in modes.iter().enumerate() {
                         out[F_D1 + j] = m.f_d();
@@ -77,9 +84,9 @@ impl PointModel for HalfCarPoints {
             }
         }
         if let Some(road) = &self.road
-            && self.wants(RMS_SEAT_ACC, COMFORT)
+            && self.wants(RMS_SEAT_ACC, RMS_ERROR)
         {
-            match road.half_car(&car, RoadPoint { b: v[ROAD_B], w: v[ROAD_W], u: v[U] }) {
+            match road.half_car(&car, RoadPoint { b: v[ROAD_B], w: v[ROAD_W], u: v[U] }, &mut ws.eig, &mut ws.road) {
                 Ok(r) => {
                     let l = car.l();
                     let static_load = [(car.m_s * car.a2 / l + car.m_n1) * G, (car.m_s * car.a1 / l + car.m_n2) * G];
@@ -95,6 +102,10 @@ impl PointModel for HalfCarPoints {
                         r.tyre_load[1] / static_load[1],
                     ]);
                     out[COMFORT] = comfort_label(r.seat_acc_wk) as f64;
+                    out[RMS_ERROR] = r.error;
+                    let infinite = [r.seat_acc, r.pitch_acc, r.tyre_load[0], r.tyre_load[1]].contains(&f64::INFINITY)
+                        || [r.seat_acc_wk, r.travel[0], r.travel[1]].contains(&f64::INFINITY);
+                    super::note_accuracy(&mut status, r.error, infinite, road.rtol());
                 }
                 Err(e) if status.is_ok() => status = Err(Cow::Owned(e.status())),
                 Err(_) => {}
@@ -103,7 +114,7 @@ impl PointModel for HalfCarPoints {
         status
     }
 
-    fn frf(&self, point: u64, v: &Values, _ws: &mut EigenWorkspace, rows: &mut FrfRows) {
+    fn frf(&self, point: u64, v: &Values, _ws: &mut Workspace, rows: &mut FrfRows) {
         let (Some(grid), Ok(car)) = (&self.frf, car(v)) else { return };
         let frf = car.frf();
         for &f in &grid.f {
@@ -134,6 +145,7 @@ mod tests {
             (RMS_SEAT_ACC, "rms_seat_acc"),
             (COMFORT - 1, "dlc_2"),
             (COMFORT, "comfort"),
+            (RMS_ERROR, "rms_error"),
         ] {
             assert_eq!(m.outputs()[i].name, name);
         }

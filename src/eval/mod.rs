@@ -74,6 +74,19 @@ pub trait PointModel: Sync {
     fn frf(&self, _point: u64, _values: &Values, _ws: &mut Self::Workspace, _rows: &mut FrfRows) {}
 }
 
+/// The status of a point whose road statistics came back infinite (an undamped resonance in
+/// the band) or with an error estimate above the study's `rtol`.
+pub(crate) fn note_accuracy(status: &mut Status, error: f64, infinite: bool, rtol: f64) {
+    if status.is_err() {
+        return;
+    }
+    if infinite {
+        *status = Err(Cow::Borrowed("an undamped resonance inside the band makes the variance infinite"));
+    } else if error.is_nan() || error > 0.5 * rtol {
+        *status = Err(Cow::Borrowed("uncertified: the estimated rms error is above [road] rtol"));
+    }
+}
+
 /// Runs `f` with the study's model adapter.
 pub fn with_model<R>(study: &Study, f: impl ModelVisitor<Output = R>) -> R {
     match study.model {

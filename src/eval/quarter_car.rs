@@ -8,9 +8,8 @@ use crate::models::network::{DEFAULT_LAYOUT, ELEMENTS, Network};
 use crate::models::quarter_car::{LayoutCar, PeakWorkspace, QuarterCar, Response};
 use crate::numeric::eig::{DampedMode, EigenWorkspace};
 use crate::params::{self, Values};
-use crate::road::exact::ExactWorkspace;
 use crate::road::iso2631::comfort_label;
-use crate::road::{RoadPoint, RoadSetup, Target};
+use crate::road::{QuarterCarRms, RoadPoint, RoadSetup, RoadWorkspace, Target};
 use crate::schema::ModelKind;
 use crate::study::Study;
 use std::borrow::Cow;
@@ -33,6 +32,7 @@ const C_MIN_RMS_BODY_ACC: usize = 27;
 const C_MIN_RMS_TYRE_LOAD: usize = 29;
 const BEST_RMS_BODY_ACC_WK: usize = 30;
 const BEST_RMS_TYRE_LOAD: usize = 31;
+const RMS_ERROR: usize = 32;
 
 /// Standard gravity for the dynamic load coefficient [m/s²] (conventions).
 pub const G: f64 = 9.81;
@@ -53,7 +53,7 @@ pub struct QuarterCarPoints {
 pub struct Workspace {
     eig: EigenWorkspace,
     peaks: PeakWorkspace,
-    exact: ExactWorkspace,
+    road: RoadWorkspace,
 }
 
 impl QuarterCarPoints {
@@ -127,7 +127,7 @@ impl PointModel for QuarterCarPoints {
         Workspace {
             eig: QuarterCar::eigen_workspace(),
             peaks: PeakWorkspace::new(lo, hi, 241),
-            exact: ExactWorkspace::default(),
+            road: RoadWorkspace::default(),
         }
     }
 
@@ -162,8 +162,11 @@ impl PointModel for QuarterCarPoints {
         }
         if let Some(road) = &self.road {
             let point = RoadPoint { b: v[ROAD_B], w: v[ROAD_W], u: v[U] };
-            if self.wants(RMS_BODY_ACC, COMFORT) {
-                note(&mut status, self.rms(road, &car, point, ws, out));
+            if self.wants(RMS_BODY_ACC, COMFORT) || self.wants(RMS_ERROR, RMS_ERROR) {
+                match self.rms(road, &car, point, ws, out) {
+                    Ok(r) => super::note_accuracy(&mut status, r.error, r.infinite(), road.rtol()),
+                    Err(e) => note(&mut status, Err(e)),
+                }
             }
             if self.wants(C_MIN_RMS_BODY_ACC, C_MIN_RMS_TYRE_LOAD) {
                 note(&mut status, self.optimal_dampers(road, &car, point, ws, out));
@@ -212,28 +215,26 @@ impl QuarterCarPoints {
             note(&mut status, self.layout_modes(&car, ws, out));
         }
         if self.wants(PEAK_BODY_ACC, PEAK_BODY_ACC + 3) {
-            let acc = car.peak(Response::BodyAcc, &mut ws.peaks);
-            let tyre = car.peak(Response::TyreLoad, &mut ws.peaks);
-            out[PEAK_BODY_ACC..PEAK_BODY_ACC + 4].copy_from_slice(&[acc.value, acc.f, tyre.value, tyre.f]);
+            match car.characteristic_roots(&mut ws.eig) {
+                Ok(roots) => {
+                    let acc = car.peak(Response::BodyAcc, &roots, &mut ws.peaks);
+                    let tyre = car.peak(Response::TyreLoad, &roots, &mut ws.peaks);
+                    out[PEAK_BODY_ACC..PEAK_BODY_ACC + 4].copy_from_slice(&[acc.value, acc.f, tyre.value, tyre.f]);
+                }
+                Err(e) => note(&mut status, Err(e)),
+            }
         }
         if let Some(road) = &self.road {
             let point = RoadPoint { b: v[ROAD_B], w: v[ROAD_W], u: v[U] };
-            if self.wants(RMS_BODY_ACC, COMFORT) {
+            if self.wants(RMS_BODY_ACC, COMFORT) || self.wants(RMS_ERROR, RMS_ERROR) {
                 let with_wk = self.wants(RMS_BODY_ACC_WK, RMS_BODY_ACC_WK) || self.wants(COMFORT, COMFORT);
-                let r = road.layout_car(&car, point, with_wk, &mut ws.eig, &mut ws.exact).map(|r| {
-                    let dlc = r.tyre_load / ((car.m_s + car.m_n) * G);
-                    out[RMS_BODY_ACC..COMFORT].copy_from_slice(&[
-                        r.body_acc,
-                        r.body_acc_wk,
-                        r.tyre_load,
-                        r.travel,
-                        dlc,
-                    ]);
-                    if with_wk {
-                        out[COMFORT] = comfort_label(r.body_acc_wk) as f64;
+                match road.layout_car(&car, point, with_wk, &mut ws.eig, &mut ws.road) {
+                    Ok(r) => {
+                        self.write_rms(&r, car.m_s + car.m_n, with_wk, out);
+                        super::note_accuracy(&mut status, r.error, r.infinite(), road.rtol());
                     }
-                });
-                note(&mut status, r);
+                    Err(e) => note(&mut status, Err(e)),
+                }
             }
             if self.wants(BEST_RMS_BODY_ACC_WK, BEST_RMS_TYRE_LOAD) {
                 note(&mut status, self.best(road, &car, point, out));
@@ -298,15 +299,21 @@ impl QuarterCarPoints {
         point: RoadPoint,
         ws: &mut Workspace,
         out: &mut [f64; MAX_OUTPUTS],
-    ) -> Result<(), ModelError> {
+    ) -> Result<QuarterCarRms, ModelError> {
         let with_wk = self.wants(RMS_BODY_ACC_WK, RMS_BODY_ACC_WK) || self.wants(COMFORT, COMFORT);
-        let r = road.quarter_car(car, point, with_wk, &mut ws.exact)?;
-        let dlc = r.tyre_load / (car.total_mass() * G);
+        let r = road.quarter_car(car, point, with_wk, &mut ws.road)?;
+        self.write_rms(&r, car.total_mass(), with_wk, out);
+        Ok(r)
+    }
+
+    /// The RMS columns, the dynamic load coefficient, the comfort label and the error.
+    fn write_rms(&self, r: &QuarterCarRms, total_mass: f64, with_wk: bool, out: &mut [f64; MAX_OUTPUTS]) {
+        let dlc = r.tyre_load / (total_mass * G);
         out[RMS_BODY_ACC..COMFORT].copy_from_slice(&[r.body_acc, r.body_acc_wk, r.tyre_load, r.travel, dlc]);
         if with_wk {
             out[COMFORT] = comfort_label(r.body_acc_wk) as f64;
         }
-        Ok(())
+        out[RMS_ERROR] = r.error;
     }
 
     fn optimal_dampers(
@@ -323,7 +330,7 @@ impl QuarterCarPoints {
             (C_MIN_RMS_TYRE_LOAD, Target::TyreLoad),
         ] {
             if self.wants(slot, slot) {
-                out[slot] = road.quarter_car_optimal_damper(car, point, target, &mut ws.exact)?;
+                out[slot] = road.quarter_car_optimal_damper(car, point, target, &mut ws.road)?;
             }
         }
         Ok(())
@@ -354,6 +361,7 @@ mod tests {
             (C_MIN_RMS_TYRE_LOAD, "c_min_rms_tyre_load"),
             (BEST_RMS_BODY_ACC_WK, "best_rms_body_acc_wk"),
             (BEST_RMS_TYRE_LOAD, "best_rms_tyre_load"),
+            (RMS_ERROR, "rms_error"),
         ] {
             assert_eq!(m.outputs()[i].name, name);
         }

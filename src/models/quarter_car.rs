@@ -20,7 +20,7 @@ mod layout;
 mod modes;
 mod peaks;
 
-pub use layout::{LayoutCar, LayoutVariances};
+pub use layout::{CharacteristicRoots, LayoutCar, LayoutSpectrum, LayoutVariances};
 pub use modes::{QuarterCarModes, characteristic_polynomial};
 pub use peaks::{Peak, PeakWorkspace, Response};
 

@@ -1,10 +1,14 @@
 //! Small numerical building blocks shared by the models and the road statistics: the
 //! state-space eigenproblem (faer), damped-mode extraction, Lyapunov equations, bounded
-//! scalar minimisation and polynomial helpers. Nothing here knows about vehicles.
+//! scalar minimisation, polynomial roots, exact band integrals of rational spectra and
+//! adaptive Gauss–Kronrod quadrature. Nothing here knows about vehicles.
 
 pub mod eig;
+pub mod integrate;
 pub mod lyapunov;
 pub mod minimize;
 pub mod poly;
+pub mod rational;
+pub mod roots;
 
 pub use eig::{DampedMode, EigenWorkspace};

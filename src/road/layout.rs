@@ -2,12 +2,15 @@
 //! can do: the least RMS body acceleration (Wk-weighted) or tyre load over the values of its
 //! elements, by a bounded Nelder–Mead minimisation (argmin) in the logarithms of the values.
 
+use super::certified::{Poles, Request, RoadWorkspace, Spectrum};
+use super::exact::ExactWorkspace;
 use super::{QuarterCarRms, RoadPoint, RoadSetup, Target};
 use crate::models::ModelError;
 use crate::models::network::ELEMENTS;
-use crate::models::quarter_car::LayoutCar;
-use crate::numeric::eig::{DampedMode, EigenWorkspace};
-use crate::road::exact::ExactWorkspace;
+use crate::models::quarter_car::{CharacteristicRoots, LayoutCar, LayoutSpectrum};
+use crate::numeric::eig::EigenWorkspace;
+use crate::numeric::poly::Poly;
+use crate::numeric::rational::even_odd_product;
 use argmin::core::{CostFunction, Error as ArgminError, Executor};
 use argmin::solver::neldermead::NelderMead;
 use nalgebra::Complex;
@@ -17,38 +20,87 @@ use std::f64::consts::PI;
 /// How far the optimiser may move each element from its given value: a factor 30 either way.
 const SEARCH: f64 = 3.401_197_381_662_155; // ln 30
 
+/// A layout car as a [`Spectrum`] of [body acceleration, the same Wk-weighted, tyre load,
+/// travel]: rational, with the poles of its realisation.
+struct LayoutCarSpectrum<'a> {
+    car: &'a LayoutCar<'a>,
+    roots: CharacteristicRoots,
+    /// Numerators of the responses to road velocity (body acceleration, tyre load, travel),
+    /// split into their even and odd parts N(s) = E(s²) + s O(s²).
+    numerators: [(Poly, Poly); 3],
+    squared: LayoutSpectrum,
+}
+
+impl Spectrum<4> for LayoutCarSpectrum<'_> {
+    fn poles(&self, out: &mut Poles) -> Result<(), ModelError> {
+        out.reset(self.roots.lead);
+        for k in 0..self.roots.n {
+            out.push(self.roots.roots[k], self.roots.accuracy[k]);
+        }
+        Ok(())
+    }
+
+    fn rational(&self) -> bool {
+        true
+    }
+
+    fn velocity_products(&self, s: Complex<f64>) -> Option<[Complex<f64>; 4]> {
+        let x = s * s;
+        let [acc, tyre, travel] = self.numerators.each_ref().map(|(e, o)| even_odd_product(e.coeffs(), o.coeffs(), x));
+        Some([acc, acc, tyre, travel])
+    }
+
+    fn squared_gains(&self, omega: f64) -> [f64; 4] {
+        let [acc, tyre, travel] = self.squared.squared_gains(omega);
+        [acc, acc, tyre, travel]
+    }
+
+    fn full_band_exact(&self, wanted: [bool; 4], ws: &mut ExactWorkspace) -> Option<([f64; 4], [f64; 4])> {
+        // per unit B u: the two-sided velocity intensity q = 2π²
+        let v = self.car.variances(2.0 * PI * PI, wanted[1], ws).ok()?;
+        let roots = &self.roots.roots[..self.roots.n];
+        let zeta = roots.iter().map(|p| -p.re / p.norm()).fold(1.0, f64::min);
+        let rel = 64.0 * (self.roots.n + 8) as f64 * f64::EPSILON / zeta.max(f64::MIN_POSITIVE);
+        Some(([v.body_acc, v.body_acc_wk, v.tyre_load, v.travel], [rel; 4]))
+    }
+}
+
+/// The even and odd parts of a polynomial in s, each as a polynomial in x = s²:
+/// a(s) = E(s²) + s O(s²).
+fn even_odd(a: &Poly) -> (Poly, Poly) {
+    let c = a.coeffs();
+    let part = |first: usize| {
+        let mut out = [0.0; crate::numeric::poly::POLY_CAP / 2 + 1];
+        let mut len = 0;
+        for (k, v) in c.iter().skip(first).step_by(2).enumerate() {
+            out[k] = *v;
+            len = k + 1;
+        }
+        Poly::new(&out[..len.max(1)])
+    };
+    (part(0), part(1))
+}
+
 impl RoadSetup {
-    /// RMS responses of a car with a layout: exact (Lyapunov on the layout's realisation)
-    /// where the road allows it, quadrature of its gains otherwise.
+    /// RMS responses of a car with a layout, each certified to the study's `rtol`: exact
+    /// for w = 2 (partial fractions of its rational responses over a band, the Lyapunov
+    /// equation of its realisation over the full band), adaptive quadrature otherwise.
     pub fn layout_car(
         &self,
         car: &LayoutCar,
         road: RoadPoint,
         with_wk: bool,
         eig: &mut EigenWorkspace,
-        ws: &mut ExactWorkspace,
+        ws: &mut RoadWorkspace,
     ) -> Result<QuarterCarRms, ModelError> {
-        if self.method() == crate::study::Method::Exact && !self.exact_applies(road.w) {
-            return Err(ModelError::Undefined("the exact path needs w = 2 over the full band"));
-        }
-        let mut modes = [placeholder(); 12];
-        let n = car.damped_modes(eig, &mut modes)?;
-        if modes[..n].iter().any(|m| m.zeta.is_nan() || m.zeta <= 1e-9) {
-            return Err(ModelError::Undefined("the layout leaves a mode undamped: the variance is infinite"));
-        }
-        let [acc, wk, tyre, travel] = if self.exact_applies(road.w) {
-            let v = car.variances(2.0 * PI * PI * road.b * road.u, with_wk, ws)?;
-            [v.body_acc, v.body_acc_wk, v.tyre_load, v.travel]
-        } else {
-            let spectrum = car.spectrum();
-            self.sampled_variances(|omega| spectrum.squared_gains(omega), road, with_wk)?
-        };
-        Ok(QuarterCarRms {
-            body_acc: acc.sqrt(),
-            body_acc_wk: wk.sqrt(),
-            tyre_load: tyre.sqrt(),
-            travel: travel.sqrt(),
-        })
+        let roots = car.characteristic_roots(eig)?;
+        let (_, numerators) = car.polynomials();
+        let numerators = numerators.each_ref().map(even_odd);
+        let spectrum = LayoutCarSpectrum { car, roots, numerators, squared: car.spectrum() };
+        let request = Request { wanted: [true, with_wk, true, true], weighted: [false, true, false, false] };
+        let v = self.variances(&spectrum, road, request, ws)?;
+        let [body_acc, body_acc_wk, tyre_load, travel] = v.rms();
+        Ok(QuarterCarRms { body_acc, body_acc_wk, tyre_load, travel, error: v.rms_error() })
     }
 
     /// The least RMS response (`Target::BodyAccWk` or `Target::TyreLoad`) a layout reaches
@@ -63,7 +115,7 @@ impl RoadSetup {
             target,
             free: &free,
             eig: RefCell::new(EigenWorkspace::new(4)),
-            ws: RefCell::new(ExactWorkspace::default()),
+            ws: RefCell::new(RoadWorkspace::default()),
         };
         if free.is_empty() {
             return problem.rms(&car.values);
@@ -86,10 +138,6 @@ impl RoadSetup {
     }
 }
 
-fn placeholder() -> DampedMode {
-    DampedMode { mu: Complex::new(0.0, 0.0), omega: 0.0, zeta: 0.0, omega_d: 0.0, index: 0 }
-}
-
 /// The objective of [`RoadSetup::layout_optimum`].
 struct Optimum<'a> {
     setup: &'a RoadSetup,
@@ -98,7 +146,7 @@ struct Optimum<'a> {
     target: Target,
     free: &'a [usize],
     eig: RefCell<EigenWorkspace>,
-    ws: RefCell<ExactWorkspace>,
+    ws: RefCell<RoadWorkspace>,
 }
 
 impl Optimum<'_> {

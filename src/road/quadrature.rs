@@ -1,16 +1,15 @@
-//! Quadrature of the response variances σ² = ∫ |H(2πf)|² S_h(f) df (10.48) over a band.
-//!
-//! The integral is taken in u = ln f, ∫ g(f) f du, on `n` log-spaced nodes (numpy's
-//! `geomspace` of the band) with composite Simpson weights (the 3/8 rule closes an even
-//! count). The integrands are smooth in ln f, with resonance peaks a fraction 2ζ wide, so the
-//! error falls as h⁴: at the default 512 points over 0.5–80 Hz it is below 1e-8 relative for
-//! the cars of the chapter (README, "Accuracy"). For `band = "full"` the nodes span
-//! [`FULL_BAND`] and the tails beyond are added as power laws with the integrand's own log
-//! slope at the ends (exact for the asymptotic power laws of these rational gains).
+//! The fixed-grid quadrature of `method = "quadrature"`: σ² = ∫ |H(2πf)|² S_h(f) df (10.48)
+//! over a band on `n` log-spaced nodes (numpy's `geomspace` of the band, n rounded up to an
+//! odd count), Simpson's rule in u = ln f, ∫ g(f) f du. The same sum on every other node is
+//! the coarse rule of the error estimate (Richardson's idea: their difference is about the
+//! coarse rule's error, an upper estimate of the fine one's); the certified service adds the
+//! grid's resolution of the sharpest mode, which a difference of two rules that both miss a
+//! peak cannot see. For `band = "full"` the nodes span [`FULL_BAND`] and the tails beyond
+//! are added as power laws with the integrand's own log slope at the ends.
 //!
 //! Everything that depends only on the frequencies (the nodes, Ω², the weights with the road
 //! shape f^−w, |Wk|²) is computed once per study by [`FrequencyGrid`]; a point only scales by
-//! its B u^(w−1).
+//! its B u^(w−1). [`reference_integral`] is an independent slow rule for the tests.
 
 use super::iso2631::wk_squared;
 use std::f64::consts::TAU;
@@ -54,8 +53,14 @@ pub struct FrequencyGrid {
     pub x: Vec<f64>,
     /// Quadrature weights for ∫ g(f) df: Simpson in ln f times h f [Hz].
     pub q: Vec<f64>,
+    /// The coarse rule's weights on the same nodes (zero on the odd ones).
+    pub q_coarse: Vec<f64>,
     /// |Wk(f)|² at the nodes.
     pub wk2: Vec<f64>,
+    /// Ω² and |Wk|² on the even nodes, for kernels that sum the coarse rule on its own.
+    pub x_coarse: Vec<f64>,
+    /// |Wk|² on the even nodes.
+    pub wk2_coarse: Vec<f64>,
     /// Whether the grid stands for [0, ∞) (tails added).
     pub full: bool,
     /// ln-spacing h of the nodes.
@@ -63,13 +68,15 @@ pub struct FrequencyGrid {
 }
 
 impl FrequencyGrid {
-    /// `n` log-spaced nodes over `[f_lo, f_hi]` Hz, or over [`FULL_BAND`] when `full`.
+    /// `n` (rounded up to odd) log-spaced nodes over `[f_lo, f_hi]` Hz, or over
+    /// [`FULL_BAND`] when `full`.
     ///
     /// # Panics
     /// If the band is not 0 < f_lo < f_hi or n < 2.
     pub fn new(f_lo: f64, f_hi: f64, n: usize, full: bool) -> Self {
         let (f_lo, f_hi) = if full { FULL_BAND } else { (f_lo, f_hi) };
         assert!(f_lo > 0.0 && f_hi > f_lo && n >= 2, "invalid quadrature band");
+        let n = n | 1;
         let (a, b) = (f_lo.ln(), f_hi.ln());
         let h = (b - a) / (n - 1) as f64;
         let f: Vec<f64> = (0..n)
@@ -80,9 +87,15 @@ impl FrequencyGrid {
             })
             .collect();
         let q = simpson_weights(n).iter().zip(&f).map(|(w, f)| w * h * f).collect();
-        let x = f.iter().map(|f| (TAU * f).powi(2)).collect();
-        let wk2 = f.iter().map(|&f| wk_squared(f)).collect();
-        Self { f, x, q, wk2, full, h }
+        let mut q_coarse = vec![0.0; n];
+        for (j, w) in simpson_weights(n.div_ceil(2)).iter().enumerate() {
+            q_coarse[2 * j] = w * 2.0 * h * f[2 * j];
+        }
+        let x: Vec<f64> = f.iter().map(|f| (TAU * f).powi(2)).collect();
+        let wk2: Vec<f64> = f.iter().map(|&f| wk_squared(f)).collect();
+        let x_coarse = x.iter().step_by(2).copied().collect();
+        let wk2_coarse = wk2.iter().step_by(2).copied().collect();
+        Self { f, x, q, q_coarse, wk2, x_coarse, wk2_coarse, full, h }
     }
 
     /// Number of nodes.
@@ -95,59 +108,75 @@ impl FrequencyGrid {
         self.f.is_empty()
     }
 
-    /// Weights for a road of waviness `w`: q_i f_i^−w Ω_i⁴. With them, σ² = B u^(w−1) Σ
-    /// weight_i |H_i|²/Ω_i⁴, and the quarter car's squared gains all carry a factor p²Ω⁴.
-    pub fn road_weights(&self, w: f64) -> Vec<f64> {
-        self.q.iter().zip(&self.f).zip(&self.x).map(|((q, f), x)| q * f.powf(-w) * x * x).collect()
+    /// Weights for a road of waviness `w`: q_i f_i^−w Ω_i⁴ on every node, and the coarse
+    /// rule's on the even nodes. With them, σ² = B u^(w−1) Σ weight_i |H_i|²/Ω_i⁴, and the
+    /// quarter car's squared gains all carry a factor p²Ω⁴.
+    pub fn road_weights(&self, w: f64) -> (Vec<f64>, Vec<f64>) {
+        let weight = |q: f64, f: f64, x: f64| q * f.powf(-w) * x * x;
+        let fine = (0..self.len()).map(|i| weight(self.q[i], self.f[i], self.x[i])).collect();
+        let coarse = (0..self.len()).step_by(2).map(|i| weight(self.q_coarse[i], self.f[i], self.x[i])).collect();
+        (fine, coarse)
     }
 
     /// ∫ g(f) df of an integrand given by its value at node i, with the grid's weights,
     /// adding the power-law tails of a full band. `None` when a tail does not decay (the
     /// full-band integral diverges).
     pub fn integrate(&self, mut g: impl FnMut(usize) -> f64) -> Option<f64> {
-        let [v] = self.integrate_many(|i| [g(i)]);
-        v
+        let ([v], _) = self.integrate_pair(|i| [g(i)]);
+        v.is_finite().then_some(v)
     }
 
-    /// [`integrate`](Self::integrate) of `N` integrands at once, for integrands that share
-    /// their costly part (the complex gains at a node): each is summed in the same order with
-    /// the same operations as alone, so the results are bit-identical.
-    pub fn integrate_many<const N: usize>(&self, mut g: impl FnMut(usize) -> [f64; N]) -> [Option<f64>; N] {
+    /// The fine and the coarse rule's integrals of `N` integrands at once (for integrands
+    /// that share their costly part, the complex gains at a node), tails included for a full
+    /// band (+∞ where a tail does not decay). Each is summed in the same order with the same
+    /// operations as alone, so the results are bit-identical.
+    pub fn integrate_pair<const N: usize>(&self, mut g: impl FnMut(usize) -> [f64; N]) -> ([f64; N], [f64; N]) {
         let n = self.len();
-        let (mut body, mut ends) = ([0.0; N], [[0.0; 4]; N]);
+        let (mut fine, mut coarse, mut ends) = ([0.0; N], [0.0; N], [[0.0; 6]; N]);
         for i in 0..n {
             let v = g(i);
             for r in 0..N {
-                body[r] += self.q[i] * v[r];
-                match i {
-                    0 | 1 => ends[r][i] = v[r],
-                    _ if i + 2 == n => ends[r][2] = v[r],
-                    _ if i + 1 == n => ends[r][3] = v[r],
-                    _ => {}
+                fine[r] += self.q[i] * v[r];
+                coarse[r] += self.q_coarse[i] * v[r];
+                let slot = match i {
+                    0..=2 => Some(i),
+                    _ if i + 3 == n => Some(3),
+                    _ if i + 2 == n => Some(4),
+                    _ if i + 1 == n => Some(5),
+                    _ => None,
+                };
+                if let Some(k) = slot {
+                    ends[r][k] = v[r];
                 }
             }
         }
-        std::array::from_fn(|r| if self.full { self.tails(ends[r]).map(|t| body[r] + t) } else { Some(body[r]) })
-    }
-
-    /// The two power-law tails of a full band from the integrand at the first two and the
-    /// last two nodes (`[g0, g1, g_{n−2}, g_{n−1}]`).
-    pub fn tails(&self, ends: [f64; 4]) -> Option<f64> {
-        let n = self.len();
-        Some(self.tail(ends[0], ends[1], self.f[0], true)? + self.tail(ends[3], ends[2], self.f[n - 1], false)?)
-    }
-
-    /// ∫ beyond an end of the nodes of an integrand that behaves as a power law there:
-    /// with g f = C e^{∓αu} beyond the end, the tail is g_end f_end / α.
-    fn tail(&self, g_end: f64, g_next: f64, f_end: f64, low: bool) -> Option<f64> {
-        if g_end == 0.0 {
-            return Some(0.0);
+        if self.full {
+            for r in 0..N {
+                let e = ends[r];
+                let (f0, f1, f2) = (self.f[0], self.f[1], self.f[2]);
+                let (fa, fb, fc) = (self.f[n - 1], self.f[n - 2], self.f[n - 3]);
+                let tails_fine = tail(e[0], e[1], f0, f1, true).zip(tail(e[5], e[4], fa, fb, false));
+                let tails_coarse = tail(e[0], e[2], f0, f2, true).zip(tail(e[5], e[3], fa, fc, false));
+                fine[r] += tails_fine.map_or(f64::INFINITY, |(a, b)| a + b);
+                coarse[r] += tails_coarse.map_or(f64::INFINITY, |(a, b)| a + b);
+            }
         }
-        let ratio = (g_next / g_end).ln();
-        // log slope of g·f toward the inside; for the low end ln(g1 f1) − ln(g0 f0) = α h
-        let alpha = if low { ratio / self.h + 1.0 } else { ratio / self.h - 1.0 };
-        (alpha > 0.05).then(|| g_end * f_end / alpha)
+        (fine, coarse)
     }
+}
+
+/// ∫ beyond an end f_end of the nodes of an integrand that behaves as a power law there
+/// (g f = C e^{∓αu} in u = ln f), from its values at the end and at the next node inward:
+/// g_end f_end / α. `None` when it does not decay.
+fn tail(g_end: f64, g_next: f64, f_end: f64, f_next: f64, low: bool) -> Option<f64> {
+    if g_end == 0.0 {
+        return Some(0.0);
+    }
+    let du = (f_next / f_end).ln().abs();
+    let ratio = (g_next / g_end).ln();
+    // log slope of g·f toward the inside; for the low end ln(g1 f1) − ln(g0 f0) = α du
+    let alpha = if low { ratio / du + 1.0 } else { ratio / du - 1.0 };
+    (alpha > 0.05).then(|| g_end * f_end / alpha)
 }
 
 /// A slow, independent reference for band integrals: ∫ g(f) df over [lo, hi] by 4-point
@@ -169,10 +198,52 @@ pub fn reference_integral(g: impl Fn(f64) -> f64, lo: f64, hi: f64, panels: usiz
         .sum()
 }
 
+/// Gauss–Legendre nodes and weights, 8 points on [−1, 1] (the positive half).
+#[allow(clippy::excessive_precision)] // the published digits
+const GL8: [(f64, f64); 4] = [
+    (0.183_434_642_495_649_8, 0.362_683_783_378_362_0),
+    (0.525_532_409_916_329_0, 0.313_706_645_877_887_3),
+    (0.796_666_477_413_626_7, 0.222_381_034_453_374_5),
+    (0.960_289_856_497_536_2, 0.101_228_536_290_376_3),
+];
+
+/// An independent reference for band integrals of sharp spectra: ∫ g(f) df over [lo, hi] by
+/// 8-point Gauss–Legendre on panels uniform in ln f, each at most `width` wide (a quarter of
+/// the smallest damping ratio resolves a resonance to about 1e-15). Slow; for the tests and
+/// `examples/quadrature_accuracy.rs`.
+pub fn reference_log(g: impl Fn(f64) -> f64, lo: f64, hi: f64, width: f64) -> f64 {
+    let (a, b) = (lo.ln(), hi.ln());
+    let panels = ((b - a) / width).ceil().max(1.0) as usize;
+    let h = (b - a) / panels as f64;
+    let mut total = 0.0;
+    for j in 0..panels {
+        let mid = a + h * (j as f64 + 0.5);
+        let mut s = 0.0;
+        for &(t, w) in &GL8 {
+            for u in [mid - 0.5 * h * t, mid + 0.5 * h * t] {
+                let f = u.exp();
+                s += w * g(f) * f;
+            }
+        }
+        total += 0.5 * h * s;
+    }
+    total
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+
+    /// The log-panel reference on a sharp Lorentzian in ln f.
+    #[test]
+    fn reference_log_on_a_resonance() {
+        let (zeta, f0) = (1e-3, 3.0);
+        let g = |f: f64| 1.0 / ((1.0 - (f / f0).powi(2)).powi(2) + (2.0 * zeta * f / f0).powi(2));
+        // ∫₀^∞ = π f0/(4ζ); the band 1e-4..1e4 f0 misses ~ f0·1e-4 + f0/(3·1e12)
+        let got = reference_log(g, 1e-4 * f0, 1e4 * f0, zeta / 4.0);
+        assert_relative_eq!(got, std::f64::consts::PI * f0 / (4.0 * zeta) - 1e-4 * f0, max_relative = 1e-9);
+    }
 
     /// Simpson integrates cubics exactly, for odd and even node counts.
     #[test]

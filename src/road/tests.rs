@@ -1,14 +1,21 @@
 //! Road statistics tests. Reference values: `reference/errata.md`, "Random road on that
 //! car" (the Fig. 10.7 car at c = c_opt, S_g = B s^−2 with B = 1e-6, u = 20 m/s, one-sided),
-//! and its closed forms for white road velocity of two-sided intensity q = 2π²Bu.
+//! and its closed forms for white road velocity of two-sided intensity q = 2π²Bu; and, for
+//! the certified accuracy, an independent band integral (8-point Gauss–Legendre on panels
+//! of a quarter of the lightest damping ratio in ln f, [`quadrature::reference_log`]).
 
 use super::*;
-use crate::study::{Band, Method, Road};
+use crate::models::TwoAxle;
+use crate::models::half_car::{Axle, HalfCar};
+use crate::models::network::{ELEMENTS, Network};
+use crate::models::quarter_car::{LayoutCar, QuarterCar};
+use crate::numeric::EigenWorkspace;
 use approx::assert_relative_eq;
 use proptest::prelude::*;
-use std::f64::consts::PI;
+use std::f64::consts::{PI, TAU};
 
 const ROAD: RoadPoint = RoadPoint { b: 1e-6, w: 2.0, u: 20.0 };
+const RTOL: f64 = 1e-8;
 
 fn fig_10_7() -> QuarterCar {
     let car = QuarterCar::new(1000.0, 100.0, 70e3, 1.0, 0.0, 560e3).unwrap();
@@ -16,11 +23,15 @@ fn fig_10_7() -> QuarterCar {
 }
 
 fn setup(band: Band, points: usize, method: Method) -> RoadSetup {
-    RoadSetup::new(&Road { band, points, method }, &[2.0])
+    setup_w(band, points, method, 2.0)
+}
+
+fn setup_w(band: Band, points: usize, method: Method, w: f64) -> RoadSetup {
+    RoadSetup::new(&Road { band, points, method, rtol: RTOL }, &[w])
 }
 
 fn rms(setup: &RoadSetup, car: &QuarterCar) -> QuarterCarRms {
-    setup.quarter_car(car, ROAD, true, &mut ExactWorkspace::default()).unwrap()
+    setup.quarter_car(car, ROAD, true, &mut RoadWorkspace::default()).unwrap()
 }
 
 /// The errata's closed forms: σ² of body acceleration, tyre load and travel.
@@ -43,6 +54,11 @@ fn full_band_exact_values() {
     assert_relative_eq!(r.tyre_load, 1325.83, max_relative = 4e-6);
     assert_relative_eq!(r.travel, 0.0057295, max_relative = 1e-5);
     assert_relative_eq!(r.body_acc_wk, 0.796211, max_relative = 1e-6);
+    assert!(r.error < 1e-12, "{}", r.error);
+    let [acc, tyre, travel] = closed_forms(&fig_10_7(), ROAD);
+    assert_relative_eq!(r.body_acc.powi(2), acc, max_relative = 1e-12);
+    assert_relative_eq!(r.tyre_load.powi(2), tyre, max_relative = 1e-12);
+    assert_relative_eq!(r.travel.powi(2), travel, max_relative = 1e-12);
 }
 
 /// Errata: over 0.1–100 Hz, 0.94433 m/s², 1301.73 N, 0.00572931 m (band against band).
@@ -54,58 +70,311 @@ fn band_values() {
     assert_relative_eq!(r.travel, 0.00572931, max_relative = 1e-6);
 }
 
-/// Lyapunov against the closed forms, and against full-band quadrature (tails included),
-/// to 1e-6 — for the plain and the Wk-weighted acceleration.
-fn check_exact_against_quadrature(car: &QuarterCar) {
-    let exact = rms(&setup(Band::Full, 512, Method::Auto), car);
-    let [acc, tyre, travel] = closed_forms(car, ROAD);
-    if car.b == 0.0 {
-        assert_relative_eq!(exact.body_acc.powi(2), acc, max_relative = 1e-10);
-        assert_relative_eq!(exact.tyre_load.powi(2), tyre, max_relative = 1e-10);
-        assert_relative_eq!(exact.travel.powi(2), travel, max_relative = 1e-10);
+/// The partial fractions over a band tend to the Lyapunov full band as the band widens,
+/// Wk-weighted acceleration included.
+#[test]
+fn band_closed_form_tends_to_the_full_band() {
+    for car in [fig_10_7(), QuarterCar::new(1000.0, 100.0, 70e3, 300.0, 80.0, 560e3).unwrap()] {
+        let full = rms(&setup(Band::Full, 512, Method::Auto), &car);
+        let mut last = f64::INFINITY;
+        for k in [1, 2, 3, 5, 8, 12] {
+            let r = rms(&setup(Band::Hz(10f64.powi(-k), 10f64.powi(k)), 512, Method::Exact), &car);
+            let gap = [
+                (r.body_acc, full.body_acc),
+                (r.body_acc_wk, full.body_acc_wk),
+                (r.tyre_load, full.tyre_load),
+                (r.travel, full.travel),
+            ]
+            .iter()
+            .map(|(a, b)| (1.0 - a / b).abs())
+            .fold(0.0, f64::max);
+            assert!(gap < last || gap < 1e-12, "10^±{k}: {gap} after {last}");
+            last = gap;
+        }
+        assert!(last < 1e-9, "the widest band is within 1e-9 of the full band: {last}");
     }
-    let quad = rms(&setup(Band::Full, 4096, Method::Quadrature), car);
-    assert_relative_eq!(quad.body_acc, exact.body_acc, max_relative = 1e-6);
-    assert_relative_eq!(quad.body_acc_wk, exact.body_acc_wk, max_relative = 1e-6);
-    assert_relative_eq!(quad.tyre_load, exact.tyre_load, max_relative = 1e-6);
-    assert_relative_eq!(quad.travel, exact.travel, max_relative = 1e-6);
 }
 
+/// Lightly damped outside the band: the full band with the fixed grid and tails agrees.
 #[test]
-fn exact_against_quadrature_with_inerter() {
-    check_exact_against_quadrature(&fig_10_7());
-    let car = QuarterCar::new(1000.0, 100.0, 70e3, 6614.0, 80.0, 560e3).unwrap();
-    check_exact_against_quadrature(&car);
+fn exact_against_full_band_quadrature_with_inerter() {
+    for car in [fig_10_7(), QuarterCar::new(1000.0, 100.0, 70e3, 6614.0, 80.0, 560e3).unwrap()] {
+        let exact = rms(&setup(Band::Full, 512, Method::Auto), &car);
+        let quad = rms(&setup(Band::Full, 4096, Method::Quadrature), &car);
+        assert_relative_eq!(quad.body_acc, exact.body_acc, max_relative = 1e-6);
+        assert_relative_eq!(quad.body_acc_wk, exact.body_acc_wk, max_relative = 1e-6);
+        assert_relative_eq!(quad.tyre_load, exact.tyre_load, max_relative = 1e-6);
+        assert_relative_eq!(quad.travel, exact.travel, max_relative = 1e-6);
+    }
 }
 
-/// The band integral by an independent, slow rule: 4-point Gauss–Legendre on 20 000 panels
-/// uniform in f ([`quadrature::reference_integral`]).
-fn band_reference(car: &QuarterCar, lo: f64, hi: f64) -> [f64; 3] {
-    let integrand = |pick: fn(&crate::models::quarter_car::SquaredGains) -> f64| {
-        move |f: f64| pick(&car.squared_gains((TAU * f).powi(2))) * road_psd(ROAD.b, ROAD.w, ROAD.u, f)
-    };
-    [
-        quadrature::reference_integral(integrand(|g| g.body_acc), lo, hi, 20_000),
-        quadrature::reference_integral(integrand(|g| g.tyre_load), lo, hi, 20_000),
-        quadrature::reference_integral(integrand(|g| g.travel), lo, hi, 20_000),
-    ]
+/// The smallest damping ratio of a set of poles (in the upper half plane).
+fn zeta_min(poles: &[nalgebra::Complex<f64>]) -> f64 {
+    poles.iter().filter(|p| p.im > 0.0).map(|p| -p.re / p.norm()).fold(1.0, f64::min)
 }
 
-/// The default setting (512 points) against the independent band integral: 1e-6 relative.
-fn check_default_quadrature_accuracy(car: &QuarterCar) {
-    let (lo, hi) = (0.5, 80.0);
-    let r = setup(Band::Hz(lo, hi), 512, Method::Auto)
-        .quarter_car(car, ROAD, false, &mut ExactWorkspace::default())
+/// The reference variances of the squared gains `g` (per unit road displacement) over a
+/// band, for the road `road`, weighting the components in `weighted` by |Wk|².
+fn reference<const N: usize>(
+    g: impl Fn(f64) -> [f64; N],
+    weighted: [bool; N],
+    road: RoadPoint,
+    lo: f64,
+    hi: f64,
+    zeta: f64,
+) -> [f64; N] {
+    std::array::from_fn(|r| {
+        quadrature::reference_log(
+            |f| {
+                let wk = if weighted[r] { iso2631::wk_squared(f) } else { 1.0 };
+                g(TAU * f)[r] * wk * road_psd(road.b, road.w, road.u, f)
+            },
+            lo,
+            hi,
+            (zeta / 4.0).min(0.05),
+        )
+    })
+}
+
+/// Every RMS of a quarter car within `rtol` of the reference, and the estimate saying so.
+fn check_quarter_car(car: &QuarterCar, road: RoadPoint, lo: f64, hi: f64) -> Result<(), TestCaseError> {
+    let s = setup_w(Band::Hz(lo, hi), 512, Method::Auto, road.w);
+    let r = s.quarter_car(car, road, true, &mut RoadWorkspace::default()).unwrap();
+    let a = crate::models::quarter_car::characteristic_polynomial(car);
+    let zeta = zeta_min(&crate::numeric::roots::quartic(a).unwrap().roots);
+    let p = car.p;
+    let want = reference(
+        |w| {
+            let g = car.squared_gains(w * w);
+            [g.body_acc, g.body_acc, g.tyre_load, g.travel]
+        },
+        [false, true, false, false],
+        road,
+        lo,
+        hi,
+        zeta,
+    );
+    let got = [r.body_acc, r.body_acc_wk, r.tyre_load, r.travel].map(|x| x * x);
+    for (i, (g, w)) in got.iter().zip(want).enumerate() {
+        prop_assert!((g / w - 1.0).abs() <= RTOL, "response {i}: {g} vs {w} (ζ = {zeta}, p = {p}, c = {})", car.c);
+    }
+    prop_assert!(r.error <= 0.5 * RTOL, "estimate {} above rtol for ζ = {zeta}", r.error);
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 40, rng_seed: proptest::test_runner::RngSeed::Fixed(14), ..ProptestConfig::default() })]
+
+    /// Random cars with ζ from 1e-3 to beyond 1, with and without inerter, random bands,
+    /// w = 2 (partial fractions) and w ≠ 2 (adaptive quadrature).
+    #[test]
+    fn quarter_car_certified(
+        m_s in 300.0..2500.0f64, r in 0.04..0.25f64, k in 1e4..3e5f64, lc in -2.7..0.8f64,
+        b in prop_oneof![Just(0.0), 0.0..300.0f64], pk in 1.5..15.0f64,
+        lo in 0.1..2.0f64, hi in 15.0..200.0f64, w in prop_oneof![Just(2.0), 1.5..3.5f64],
+    ) {
+        let car = QuarterCar::new(m_s, r * m_s, k, 1.0, b, pk * k).unwrap();
+        let car = car.with_c(10f64.powf(lc) * car.c_opt());
+        check_quarter_car(&car, RoadPoint { w, ..ROAD }, lo, hi)?;
+    }
+}
+
+/// The issue's case: k = 77.5 kN/m, c = 200 N s/m (ζ1 = 0.011), off by 0.9 % on the old
+/// 512-point grid; and a ζ = 1e-3 car whose resonance sits exactly on the band's edge.
+#[test]
+fn lightly_damped_cars() {
+    let car = QuarterCar::new(1000.0, 100.0, 77.5e3, 200.0, 0.0, 560e3).unwrap();
+    check_quarter_car(&car, ROAD, 0.5, 80.0).unwrap();
+    let light = QuarterCar::new(1000.0, 100.0, 70e3, 8.3, 0.0, 560e3).unwrap();
+    let [w1, _] = light.undamped_omegas();
+    check_quarter_car(&light, ROAD, w1 / TAU, 80.0).unwrap();
+    check_quarter_car(&light, RoadPoint { w: 2.7, ..ROAD }, 0.3, w1 / TAU).unwrap();
+}
+
+fn layout_values(pairs: &[(&str, f64)]) -> [f64; ELEMENTS.len()] {
+    let mut v = [0.0; ELEMENTS.len()];
+    for (name, value) in pairs {
+        v[ELEMENTS.iter().position(|e| e == name).unwrap()] = *value;
+    }
+    v
+}
+
+/// Layouts: an inerter in series with a damper (the issue's ζ = 0.005 body mode), and a
+/// Maxwell branch, against the reference for w = 2 and w ≠ 2.
+#[test]
+fn layouts_certified() {
+    let cases = [
+        ("k | (c_s - b_s)", layout_values(&[("k", 70e3), ("c_s", 8000.0), ("b_s", 80.0)])),
+        (
+            "k | (c_s - b_s) | (c_n - b_n)",
+            layout_values(&[("k", 70e3), ("c_s", 3000.0), ("b_s", 40.0), ("c_n", 900.0), ("b_n", 15.0)]),
+        ),
+        (
+            "k | c | ((k_s | c_s) - b_s)",
+            layout_values(&[("k", 70e3), ("c", 3000.0), ("k_s", 30e3), ("c_s", 2000.0), ("b_s", 50.0)]),
+        ),
+    ];
+    for (text, values) in cases {
+        let net = Network::parse(text).unwrap();
+        let car = LayoutCar::new(1000.0, 100.0, 560e3, &net, values).unwrap();
+        let roots = car.characteristic_roots(&mut EigenWorkspace::new(4)).unwrap();
+        let zeta = zeta_min(&roots.roots[..roots.n]);
+        let spectrum = car.spectrum();
+        for w in [2.0, 2.6] {
+            let road = RoadPoint { w, ..ROAD };
+            let s = setup_w(Band::Hz(0.5, 80.0), 512, Method::Auto, w);
+            let r = s.layout_car(&car, road, true, &mut EigenWorkspace::new(4), &mut RoadWorkspace::default()).unwrap();
+            let want = reference(
+                |om| {
+                    let [a, t, tr] = spectrum.squared_gains(om);
+                    [a, a, t, tr]
+                },
+                [false, true, false, false],
+                road,
+                0.5,
+                80.0,
+                zeta,
+            );
+            let got = [r.body_acc, r.body_acc_wk, r.tyre_load, r.travel].map(|x| x * x);
+            for (g, w) in got.iter().zip(want) {
+                assert!((g / w - 1.0).abs() <= RTOL, "{text}: {g} vs {w} (ζ = {zeta})");
+            }
+            assert!(r.error <= 0.5 * RTOL, "{text}: estimate {}", r.error);
+        }
+    }
+}
+
+fn half_car(c_scale: f64, u_delay: f64) -> (HalfCar, f64) {
+    let front = Axle { m_n: 45.0, k: 31500.0, c: 2900.0 * c_scale, b: 0.0, p: 260e3 };
+    let rear = Axle { m_n: 40.0, k: 28000.0, c: 2600.0 * c_scale, b: 8.0, p: 250e3 };
+    (HalfCar::new(1000.0, 1620.0, 1.2, 1.5, front, rear, -0.3).unwrap(), u_delay)
+}
+
+/// The half car's seven responses with the wheelbase delay, certified by adaptive
+/// quadrature, against the reference: normal and light damping, high and low speed.
+#[test]
+fn half_car_certified() {
+    for (c_scale, u) in [(1.0, 25.0), (0.05, 25.0), (1.0, 3.0), (0.2, 8.0)] {
+        let (car, u) = half_car(c_scale, u);
+        let road = RoadPoint { u, ..ROAD };
+        let mut eig = HalfCar::eigen_workspace();
+        let modes = car.damped_modes(&mut eig).unwrap();
+        let zeta = modes.iter().map(|m| m.zeta).fold(1.0, f64::min);
+        let s = setup(Band::Hz(0.5, 80.0), 512, Method::Auto);
+        let r = s.half_car(&car, road, &mut eig, &mut RoadWorkspace::default()).unwrap();
+        let frf = car.frf();
+        let tau = car.l() / u;
+        let want = reference(
+            |om| {
+                let h = frf.axle_inputs_lu(om).delayed(tau);
+                let x2 = om.powi(4);
+                let seat = h.z_seat.norm_sqr() * x2;
+                [
+                    seat,
+                    seat,
+                    h.theta.norm_sqr() * x2,
+                    h.tyre_load[0].norm_sqr(),
+                    h.tyre_load[1].norm_sqr(),
+                    h.travel[0].norm_sqr(),
+                    h.travel[1].norm_sqr(),
+                ]
+            },
+            [false, true, false, false, false, false, false],
+            road,
+            0.5,
+            80.0,
+            // the delay oscillates with period 1/τ in f: the panels resolve it too
+            zeta.min(0.5 / (80.0 * tau)),
+        );
+        let got = [r.seat_acc, r.seat_acc_wk, r.pitch_acc, r.tyre_load[0], r.tyre_load[1], r.travel[0], r.travel[1]];
+        for (i, (g, w)) in got.map(|x| x * x).iter().zip(want).enumerate() {
+            assert!((g / w - 1.0).abs() <= RTOL, "c×{c_scale}, u = {u}: response {i}: {g} vs {w}");
+        }
+        assert!(r.error <= 0.5 * RTOL, "estimate {}", r.error);
+    }
+}
+
+/// A spectrum whose poles nearly coincide: the partial fractions cancel, their estimate
+/// says so, and the adaptive quadrature still certifies the value.
+#[test]
+fn coalescing_poles_fall_back_to_quadrature() {
+    use nalgebra::Complex;
+    struct Twin(Complex<f64>, Complex<f64>);
+    impl Spectrum<1> for Twin {
+        fn poles(&self, out: &mut Poles) -> Result<(), ModelError> {
+            out.reset(1.0);
+            for p in [self.0, self.0.conj(), self.1, self.1.conj()] {
+                out.push(p, 4.0 * f64::EPSILON);
+            }
+            Ok(())
+        }
+        fn rational(&self) -> bool {
+            true
+        }
+        fn velocity_products(&self, s: Complex<f64>) -> Option<[Complex<f64>; 1]> {
+            Some([s * 1e4 * (-s * 1e4)])
+        }
+        fn squared_gains(&self, omega: f64) -> [f64; 1] {
+            let s = Complex::new(0.0, omega);
+            let d = (s - self.0) * (s - self.0.conj()) * (s - self.1) * (s - self.1.conj());
+            // the response to road velocity, times Ω² for road displacement
+            [(1e4 / d.norm()).powi(2) * omega.powi(4)]
+        }
+    }
+    let p = Complex::new(-0.4, 20.0);
+    let twin = Twin(p, p * (1.0 + 1e-7));
+    let s = setup(Band::Hz(0.5, 80.0), 512, Method::Auto);
+    let request = Request { wanted: [true], weighted: [false] };
+    let v = s.variances(&twin, ROAD, request, &mut RoadWorkspace::default()).unwrap();
+    let want = reference(|om| twin.squared_gains(om), [false], ROAD, 0.5, 80.0, 0.02);
+    assert!((v.value[0] / want[0] - 1.0).abs() <= RTOL, "{} vs {}", v.value[0], want[0]);
+    assert!(v.error[0] <= RTOL * v.value[0]);
+}
+
+/// c = 0 and c = ∞: infinite where a resonance is in the band, a number otherwise.
+#[test]
+fn undamped_and_stuck() {
+    let car = fig_10_7();
+    let mut ws = RoadWorkspace::default();
+    for band in [Band::Full, Band::Hz(0.5, 80.0)] {
+        for c in [0.0, f64::INFINITY] {
+            let r = setup(band, 512, Method::Auto).quarter_car(&car.with_c(c), ROAD, true, &mut ws).unwrap();
+            assert!(r.infinite(), "c = {c}: {r:?}");
+            assert!(r.body_acc.is_infinite() && r.body_acc > 0.0);
+        }
+    }
+    // ω_c = 3.59 Hz lies outside 5–80 Hz: a finite, certified stuck-damper value, zero travel
+    let r = setup(Band::Hz(5.0, 80.0), 512, Method::Auto)
+        .quarter_car(&car.with_c(f64::INFINITY), ROAD, true, &mut ws)
         .unwrap();
-    let [acc, tyre, travel] = band_reference(car, lo, hi);
-    assert_relative_eq!(r.body_acc.powi(2), acc, max_relative = 1e-6);
-    assert_relative_eq!(r.tyre_load.powi(2), tyre, max_relative = 1e-6);
-    assert_relative_eq!(r.travel.powi(2), travel, max_relative = 1e-6);
+    assert!(r.body_acc.is_finite() && r.body_acc > 0.0 && !r.infinite());
+    assert_relative_eq!(r.travel, 0.0);
+    assert!(r.error <= 0.5 * RTOL);
+    // and the undamped car between its modes (1.25 and 12.6 Hz): finite
+    let r = setup(Band::Hz(2.0, 10.0), 512, Method::Auto).quarter_car(&car.with_c(0.0), ROAD, true, &mut ws).unwrap();
+    assert!(r.body_acc.is_finite() && r.error <= 0.5 * RTOL, "{r:?}");
 }
 
+/// A deliberately coarse fixed grid on a lightly damped car says it is not within rtol;
+/// a fine one on a well-damped car is, and its estimate covers its true error.
 #[test]
-fn default_quadrature_accuracy() {
-    check_default_quadrature_accuracy(&fig_10_7());
+fn fixed_grid_estimates_its_error() {
+    let light = QuarterCar::new(1000.0, 100.0, 77.5e3, 200.0, 0.0, 560e3).unwrap();
+    let mut ws = RoadWorkspace::default();
+    let coarse = setup(Band::Hz(0.5, 80.0), 64, Method::Quadrature).quarter_car(&light, ROAD, true, &mut ws).unwrap();
+    assert!(coarse.error > 0.5 * RTOL, "{coarse:?}");
+    let exact = setup(Band::Hz(0.5, 80.0), 512, Method::Auto).quarter_car(&light, ROAD, true, &mut ws).unwrap();
+    let true_error = (coarse.tyre_load / exact.tyre_load - 1.0).abs();
+    assert!(coarse.error >= true_error, "estimate {} below the true error {true_error}", coarse.error);
+    let car = fig_10_7();
+    let fine = setup(Band::Hz(0.5, 80.0), 2048, Method::Quadrature).quarter_car(&car, ROAD, true, &mut ws).unwrap();
+    let exact = setup(Band::Hz(0.5, 80.0), 512, Method::Auto).quarter_car(&car, ROAD, true, &mut ws).unwrap();
+    assert!(fine.error <= 0.5 * RTOL, "{fine:?}");
+    for (a, b) in
+        [(fine.body_acc, exact.body_acc), (fine.tyre_load, exact.tyre_load), (fine.body_acc_wk, exact.body_acc_wk)]
+    {
+        assert!((a / b - 1.0).abs() <= fine.error.max(1e-14), "{a} vs {b}, estimate {}", fine.error);
+    }
 }
 
 /// Errata: the c minimising RMS body acceleration (full band) is 3102.42 N s/m, equal to
@@ -114,7 +383,7 @@ fn default_quadrature_accuracy() {
 fn optimal_dampers() {
     let s = setup(Band::Full, 512, Method::Auto);
     let car = fig_10_7();
-    let mut ws = ExactWorkspace::default();
+    let mut ws = RoadWorkspace::default();
     let c_acc = s.quarter_car_optimal_damper(&car, ROAD, Target::BodyAcc, &mut ws).unwrap();
     assert_relative_eq!(c_acc, 3102.42, max_relative = 2e-6);
     assert_relative_eq!(c_acc, car.k * (car.total_mass() / car.p).sqrt(), max_relative = 1e-7);
@@ -124,52 +393,38 @@ fn optimal_dampers() {
     assert_relative_eq!(c_wk, 1871.57, max_relative = 3e-6);
 }
 
-/// c = 0 and c = ∞: infinite where a resonance is in the band, a number otherwise.
-#[test]
-fn undamped_and_stuck() {
-    let car = fig_10_7();
-    let mut ws = ExactWorkspace::default();
-    for band in [Band::Full, Band::Hz(0.5, 80.0)] {
-        assert!(setup(band, 512, Method::Auto).quarter_car(&car.with_c(0.0), ROAD, true, &mut ws).is_err());
-        assert!(setup(band, 512, Method::Auto).quarter_car(&car.with_c(f64::INFINITY), ROAD, true, &mut ws).is_err());
-    }
-    // ω_c = 3.59 Hz lies outside 5–80 Hz: a finite stuck-damper value, with zero travel
-    let r = setup(Band::Hz(5.0, 80.0), 512, Method::Auto)
-        .quarter_car(&car.with_c(f64::INFINITY), ROAD, true, &mut ws)
-        .unwrap();
-    assert!(r.body_acc.is_finite() && r.body_acc > 0.0);
-    assert_relative_eq!(r.travel, 0.0);
-}
-
-/// An exact value where it does not apply is an error, not a number.
+/// An exact value where it does not apply is an error, not a number; a full band that
+/// diverges too.
 #[test]
 fn exact_where_it_does_not_apply() {
-    let mut ws = ExactWorkspace::default();
-    let s = RoadSetup::new(&Road { band: Band::Full, points: 512, method: Method::Exact }, &[2.5]);
+    let mut ws = RoadWorkspace::default();
+    let s = setup_w(Band::Full, 512, Method::Exact, 2.5);
     assert!(s.quarter_car(&fig_10_7(), RoadPoint { w: 2.5, ..ROAD }, false, &mut ws).is_err());
-    let s = RoadSetup::new(&Road { band: Band::Full, points: 512, method: Method::Quadrature }, &[5.5]);
+    let s = setup_w(Band::Full, 512, Method::Quadrature, 5.5);
     assert!(s.quarter_car(&fig_10_7(), RoadPoint { w: 5.5, ..ROAD }, false, &mut ws).is_err());
 }
 
-fn plausible_car() -> impl Strategy<Value = QuarterCar> {
-    (400.0..2500.0f64, 0.05..0.2f64, 2e4..2e5f64, 0.4..3.0f64, 0.0..100.0f64, 3.0..12.0f64).prop_map(
-        |(m_s, r, k, c, b, pk)| {
-            let car = QuarterCar::new(m_s, r * m_s, k, 1.0, b, pk * k).unwrap();
-            car.with_c(c * car.c_opt())
-        },
-    )
-}
-
-proptest! {
-    #![proptest_config(ProptestConfig { cases: 24, rng_seed: proptest::test_runner::RngSeed::Fixed(4), ..ProptestConfig::default() })]
-
-    #[test]
-    fn prop_exact_against_quadrature(car in plausible_car()) {
-        check_exact_against_quadrature(&car);
+/// The full band for w ≠ 2 (adaptive, with its tails) against the reference over 20
+/// decades with the tails' power laws.
+#[test]
+fn full_band_adaptive() {
+    let car = fig_10_7();
+    let road = RoadPoint { w: 2.5, ..ROAD };
+    let r = setup_w(Band::Full, 512, Method::Auto, 2.5)
+        .quarter_car(&car, road, false, &mut RoadWorkspace::default())
+        .unwrap();
+    let g = |f: f64| {
+        let s = car.squared_gains((TAU * f).powi(2));
+        [s.body_acc, s.tyre_load, s.travel].map(|x| x * road_psd(road.b, road.w, road.u, f))
+    };
+    let (lo, hi) = (1e-8, 1e10);
+    for (i, got) in [r.body_acc, r.tyre_load, r.travel].iter().enumerate() {
+        let body = quadrature::reference_log(|f| g(f)[i], lo, hi, 0.02);
+        // power-law tails: g ∝ f^α beyond the ends, α from the local slope
+        let slope = |f: f64| (g(f * 1.001)[i] / g(f)[i]).ln() / 1.001f64.ln();
+        let tails = g(lo)[i] * lo / (slope(lo) + 1.0) - g(hi)[i] * hi / (slope(hi) + 1.0);
+        let want = body + tails;
+        assert!((got * got / want - 1.0).abs() <= RTOL, "response {i}: {} vs {want}", got * got);
     }
-
-    #[test]
-    fn prop_default_quadrature_accuracy(car in plausible_car()) {
-        check_default_quadrature_accuracy(&car);
-    }
+    assert!(r.error <= 0.5 * RTOL, "{}", r.error);
 }

@@ -140,24 +140,24 @@ pub fn max_part_points(study: &Study) -> u64 {
 
 /// How the study's road statistics are computed, for the file metadata and `check`.
 pub fn method_description(study: &Study) -> String {
-    match study.road {
-        None => "no road".into(),
-        Some(r) => {
-            let w2 = !matches!(study.inputs[study.model.input_index("w").expect("road input")], Some(crate::study::Source::Fixed(w)) if !crate::road::is_white_velocity(w));
-            let exact = r.band == Band::Full
-                && r.method != Method::Quadrature
-                && w2
-                && study.model == crate::schema::ModelKind::QuarterCar;
-            match (exact, r.band) {
-                (true, _) => "exact full-band variances (Lyapunov, w = 2)".into(),
-                (false, Band::Full) => {
-                    format!("quadrature over the full band ({} log-spaced points, power-law tails)", r.points.max(1024))
-                }
-                (false, Band::Hz(lo, hi)) => {
-                    format!("quadrature over {lo}-{hi} Hz ({} log-spaced points, Simpson in ln f)", r.points)
-                }
-            }
+    let Some(r) = study.road else { return "no road".into() };
+    let band = match r.band {
+        Band::Full => "the full band".to_string(),
+        Band::Hz(lo, hi) => format!("{lo}-{hi} Hz"),
+    };
+    match r.method {
+        Method::Quadrature => format!(
+            "fixed-grid quadrature over {band} ({} log-spaced points, Simpson in ln f), error estimated from the coarse rule and the grid's resolution of the modes; rtol {:e}",
+            (if r.band == Band::Full { r.points.max(1024) } else { r.points }) | 1,
+            r.rtol
+        ),
+        Method::Exact => {
+            format!("exact over {band} (w = 2: partial fractions, Lyapunov over the full band); rtol {:e}", r.rtol)
         }
+        Method::Auto => format!(
+            "certified over {band} to rtol {:e}: exact for w = 2 (partial fractions, Lyapunov over the full band), adaptive Gauss-Kronrod around the modes otherwise",
+            r.rtol
+        ),
     }
 }
 

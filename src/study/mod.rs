@@ -10,6 +10,7 @@ mod validate;
 use crate::schema::{Kind, ModelKind};
 use std::path::{Path, PathBuf};
 
+pub use crate::road::{Band, Method, Road};
 pub use validate::{from_text, is_valid_name};
 
 /// Why a study file was refused.
@@ -124,37 +125,6 @@ pub struct Axis {
     pub name: &'static str,
     /// Its values.
     pub values: AxisValues,
-}
-
-/// The frequency band of the road statistics.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Band {
-    /// `[f_lo, f_hi]` Hz.
-    Hz(f64, f64),
-    /// `"full"`: [0, ∞).
-    Full,
-}
-
-/// How the RMS integrals are evaluated.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Method {
-    /// Exact (Lyapunov) where it applies (w = 2, full band, no delay), quadrature otherwise.
-    Auto,
-    /// Exact only; an error where it does not apply.
-    Exact,
-    /// Quadrature always.
-    Quadrature,
-}
-
-/// `[road]`, validated. The road inputs themselves (u, B, w, class) are ordinary inputs.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Road {
-    /// Integration band.
-    pub band: Band,
-    /// Quadrature frequencies.
-    pub points: usize,
-    /// Evaluation method.
-    pub method: Method,
 }
 
 /// `[output]`, validated.

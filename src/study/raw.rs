@@ -78,6 +78,9 @@ pub struct RawRoad {
     /// "auto", "exact" or "quadrature".
     #[serde(default)]
     pub method: Option<Spanned<String>>,
+    /// Relative tolerance of every variance.
+    #[serde(default)]
+    pub rtol: Option<Spanned<f64>>,
 }
 
 /// `[output]`.

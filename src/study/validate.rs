@@ -452,11 +452,27 @@ impl Validator<'_> {
                     span,
                     "road.method",
                     format!("unknown method {other:?}"),
-                    "\"auto\" (exact where it applies), \"exact\" or \"quadrature\"",
+                    "\"auto\" (certified: exact where it applies, adaptive quadrature elsewhere), \"exact\" or \"quadrature\" (the fixed grid of `points`)",
                 );
             }
         };
-        let road = Road { band, points, method };
+        let rtol = match &r.rtol {
+            None => crate::road::DEFAULT_RTOL,
+            Some(t) if (crate::road::MIN_RTOL..=0.1).contains(t.get_ref()) => *t.get_ref(),
+            Some(t) => {
+                return self.err(
+                    t.span(),
+                    "road.rtol",
+                    format!("a relative tolerance of {}", t.get_ref()),
+                    format!(
+                        "a number from {:e} to 0.1 (default {:e}): the accuracy every variance is certified to",
+                        crate::road::MIN_RTOL,
+                        crate::road::DEFAULT_RTOL
+                    ),
+                );
+            }
+        };
+        let road = Road { band, points, method, rtol };
         self.check_method(model, road, inputs, road_span(r))?;
         Ok(road)
     }
@@ -525,15 +541,7 @@ impl Validator<'_> {
                     span,
                     "road.method",
                     "the exact path does not apply to the half car: the wheelbase delay l/u has no finite state space",
-                    "use method = \"quadrature\" (or \"auto\")",
-                );
-            }
-            if road.band != Band::Full {
-                return self.err(
-                    span,
-                    "road.method",
-                    "the exact (Lyapunov) value is a full-band value",
-                    "set band = \"full\", or use method = \"quadrature\"",
+                    "use method = \"auto\" (certified adaptive quadrature) or \"quadrature\"",
                 );
             }
             if let Some(w) = w_values.iter().find(|w| !crate::road::is_white_velocity(**w)) {
@@ -541,7 +549,7 @@ impl Validator<'_> {
                     span,
                     "road.method",
                     format!("the exact path needs white road velocity, w = 2, not {w}"),
-                    "use w = 2 (or an ISO class), or method = \"quadrature\"",
+                    "use w = 2 (or an ISO class), or method = \"auto\"",
                 );
             }
         }

@@ -35,6 +35,19 @@ pub struct LayoutCar<'a> {
     pub values: [f64; ELEMENTS.len()],
 }
 
+/// The roots of a layout car's characteristic polynomial P = lead·∏(s − λ_k).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CharacteristicRoots {
+    /// The roots (complex ones in exact conjugate pairs) [1/s].
+    pub roots: [Complex<f64>; POLY_CAP],
+    /// Bounds on their relative errors.
+    pub accuracy: [f64; POLY_CAP],
+    /// Number of roots (the degree of P).
+    pub n: usize,
+    /// Leading coefficient of P.
+    pub lead: f64,
+}
+
 /// Variances of the responses to white road velocity of two-sided intensity q.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LayoutVariances {
@@ -85,9 +98,22 @@ impl<'a> LayoutCar<'a> {
         }
     }
 
-    /// The continuous maximum of a response over the workspace's band.
-    pub fn peak(&self, response: Response, ws: &mut PeakWorkspace) -> Peak {
-        ws.continuous_max(|f| self.response(response, f))
+    /// The continuous maximum of a response over the workspace's band, searched near each
+    /// of the car's modes `roots` (from [`Self::characteristic_roots`]) as well as by the scan.
+    pub fn peak(&self, response: Response, roots: &CharacteristicRoots, ws: &mut PeakWorkspace) -> Peak {
+        // an undamped mode (put on the imaginary axis) in the band: an infinite peak
+        let (lo, hi) = ws.band();
+        let in_band = |p: &&Complex<f64>| p.re == 0.0 && p.im > 0.0 && (lo..=hi).contains(&(p.im / TAU));
+        if let Some(p) = roots.roots[..roots.n].iter().find(in_band) {
+            return Peak { value: f64::INFINITY, f: p.im / TAU };
+        }
+        let mut modes = [(0.0, 1.0); POLY_CAP];
+        let mut n = 0;
+        for p in roots.roots[..roots.n].iter().filter(|p| p.im > 0.0) {
+            modes[n] = (p.im / TAU, -p.re / p.norm());
+            n += 1;
+        }
+        ws.continuous_max_near(|f| self.response(response, f), &modes[..n])
     }
 
     /// Wheel-hop angular frequency ω₀ = √(p/m_n), the realisation's time scale [rad/s].
@@ -173,6 +199,45 @@ impl<'a> LayoutCar<'a> {
         }
         ws.solve().map_err(|_| ModelError::Numerical("eigensolver did not converge"))?;
         Ok(damped_modes(ws, out))
+    }
+
+    /// Every root of the characteristic polynomial P (the car's two modes and the network's
+    /// internal ones), from the realisation's eigenvalues, with bounds on their relative
+    /// errors ([`crate::numeric::roots::bound`] on P scaled to ω₀). A root with ζ below
+    /// 1e-12 is put on the imaginary axis: an undamped mode.
+    pub fn characteristic_roots(&self, ws: &mut EigenWorkspace) -> Result<CharacteristicRoots, ModelError> {
+        let (big_p, _) = self.polynomials();
+        let (sys, _) = self.realisation().ok_or(ModelError::Numerical("the layout's realisation is too large"))?;
+        let n = sys.n;
+        if ws.dim() != n {
+            *ws = EigenWorkspace::new(n);
+        }
+        let w0 = self.omega0();
+        for i in 0..n {
+            for j in 0..n {
+                ws.set(i, j, sys.a[i][j] * w0);
+            }
+        }
+        ws.solve().map_err(|_| ModelError::Numerical("eigensolver did not converge"))?;
+        let mut scaled = [0.0; POLY_CAP];
+        for (j, (out, v)) in scaled.iter_mut().zip(big_p.coeffs()).enumerate() {
+            *out = v * w0.powi(j as i32);
+        }
+        let mut out = CharacteristicRoots {
+            roots: [Complex::new(0.0, 0.0); POLY_CAP],
+            accuracy: [0.0; POLY_CAP],
+            n,
+            lead: big_p.coeffs()[n],
+        };
+        for i in 0..n {
+            let mut p = ws.value(i);
+            if -p.re <= 1e-12 * p.norm() {
+                p.re = 0.0;
+            }
+            out.roots[i] = p;
+            out.accuracy[i] = crate::numeric::roots::bound(&scaled[..=n], p / w0).max(4.0 * f64::EPSILON);
+        }
+        Ok(out)
     }
 
     /// |Z/Y| of a mode μ: from the body's equation, Z/Y = S(μ)/(m_s μ² + S(μ)).

@@ -1,10 +1,12 @@
 //! Peaks of the comfort curve Ω²|G_z| and the road-holding curve N/(pH) over a band, and the
 //! damper that minimises the road-holding peak (section 10.3.2).
 //!
-//! A peak is the continuous maximum: a log-spaced scan brackets every local maximum, and
-//! Brent's method refines the highest ones in ln f, so the frequency is located to about
-//! 1e-9 relative rather than to the grid spacing. An undamped (c = 0) or stuck (c = ∞) car has
-//! an infinite peak at its resonance, reported as +∞ at that frequency.
+//! A peak is the continuous maximum, found however sharp: Brent's method refines, in ln f,
+//! the maximum within ±4ζ of every lightly damped mode (the roots of 10.32, whose peaks are
+//! about 2ζ wide and can fall between any scan's points), and a log-spaced scan brackets the
+//! broad maxima of the others; the frequency is located to about 1e-9 relative. An undamped
+//! (c = 0) or stuck (c = ∞) car has an infinite peak at its resonance, reported as +∞ at that
+//! frequency.
 
 use super::QuarterCar;
 use crate::numeric::minimize::{brent_max, minimize_log_scan};
@@ -56,6 +58,25 @@ impl PeakWorkspace {
         (self.f_lo, self.f_hi)
     }
 
+    /// The continuous maximum over the band of a function of frequency [Hz], searched also
+    /// within ±4ζ (in ln f) of each mode `(f_d [Hz], ζ)` of `modes` with ζ < 0.3.
+    pub fn continuous_max_near(&mut self, value: impl Fn(f64) -> f64, modes: &[(f64, f64)]) -> Peak {
+        let mut best = self.continuous_max(&value);
+        let (a, b) = (self.f_lo.ln(), self.f_hi.ln());
+        for &(f, zeta) in modes {
+            if !(f > 0.0 && zeta < 0.3 && (self.f_lo..=self.f_hi).contains(&f)) {
+                continue;
+            }
+            let width = (4.0 * zeta).max(1e-12);
+            let (lo, hi) = ((f.ln() - width).max(a), (f.ln() + width).min(b));
+            let m = brent_max(|u| value(u.exp()), lo, hi, (1e-6 * width).min(1e-10));
+            if m.value > best.value {
+                best = Peak { value: m.value, f: m.x.exp() };
+            }
+        }
+        best
+    }
+
     /// The continuous maximum over the band of a function of frequency [Hz]: the scan
     /// brackets every local maximum and Brent refines, in ln f, those that could be the
     /// global one.
@@ -100,12 +121,19 @@ impl QuarterCar {
         }
     }
 
-    /// The continuous maximum of a response over the workspace's band.
+    /// The continuous maximum of a response over the workspace's band, searched near the
+    /// damped modes as well as by the scan.
     pub fn peak(&self, response: Response, ws: &mut PeakWorkspace) -> Peak {
         if let Some(peak) = self.resonant_peak(ws.band()) {
             return peak;
         }
-        ws.continuous_max(|f| self.response(response, f))
+        let mut modes = [(0.0, 1.0); 2];
+        if let Some(r) = crate::numeric::roots::quartic(super::characteristic_polynomial(self)) {
+            for (m, p) in modes.iter_mut().zip(r.roots.iter().filter(|p| p.im > 0.0)) {
+                *m = (p.im / TAU, -p.re / p.norm());
+            }
+        }
+        ws.continuous_max_near(|f| self.response(response, f), &modes)
     }
 
     /// With c = 0 or c = ∞ a resonance in the band makes the peak infinite.

@@ -188,6 +188,30 @@ fn peaks_are_refined_maxima() {
     assert_relative_eq!(pinf.f, 3.5910, max_relative = 2e-5);
 }
 
+/// A peak far sharper than the scan's spacing (ζ = 5e-5, a width of 1e-4 in ln f against a
+/// spacing of 0.029) is still found: its value is the undamped-like 1/(2ζ)-scale maximum,
+/// checked against a brute-force search on a grid a hundredth of the peak's width around
+/// the damped frequency.
+#[test]
+fn sharp_peaks_are_found() {
+    let car = fig_10_7(0.33);
+    let modes = car.damped_modes(&mut QuarterCar::eigen_workspace()).unwrap();
+    assert!(modes.modes[0].zeta < 1e-4, "{}", modes.modes[0].zeta);
+    let mut ws = PeakWorkspace::new(0.1, 100.0, 241);
+    for response in [Response::BodyAcc, Response::TyreLoad] {
+        let peak = car.peak(response, &mut ws);
+        let (brute, f_brute) = modes
+            .modes
+            .iter()
+            .flat_map(|m| (-20_000..=20_000).map(move |i| m.f_d() * (1.0 + 4.0 * m.zeta * i as f64 / 20_000.0)))
+            .map(|f| (car.response(response, f), f))
+            .fold((0.0, 0.0), |a, b| if b.0 > a.0 { b } else { a });
+        assert!(peak.value >= brute * (1.0 - 1e-9), "{response:?}: {} < {brute}", peak.value);
+        assert!(peak.value <= brute * (1.0 + 1e-6), "{response:?}: {} > {brute}", peak.value);
+        assert!((peak.f / f_brute - 1.0).abs() < 1e-6, "{response:?} at {} Hz, brute force {f_brute}", peak.f);
+    }
+}
+
 /// The closed forms 10.20–10.28 against a direct complex solve of (K − Ω²M + iΩC) w = (0, pH).
 fn check_against_direct_solve(car: &QuarterCar, omega: f64) {
     let x = omega * omega;
