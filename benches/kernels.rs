@@ -4,11 +4,13 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use ridestudy::models::half_car::{Axle, HalfCar};
 use ridestudy::models::pitch_plane::PitchPlane;
-use ridestudy::models::quarter_car::{PeakWorkspace, QuarterCar, Response};
+use ridestudy::models::quarter_car::{
+    PeakWorkspace, QuarterCar, Response, kernel, quarter_car_variances_closed, quarter_car_variances_lyapunov,
+};
 use ridestudy::numeric::roots::quartic;
-use ridestudy::road::exact::{ExactWorkspace, quarter_car_variances_closed, quarter_car_variances_lyapunov};
+use ridestudy::numeric::state_space::CovarianceWorkspace;
 use ridestudy::road::quadrature::FrequencyGrid;
-use ridestudy::road::{Band, DEFAULT_RTOL, Method, Road, RoadPoint, RoadSetup, RoadWorkspace, kernel};
+use ridestudy::road::{Band, DEFAULT_RTOL, Method, Road, RoadPoint, RoadSetup, RoadWorkspace};
 use std::f64::consts::TAU;
 use std::hint::black_box;
 
@@ -70,7 +72,7 @@ fn road(c: &mut Criterion) {
     g.bench_function("exact variances, closed form (I4)", |b| {
         b.iter(|| quarter_car_variances_closed(black_box(&car), 1e-6, 25.0))
     });
-    let mut ws = ExactWorkspace::default();
+    let mut ws = CovarianceWorkspace::default();
     g.bench_function("exact variances, Lyapunov (4 states)", |b| {
         b.iter(|| quarter_car_variances_lyapunov(black_box(&car), 1e-6, 25.0, false, &mut ws))
     });

@@ -2,21 +2,23 @@
 //! chapter 10 of Guiggiani, *The Science of Vehicle Dynamics* (equation numbers are the
 //! chapter's).
 //!
-//! The data's journey has a module per stage: a study file ([`study`]) is validated into a
-//! grid of points ([`grid`]), each point is evaluated by a model ([`models`], with the road
-//! statistics of [`road`]) in parallel ([`eval`]), and the rows stream into Parquet tables
-//! ([`sink`]) and plots ([`plot`]).
+//! The data's journey has a module per stage, each importing only those below it (see
+//! `ARCHITECTURE.md`): the numerics ([`numeric`]), the table a study's rows are made of
+//! ([`table`]), the road statistics ([`road`]), the ride models, one folder each
+//! ([`models`]); a study file ([`study`]) names a model and the values of its inputs, its
+//! points come from a point source ([`points`]), they are evaluated in parallel ([`eval`])
+//! into rows that stream into Parquet tables ([`sink`]); [`run`] plans and drives a run,
+//! [`plot`] draws the results and [`slurm`] writes job arrays.
 #![deny(clippy::float_cmp)]
 
 pub mod eval;
-pub mod grid;
 pub mod models;
 pub mod numeric;
-pub mod params;
 pub mod plot;
+pub mod points;
 pub mod road;
 pub mod run;
-pub mod schema;
 pub mod sink;
 pub mod slurm;
 pub mod study;
+pub mod table;

@@ -1,9 +1,9 @@
 //! Scale-out on a Slurm cluster, without a home-made scheduler: a study becomes a job array
 //! of N tasks, task I running `ridestudy run STUDY --shard I/N --resume` into a shared output
-//! folder. Shards are fixed by the study (see [`crate::grid::Parts`]), so a failed or
+//! folder. Shards are fixed by the study (see [`crate::points::Parts`]), so a failed or
 //! pre-empted task is simply run again (or requeued by Slurm) and resumes its own parts.
 
-use crate::grid::Parts;
+use crate::points::Parts;
 use crate::study::Study;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};

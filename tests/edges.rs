@@ -31,9 +31,9 @@ fn run_and_check(name: &str, text: &str) -> DataFrame {
 /// not proportionally damped).
 fn is_input(name: &str, column: &str) -> bool {
     let model = match name {
-        "edge-qc" => ridestudy::schema::ModelKind::QuarterCar,
-        "edge-pp" => ridestudy::schema::ModelKind::PitchPlane,
-        _ => ridestudy::schema::ModelKind::HalfCar,
+        "edge-qc" => ridestudy::models::ModelKind::QuarterCar,
+        "edge-pp" => ridestudy::models::ModelKind::PitchPlane,
+        _ => ridestudy::models::ModelKind::HalfCar,
     };
     model.input_index(column).is_some()
 }

@@ -242,7 +242,7 @@ band = "full"
     values[5] = 800.0;
     let car = ridestudy::models::quarter_car::LayoutCar::new(1000.0, 100.0, 560e3, &net, values).unwrap();
     let q = 2.0 * std::f64::consts::PI.powi(2) * 1e-6 * 20.0;
-    let v = car.variances(q, true, &mut ridestudy::road::exact::ExactWorkspace::default()).unwrap();
+    let v = car.variances(q, true, &mut ridestudy::numeric::state_space::CovarianceWorkspace::default()).unwrap();
     assert_relative_eq!(floats(&df, "rms_body_acc_wk")[0], v.body_acc_wk.sqrt(), max_relative = 1e-12);
     assert_relative_eq!(floats(&df, "rms_tyre_load")[0], v.tyre_load.sqrt(), max_relative = 1e-12);
     assert!(!df.get_column_names().iter().any(|c| c.as_str() == "f_u1"), "plain-only columns are not written");

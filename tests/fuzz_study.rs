@@ -8,9 +8,9 @@
 
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};
-use ridestudy::grid::{Grid, Parts};
-use ridestudy::params::MAX_INPUTS;
+use ridestudy::points::{Grid, Parts};
 use ridestudy::study::{StudyError, from_text};
+use ridestudy::table::MAX_INPUTS;
 use std::path::Path;
 
 fn config() -> Config {
@@ -34,7 +34,7 @@ fn check(text: &str) {
             grid.fill(grid.len() - 1, &mut v);
             let parts = Parts::new(study.points(), ridestudy::run::max_part_points(&study));
             assert!(parts.count() >= 1);
-            let _ = ridestudy::params::resolve(study.model, &mut v);
+            let _ = study.model.resolve(&mut v);
         }
     }
 }

@@ -4,11 +4,11 @@
 use super::progress::{Display, human_seconds};
 use super::{RunArgs, SlurmArgs};
 use anyhow::{Context, Result, bail};
-use ridestudy::grid::{Grid, Parts, Shard};
-use ridestudy::params::{self, MAX_INPUTS};
+use ridestudy::points::{Grid, Parts, Shard};
 use ridestudy::run::{self, RunOptions, RunSummary};
-use ridestudy::schema::Kind;
 use ridestudy::study::{AxisValues, Study};
+use ridestudy::table::Kind;
+use ridestudy::table::MAX_INPUTS;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -168,8 +168,8 @@ pub fn check(path: &Path) -> Result<ExitCode> {
     if study.road.is_some() {
         println!("road statistics: {}", run::method_description(&study));
     }
-    let layout = ridestudy::eval::Layout::new(&study);
-    println!("outputs: {}", layout.output_names(study.model).join(", "));
+    let schema = study.table();
+    println!("outputs: {}", schema.output_names().join(", "));
     if let Some((lo, hi, n)) = study.output.frf {
         println!("frequency responses: {n} frequencies over {lo}-{hi} Hz (frf/)");
     }
@@ -182,8 +182,8 @@ pub fn check(path: &Path) -> Result<ExitCode> {
     for p in 0..shown {
         let mut v = [f64::NAN; MAX_INPUTS];
         grid.fill(p, &mut v);
-        let resolved = params::resolve(study.model, &mut v);
-        let cells: Vec<String> = layout
+        let resolved = study.model.resolve(&mut v);
+        let cells: Vec<String> = schema
             .inputs
             .iter()
             .map(|&i| format!("{}={}", study.model.inputs()[i].name, input_text(&study, i, v[i])))

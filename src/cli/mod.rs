@@ -5,7 +5,7 @@ mod commands;
 mod progress;
 
 use clap::{Parser, Subcommand};
-use ridestudy::grid::Shard;
+use ridestudy::points::Shard;
 use std::path::PathBuf;
 use std::process::ExitCode;
 

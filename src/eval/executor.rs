@@ -3,8 +3,8 @@
 //! the calling thread in point order (a small reorder window bounds memory), so that writing
 //! stays off the compute threads and the files come out the same whatever the thread count.
 
-use super::{Chunk, FrfRows, Layout, MAX_OUTPUTS, OK, PointModel};
-use crate::grid::{Cursor, Grid, Part};
+use super::{Chunk, FrfRows, MAX_OUTPUTS, OK, PointModel, TableSchema};
+use crate::points::{Cursor, Grid, Part};
 use crate::sink::{ChunkEncoder, Sink, SinkError};
 use std::borrow::Cow;
 use std::collections::BTreeMap;
@@ -45,13 +45,13 @@ pub struct Progress {
     pub done: AtomicU64,
 }
 
-/// What to evaluate: some parts of a study's grid, written with its layout.
+/// What to evaluate: some parts of a study's grid, written with its table schema.
 #[derive(Clone, Copy, Debug)]
 pub struct Job<'a> {
     /// The study's grid.
     pub grid: &'a Grid,
     /// The columns to produce.
-    pub layout: &'a Layout,
+    pub schema: &'a TableSchema,
     /// The parts to evaluate, in order.
     pub parts: &'a [Part],
 }
@@ -94,7 +94,7 @@ impl Executor {
         progress: &Progress,
         mut tick: impl FnMut(),
     ) -> Result<(), RunError> {
-        let Job { grid, layout, parts } = job;
+        let Job { grid, schema, parts } = job;
         let chunks = ChunkList::new(parts, self.chunk);
         let next = AtomicU64::new(0);
         let abort = AtomicBool::new(false);
@@ -123,7 +123,7 @@ impl Executor {
                             w = written.1.wait(w).expect("window lock");
                         }
                         drop(w);
-                        let chunk = evaluate_chunk(model, grid, layout, chunks.get(i), &mut ws);
+                        let chunk = evaluate_chunk(model, grid, schema, chunks.get(i), &mut ws);
                         if self.fail_fast
                             && let Some(k) = chunk.status.iter().position(|s| s != OK)
                         {
@@ -246,15 +246,15 @@ impl<'a> ChunkList<'a> {
 fn evaluate_chunk<M: PointModel>(
     model: &M,
     grid: &Grid,
-    layout: &Layout,
+    schema: &TableSchema,
     spec: ChunkSpec,
     ws: &mut M::Workspace,
 ) -> Chunk {
     let n = (spec.end - spec.start) as usize;
-    let mut columns: Vec<Vec<f64>> = (0..layout.fields.len()).map(|_| Vec::with_capacity(n)).collect();
+    let mut columns: Vec<Vec<f64>> = (0..schema.fields.len()).map(|_| Vec::with_capacity(n)).collect();
     let mut points = Vec::with_capacity(n);
     let mut status = Vec::with_capacity(n);
-    let mut frf = layout.frf.as_ref().map(|f| FrfRows { columns: vec![Vec::new(); f.len()], ..FrfRows::default() });
+    let mut frf = schema.frf.as_ref().map(|f| FrfRows { columns: vec![Vec::new(); f.len()], ..FrfRows::default() });
     let mut out = [f64::NAN; MAX_OUTPUTS];
     let mut cursor = Cursor::new(grid, spec.start);
     for point in spec.start..spec.end {
@@ -263,16 +263,16 @@ fn evaluate_chunk<M: PointModel>(
         out.fill(f64::NAN);
         let mut st = model.evaluate(&mut values, ws, &mut out);
         if st.is_ok()
-            && let Some(&c) = layout.outputs.iter().find(|&&c| out[c].is_nan())
+            && let Some(&c) = schema.outputs.iter().find(|&&c| out[c].is_nan())
         {
             // Never a silent NaN: a point whose requested output is not a number says so.
             st =
-                Err(Cow::Owned(format!("undefined: `{}` is not a number for these parameters", layout.output_name(c))));
+                Err(Cow::Owned(format!("undefined: `{}` is not a number for these parameters", schema.output_name(c))));
         }
-        for (col, &i) in columns.iter_mut().zip(&layout.inputs) {
+        for (col, &i) in columns.iter_mut().zip(&schema.inputs) {
             col.push(values[i]);
         }
-        for (col, &c) in columns[layout.inputs.len()..].iter_mut().zip(&layout.outputs) {
+        for (col, &c) in columns[schema.inputs.len()..].iter_mut().zip(&schema.outputs) {
             col.push(out[c]);
         }
         if let Some(rows) = frf.as_mut() {

@@ -1,12 +1,248 @@
-//! The chapter's ride models, each in its own file with its equations and units:
-//! [`quarter_car`] (sections 10.2–10.3, with inerter), [`pitch_plane`] (bounce and pitch on
-//! rigid tyres, sections 10.6–10.9) and [`half_car`] (the 4-DOF model of eqs. 10.5–10.8).
-//! Models map parameters to outputs; they know nothing of grids, threads or files.
+//! The chapter's ride models, one folder each with its equations and units:
+//! [`quarter_car`] (sections 10.2–10.3, with inerter and the suspension layouts of 10.4),
+//! [`pitch_plane`] (bounce and pitch on rigid tyres, sections 10.6–10.9) and [`half_car`]
+//! (the 4-DOF model of eqs. 10.5–10.8). Each folder holds the model's physics, its
+//! specification (`spec.rs`: the inputs, outputs and frequency-response fields of its table,
+//! with named slots), its resolution of ratios (`resolve.rs`), its road spectra and its
+//! adapter to the engine (`point.rs`); this file registers them ([`ModelKind`]). Models map
+//! parameters to outputs; they know nothing of grids, threads or files.
 
 pub mod half_car;
 pub mod network;
 pub mod pitch_plane;
 pub mod quarter_car;
+pub(crate) mod two_axle;
+
+use crate::road::Road;
+use crate::table::{Column, Field, FrfRows, InputSpec, MAX_OUTPUTS, ResolveError, Status, Values};
+use std::borrow::Cow;
+use std::fmt;
+
+pub use crate::table::ModelError;
+
+/// A model a study can name (`model = "…"`): the one registration of every model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ModelKind {
+    /// `quarter_car`: the book's full car as a quarter car, Fig. 10.4.
+    QuarterCar,
+    /// `pitch_plane`: bounce and pitch on rigid tyres, Fig. 10.15.
+    PitchPlane,
+    /// `half_car`: the 4-DOF model of eqs. 10.5–10.8.
+    HalfCar,
+}
+
+impl ModelKind {
+    /// Every model, in the order the documentation lists them.
+    pub const ALL: [ModelKind; 3] = [ModelKind::QuarterCar, ModelKind::PitchPlane, ModelKind::HalfCar];
+
+    /// The model's specification.
+    pub fn spec(self) -> &'static ModelSpec {
+        match self {
+            ModelKind::QuarterCar => &quarter_car::SPEC,
+            ModelKind::PitchPlane => &pitch_plane::SPEC,
+            ModelKind::HalfCar => &half_car::SPEC,
+        }
+    }
+
+    /// Runs `f` with the model's adapter for a study's configuration.
+    pub fn visit<R>(self, config: &ModelConfig, f: impl ModelVisitor<Output = R>) -> R {
+        match self {
+            ModelKind::QuarterCar => f.visit(&quarter_car::QuarterCarPoints::new(config)),
+            ModelKind::PitchPlane => f.visit(&pitch_plane::PitchPlanePoints::new(config)),
+            ModelKind::HalfCar => f.visit(&half_car::HalfCarPoints::new(config)),
+        }
+    }
+
+    /// The name used in study files.
+    pub fn name(self) -> &'static str {
+        self.spec().name
+    }
+
+    /// Parses a study file's `model` value.
+    pub fn parse(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|m| m.name() == name)
+    }
+
+    /// The model's input parameters.
+    pub fn inputs(self) -> &'static [InputSpec] {
+        self.spec().inputs
+    }
+
+    /// The model's output columns.
+    pub fn outputs(self) -> &'static [Column] {
+        self.spec().outputs
+    }
+
+    /// Position of an input by name.
+    pub fn input_index(self, name: &str) -> Option<usize> {
+        self.inputs().iter().position(|i| i.name == name)
+    }
+
+    /// Position of an output column by name.
+    pub fn output_index(self, name: &str) -> Option<usize> {
+        self.outputs().iter().position(|c| c.name == name)
+    }
+
+    /// Checks that the given keys determine every parameter (a study-level error otherwise);
+    /// `given` is indexed like [`Self::inputs`].
+    pub fn check(self, given: &[bool], road: bool) -> Result<(), ResolveError> {
+        let spec = self.spec();
+        let has = |key: &str| spec.inputs.iter().position(|i| i.name == key).is_some_and(|i| given[i]);
+        (spec.check)(&has)?;
+        if spec.road.is_ok() {
+            crate::road::inputs::check(&has, road)?;
+        }
+        Ok(())
+    }
+
+    /// Resolves one point: `values` holds the given inputs (NaN elsewhere) and receives every
+    /// input, absolute and ratio.
+    pub fn resolve(self, values: &mut Values) -> Result<(), ResolveError> {
+        (self.spec().resolve)(values)
+    }
+
+    /// Checks that a resolved point describes a valid car (the model's own validation);
+    /// `layouts` are the study's suspension layouts.
+    pub fn check_car(self, values: &Values, layouts: &[&str]) -> Result<(), ModelError> {
+        (self.spec().check_car)(values, layouts)
+    }
+}
+
+impl fmt::Display for ModelKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Whether a study gives a key (fixed, in `[road]` or as an axis).
+pub type Given<'a> = dyn Fn(&str) -> bool + 'a;
+
+/// Everything the engine, the validator, the listing and the plots know of a model.
+pub struct ModelSpec {
+    /// The name in study files.
+    pub name: &'static str,
+    /// One line for `ridestudy --help` and the listing.
+    pub doc: &'static str,
+    /// Input parameters (absolute and ratios, road inputs included), in table order.
+    pub inputs: &'static [InputSpec],
+    /// Output columns, in table order.
+    pub outputs: &'static [Column],
+    /// Frequency-response columns (after `point` and `f`); empty when the model has none.
+    pub frf: &'static [Field],
+    /// Whether the model takes a `[road]`: `Err((why not, what to do))` when it cannot.
+    pub road: Result<(), (&'static str, &'static str)>,
+    /// Whether `[road] method = "exact"` applies: `Err(why not)` when it never does.
+    pub exact: Result<(), &'static str>,
+    /// Whether the model takes suspension layouts (`layout` and the elements k_s … b_n).
+    pub layouts: bool,
+    /// Outputs that exist for the chapter's `k | c | b` only, not for a general layout.
+    pub plain_only: &'static [&'static str],
+    /// Largest points per part without on-request outputs or frequency responses (about ten
+    /// seconds of single-core work).
+    pub part_points: u64,
+    /// The columns a heatmap shows first.
+    pub headline: &'static [&'static str],
+    /// The structure of the given keys (`has` tells whether a key is given); the road's
+    /// inputs are checked by the engine when the model takes a road.
+    pub check: fn(&Given) -> Result<(), ResolveError>,
+    /// Resolves one point's inputs.
+    pub resolve: fn(&mut Values) -> Result<(), ResolveError>,
+    /// Checks the car of a resolved point (with the study's layouts).
+    pub check_car: fn(&Values, &[&str]) -> Result<(), ModelError>,
+}
+
+/// What a model's adapter takes from a study: the requested outputs, the road, the peak
+/// band, the frequency-response grid and the layouts.
+#[derive(Clone, Debug)]
+pub struct ModelConfig<'a> {
+    /// The requested outputs, as positions in the model's output table.
+    pub columns: &'a [usize],
+    /// The study's `[road]`.
+    pub road: Option<&'a Road>,
+    /// Every value w takes in the study.
+    pub w_values: Vec<f64>,
+    /// Band of the peak search [Hz].
+    pub peak_band: (f64, f64),
+    /// The frequency-response grid (lo, hi [Hz], count), when asked for.
+    pub frf: Option<(f64, f64, usize)>,
+    /// The suspension layouts the `layout` input indexes.
+    pub layouts: &'a [&'a str],
+}
+
+impl ModelConfig<'_> {
+    /// The requested outputs as a bit set.
+    pub fn wanted(&self) -> u64 {
+        self.columns.iter().fold(0u64, |m, &c| m | 1 << c)
+    }
+}
+
+/// A model as the engine sees it: one call per point (argmin's `CostFunction` shape: `Sync`,
+/// a reusable workspace, no allocation).
+pub trait PointModel: Sync {
+    /// Per-thread scratch storage, allocated once per worker.
+    type Workspace: Send;
+
+    /// A fresh workspace.
+    fn workspace(&self) -> Self::Workspace;
+
+    /// Evaluates one point: `values` holds the given inputs and receives the resolved ones;
+    /// `out` (indexed like the model's output list, NaN-filled) receives the outputs. Outputs
+    /// that cannot be computed stay NaN and the status says why.
+    fn evaluate(&self, values: &mut Values, ws: &mut Self::Workspace, out: &mut [f64; MAX_OUTPUTS]) -> Status;
+
+    /// Appends the frequency-response rows of a resolved point (one per frequency).
+    fn frf(&self, _point: u64, _values: &Values, _ws: &mut Self::Workspace, _rows: &mut FrfRows) {}
+}
+
+/// A generic operation over whichever [`PointModel`] a study names.
+pub trait ModelVisitor {
+    /// Result of the operation.
+    type Output;
+    /// Runs on the model.
+    fn visit<M: PointModel>(self, model: &M) -> Self::Output;
+}
+
+/// The frequencies of a study's frequency-response table.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FrfGrid {
+    /// Frequencies [Hz].
+    pub f: Vec<f64>,
+}
+
+impl FrfGrid {
+    /// `n` log-spaced frequencies over `[lo, hi]` Hz, endpoints exact.
+    pub fn new(lo: f64, hi: f64, n: usize) -> Self {
+        let (a, b) = (lo.ln(), hi.ln());
+        let f = (0..n)
+            .map(|i| match i {
+                0 => lo,
+                _ if i + 1 == n => hi,
+                _ => (a + (b - a) * i as f64 / (n - 1) as f64).exp(),
+            })
+            .collect();
+        Self { f }
+    }
+}
+
+/// The status of a point whose road statistics came back infinite (an undamped resonance in
+/// the band) or with an error estimate above the study's `rtol`.
+pub(crate) fn note_accuracy(status: &mut Status, error: f64, infinite: bool, rtol: f64) {
+    if status.is_err() {
+        return;
+    }
+    if infinite {
+        *status = Err(Cow::Borrowed("an undamped resonance inside the band makes the variance infinite"));
+    } else if error.is_nan() || error > 0.5 * rtol {
+        *status = Err(Cow::Borrowed("uncertified: the estimated rms error is above [road] rtol"));
+    }
+}
+
+/// A model's failure as the point's status (the first failure wins).
+pub(crate) fn note(status: &mut Status, result: Result<(), ModelError>) {
+    if let (Ok(()), Err(e)) = (&*status, result) {
+        *status = Err(Cow::Owned(e.status()));
+    }
+}
 
 /// The ratios of a two-axle car (sections 10.6.5 and 10.7), shared by the pitch plane and the
 /// half car.
@@ -41,39 +277,6 @@ pub trait TwoAxle {
     }
 }
 
-/// Why a model refused its parameters or could not produce an output.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[non_exhaustive]
-pub enum ModelError {
-    /// A parameter is out of its physical range.
-    #[error("parameter `{name}` = {value} is invalid: {requirement}")]
-    InvalidParameter {
-        /// Parameter name as in the study file (`m_s`, `k`, …).
-        name: &'static str,
-        /// The offending value.
-        value: f64,
-        /// What would be valid, e.g. "must be finite and > 0".
-        requirement: &'static str,
-    },
-    /// The parameters are valid but the quantity asked for does not exist for them.
-    #[error("{0}")]
-    Undefined(&'static str),
-    /// A numerical method failed (eigensolver, Lyapunov).
-    #[error("numerical failure: {0}")]
-    Numerical(&'static str),
-}
-
-impl ModelError {
-    /// A short reason for the `status` column.
-    pub fn status(&self) -> String {
-        match self {
-            ModelError::InvalidParameter { name, requirement, .. } => format!("invalid {name}: {requirement}"),
-            ModelError::Undefined(why) => (*why).to_string(),
-            ModelError::Numerical(why) => format!("numerical: {why}"),
-        }
-    }
-}
-
 /// Requires a finite, strictly positive value (masses, stiffnesses, lengths).
 pub(crate) fn positive(name: &'static str, value: f64) -> Result<f64, ModelError> {
     if value.is_finite() && value > 0.0 {
@@ -98,5 +301,38 @@ pub(crate) fn damping(name: &'static str, value: f64) -> Result<f64, ModelError>
         Ok(value)
     } else {
         Err(ModelError::InvalidParameter { name, value, requirement: "must be >= 0 (inf means a stuck damper)" })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::table::Kind;
+
+    /// Every model's names are unique, parse back, and its specification is consistent
+    /// with what it declares (a road model has the road inputs, a layout model the layout
+    /// input, every `plain_only` and `headline` name is one of its outputs).
+    #[test]
+    fn specifications_are_consistent() {
+        for model in ModelKind::ALL {
+            let spec = model.spec();
+            let mut names: Vec<&str> =
+                spec.inputs.iter().map(|i| i.name).chain(spec.outputs.iter().map(|c| c.name)).collect();
+            let n = names.len();
+            names.sort_unstable();
+            names.dedup();
+            assert_eq!(names.len(), n, "{model}: duplicate names");
+            assert_eq!(ModelKind::parse(model.name()), Some(model));
+            assert!(spec.inputs.len() <= crate::table::MAX_INPUTS && spec.outputs.len() <= MAX_OUTPUTS);
+            for road in ["u", "B", "w", "class"] {
+                assert_eq!(model.input_index(road).is_some(), spec.road.is_ok(), "{model}: {road}");
+            }
+            let layout = spec.inputs.iter().any(|i| matches!(i.kind, Kind::Layout));
+            assert_eq!(layout, spec.layouts, "{model}");
+            for name in spec.plain_only.iter().chain(spec.headline) {
+                assert!(model.output_index(name).is_some(), "{model}: {name}");
+            }
+            assert!(spec.frf.iter().all(|f| !f.name.is_empty()));
+        }
     }
 }

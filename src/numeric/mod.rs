@@ -1,5 +1,6 @@
 //! Small numerical building blocks shared by the models and the road statistics: the
-//! state-space eigenproblem (faer), damped-mode extraction, Lyapunov equations, bounded
+//! state-space eigenproblem (faer), damped-mode extraction, state spaces and their Lyapunov
+//! equations, bounded
 //! scalar minimisation, polynomial roots, exact band integrals of rational spectra and
 //! adaptive Gauss–Kronrod quadrature. Nothing here knows about vehicles.
 
@@ -10,5 +11,6 @@ pub mod minimize;
 pub mod poly;
 pub mod rational;
 pub mod roots;
+pub mod state_space;
 
 pub use eig::{DampedMode, EigenWorkspace};

@@ -401,6 +401,70 @@ pub fn even_odd_product(even: &[f64], odd: &[f64], x: C) -> C {
     e * e - x * o * o
 }
 
+/// The integral I₄ = (1/2π) ∫ |B(iω)/A(iω)|² dω over the whole real line, for
+/// B(s) = b3 s³ + b2 s² + b1 s + b0 and a stable A(s) = a4 s⁴ + … + a0 (coefficients
+/// ascending): the n = 4 entry of the table of James, Nichols and Phillips (1947), *Theory
+/// of Servomechanisms*, also in Newton, Gould and Kaiser (1957). `None` when A is not stable.
+pub fn i4(b: [f64; 4], a: [f64; 5]) -> Option<f64> {
+    let [b0, b1, b2, b3] = b;
+    let [a0, a1, a2, a3, a4] = a;
+    let hurwitz = a1 * a2 * a3 - a0 * a3 * a3 - a1 * a1 * a4;
+    if !(a0 > 0.0 && a1 > 0.0 && a3 > 0.0 && a4 > 0.0 && hurwitz > 0.0) {
+        return None;
+    }
+    let num = b3 * b3 * (a0 * a1 * a2 - a0 * a0 * a3)
+        + (b2 * b2 - 2.0 * b1 * b3) * a0 * a1 * a4
+        + (b1 * b1 - 2.0 * b0 * b2) * a0 * a3 * a4
+        + b0 * b0 * (a2 * a3 * a4 - a1 * a4 * a4);
+    Some(num / (2.0 * a0 * a4 * hurwitz))
+}
+
+/// [`i4`] prepared for one denominator A and several numerators, each result with an
+/// estimate of its relative error: the rounding of the Hurwitz determinant and of the
+/// numerator, 8ε times the ratio of the sum of their terms' moduli to their modulus (their
+/// cancellation), plus the rounding of the quotient.
+#[derive(Clone, Copy, Debug)]
+pub struct I4 {
+    a: [f64; 5],
+    /// 2 a₀ a₄ H, H the Hurwitz determinant a₁a₂a₃ − a₀a₃² − a₁²a₄.
+    denominator: f64,
+    /// Cancellation ratio of H.
+    kappa_h: f64,
+    /// a₀a₁a₂ − a₀²a₃, a₀a₁a₄, a₀a₃a₄, a₂a₃a₄ − a₁a₄² and the moduli of their terms.
+    m: [f64; 4],
+    m_abs: [f64; 4],
+}
+
+impl I4 {
+    /// The denominator A (ascending coefficients); `None` when it is not stable.
+    pub fn new(a: [f64; 5]) -> Option<Self> {
+        let [a0, a1, a2, a3, a4] = a;
+        let h_terms = [a1 * a2 * a3, a0 * a3 * a3, a1 * a1 * a4];
+        let hurwitz = h_terms[0] - h_terms[1] - h_terms[2];
+        if !(a0 > 0.0 && a1 > 0.0 && a3 > 0.0 && a4 > 0.0 && hurwitz > 0.0) {
+            return None;
+        }
+        let kappa_h = (h_terms[0] + h_terms[1] + h_terms[2]) / hurwitz;
+        let (p, q) = (a0 * a1 * a2, a0 * a0 * a3);
+        let (r, t) = (a2 * a3 * a4, a1 * a4 * a4);
+        let m = [p - q, a0 * a1 * a4, a0 * a3 * a4, r - t];
+        let m_abs = [p + q, m[1], m[2], r + t];
+        Some(Self { a, denominator: 2.0 * a0 * a4 * hurwitz, kappa_h, m, m_abs })
+    }
+
+    /// I₄ of the numerator B (ascending coefficients) and its estimated relative error.
+    pub fn of(&self, b: [f64; 4]) -> (f64, f64) {
+        debug_assert!(self.a[4] > 0.0);
+        let [b0, b1, b2, b3] = b;
+        let c = [b3 * b3, b2 * b2 - 2.0 * b1 * b3, b1 * b1 - 2.0 * b0 * b2, b0 * b0];
+        let c_abs = [b3 * b3, b2 * b2 + 2.0 * (b1 * b3).abs(), b1 * b1 + 2.0 * (b0 * b2).abs(), b0 * b0];
+        let num = c[0] * self.m[0] + c[1] * self.m[1] + c[2] * self.m[2] + c[3] * self.m[3];
+        let size: f64 = (0..4).map(|k| c_abs[k] * self.m_abs[k]).sum();
+        let rel = 8.0 * f64::EPSILON * (self.kappa_h + size / num.abs() + 2.0);
+        (num / self.denominator, if rel.is_finite() { rel } else { f64::INFINITY })
+    }
+}
+
 /// Value of a real polynomial (ascending coefficients) at a complex point (Horner).
 pub fn eval_complex(c: &[f64], s: C) -> C {
     c.iter().rev().fold(C::new(0.0, 0.0), |acc, &ci| acc * s + ci)
@@ -495,6 +559,18 @@ mod tests {
                 assert!(g.error > 0.0 && g.error < 1e-10 * g.value.abs());
             }
         }
+    }
+
+    /// I₄ of a known case: 1/((s + 1)⁴) has (1/2π)∫ 1/(1 + ω²)⁴ dω = 5/32; and its prepared
+    /// form agrees.
+    #[test]
+    fn i4_of_a_quadruple_pole() {
+        let (b, a) = ([1.0, 0.0, 0.0, 0.0], [1.0, 4.0, 6.0, 4.0, 1.0]);
+        assert_relative_eq!(i4(b, a).unwrap(), 5.0 / 32.0, max_relative = 1e-14);
+        let (value, rel) = I4::new(a).unwrap().of(b);
+        assert_relative_eq!(value, 5.0 / 32.0, max_relative = 1e-14);
+        assert!(rel < 1e-14);
+        assert!(i4(b, [1.0, -4.0, 6.0, 4.0, 1.0]).is_none());
     }
 
     /// Close poles cancel, and the estimate says so.

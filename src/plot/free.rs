@@ -11,9 +11,9 @@ use super::figure::{
     AXIS, DrawResult, Figure, NOTE, SAMPLE, TICK, clip, colour, header, legend, sample_line, save, text,
 };
 use super::{PlotError, Plots, label};
+use crate::models::ModelKind;
 use crate::models::TwoAxle;
 use crate::models::pitch_plane::{FreeOscillation, InitialConditions, PitchPlane};
-use crate::schema::ModelKind;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};

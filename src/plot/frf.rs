@@ -53,7 +53,7 @@ struct Mark {
 /// Draws `frf_body_acc` or `frf_tyre_load`.
 pub(crate) fn draw(p: &Plots, plot: &'static str) -> Result<Vec<PathBuf>, PlotError> {
     let column = if plot == "frf_body_acc" { "body_acc" } else { "tyre_load" };
-    p.require_model(plot, crate::schema::ModelKind::QuarterCar)?;
+    p.require_model(plot, crate::models::ModelKind::QuarterCar)?;
     let frf = p.frf(plot, &["f", column])?;
     let gain = frf.require(plot, column, "it is written whenever `[output] frf = true`")?;
     let f = frf.require(plot, "f", "it is written whenever `[output] frf = true`")?;

@@ -10,7 +10,6 @@ use super::figure::{AXIS, DrawResult, Figure, NOTE, TICK, header, save, text};
 use super::frf::evenly;
 use super::sweep::Sweep;
 use super::{PlotError, Plots, label};
-use crate::schema::ModelKind;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -28,15 +27,6 @@ const NODE_CLIP: f64 = 5.0;
 
 /// A contour piece gets a label when it has at least this many segments.
 const LABEL_FROM: usize = 6;
-
-/// The columns a heatmap shows first, per model.
-fn headline(model: ModelKind) -> &'static [&'static str] {
-    match model {
-        ModelKind::QuarterCar => &["rms_body_acc_wk", "dlc", "peak_tyre_load"],
-        ModelKind::PitchPlane => &["d_front", "d_rear"],
-        ModelKind::HalfCar => &["rms_seat_acc_wk", "f_d1", "f_d2"],
-    }
-}
 
 struct Heatmap {
     title: String,
@@ -87,7 +77,7 @@ impl Slice<'_> {
 /// Draws the heatmaps of a study.
 pub(crate) fn draw(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
     let study = p.study;
-    let names = headline(study.model);
+    let names = study.model.spec().headline;
     let t = p.results(&[&["status"], names].concat())?;
     let varies = |v: &[f64]| v.iter().any(|x| x.is_finite() && (x - v[0]).abs() > 1e-12 * v[0].abs());
     let columns: Vec<&str> = names.iter().copied().filter(|c| t.num(c).is_some_and(varies)).take(2).collect();

@@ -7,7 +7,7 @@
 use super::axis::AxisCoord;
 use super::figure::{AXIS, DrawResult, Figure, NOTE, TICK, colour, header, legend, quiet_corner, save, text};
 use super::{PlotError, Plots, label};
-use crate::schema::ModelKind;
+use crate::models::ModelKind;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::PathBuf;

@@ -51,15 +51,13 @@ mod sweep;
 
 pub use error::PlotError;
 
-use crate::schema::ModelKind;
+use crate::models::ModelKind;
 use crate::sink::OutputDir;
 use crate::study::Study;
 use read::Table;
 use std::path::{Path, PathBuf};
 
-/// The plots a study can ask for in `[output] plots`.
-pub const PLOT_KINDS: &[&str] =
-    &["frf_body_acc", "frf_tyre_load", "heatmap", "nodes", "pareto", "free_oscillation", "layouts"];
+pub use crate::study::PLOT_KINDS;
 
 /// What a plot needs: the study and its output folder.
 pub(crate) struct Plots<'a> {

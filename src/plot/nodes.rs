@@ -11,7 +11,7 @@ use super::figure::{
 };
 use super::frf::evenly;
 use super::{PlotError, Plots, label};
-use crate::schema::ModelKind;
+use crate::models::ModelKind;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};

@@ -4,8 +4,8 @@
 
 use super::axis::AxisCoord;
 use super::label;
-use crate::schema::Kind;
 use crate::study::{AxisValues, Study};
+use crate::table::Kind;
 
 /// How a swept axis is laid out.
 #[derive(Clone, Debug, PartialEq)]

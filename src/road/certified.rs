@@ -24,14 +24,14 @@
 //!
 //! An undamped resonance inside the band gives an infinite variance, reported as such.
 
-use super::exact::ExactWorkspace;
 use super::iso2631::SECTIONS;
 use super::quadrature::FrequencyGrid;
+use super::{Band, Method};
 use super::{RoadPoint, RoadSetup, WeightsOfW};
-use crate::models::ModelError;
 use crate::numeric::integrate::{AdaptiveWorkspace, relative};
 use crate::numeric::rational::{Filter, MAX_POLES, band_integrals_filtered};
-use crate::study::{Band, Method};
+use crate::numeric::state_space::CovarianceWorkspace;
+use crate::table::ModelError;
 use nalgebra::Complex;
 use std::f64::consts::{PI, TAU};
 
@@ -115,7 +115,7 @@ pub trait Spectrum<const N: usize> {
     /// relative error estimates, when the model has an exact path of its own (a closed form
     /// or a Lyapunov equation); `None` to use the partial fractions. Only the `wanted` ones
     /// need a value. Asked before [`Self::poles`], which it may not need.
-    fn full_band_exact(&self, _wanted: [bool; N], _ws: &mut ExactWorkspace) -> Option<([f64; N], [f64; N])> {
+    fn full_band_exact(&self, _wanted: [bool; N], _ws: &mut CovarianceWorkspace) -> Option<([f64; N], [f64; N])> {
         None
     }
 
@@ -180,7 +180,7 @@ pub struct RoadWorkspace {
     /// The model's poles.
     pub poles: Poles,
     /// Lyapunov solves.
-    pub exact: ExactWorkspace,
+    pub exact: CovarianceWorkspace,
     /// The adaptive integrals' first breakpoints.
     breaks: Vec<f64>,
 }
@@ -190,7 +190,7 @@ impl Default for RoadWorkspace {
         Self {
             adaptive: AdaptiveWorkspace::new(MAX_PANELS),
             poles: Poles::default(),
-            exact: ExactWorkspace::default(),
+            exact: CovarianceWorkspace::default(),
             breaks: Vec::with_capacity(MAX_PANELS),
         }
     }
@@ -260,7 +260,7 @@ impl RoadSetup {
         scale: f64,
         todo: &mut [bool; N],
         out: &mut Variances<N>,
-        ws: &mut ExactWorkspace,
+        ws: &mut CovarianceWorkspace,
     ) {
         let Some((value, rel)) = model.full_band_exact(*todo, ws) else { return };
         for r in 0..N {

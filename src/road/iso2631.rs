@@ -6,24 +6,19 @@
 //! Q6 = 0.91, gain K = 1. It is realised as a cascade of four second-order sections
 //! ([`SECTIONS`]): an expanded transfer function of order 8 is badly conditioned.
 
+use crate::numeric::state_space::{MAX_STATES, Section, StateSpace};
 use nalgebra::Complex;
 use std::f64::consts::{FRAC_1_SQRT_2, TAU};
 
-/// A second-order section (b2 s² + b1 s + b0)/(s² + a1 s + a0).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Section {
-    /// Numerator coefficients b0, b1, b2.
-    pub b: [f64; 3],
-    /// Denominator coefficients a0, a1 (monic).
-    pub a: [f64; 2],
-}
-
-impl Section {
-    /// Value at s.
-    pub fn eval(&self, s: Complex<f64>) -> Complex<f64> {
-        (s * s * self.b[2] + s * self.b[1] + self.b[0]) / (s * s + s * self.a[1] + self.a[0])
-    }
-}
+/// ISO 2631-1 Annex C comfort labels, by increasing weighted RMS acceleration.
+pub const COMFORT_LABELS: &[&str] = &[
+    "not uncomfortable",
+    "a little uncomfortable",
+    "fairly uncomfortable",
+    "uncomfortable",
+    "very uncomfortable",
+    "extremely uncomfortable",
+];
 
 const fn w(f: f64) -> f64 {
     TAU * f
@@ -48,8 +43,14 @@ pub fn wk_squared(f: f64) -> f64 {
     wk(f).norm_sqr()
 }
 
+/// Appends the Wk cascade to `sys`, driven by the output row `input`, for a system in the
+/// scaled time τ = ω₀t (ω₀ = 1 for none); returns the weighted signal's output row.
+pub fn append_wk(sys: &mut StateSpace, input: &[f64; MAX_STATES], w0: f64) -> [f64; MAX_STATES] {
+    sys.append_sections(&SECTIONS, input, w0)
+}
+
 /// ISO 2631-1 Annex C comfort label of a weighted RMS acceleration a_w [m/s²], as an index
-/// into [`crate::schema::COMFORT_LABELS`]. The standard's bands overlap (0.315–0.63,
+/// into [`COMFORT_LABELS`]. The standard's bands overlap (0.315–0.63,
 /// 0.5–1.0, 0.8–1.6, 1.25–2.5, > 2); a value is labelled by the lowest band that contains it.
 pub fn comfort_label(a_w: f64) -> usize {
     const UPPER: [f64; 5] = [0.315, 0.63, 1.0, 1.6, 2.5];
@@ -84,7 +85,7 @@ mod tests {
     /// Annex C: < 0.315 not uncomfortable … > 2 extremely uncomfortable, lowest band first.
     #[test]
     fn comfort_labels() {
-        let labels = crate::schema::COMFORT_LABELS;
+        let labels = COMFORT_LABELS;
         let cases =
             [(0.1, 0), (0.4, 1), (0.6, 1), (0.7, 2), (0.9, 2), (1.2, 3), (1.5, 3), (2.0, 4), (2.4, 4), (3.0, 5)];
         for (a_w, want) in cases {

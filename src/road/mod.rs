@@ -4,28 +4,24 @@
 //! acceleration (plain and ISO 2631-1 Wk-weighted), tyre load and travel.
 //!
 //! Every variance comes from one service, [`certified`], with an error estimate: exact where
-//! the mathematics allows (w = 2: partial fractions over a band, the Lyapunov equation of
-//! [`exact`] over the full band), error-controlled adaptive quadrature elsewhere, and the
-//! fixed grid of [`quadrature`] on request. The models plug in through
-//! [`certified::Spectrum`]: [`quarter_car`](RoadSetup::quarter_car), the suspension
-//! [`layout`]s and the [`half_car`](RoadSetup::half_car) with its wheelbase delay.
+//! the mathematics allows (w = 2: partial fractions over a band, the covariance of a state
+//! space over the full band), error-controlled adaptive quadrature elsewhere, and the fixed
+//! grid of [`quadrature`] on request. Each model plugs its responses in through
+//! [`certified::Spectrum`], in its own folder of [`crate::models`]. The road's inputs
+//! (u, B, w, an ISO class) and their resolution are in [`inputs`], its configuration
+//! (`[road]`) in [`Road`].
 
 pub mod certified;
 mod config;
-pub mod exact;
-mod half_car;
+pub mod inputs;
 pub mod iso2631;
-pub mod kernel;
-pub mod layout;
 pub mod quadrature;
-mod quarter_car;
 
 pub use certified::{Poles, Request, RoadWorkspace, Spectrum, Variances};
 pub use config::{Band, DEFAULT_RTOL, MIN_RTOL, Method, Road};
-pub use half_car::HalfCarRms;
-pub use quarter_car::QuarterCarRms;
+pub use inputs::{ISO_N0, ROAD_CLASSES, iso_class_roughness};
 
-use crate::models::ModelError;
+use crate::table::ModelError;
 use quadrature::FrequencyGrid;
 
 /// One-sided time-frequency PSD of the road profile at speed u, S_h(f) = B u^(w−1) f^−w
@@ -85,14 +81,14 @@ pub struct WeightsOfW {
 /// Everything about the road statistics that one study shares between its points.
 #[derive(Clone, Debug)]
 pub struct RoadSetup {
-    band: Band,
-    method: Method,
-    rtol: f64,
+    pub(crate) band: Band,
+    pub(crate) method: Method,
+    pub(crate) rtol: f64,
     /// The fixed grid, with `method = "quadrature"` only.
-    grid: Option<FrequencyGrid>,
-    weights: Vec<WeightsOfW>,
+    pub(crate) grid: Option<FrequencyGrid>,
+    pub(crate) weights: Vec<WeightsOfW>,
     /// The Wk weighting prepared for the band's partial fractions.
-    wk_filter: crate::numeric::rational::Filter,
+    pub(crate) wk_filter: crate::numeric::rational::Filter,
 }
 
 impl RoadSetup {
@@ -135,7 +131,7 @@ impl RoadSetup {
         self.rtol
     }
 
-    fn entry(&self, w: f64) -> Result<&WeightsOfW, ModelError> {
+    pub(crate) fn entry(&self, w: f64) -> Result<&WeightsOfW, ModelError> {
         self.weights
             .iter()
             .find(|e| e.w.to_bits() == w.to_bits())
@@ -143,10 +139,7 @@ impl RoadSetup {
     }
 
     /// f_i^−w at the fixed grid's nodes.
-    fn f_w(&self, w: f64) -> Result<&[f64], ModelError> {
+    pub(crate) fn f_w(&self, w: f64) -> Result<&[f64], ModelError> {
         self.entry(w).map(|e| e.f_w.as_slice())
     }
 }
-
-#[cfg(test)]
-mod tests;

@@ -207,6 +207,30 @@ const GL8: [(f64, f64); 4] = [
     (0.960_289_856_497_536_2, 0.101_228_536_290_376_3),
 ];
 
+/// The reference variances of the squared gains `g(Ω)` (per unit road displacement) over
+/// the band [lo, hi] Hz on the road `road`, the components in `weighted` weighted by |Wk|²,
+/// by [`reference_log`] with panels a quarter of the smallest damping ratio `zeta` wide.
+pub fn reference_variances<const N: usize>(
+    g: impl Fn(f64) -> [f64; N],
+    weighted: [bool; N],
+    road: super::RoadPoint,
+    lo: f64,
+    hi: f64,
+    zeta: f64,
+) -> [f64; N] {
+    std::array::from_fn(|r| {
+        reference_log(
+            |f| {
+                let wk = if weighted[r] { wk_squared(f) } else { 1.0 };
+                g(TAU * f)[r] * wk * super::road_psd(road.b, road.w, road.u, f)
+            },
+            lo,
+            hi,
+            (zeta / 4.0).min(0.05),
+        )
+    })
+}
+
 /// An independent reference for band integrals of sharp spectra: ∫ g(f) df over [lo, hi] by
 /// 8-point Gauss–Legendre on panels uniform in ln f, each at most `width` wide (a quarter of
 /// the smallest damping ratio resolves a resonance to about 1e-15). Slow; for the tests and

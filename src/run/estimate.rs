@@ -1,8 +1,8 @@
 //! An estimate of a run's time and disk space from a sample of its points, shown before a
 //! very large study starts.
 
-use crate::eval::{self, Job, Layout, ModelVisitor, PointModel, Progress};
-use crate::grid::{Grid, Part};
+use crate::eval::{self, Job, ModelVisitor, PointModel, Progress};
+use crate::points::{Grid, Part};
 use crate::sink::{EncodedChunk, Sink, SinkError, TableEncoder};
 use crate::study::Study;
 use std::time::Instant;
@@ -48,13 +48,13 @@ impl ModelVisitor for Sample<'_> {
     type Output = Result<(f64, f64), eval::RunError>;
 
     fn visit<M: PointModel>(self, model: &M) -> Self::Output {
-        let layout = Layout::new(self.study);
+        let schema = self.study.table();
         let n = SAMPLE.min(self.study.points());
         let executor = eval::Executor::new(self.threads, n.div_ceil(4).max(1), false)?;
-        let mut sink = Measure { encoder: TableEncoder::new(&layout)?, bytes: 0 };
+        let mut sink = Measure { encoder: TableEncoder::new(&schema)?, bytes: 0 };
         let start = Instant::now();
         let parts = [Part { index: 0, start: 0, end: n }];
-        let job = Job { grid: &Grid::new(self.study), layout: &layout, parts: &parts };
+        let job = Job { grid: &Grid::new(self.study), schema: &schema, parts: &parts };
         executor.run(model, job, &mut sink, &Progress::default(), || {})?;
         Ok((start.elapsed().as_secs_f64() / n as f64, sink.bytes as f64 / n as f64))
     }

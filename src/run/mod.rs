@@ -11,8 +11,8 @@ pub use estimate::{Estimate, estimate};
 pub use status::{DatasetStatus, dataset_status};
 pub use summary::{SUMMARY_ROWS, SummaryTable, format_number, summary_table};
 
-use crate::eval::{self, Executor, Job, Layout, ModelVisitor, PointModel, Progress, RunError};
-use crate::grid::{Grid, Part, Parts, Shard};
+use crate::eval::{self, Executor, Job, ModelVisitor, PointModel, Progress, RunError};
+use crate::points::{Grid, Part, Parts, Shard};
 use crate::sink::now_unix;
 use crate::sink::{Manifest, OutputDir, ParquetSink, PartRecord, RunLock, ShardRecord, SinkError, TableMeta};
 use crate::study::{Band, Method, Study};
@@ -130,11 +130,14 @@ pub struct RunSummary {
 pub fn max_part_points(study: &Study) -> u64 {
     let outputs = study.model.outputs();
     let optimisers = study.output.columns.iter().any(|&c| outputs[c].on_request);
-    match (study.model, optimisers) {
-        (_, true) => 1 << 12,
-        (crate::schema::ModelKind::HalfCar, _) => 1 << 15,
-        _ if study.output.frf.is_some() => 1 << 14,
-        _ => 1 << 20,
+    let base = study.model.spec().part_points;
+    if optimisers {
+        base.min(1 << 12)
+    } else if study.output.frf.is_some() {
+        // every point adds a row per response frequency
+        base.min(1 << 14)
+    } else {
+        base
     }
 }
 
@@ -373,7 +376,7 @@ impl ModelVisitor for Evaluate<'_> {
     type Output = Result<(), RunFailure>;
 
     fn visit<M: PointModel>(self, model: &M) -> Self::Output {
-        let layout = Layout::new(self.study);
+        let schema = self.study.table();
         let meta = TableMeta {
             study_text: self.study.text.clone(),
             study_hash: self.study.hash(),
@@ -388,13 +391,13 @@ impl ModelVisitor for Evaluate<'_> {
             })
             .map(|_| ())
         });
-        let mut sink = ParquetSink::new(self.dir.clone(), layout.clone(), meta, on_part)?;
+        let mut sink = ParquetSink::new(self.dir.clone(), schema.clone(), meta, on_part)?;
         let grid = Grid::new(self.study);
         let progress = self.progress;
         let observer = self.observer;
         let result = self.executor.run(
             model,
-            Job { grid: &grid, layout: &layout, parts: self.parts },
+            Job { grid: &grid, schema: &schema, parts: self.parts },
             &mut sink,
             progress,
             || observer.tick(progress.done.load(std::sync::atomic::Ordering::Relaxed)),

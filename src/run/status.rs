@@ -2,7 +2,7 @@
 //! columns) and every point is accounted for: present once, missing, or duplicated; the
 //! manifest's shard records say which shards are done, running or died.
 
-use crate::grid::{Parts, Shard};
+use crate::points::{Parts, Shard};
 use crate::sink::{Manifest, OutputDir, RunLock, SinkError, read_points};
 use std::fmt::Write;
 use std::path::Path;

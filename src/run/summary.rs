@@ -3,7 +3,6 @@
 //! outputs) and, where the study gives published values (`[output.reference]`), those values
 //! beside the computed ones, so an exercise study reads like the book's solution.
 
-use crate::eval::Layout;
 use crate::sink::{OutputDir, SinkError};
 use crate::study::Study;
 use polars::prelude::*;
@@ -47,14 +46,9 @@ fn columns(study: &Study) -> Vec<String> {
         return study.output.summary.clone();
     }
     let mut cols: Vec<String> = study.axes.iter().map(|a| a.name.to_string()).take(4).collect();
-    let layout = Layout::new(study);
+    let schema = study.table();
     cols.extend(
-        layout
-            .output_names(study.model)
-            .into_iter()
-            .filter(|n| *n != "comfort")
-            .take(8 - cols.len().min(4))
-            .map(String::from),
+        schema.output_names().into_iter().filter(|n| *n != "comfort").take(8 - cols.len().min(4)).map(String::from),
     );
     cols
 }

@@ -5,7 +5,7 @@
 
 use super::OutputDir;
 use super::manifest::{host_name, now_unix};
-use crate::grid::Shard;
+use crate::points::Shard;
 use std::fs::{File, OpenOptions, TryLockError};
 use std::io::{Read, Seek, Write};
 use std::path::PathBuf;

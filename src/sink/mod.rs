@@ -13,7 +13,7 @@ pub use lock::{LockError, RunLock};
 pub use manifest::{Manifest, PartRecord, ShardRecord, host_name, now_unix};
 pub use parquet::{EncodedChunk, ParquetSink, TableEncoder, TableMeta, read_points, read_statuses};
 
-use crate::eval::Chunk;
+use crate::table::Chunk;
 use std::path::PathBuf;
 
 /// Why a sink could not write.

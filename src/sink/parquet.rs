@@ -8,8 +8,8 @@
 
 use super::dir::sync_dir;
 use super::{ChunkEncoder, OutputDir, PartRecord, Sink, SinkError};
-use crate::eval::{Chunk, Field, FrfRows, Layout};
-use crate::schema::Kind;
+use crate::table::Kind;
+use crate::table::{Chunk, Field, FrfRows, TableSchema};
 use polars::prelude::*;
 use polars_parquet::write::{
     CompressedPage, CompressionOptions, Compressor, DynIter, DynStreamingIterator, Encoding, FileWriter, ParquetType,
@@ -150,20 +150,20 @@ impl EncodedChunk {
 /// Encodes chunks into Parquet pages; cheap to clone, shared by the workers.
 #[derive(Clone, Debug)]
 pub struct TableEncoder {
-    layout: Arc<Layout>,
+    schema: Arc<TableSchema>,
     results: TableFormat,
     frf: Option<TableFormat>,
 }
 
 impl TableEncoder {
-    /// The encoder of a study's layout.
-    pub fn new(layout: &Layout) -> Result<Self, SinkError> {
-        let results = TableFormat::new(&[("point", ""), ("status", "")], &layout.fields, layout.inputs.len())?;
-        let frf = match &layout.frf {
+    /// The encoder of a study's table schema.
+    pub fn new(schema: &TableSchema) -> Result<Self, SinkError> {
+        let results = TableFormat::new(&[("point", ""), ("status", "")], &schema.fields, schema.inputs.len())?;
+        let frf = match &schema.frf {
             Some(fields) => Some(TableFormat::new(&[("point", ""), ("f", "Hz")], fields, 0)?),
             None => None,
         };
-        Ok(Self { layout: Arc::new(layout.clone()), results, frf })
+        Ok(Self { schema: Arc::new(schema.clone()), results, frf })
     }
 }
 
@@ -181,9 +181,9 @@ impl ChunkEncoder for TableEncoder {
         let status: BTreeMap<String, u64> = counts.into_iter().map(|(s, n)| (s.to_string(), n)).collect();
         let rows = chunk.points.len() as u64;
         let leading = [("point", ""), ("status", "")];
-        let df = frame(&leading, &self.layout.fields, chunk.points, &chunk.status, chunk.columns, None).map_err(err)?;
+        let df = frame(&leading, &self.schema.fields, chunk.points, &chunk.status, chunk.columns, None).map_err(err)?;
         let results = self.results.encode(&df).map_err(err)?;
-        let frf = match (&self.frf, &self.layout.frf, chunk.frf) {
+        let frf = match (&self.frf, &self.schema.frf, chunk.frf) {
             (Some(format), Some(fields), Some(rows)) => {
                 let n = rows.points.len() as u64;
                 let df = frf_frame(fields, rows).map_err(err)?;
@@ -214,19 +214,19 @@ pub struct ParquetSink {
 }
 
 impl ParquetSink {
-    /// A sink into `dir` with the study's layout; `on_part` is told of every part that
+    /// A sink into `dir` with the study's table schema; `on_part` is told of every part that
     /// reached its final name, with its status counts.
     pub fn new(
         dir: OutputDir,
-        layout: Layout,
+        schema: TableSchema,
         meta: TableMeta,
         on_part: Box<dyn FnMut(u64, PartRecord) -> Result<(), SinkError>>,
     ) -> Result<Self, SinkError> {
         dir.create()?;
-        if layout.frf.is_some() {
+        if schema.frf.is_some() {
             std::fs::create_dir_all(dir.frf()).map_err(SinkError::io("cannot create", dir.frf()))?;
         }
-        let encoder = TableEncoder::new(&layout)?;
+        let encoder = TableEncoder::new(&schema)?;
         Ok(Self { dir, encoder, meta, results: None, frf: None, counts: PartRecord::default(), on_part })
     }
 
@@ -333,7 +333,7 @@ fn column(field: &Field, values: Vec<f64>) -> Column {
     let name = PlSmallStr::from(field.name);
     let opt = |v: &f64| (!v.is_nan()).then_some(*v);
     match field.kind {
-        // a layout field is turned into a label by the layout of the study; as a fallback its
+        // a schema field is turned into a label by the schema of the study; as a fallback its
         // index is written
         Kind::F64 | Kind::Layout => Float64Chunked::from_vec(name, values).into_series().into_column(),
         Kind::Bool => {

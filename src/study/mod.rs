@@ -7,11 +7,16 @@
 pub mod raw;
 mod validate;
 
-use crate::schema::{Kind, ModelKind};
+use crate::models::{ModelConfig, ModelKind};
+use crate::table::{Field, Kind, MAX_INPUTS, TableSchema, Values, Written};
 use std::path::{Path, PathBuf};
 
 pub use crate::road::{Band, Method, Road};
 pub use validate::{from_text, is_valid_name};
+
+/// The plots a study can ask for in `[output] plots` (drawn by [`crate::plot`]).
+pub const PLOT_KINDS: &[&str] =
+    &["frf_body_acc", "frf_tyre_load", "heatmap", "nodes", "pareto", "free_oscillation", "layouts"];
 
 /// Why a study file was refused.
 #[derive(Debug, thiserror::Error)]
@@ -200,6 +205,73 @@ impl Study {
             Kind::Layout => Kind::Label(self.layouts),
             kind => kind,
         }
+    }
+
+    /// The columns of the study's tables: every input the model resolves (those a layout or
+    /// a road uses only when the study has them), then the requested outputs; and the
+    /// frequency-response columns when asked for.
+    pub fn table(&self) -> TableSchema {
+        let road = self.road.is_some();
+        let inputs: Vec<usize> = (0..self.model.inputs().len())
+            .filter(|&i| match self.model.inputs()[i].written {
+                Written::Always => true,
+                Written::WhenGiven => self.given(i),
+                Written::WithRoad => road,
+                Written::WithRoadWhenGiven => road && self.given(i),
+            })
+            .collect();
+        let outputs = self.output.columns.clone();
+        let mut fields: Vec<Field> = inputs
+            .iter()
+            .map(|&i| {
+                let x = &self.model.inputs()[i];
+                Field { name: x.name, unit: x.unit, kind: self.input_kind(i) }
+            })
+            .collect();
+        fields.extend(outputs.iter().map(|&c| {
+            let x = &self.model.outputs()[c];
+            Field { name: x.name, unit: x.unit, kind: x.kind }
+        }));
+        let frf = self.output.frf.map(|_| self.model.spec().frf.to_vec());
+        TableSchema { inputs, outputs, fields, frf }
+    }
+
+    /// What the model's adapter takes from the study.
+    pub fn model_config(&self) -> ModelConfig<'_> {
+        ModelConfig {
+            columns: &self.output.columns,
+            road: self.road.as_ref(),
+            w_values: self.w_values(),
+            peak_band: self.output.peak_band,
+            frf: self.output.frf,
+            layouts: self.layouts,
+        }
+    }
+
+    /// Every value the waviness w takes (2 where an ISO class or the default sets it).
+    pub fn w_values(&self) -> Vec<f64> {
+        match self.model.input_index("w").and_then(|i| self.inputs[i]) {
+            Some(Source::Fixed(w)) => vec![w],
+            Some(Source::Axis(a)) => {
+                let axis = &self.axes[a].values;
+                (0..axis.len()).map(|i| axis.value(i)).collect()
+            }
+            None => vec![2.0],
+        }
+    }
+
+    /// The given inputs of the first point (fixed values and every axis's first value; NaN
+    /// where not given), as the point source gives it.
+    pub fn first_point(&self) -> Values {
+        let mut values = [f64::NAN; MAX_INPUTS];
+        for (i, source) in self.inputs.iter().enumerate() {
+            values[i] = match source {
+                Some(Source::Fixed(v)) => *v,
+                Some(Source::Axis(a)) => self.axes[*a].values.value(0),
+                None => f64::NAN,
+            };
+        }
+        values
     }
 
     /// A stable 64-bit hash of what determines the results (model, inputs, grid, road,

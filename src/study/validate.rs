@@ -3,9 +3,9 @@
 
 use super::raw::{self, RawOutput, RawRoad, RawStudy};
 use super::{Axis, AxisValues, Band, Method, Output, Road, Source, Study, StudyError};
+use crate::models::ModelKind;
 use crate::models::network::{DEFAULT_LAYOUT, ELEMENTS, Network};
-use crate::params;
-use crate::schema::{Kind, ModelKind, PLAIN_ONLY};
+use crate::table::Kind;
 
 /// What a layout looks like, for errors.
 const LAYOUT_HINT: &str = "a layout such as \"k | c | b\" or \"k | (c_s - b_s)\": `|` parallel, `-` series (tighter), parentheses; elements k, c, b, k_s, c_s, b_s, k_n, c_n, b_n (first letter: k spring, c damper, b inerter)";
@@ -109,7 +109,7 @@ impl Validator<'_> {
         self.check_layout_elements(model, &layouts, &inputs, &spans)?;
         let output = self.output(model, raw.output.as_ref(), road.is_some(), points, general)?;
         let given: Vec<bool> = inputs.iter().map(Option::is_some).collect();
-        if let Err(e) = params::check(model, &given, road.is_some()) {
+        if let Err(e) = model.check(&given, road.is_some()) {
             let key = e.keys.first().copied().unwrap_or("");
             let span = model.input_index(key).map(|i| spans[i].clone()).unwrap_or(0..0);
             let hint = format!("{} accepts: {}", model, input_names(model));
@@ -144,13 +144,11 @@ impl Validator<'_> {
     /// A point's inputs that conflict, or make an invalid car, using fixed values only are a
     /// study-level error (the grid cannot change them).
     fn check_fixed_resolution(&self, study: &Study, spans: &[std::ops::Range<usize>]) -> Result<(), StudyError> {
-        let grid = crate::grid::Grid::new(study);
-        let mut values = [f64::NAN; params::MAX_INPUTS];
-        grid.fill(0, &mut values);
+        let mut values = study.first_point();
         let is_fixed =
             |k: &str| study.model.input_index(k).is_some_and(|i| matches!(study.inputs[i], Some(Source::Fixed(_))));
         let span_of = |k: &str| study.model.input_index(k).map(|i| spans[i].clone()).unwrap_or(0..0);
-        match params::resolve(study.model, &mut values) {
+        match study.model.resolve(&mut values) {
             Err(e) => {
                 let all_fixed = e
                     .keys
@@ -174,7 +172,7 @@ impl Validator<'_> {
             }
             Ok(()) => {
                 if let Err(crate::models::ModelError::InvalidParameter { name, value, requirement }) =
-                    crate::eval::check_car(study, &values)
+                    study.model.check_car(&values, study.layouts)
                     && (is_fixed(name) || study.axes.is_empty())
                 {
                     return self.err(
@@ -219,7 +217,7 @@ impl Validator<'_> {
         inputs: &[Option<Source>],
         spans: &[std::ops::Range<usize>],
     ) -> Result<(), StudyError> {
-        if model != ModelKind::QuarterCar {
+        if !model.spec().layouts {
             return Ok(());
         }
         let default = [DEFAULT_LAYOUT.to_string()];
@@ -409,13 +407,8 @@ impl Validator<'_> {
         inputs: &mut [Option<Source>],
         spans: &mut [std::ops::Range<usize>],
     ) -> Result<Road, StudyError> {
-        if model == ModelKind::PitchPlane {
-            return self.err(
-                road.span(),
-                "road",
-                "the pitch-plane model has rigid tyres and no road input",
-                "remove [road], or use model = \"half_car\"",
-            );
+        if let Err((why, fix)) = model.spec().road {
+            return self.err(road.span(), "road", why, fix);
         }
         let r = road.get_ref();
         for (name, value) in [("class", &r.class), ("B", &r.B), ("w", &r.w), ("u", &r.u)] {
@@ -536,11 +529,11 @@ impl Validator<'_> {
             );
         }
         if road.method == Method::Exact {
-            if model == ModelKind::HalfCar {
+            if let Err(why) = model.spec().exact {
                 return self.err(
                     span,
                     "road.method",
-                    "the exact path does not apply to the half car: the wheelbase delay l/u has no finite state space",
+                    why,
                     "use method = \"auto\" (certified adaptive quadrature) or \"quadrature\"",
                 );
             }
@@ -649,7 +642,7 @@ impl Validator<'_> {
         points: u64,
         general_layout: bool,
     ) -> Result<Output, StudyError> {
-        let plain_only = |c: usize| general_layout && PLAIN_ONLY.contains(&model.outputs()[c].name);
+        let plain_only = |c: usize| general_layout && model.spec().plain_only.contains(&model.outputs()[c].name);
         let default_columns = || -> Vec<usize> {
             (0..model.outputs().len())
                 .filter(|&c| {
@@ -711,12 +704,12 @@ impl Validator<'_> {
             Some(list) => {
                 let mut out = Vec::new();
                 for p in list.get_ref() {
-                    if !crate::plot::PLOT_KINDS.contains(&p.get_ref().as_str()) {
+                    if !super::PLOT_KINDS.contains(&p.get_ref().as_str()) {
                         return self.err(
                             p.span(),
                             "output.plots",
                             format!("unknown plot {:?}", p.get_ref()),
-                            format!("one of {}", crate::plot::PLOT_KINDS.join(", ")),
+                            format!("one of {}", super::PLOT_KINDS.join(", ")),
                         );
                     }
                     out.push(p.get_ref().clone());

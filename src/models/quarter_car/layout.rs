@@ -16,7 +16,7 @@ use crate::models::ModelError;
 use crate::models::network::{ELEMENTS, Network};
 use crate::numeric::eig::{DampedMode, EigenWorkspace, damped_modes};
 use crate::numeric::poly::{POLY_CAP, Poly};
-use crate::road::exact::{ExactWorkspace, MAX_STATES, StateSpace};
+use crate::numeric::state_space::{CovarianceWorkspace, MAX_STATES, StateSpace};
 use nalgebra::Complex;
 use std::f64::consts::TAU;
 
@@ -248,12 +248,17 @@ impl<'a> LayoutCar<'a> {
 
     /// Exact variances for white road velocity of two-sided intensity `q` (= 2π²Bu for
     /// w = 2), the Wk-weighted one when `with_wk`.
-    pub fn variances(&self, q: f64, with_wk: bool, ws: &mut ExactWorkspace) -> Result<LayoutVariances, ModelError> {
+    pub fn variances(
+        &self,
+        q: f64,
+        with_wk: bool,
+        ws: &mut CovarianceWorkspace,
+    ) -> Result<LayoutVariances, ModelError> {
         let (mut sys, [acc, tyre, travel]) =
             self.realisation().ok_or(ModelError::Numerical("the layout's realisation is too large"))?;
         let w0 = self.omega0();
-        let wk = with_wk.then(|| sys.append_wk_scaled(&acc, w0));
-        ws.solve(&sys, q)?;
+        let wk = with_wk.then(|| crate::road::iso2631::append_wk(&mut sys, &acc, w0));
+        ws.solve(&sys, q).map_err(super::exact::unstable)?;
         let n = sys.n;
         // σ² = ω₀ · (variance in the scaled time), since ∫|H(iω)|²dω = ω₀ ∫|H̃(iν)|²dν
         let v = |row: &[f64; MAX_STATES]| w0 * ws.variance(row, n);

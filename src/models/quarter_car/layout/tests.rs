@@ -3,7 +3,7 @@
 
 use super::*;
 use crate::models::quarter_car::QuarterCar;
-use crate::road::exact::quarter_car_variances_lyapunov;
+use crate::models::quarter_car::quarter_car_variances_lyapunov;
 use crate::road::quadrature::FrequencyGrid;
 use approx::assert_relative_eq;
 
@@ -44,7 +44,7 @@ fn default_layout_equals_the_plain_model() {
         assert_relative_eq!(m.zeta, r.zeta, max_relative = 1e-12);
     }
     assert_relative_eq!(car.shape(modes[0].mu), reference.shape_1, max_relative = 1e-10);
-    let mut ws = ExactWorkspace::default();
+    let mut ws = CovarianceWorkspace::default();
     let got = car.variances(Q, true, &mut ws).unwrap();
     let want = quarter_car_variances_lyapunov(&plain, 1e-6, 20.0, true, &mut ws).unwrap();
     assert_relative_eq!(got.body_acc, want.body_acc, max_relative = 1e-12);
@@ -94,7 +94,7 @@ fn lyapunov_equals_wide_band_quadrature() {
     let grid = FrequencyGrid::new(0.0, 0.0, 4096, true);
     for (net, v) in layouts() {
         let car = LayoutCar::new(1000.0, 100.0, 560e3, &net, v).unwrap();
-        let exact = car.variances(Q, true, &mut ExactWorkspace::default()).unwrap();
+        let exact = car.variances(Q, true, &mut CovarianceWorkspace::default()).unwrap();
         let shape = |f: f64| 1e-6 * 20.0 * f.powi(-2);
         let quad = |r: usize| {
             grid.integrate(|i| {
@@ -122,7 +122,7 @@ fn lyapunov_equals_wide_band_quadrature() {
 fn undamped_layout_has_no_variance() {
     let net = Network::parse("k | (k_s - b_s)").unwrap();
     let car = LayoutCar::new(1000.0, 100.0, 560e3, &net, values(&[("k", 70e3), ("k_s", 2e4), ("b_s", 50.0)])).unwrap();
-    assert!(car.variances(Q, false, &mut ExactWorkspace::default()).is_err());
+    assert!(car.variances(Q, false, &mut CovarianceWorkspace::default()).is_err());
 }
 
 /// The real-polynomial spectrum equals the squared moduli of the complex gains.

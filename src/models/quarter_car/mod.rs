@@ -16,13 +16,58 @@
 //! (Z − Y)/H = p m_s Ω²/(d + icΩe) and the body acceleration z̈/H = −Ω² G_z (the book plots
 //! its amplitude Ω²|G_z|). c = +∞ is the stuck damper of section 10.2.2.2.
 
+mod exact;
+pub mod kernel;
 mod layout;
 mod modes;
 mod peaks;
+mod point;
+mod resolve;
+mod road;
+mod road_layout;
+#[cfg(test)]
+mod road_tests;
+pub mod spec;
 
+pub use exact::{
+    QuarterCarVariances, quarter_car_system, quarter_car_variances, quarter_car_variances_closed,
+    quarter_car_variances_lyapunov,
+};
 pub use layout::{CharacteristicRoots, LayoutCar, LayoutSpectrum, LayoutVariances};
 pub use modes::{QuarterCarModes, characteristic_polynomial};
 pub use peaks::{Peak, PeakWorkspace, Response};
+pub use point::{G, QuarterCarPoints};
+pub use road::QuarterCarRms;
+
+/// The quarter car as the engine, the validator and the listing see it.
+pub const SPEC: super::ModelSpec = super::ModelSpec {
+    name: "quarter_car",
+    doc: "the book's full car as a quarter car with inerter (Fig. 10.4) and any suspension layout (section 10.4)",
+    inputs: spec::INPUTS,
+    outputs: spec::OUTPUTS,
+    frf: spec::FRF,
+    road: Ok(()),
+    exact: Ok(()),
+    layouts: true,
+    plain_only: &[
+        "f_u1",
+        "f_u2",
+        "f_u1_approx",
+        "f_u2_approx",
+        "f_c",
+        "c_tangent",
+        "c_road_holding",
+        "peak_tyre_load_min",
+        "c_min_rms_body_acc",
+        "c_min_rms_body_acc_wk",
+        "c_min_rms_tyre_load",
+    ],
+    part_points: 1 << 20,
+    headline: &["rms_body_acc_wk", "dlc", "peak_tyre_load"],
+    check: resolve::check,
+    resolve: resolve::resolve,
+    check_car: point::check,
+};
 
 use super::{ModelError, damping, non_negative, positive};
 use crate::numeric::poly::{eval_with_derivative, quadratic_roots};

@@ -2,7 +2,7 @@
 //! J_y or ρ = J_y/(m_s a1 a2) (10.80); axle stiffnesses from two of k1, k2, η = k1a1/(k2a2)
 //! (10.81); dampers c1, c2 or β = c1/k1 = c2/k2 (10.70).
 
-use super::{ResolveError, given, need, one_of};
+use crate::table::{ResolveError, given, need, one_of};
 
 /// Structural check of the geometry keys.
 pub(super) fn check_geometry(has: &dyn Fn(&str) -> bool) -> Result<(), ResolveError> {

@@ -2,15 +2,16 @@
 //! can do: the least RMS body acceleration (Wk-weighted) or tyre load over the values of its
 //! elements, by a bounded Nelder–Mead minimisation (argmin) in the logarithms of the values.
 
-use super::certified::{Poles, Request, RoadWorkspace, Spectrum};
-use super::exact::ExactWorkspace;
-use super::{QuarterCarRms, RoadPoint, RoadSetup, Target};
+use super::QuarterCarRms;
 use crate::models::ModelError;
 use crate::models::network::ELEMENTS;
 use crate::models::quarter_car::{CharacteristicRoots, LayoutCar, LayoutSpectrum};
 use crate::numeric::eig::EigenWorkspace;
 use crate::numeric::poly::Poly;
 use crate::numeric::rational::even_odd_product;
+use crate::numeric::state_space::CovarianceWorkspace;
+use crate::road::certified::{Poles, Request, RoadWorkspace, Spectrum};
+use crate::road::{RoadPoint, RoadSetup, Target};
 use argmin::core::{CostFunction, Error as ArgminError, Executor};
 use argmin::solver::neldermead::NelderMead;
 use nalgebra::Complex;
@@ -55,7 +56,7 @@ impl Spectrum<4> for LayoutCarSpectrum<'_> {
         [acc, acc, tyre, travel]
     }
 
-    fn full_band_exact(&self, wanted: [bool; 4], ws: &mut ExactWorkspace) -> Option<([f64; 4], [f64; 4])> {
+    fn full_band_exact(&self, wanted: [bool; 4], ws: &mut CovarianceWorkspace) -> Option<([f64; 4], [f64; 4])> {
         // per unit B u: the two-sided velocity intensity q = 2π²
         let v = self.car.variances(2.0 * PI * PI, wanted[1], ws).ok()?;
         let roots = &self.roots.roots[..self.roots.n];

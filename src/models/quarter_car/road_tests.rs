@@ -5,11 +5,12 @@
 //! of a quarter of the lightest damping ratio in ln f, [`quadrature::reference_log`]).
 
 use super::*;
-use crate::models::TwoAxle;
-use crate::models::half_car::{Axle, HalfCar};
+use crate::models::ModelError;
 use crate::models::network::{ELEMENTS, Network};
 use crate::models::quarter_car::{LayoutCar, QuarterCar};
 use crate::numeric::EigenWorkspace;
+use crate::road::certified::*;
+use crate::road::*;
 use approx::assert_relative_eq;
 use proptest::prelude::*;
 use std::f64::consts::{PI, TAU};
@@ -113,29 +114,6 @@ fn zeta_min(poles: &[nalgebra::Complex<f64>]) -> f64 {
     poles.iter().filter(|p| p.im > 0.0).map(|p| -p.re / p.norm()).fold(1.0, f64::min)
 }
 
-/// The reference variances of the squared gains `g` (per unit road displacement) over a
-/// band, for the road `road`, weighting the components in `weighted` by |Wk|².
-fn reference<const N: usize>(
-    g: impl Fn(f64) -> [f64; N],
-    weighted: [bool; N],
-    road: RoadPoint,
-    lo: f64,
-    hi: f64,
-    zeta: f64,
-) -> [f64; N] {
-    std::array::from_fn(|r| {
-        quadrature::reference_log(
-            |f| {
-                let wk = if weighted[r] { iso2631::wk_squared(f) } else { 1.0 };
-                g(TAU * f)[r] * wk * road_psd(road.b, road.w, road.u, f)
-            },
-            lo,
-            hi,
-            (zeta / 4.0).min(0.05),
-        )
-    })
-}
-
 /// Every RMS of a quarter car within `rtol` of the reference, and the estimate saying so.
 fn check_quarter_car(car: &QuarterCar, road: RoadPoint, lo: f64, hi: f64) -> Result<(), TestCaseError> {
     let s = setup_w(Band::Hz(lo, hi), 512, Method::Auto, road.w);
@@ -143,7 +121,7 @@ fn check_quarter_car(car: &QuarterCar, road: RoadPoint, lo: f64, hi: f64) -> Res
     let a = crate::models::quarter_car::characteristic_polynomial(car);
     let zeta = zeta_min(&crate::numeric::roots::quartic(a).unwrap().roots);
     let p = car.p;
-    let want = reference(
+    let want = quadrature::reference_variances(
         |w| {
             let g = car.squared_gains(w * w);
             [g.body_acc, g.body_acc, g.tyre_load, g.travel]
@@ -224,7 +202,7 @@ fn layouts_certified() {
             let road = RoadPoint { w, ..ROAD };
             let s = setup_w(Band::Hz(0.5, 80.0), 512, Method::Auto, w);
             let r = s.layout_car(&car, road, true, &mut EigenWorkspace::new(4), &mut RoadWorkspace::default()).unwrap();
-            let want = reference(
+            let want = quadrature::reference_variances(
                 |om| {
                     let [a, t, tr] = spectrum.squared_gains(om);
                     [a, a, t, tr]
@@ -241,56 +219,6 @@ fn layouts_certified() {
             }
             assert!(r.error <= 0.5 * RTOL, "{text}: estimate {}", r.error);
         }
-    }
-}
-
-fn half_car(c_scale: f64, u_delay: f64) -> (HalfCar, f64) {
-    let front = Axle { m_n: 45.0, k: 31500.0, c: 2900.0 * c_scale, b: 0.0, p: 260e3 };
-    let rear = Axle { m_n: 40.0, k: 28000.0, c: 2600.0 * c_scale, b: 8.0, p: 250e3 };
-    (HalfCar::new(1000.0, 1620.0, 1.2, 1.5, front, rear, -0.3).unwrap(), u_delay)
-}
-
-/// The half car's seven responses with the wheelbase delay, certified by adaptive
-/// quadrature, against the reference: normal and light damping, high and low speed.
-#[test]
-fn half_car_certified() {
-    for (c_scale, u) in [(1.0, 25.0), (0.05, 25.0), (1.0, 3.0), (0.2, 8.0)] {
-        let (car, u) = half_car(c_scale, u);
-        let road = RoadPoint { u, ..ROAD };
-        let mut eig = HalfCar::eigen_workspace();
-        let modes = car.damped_modes(&mut eig).unwrap();
-        let zeta = modes.iter().map(|m| m.zeta).fold(1.0, f64::min);
-        let s = setup(Band::Hz(0.5, 80.0), 512, Method::Auto);
-        let r = s.half_car(&car, road, &mut eig, &mut RoadWorkspace::default()).unwrap();
-        let frf = car.frf();
-        let tau = car.l() / u;
-        let want = reference(
-            |om| {
-                let h = frf.axle_inputs_lu(om).delayed(tau);
-                let x2 = om.powi(4);
-                let seat = h.z_seat.norm_sqr() * x2;
-                [
-                    seat,
-                    seat,
-                    h.theta.norm_sqr() * x2,
-                    h.tyre_load[0].norm_sqr(),
-                    h.tyre_load[1].norm_sqr(),
-                    h.travel[0].norm_sqr(),
-                    h.travel[1].norm_sqr(),
-                ]
-            },
-            [false, true, false, false, false, false, false],
-            road,
-            0.5,
-            80.0,
-            // the delay oscillates with period 1/τ in f: the panels resolve it too
-            zeta.min(0.5 / (80.0 * tau)),
-        );
-        let got = [r.seat_acc, r.seat_acc_wk, r.pitch_acc, r.tyre_load[0], r.tyre_load[1], r.travel[0], r.travel[1]];
-        for (i, (g, w)) in got.map(|x| x * x).iter().zip(want).enumerate() {
-            assert!((g / w - 1.0).abs() <= RTOL, "c×{c_scale}, u = {u}: response {i}: {g} vs {w}");
-        }
-        assert!(r.error <= 0.5 * RTOL, "estimate {}", r.error);
     }
 }
 
@@ -326,7 +254,7 @@ fn coalescing_poles_fall_back_to_quadrature() {
     let s = setup(Band::Hz(0.5, 80.0), 512, Method::Auto);
     let request = Request { wanted: [true], weighted: [false] };
     let v = s.variances(&twin, ROAD, request, &mut RoadWorkspace::default()).unwrap();
-    let want = reference(|om| twin.squared_gains(om), [false], ROAD, 0.5, 80.0, 0.02);
+    let want = quadrature::reference_variances(|om| twin.squared_gains(om), [false], ROAD, 0.5, 80.0, 0.02);
     assert!((v.value[0] / want[0] - 1.0).abs() <= RTOL, "{} vs {}", v.value[0], want[0]);
     assert!(v.error[0] <= RTOL * v.value[0]);
 }

@@ -15,7 +15,34 @@
 //! road input ([`HalfCarFrf`]); the damped modes come from the 8×8 state space (10.32).
 
 mod modes;
+mod point;
+mod resolve;
 mod response;
+mod road;
+#[cfg(test)]
+mod road_tests;
+pub mod spec;
+
+pub use point::HalfCarPoints;
+pub use road::HalfCarRms;
+
+/// The half car as the engine, the validator and the listing see it.
+pub const SPEC: super::ModelSpec = super::ModelSpec {
+    name: "half_car",
+    doc: "the 4-DOF half car of eqs. 10.5-10.8, with inerters and the wheelbase delay",
+    inputs: spec::INPUTS,
+    outputs: spec::OUTPUTS,
+    frf: spec::FRF,
+    road: Ok(()),
+    exact: Err("the exact path does not apply to the half car: the wheelbase delay l/u has no finite state space"),
+    layouts: false,
+    plain_only: &[],
+    part_points: 1 << 15,
+    headline: &["rms_seat_acc_wk", "f_d1", "f_d2"],
+    check: resolve::check,
+    resolve: resolve::resolve,
+    check_car: |v, _| point::car(v).map(|_| ()),
+};
 
 pub use response::{AxleResponses, HalfCarFrf, Outputs};
 

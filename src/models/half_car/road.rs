@@ -4,12 +4,12 @@
 //! certified service integrates them adaptively, its first panels cut around the car's four
 //! damped modes (the roots of 10.32 from the 8×8 state space).
 
-use super::certified::{Poles, Request, RoadWorkspace, Spectrum};
-use super::{RoadPoint, RoadSetup};
 use crate::models::ModelError;
 use crate::models::TwoAxle;
 use crate::models::half_car::{HalfCar, HalfCarFrf};
 use crate::numeric::eig::EigenWorkspace;
+use crate::road::certified::{Poles, Request, RoadWorkspace, Spectrum};
+use crate::road::{RoadPoint, RoadSetup};
 use nalgebra::Complex;
 
 /// RMS values of the half car's responses.

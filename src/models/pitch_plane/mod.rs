@@ -23,8 +23,34 @@
 
 mod damped;
 mod free;
+mod point;
 mod proportional;
+mod resolve;
+pub mod spec;
 mod undamped;
+
+pub use point::PitchPlanePoints;
+
+/// The pitch plane as the engine, the validator and the listing see it.
+pub const SPEC: super::ModelSpec = super::ModelSpec {
+    name: "pitch_plane",
+    doc: "bounce and pitch on rigid tyres (Fig. 10.15), with the interconnection of section 10.9",
+    inputs: spec::INPUTS,
+    outputs: spec::OUTPUTS,
+    frf: &[],
+    road: Err((
+        "the pitch-plane model has rigid tyres and no road input",
+        "remove [road], or use model = \"half_car\"",
+    )),
+    exact: Err("the pitch plane has no road"),
+    layouts: false,
+    plain_only: &[],
+    part_points: 1 << 20,
+    headline: &["d_front", "d_rear"],
+    check: resolve::check,
+    resolve: resolve::resolve,
+    check_car: |v, _| point::car(v).map(|_| ()),
+};
 
 pub use damped::{NodeMotion, PitchDampedMode, SYNCHRONOUS_RTOL};
 pub use free::{FreeOscillation, FreeSample, InitialConditions, ModalState};

@@ -1,31 +1,33 @@
 //! The half car as a [`PointModel`]: damped modes, and on a road the RMS responses with the
 //! wheelbase delay and the frequency-response rows.
 
-use super::quarter_car::{G, w_values};
-use super::{FrfGrid, FrfRows, MAX_OUTPUTS, PointModel, Status};
-use crate::models::ModelError;
+use super::spec::{In, Out, ROAD};
 use crate::models::TwoAxle;
 use crate::models::half_car::{Axle, HalfCar};
+use crate::models::quarter_car::G;
+use crate::models::{FrfGrid, ModelConfig, ModelError, PointModel, note_accuracy};
 use crate::numeric::eig::EigenWorkspace;
-use crate::params::{self, Values};
 use crate::road::iso2631::comfort_label;
-use crate::road::{RoadPoint, RoadSetup, RoadWorkspace};
-use crate::schema::ModelKind;
-use crate::study::Study;
+use crate::road::{RoadSetup, RoadWorkspace};
+use crate::table::{FrfRows, MAX_OUTPUTS, Status, Values};
 use std::borrow::Cow;
 use std::f64::consts::TAU;
 
-// Inputs: the positions defined with their resolution in `params::half_car`.
-use crate::params::half_car::{
-    A1, A2, B1, B2, C1, C2, J_Y, K1, K2, M_N1, M_N2, M_S, P1, P2, ROAD_B, ROAD_W, U, X_SEAT,
-};
-
-// Outputs, as in `schema` (checked by a test).
-const F_D1: usize = 0;
-const ZETA_1: usize = 4;
-const RMS_SEAT_ACC: usize = 8;
-const COMFORT: usize = 17;
-const RMS_ERROR: usize = 18;
+/// The damped frequencies and damping ratios of the four modes.
+const F_D: [Out; 4] = [Out::f_d1, Out::f_d2, Out::f_d3, Out::f_d4];
+const ZETA: [Out; 4] = [Out::zeta_1, Out::zeta_2, Out::zeta_3, Out::zeta_4];
+/// The road statistics, written together.
+const RMS: [Out; 9] = [
+    Out::rms_seat_acc,
+    Out::rms_seat_acc_wk,
+    Out::rms_pitch_acc,
+    Out::rms_tyre_load_1,
+    Out::rms_tyre_load_2,
+    Out::rms_travel_1,
+    Out::rms_travel_2,
+    Out::dlc_1,
+    Out::dlc_2,
+];
 
 /// The half car of one study.
 pub struct HalfCarPoints {
@@ -36,22 +38,22 @@ pub struct HalfCarPoints {
 
 /// Builds the car of a resolved point.
 pub(super) fn car(v: &Values) -> Result<HalfCar, ModelError> {
-    let front = Axle { m_n: v[M_N1], k: v[K1], c: v[C1], b: v[B1], p: v[P1] };
-    let rear = Axle { m_n: v[M_N2], k: v[K2], c: v[C2], b: v[B2], p: v[P2] };
-    HalfCar::new(v[M_S], v[J_Y], v[A1], v[A2], front, rear, v[X_SEAT])
+    let front = Axle { m_n: v[In::m_n1], k: v[In::k1], c: v[In::c1], b: v[In::b1], p: v[In::p1] };
+    let rear = Axle { m_n: v[In::m_n2], k: v[In::k2], c: v[In::c2], b: v[In::b2], p: v[In::p2] };
+    HalfCar::new(v[In::m_s], v[In::J_y], v[In::a1], v[In::a2], front, rear, v[In::x_seat])
 }
 
 impl HalfCarPoints {
     /// The adapter for a half-car study.
-    pub fn new(study: &Study) -> Self {
-        let want = study.output.columns.iter().fold(0u64, |m, &c| m | 1 << c);
-        let road = study.road.as_ref().map(|r| RoadSetup::new(r, &w_values(study, ROAD_W)));
-        let frf = study.output.frf.map(|(lo, hi, n)| FrfGrid::new(lo, hi, n));
-        Self { want, road, frf }
+    pub fn new(config: &ModelConfig) -> Self {
+        let road = config.road.map(|r| RoadSetup::new(r, &config.w_values));
+        let frf = config.frf.map(|(lo, hi, n)| FrfGrid::new(lo, hi, n));
+        Self { want: config.wanted(), road, frf }
     }
 
-    fn wants(&self, lo: usize, hi: usize) -> bool {
-        (lo..=hi).any(|c| self.want & (1 << c) != 0)
+    /// Whether the study asks for any of `slots`.
+    fn wants(&self, slots: &[Out]) -> bool {
+        slots.iter().any(|s| self.want & s.bit() != 0)
     }
 }
 
@@ -69,28 +71,28 @@ impl PointModel for HalfCarPoints {
     }
 
     fn evaluate(&self, v: &mut Values, ws: &mut Workspace, out: &mut [f64; MAX_OUTPUTS]) -> Status {
-        params::resolve(ModelKind::HalfCar, v).map_err(|e| Cow::Owned(e.status))?;
+        super::resolve::resolve(v).map_err(|e| Cow::Owned(e.status))?;
         let car = car(v).map_err(|e| Cow::Owned(e.status()))?;
         let mut status: Status = Ok(());
-        if self.wants(F_D1, ZETA_1 + 3) {
+        if self.wants(&F_D) || self.wants(&ZETA) {
             match car.damped_modes(&mut ws.eig) {
                 Ok(modes) => {
                     for (j, m) in modes.iter().enumerate() {
-                        out[F_D1 + j] = m.f_d();
-                        out[ZETA_1 + j] = m.zeta;
+                        out[F_D[j]] = m.f_d();
+                        out[ZETA[j]] = m.zeta;
                     }
                 }
                 Err(e) => status = Err(Cow::Owned(e.status())),
             }
         }
         if let Some(road) = &self.road
-            && self.wants(RMS_SEAT_ACC, RMS_ERROR)
+            && (self.wants(&RMS) || self.wants(&[Out::comfort, Out::rms_error]))
         {
-            match road.half_car(&car, RoadPoint { b: v[ROAD_B], w: v[ROAD_W], u: v[U] }, &mut ws.eig, &mut ws.road) {
+            match road.half_car(&car, ROAD.point(v), &mut ws.eig, &mut ws.road) {
                 Ok(r) => {
                     let l = car.l();
                     let static_load = [(car.m_s * car.a2 / l + car.m_n1) * G, (car.m_s * car.a1 / l + car.m_n2) * G];
-                    out[RMS_SEAT_ACC..COMFORT].copy_from_slice(&[
+                    let values = [
                         r.seat_acc,
                         r.seat_acc_wk,
                         r.pitch_acc,
@@ -100,12 +102,15 @@ impl PointModel for HalfCarPoints {
                         r.travel[1],
                         r.tyre_load[0] / static_load[0],
                         r.tyre_load[1] / static_load[1],
-                    ]);
-                    out[COMFORT] = comfort_label(r.seat_acc_wk) as f64;
-                    out[RMS_ERROR] = r.error;
+                    ];
+                    for (slot, value) in RMS.into_iter().zip(values) {
+                        out[slot] = value;
+                    }
+                    out[Out::comfort] = comfort_label(r.seat_acc_wk) as f64;
+                    out[Out::rms_error] = r.error;
                     let infinite = [r.seat_acc, r.pitch_acc, r.tyre_load[0], r.tyre_load[1]].contains(&f64::INFINITY)
                         || [r.seat_acc_wk, r.travel[0], r.travel[1]].contains(&f64::INFINITY);
-                    super::note_accuracy(&mut status, r.error, infinite, road.rtol());
+                    note_accuracy(&mut status, r.error, infinite, road.rtol());
                 }
                 Err(e) if status.is_ok() => status = Err(Cow::Owned(e.status())),
                 Err(_) => {}
@@ -119,7 +124,7 @@ impl PointModel for HalfCarPoints {
         let frf = car.frf();
         for &f in &grid.f {
             let omega = TAU * f;
-            let h = frf.road(omega, v[U]);
+            let h = frf.road(omega, v[In::u]);
             rows.points.push(point);
             rows.f.push(f);
             let x = omega * omega;
@@ -128,26 +133,6 @@ impl PointModel for HalfCarPoints {
                 pair[0].push(gain.norm());
                 pair[1].push(gain.arg());
             }
-        }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn output_indices_match_schema() {
-        let m = ModelKind::HalfCar;
-        for (i, name) in [
-            (F_D1, "f_d1"),
-            (ZETA_1, "zeta_1"),
-            (RMS_SEAT_ACC, "rms_seat_acc"),
-            (COMFORT - 1, "dlc_2"),
-            (COMFORT, "comfort"),
-            (RMS_ERROR, "rms_error"),
-        ] {
-            assert_eq!(m.outputs()[i].name, name);
         }
     }
 }

@@ -6,14 +6,17 @@
 //! roots of A from the fast quartic solver, with faer's eigenvalues of the state space where
 //! the solver's bound is not good enough.
 
-use super::certified::{GridWeights, Poles, Request, RoadWorkspace, Spectrum};
-use super::exact::{ExactWorkspace, I4, quarter_car_variances_lyapunov};
-use super::quadrature::FrequencyGrid;
-use super::{RoadPoint, RoadSetup, Target, kernel};
+use super::exact::quarter_car_variances_lyapunov;
+use super::kernel;
 use crate::models::ModelError;
 use crate::models::quarter_car::{QuarterCar, characteristic_polynomial};
 use crate::numeric::minimize::minimize_log_scan;
+use crate::numeric::rational::I4;
 use crate::numeric::roots;
+use crate::numeric::state_space::CovarianceWorkspace;
+use crate::road::certified::{GridWeights, Poles, Request, RoadWorkspace, Spectrum};
+use crate::road::quadrature::FrequencyGrid;
+use crate::road::{RoadPoint, RoadSetup, Target};
 use nalgebra::Complex;
 
 type C = Complex<f64>;
@@ -112,7 +115,7 @@ impl Spectrum<4> for QuarterCarSpectrum<'_> {
         [acc, acc, (g.tyre_load * car.p).norm_sqr(), g.travel.norm_sqr()]
     }
 
-    fn full_band_exact(&self, wanted: [bool; 4], ws: &mut ExactWorkspace) -> Option<([f64; 4], [f64; 4])> {
+    fn full_band_exact(&self, wanted: [bool; 4], ws: &mut CovarianceWorkspace) -> Option<([f64; 4], [f64; 4])> {
         if !self.rational() {
             return None;
         }

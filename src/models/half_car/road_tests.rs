@@ -1,0 +1,64 @@
+//! The half car's road statistics with the wheelbase delay, certified by adaptive
+//! quadrature, against the independent reference band integral.
+
+use super::{Axle, HalfCar};
+use crate::models::TwoAxle;
+use crate::road::quadrature;
+use crate::road::{Band, Method, Road, RoadPoint, RoadSetup, RoadWorkspace};
+
+const ROAD: RoadPoint = RoadPoint { b: 1e-6, w: 2.0, u: 20.0 };
+const RTOL: f64 = 1e-8;
+
+fn setup(band: Band, points: usize, method: Method) -> RoadSetup {
+    RoadSetup::new(&Road { band, points, method, rtol: RTOL }, &[2.0])
+}
+
+fn half_car(c_scale: f64, u_delay: f64) -> (HalfCar, f64) {
+    let front = Axle { m_n: 45.0, k: 31500.0, c: 2900.0 * c_scale, b: 0.0, p: 260e3 };
+    let rear = Axle { m_n: 40.0, k: 28000.0, c: 2600.0 * c_scale, b: 8.0, p: 250e3 };
+    (HalfCar::new(1000.0, 1620.0, 1.2, 1.5, front, rear, -0.3).unwrap(), u_delay)
+}
+
+/// The half car's seven responses with the wheelbase delay, certified by adaptive
+/// quadrature, against the reference: normal and light damping, high and low speed.
+#[test]
+fn half_car_certified() {
+    for (c_scale, u) in [(1.0, 25.0), (0.05, 25.0), (1.0, 3.0), (0.2, 8.0)] {
+        let (car, u) = half_car(c_scale, u);
+        let road = RoadPoint { u, ..ROAD };
+        let mut eig = HalfCar::eigen_workspace();
+        let modes = car.damped_modes(&mut eig).unwrap();
+        let zeta = modes.iter().map(|m| m.zeta).fold(1.0, f64::min);
+        let s = setup(Band::Hz(0.5, 80.0), 512, Method::Auto);
+        let r = s.half_car(&car, road, &mut eig, &mut RoadWorkspace::default()).unwrap();
+        let frf = car.frf();
+        let tau = car.l() / u;
+        let want = quadrature::reference_variances(
+            |om| {
+                let h = frf.axle_inputs_lu(om).delayed(tau);
+                let x2 = om.powi(4);
+                let seat = h.z_seat.norm_sqr() * x2;
+                [
+                    seat,
+                    seat,
+                    h.theta.norm_sqr() * x2,
+                    h.tyre_load[0].norm_sqr(),
+                    h.tyre_load[1].norm_sqr(),
+                    h.travel[0].norm_sqr(),
+                    h.travel[1].norm_sqr(),
+                ]
+            },
+            [false, true, false, false, false, false, false],
+            road,
+            0.5,
+            80.0,
+            // the delay oscillates with period 1/τ in f: the panels resolve it too
+            zeta.min(0.5 / (80.0 * tau)),
+        );
+        let got = [r.seat_acc, r.seat_acc_wk, r.pitch_acc, r.tyre_load[0], r.tyre_load[1], r.travel[0], r.travel[1]];
+        for (i, (g, w)) in got.map(|x| x * x).iter().zip(want).enumerate() {
+            assert!((g / w - 1.0).abs() <= RTOL, "c×{c_scale}, u = {u}: response {i}: {g} vs {w}");
+        }
+        assert!(r.error <= 0.5 * RTOL, "estimate {}", r.error);
+    }
+}

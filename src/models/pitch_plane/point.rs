@@ -1,0 +1,90 @@
+//! The pitch plane as a [`PointModel`]: undamped frequencies and nodes, damped modes with
+//! their moving nodes, proportionality and principal coordinates.
+
+use super::spec::{In, Out};
+use crate::models::pitch_plane::PitchPlane;
+use crate::models::{ModelConfig, ModelError, PointModel};
+use crate::numeric::eig::EigenWorkspace;
+use crate::table::{MAX_OUTPUTS, Status, Values};
+use std::borrow::Cow;
+use std::f64::consts::TAU;
+
+/// The principal masses, stiffnesses and dampings.
+const MODAL: [Out; 6] = [Out::modal_m1, Out::modal_m2, Out::modal_k1, Out::modal_k2, Out::modal_c1, Out::modal_c2];
+/// The damped modes and their moving nodes.
+const DAMPED: [Out; 6] =
+    [Out::zeta_1, Out::zeta_2, Out::f_d1, Out::f_d2, Out::node_in_wheelbase_1, Out::node_in_wheelbase_2];
+
+/// The pitch plane of one study.
+pub struct PitchPlanePoints {
+    want: u64,
+}
+
+/// Builds the car of a resolved point.
+pub(super) fn car(v: &Values) -> Result<PitchPlane, ModelError> {
+    PitchPlane::new(v[In::m_s], v[In::J_y], v[In::a1], v[In::a2], v[In::k1], v[In::k2], v[In::c1], v[In::c2])?
+        .with_interconnection(v[In::k3], v[In::c3])
+}
+
+impl PitchPlanePoints {
+    /// The adapter for a pitch-plane study.
+    pub fn new(config: &ModelConfig) -> Self {
+        Self { want: config.wanted() }
+    }
+
+    /// Whether the study asks for any of `slots`.
+    fn wants(&self, slots: &[Out]) -> bool {
+        slots.iter().any(|s| self.want & s.bit() != 0)
+    }
+}
+
+impl PointModel for PitchPlanePoints {
+    type Workspace = EigenWorkspace;
+
+    fn workspace(&self) -> EigenWorkspace {
+        PitchPlane::eigen_workspace()
+    }
+
+    fn evaluate(&self, v: &mut Values, ws: &mut EigenWorkspace, out: &mut [f64; MAX_OUTPUTS]) -> Status {
+        super::resolve::resolve(v).map_err(|e| Cow::Owned(e.status))?;
+        let car = car(v).map_err(|e| Cow::Owned(e.status()))?;
+        let mut status: Status = Ok(());
+        let undamped = car.undamped_modes();
+        let [f1, f2] = undamped.f();
+        out[Out::f_1] = f1;
+        out[Out::f_2] = f2;
+        out[Out::d_1] = undamped.d[0];
+        out[Out::d_2] = undamped.d[1];
+        out[Out::d_rear] = undamped.d_rear();
+        out[Out::d_front] = undamped.d_front();
+        if undamped.degenerate() {
+            status = Err(Cow::Borrowed(
+                "degenerate: eta = rho = 1 makes every point a node (A = -M^-1 K is a multiple of I)",
+            ));
+        } else if let Some(mode) = undamped.bounce_mode {
+            out[Out::bounce_mode] = f64::from(mode);
+        }
+        out[Out::proportional] = if car.proportional() { 1.0 } else { 0.0 };
+        if self.wants(&MODAL) && !undamped.degenerate() {
+            let pc = car.principal_coordinates();
+            for (slot, value) in MODAL.into_iter().zip([pc.m[0], pc.m[1], pc.k[0], pc.k[1], pc.c[0], pc.c[1]]) {
+                out[slot] = value;
+            }
+        }
+        if self.wants(&DAMPED) {
+            match car.damped_modes(ws) {
+                Ok([m1, m2]) => {
+                    out[Out::zeta_1] = m1.mode.zeta;
+                    out[Out::zeta_2] = m2.mode.zeta;
+                    out[Out::f_d1] = m1.mode.omega_d / TAU;
+                    out[Out::f_d2] = m2.mode.omega_d / TAU;
+                    out[Out::node_in_wheelbase_1] = m1.node.fraction_in_wheelbase;
+                    out[Out::node_in_wheelbase_2] = m2.node.fraction_in_wheelbase;
+                }
+                Err(e) if status.is_ok() => status = Err(Cow::Owned(e.status())),
+                Err(_) => {}
+            }
+        }
+        status
+    }
+}

@@ -1,0 +1,68 @@
+//! Resolution of a row's inputs: every point gives some inputs directly and some through
+//! ratios (m_n/m_s, p/k, c/c_opt, ρ, η, l, χ, β, an ISO road class); a model's resolution
+//! turns them into the complete set, absolute and ratio alike, that its physics takes and its
+//! table reports.
+//!
+//! A parameter given two ways must agree (to 1e-9 relative), otherwise the point is
+//! over-determined; a parameter given no way is under-determined. The helpers here are the
+//! vocabulary of every model's rules: [`one_of`] per point, [`need`] for the structure.
+
+/// Why a point's inputs do not determine a car.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{message}")]
+pub struct ResolveError {
+    /// The keys involved.
+    pub keys: Vec<&'static str>,
+    /// What is wrong and what to do, with the values.
+    pub message: String,
+    /// The same without values, for the `status` column (so that statuses group).
+    pub status: String,
+}
+
+impl ResolveError {
+    /// An error whose message is also its status.
+    pub fn new(keys: &[&'static str], message: String) -> Self {
+        Self { keys: keys.to_vec(), status: message.clone(), message }
+    }
+}
+
+/// Relative tolerance within which two ways of giving a parameter agree.
+pub const AGREE: f64 = 1e-9;
+
+/// `Some(v)` unless v is NaN (not given).
+pub fn given(v: f64) -> Option<f64> {
+    (!v.is_nan()).then_some(v)
+}
+
+/// The value of a parameter given directly (`direct`, NaN when not) and/or derived from
+/// other keys (`derived`, described by `how`); they must agree when both are present.
+pub fn one_of(
+    name: &'static str,
+    direct: f64,
+    derived: Option<f64>,
+    how: &str,
+    keys: &[&'static str],
+) -> Result<f64, ResolveError> {
+    match (given(direct), derived) {
+        (Some(a), Some(b)) => {
+            let scale = a.abs().max(b.abs());
+            if (a - b).abs() <= AGREE * scale || a.total_cmp(&b).is_eq() {
+                Ok(a)
+            } else {
+                Err(ResolveError {
+                    keys: keys.to_vec(),
+                    message: format!("over-determined: `{name}` = {a} but {how} gives {b}; give only one of them"),
+                    status: format!("over-determined: `{name}` disagrees with {how}"),
+                })
+            }
+        }
+        (Some(a), None) => Ok(a),
+        (None, Some(b)) => Ok(b),
+        (None, None) => Err(ResolveError::new(keys, format!("under-determined: give `{name}` or {how}"))),
+    }
+}
+
+/// The structural counterpart of [`one_of`]: exactly the check that at least one way exists.
+pub fn need(ok: bool, keys: &[&'static str], message: &str) -> Result<(), ResolveError> {
+    if ok { Ok(()) } else { Err(ResolveError::new(keys, format!("under-determined: {message}"))) }
+}

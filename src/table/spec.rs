@@ -1,0 +1,269 @@
+//! The descriptions of a model's columns: its inputs ([`InputSpec`]), outputs ([`Column`]) and
+//! frequency-response fields ([`Field`]), built by `const fn`s so that each model states its
+//! table in one place, and the [`slots!`](crate::slots) macro that turns such a table into
+//! named positions, so that no index is ever written by hand.
+
+/// How a column's values are stored.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// 64-bit float.
+    F64,
+    /// Boolean (stored as 0/1 while computing).
+    Bool,
+    /// Unsigned integer (mode numbers).
+    U32,
+    /// A label from a fixed list (stored as its index while computing, written as a string).
+    Label(&'static [&'static str]),
+    /// A suspension layout expression (section 10.4); the study keeps the list of its
+    /// layouts, and the column is written as the expression.
+    Layout,
+}
+
+/// When an input is written as a column of the results.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Written {
+    /// Always (every resolved input of the model).
+    Always,
+    /// Only when the study gives it (the optional elements of a suspension layout).
+    WhenGiven,
+    /// Only when the study has a road (u, B, w).
+    WithRoad,
+    /// Only when the study has a road and gives it (an ISO class).
+    WithRoadWhenGiven,
+}
+
+/// An input parameter of a model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct InputSpec {
+    /// Key in study files and column name in the results.
+    pub name: &'static str,
+    /// SI unit (Parquet field metadata).
+    pub unit: &'static str,
+    /// What it is, with the chapter's equation.
+    pub doc: &'static str,
+    /// Storage.
+    pub kind: Kind,
+    /// A road input, which lives in `[road]` when fixed.
+    pub road: bool,
+    /// When it is a column of the results.
+    pub written: Written,
+}
+
+impl InputSpec {
+    /// A float input, always written.
+    pub const fn new(unit: &'static str, doc: &'static str) -> Self {
+        Self { name: "", unit, doc, kind: Kind::F64, road: false, written: Written::Always }
+    }
+
+    /// A road input (`[road]` or an axis), written when the study has a road.
+    pub const fn road(unit: &'static str, doc: &'static str) -> Self {
+        Self { road: true, written: Written::WithRoad, ..Self::new(unit, doc) }
+    }
+
+    /// The same with another storage.
+    pub const fn kind(self, kind: Kind) -> Self {
+        Self { kind, ..self }
+    }
+
+    /// The same, written only under `written`.
+    pub const fn written(self, written: Written) -> Self {
+        Self { written, ..self }
+    }
+
+    /// The same under its name (set by [`slots!`](crate::slots) from the slot's name).
+    pub const fn named(self, name: &'static str) -> Self {
+        Self { name, ..self }
+    }
+}
+
+/// An output column of a model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Column {
+    /// Column name.
+    pub name: &'static str,
+    /// SI unit (Parquet field metadata).
+    pub unit: &'static str,
+    /// What it is.
+    pub doc: &'static str,
+    /// Storage.
+    pub kind: Kind,
+    /// Needs a `[road]` table.
+    pub needs_road: bool,
+    /// Computed only when named in `[output] columns` (costly optimisations).
+    pub on_request: bool,
+}
+
+impl Column {
+    /// A float output without a road.
+    pub const fn new(unit: &'static str, doc: &'static str) -> Self {
+        Self { name: "", unit, doc, kind: Kind::F64, needs_road: false, on_request: false }
+    }
+
+    /// A float output of the road statistics.
+    pub const fn road(unit: &'static str, doc: &'static str) -> Self {
+        Self { needs_road: true, ..Self::new(unit, doc) }
+    }
+
+    /// The same with another storage.
+    pub const fn kind(self, kind: Kind) -> Self {
+        Self { kind, ..self }
+    }
+
+    /// The same, computed only on request.
+    pub const fn on_request(self) -> Self {
+        Self { on_request: true, ..self }
+    }
+
+    /// The same, needing a road (an optimiser over road statistics).
+    pub const fn with_road(self) -> Self {
+        Self { needs_road: true, ..self }
+    }
+
+    /// The same under its name (set by [`slots!`](crate::slots) from the slot's name).
+    pub const fn named(self, name: &'static str) -> Self {
+        Self { name, ..self }
+    }
+}
+
+/// One column of an output table as written: name, unit, storage.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Field {
+    /// Column name.
+    pub name: &'static str,
+    /// Unit for the Parquet field metadata.
+    pub unit: &'static str,
+    /// Storage.
+    pub kind: Kind,
+}
+
+impl Field {
+    /// A float field.
+    pub const fn new(unit: &'static str) -> Self {
+        Self { name: "", unit, kind: Kind::F64 }
+    }
+
+    /// The same under its name (set by [`slots!`](crate::slots) from the slot's name).
+    pub const fn named(self, name: &'static str) -> Self {
+        Self { name, ..self }
+    }
+}
+
+/// A named position in a table of `T`s ([`InputSpec`]s, [`Column`]s, …), generated by
+/// [`slots!`](crate::slots); the table's type keeps an input slot from indexing outputs.
+pub trait Slot<T>: Copy {
+    /// The slot's position in its table.
+    fn index(self) -> usize;
+    /// The slot's name (its key and its column).
+    fn name(self) -> &'static str;
+}
+
+/// Declares a table of columns and the enum of its positions together, so that the names,
+/// the order and the indices cannot disagree:
+///
+/// ```ignore
+/// slots! {
+///     /// The quarter car's inputs.
+///     pub enum In: InputSpec = INPUTS {
+///         m_s = InputSpec::new("kg", "sprung mass"),
+///         k = InputSpec::new("N/m", "suspension stiffness"),
+///     }
+/// }
+/// ```
+///
+/// gives `pub enum In { m_s, k }` (with `In::ALL`, `In::index`, `In::name` and
+/// [`Slot<InputSpec>`](Slot)), `pub const INPUTS: &[InputSpec]` whose entries are named
+/// after the variants, and indexing of a row's `[f64; N]` by slot (`values[In::k]`).
+#[macro_export]
+macro_rules! slots {
+    (
+        $(#[$meta:meta])*
+        $vis:vis enum $name:ident : $spec:ty = $table:ident {
+            $( $(#[$vmeta:meta])* $slot:ident = $value:expr ),* $(,)?
+        }
+    ) => {
+        $(#[$meta])*
+        #[allow(non_camel_case_types)]
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+        #[repr(usize)]
+        $vis enum $name {
+            $( $(#[$vmeta])* $slot ),*
+        }
+
+        impl $name {
+            /// Every slot, in table order.
+            pub const ALL: &'static [$name] = &[ $( $name::$slot ),* ];
+
+            /// The slot's position in its table.
+            pub const fn index(self) -> usize {
+                self as usize
+            }
+
+            /// The slot's name: its key and its column.
+            pub const fn name(self) -> &'static str {
+                $table[self as usize].name
+            }
+
+            /// The slot as one bit of a set of slots.
+            pub const fn bit(self) -> u64 {
+                1u64 << (self as usize)
+            }
+        }
+
+        impl $crate::table::Slot<$spec> for $name {
+            fn index(self) -> usize {
+                self as usize
+            }
+            fn name(self) -> &'static str {
+                $table[self as usize].name
+            }
+        }
+
+        impl<const N: usize> ::core::ops::Index<$name> for [f64; N] {
+            type Output = f64;
+            fn index(&self, slot: $name) -> &f64 {
+                &self[slot as usize]
+            }
+        }
+
+        impl<const N: usize> ::core::ops::IndexMut<$name> for [f64; N] {
+            fn index_mut(&mut self, slot: $name) -> &mut f64 {
+                &mut self[slot as usize]
+            }
+        }
+
+        #[allow(missing_docs)]
+        $vis const $table: &[$spec] = &[ $( $value.named(stringify!($slot)) ),* ];
+    };
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    crate::slots! {
+        /// A table for the test.
+        enum T: InputSpec = TABLE {
+            first = InputSpec::new("kg", "one"),
+            second = InputSpec::new("m", "two").written(Written::WhenGiven),
+            third = InputSpec::road("N", "three"),
+        }
+    }
+
+    /// Every slot, not a sample: its index is its row, its name the row's name, and a row
+    /// indexed by slot reads that position.
+    #[test]
+    fn slots_are_the_table() {
+        assert_eq!(T::ALL.len(), TABLE.len());
+        let mut row = [0.0; 8];
+        for (i, slot) in T::ALL.iter().enumerate() {
+            assert_eq!(slot.index(), i);
+            assert_eq!(slot.name(), TABLE[i].name);
+            assert_eq!(Slot::<InputSpec>::name(*slot), TABLE[i].name);
+            assert_eq!(slot.bit(), 1 << i);
+            row[*slot] = i as f64 + 1.0;
+            assert_eq!(row[i].to_bits(), (i as f64 + 1.0).to_bits());
+        }
+        assert_eq!([TABLE[0].name, TABLE[1].name, TABLE[2].name], ["first", "second", "third"]);
+        assert_eq!((TABLE[1].written, TABLE[2].written, TABLE[2].road), (Written::WhenGiven, Written::WithRoad, true));
+    }
+}
