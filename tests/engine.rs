@@ -85,8 +85,8 @@ fn invalid_studies_are_refused_with_the_key_and_line() {
     let tmp = tempfile::tempdir().unwrap();
     let cases = [
         (QUARTER.replace("p_k = 8.0", "p_k = 8.0\nspring = 3.0"), "`fixed.spring`", ":10:", "accepts: m_s, m_n"),
-        (QUARTER.replace("u = 20.0", "u = -20.0"), "`road.u`", ":", "a speed > 0"),
-        (QUARTER.replace("p_k = 8.0", "p_k = 8.0\np = 500000.0"), "`p`", ":", "over-determined"),
+        (QUARTER.replace("u = 20.0", "u = -20.0"), "`road.u`", ":18:", "a speed > 0"),
+        (QUARTER.replace("p_k = 8.0", "p_k = 8.0\np = 500000.0"), "`p`", ":10:", "over-determined"),
         (QUARTER.replace("name = \"qc\"", "name = \"../x\""), "`name`", ":2:", "lower-case letters"),
         (
             QUARTER.replace("model = \"quarter_car\"", "model = \"quater_car\""),
@@ -97,11 +97,15 @@ fn invalid_studies_are_refused_with_the_key_and_line() {
         (
             QUARTER.replace("b = { linspace = [0.0, 90.0, 4] }", "b = { linspace = [0.0, 90.0] }"),
             "`axes.b`",
-            ":",
+            ":14:",
             "linspace = [a, b, n]",
         ),
-        (QUARTER.replace("[road]", "[road]\nspeed = 3"), "speed", "line", "expected one of"),
-        (QUARTER.replace("m_s = 1000.0", "m_s = -1000.0"), "`m_s`", ":", "must be finite and > 0"),
+        (QUARTER.replace("[road]", "[road]\nspeed = 3"), "speed", "line 17", "expected one of"),
+        (QUARTER.replace("m_s = 1000.0", "m_s = -1000.0"), "`m_s`", ":7:", "must be finite and > 0"),
+        // a key given nowhere is reported at the table where it belongs
+        (QUARTER.replace("m_s = 1000.0\n", ""), "`m_s`", ":6:", "under-determined"),
+        (QUARTER.replace("k = 70000.0\n", ""), "`k`", ":6:", "give `k` in [fixed] or [axes]"),
+        (QUARTER.replace("u = 20.0\n", ""), "`u`", ":16:", "give the speed `u`"),
     ];
     for (text, key, line, hint) in cases {
         write_study(tmp.path(), "bad.toml", &text);

@@ -8,6 +8,7 @@
 
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};
+use ridestudy::models::ModelKind;
 use ridestudy::points::{Grid, Parts};
 use ridestudy::study::{StudyError, from_text};
 use ridestudy::table::MAX_INPUTS;
@@ -39,49 +40,37 @@ fn check(text: &str) {
     }
 }
 
-const KEYS: &[&str] = &[
-    "m_s",
-    "m_n",
-    "k",
-    "c",
-    "b",
-    "p",
-    "mn_ms",
-    "p_k",
-    "c_copt",
-    "J_y",
-    "a1",
-    "a2",
-    "k1",
-    "k2",
-    "c1",
-    "c2",
-    "k3",
-    "c3",
-    "rho",
-    "eta",
-    "l",
-    "chi",
-    "beta",
-    "k_zz",
-    "k_ztheta",
-    "k_thetatheta",
-    "m_n1",
-    "m_n2",
-    "b1",
-    "b2",
-    "p1",
-    "p2",
-    "x_seat",
-    "u",
-    "B",
-    "w",
-    "class",
-    "bogus",
-    "",
-    "a b",
-    "é",
-];
+/// Every key of every model, read from the models' specifications (so that a new input is
+/// fuzzed without being listed here), and some wrong ones.
+fn keys() -> Vec<&'static str> {
+    let mut keys: Vec<&'static str> = ModelKind::ALL.iter().flat_map(|m| m.inputs().iter().map(|i| i.name)).collect();
+    keys.sort_unstable();
+    keys.dedup();
+    keys.extend(["bogus", "", "a b", "é"]);
+    keys
+}
+
+/// Layout expressions: valid, malformed, and hostile (deep nesting, repeated elements).
+fn layout() -> impl Strategy<Value = String> {
+    prop_oneof![
+        prop::sample::select(vec![
+            "k | c | b",
+            "k | (c_s - b_s)",
+            "k | (c_s - b_s) | (c_n - b_n)",
+            "(k - k_s) | c",
+            "c | b",
+            "k | k",
+            "k |",
+            "((k)",
+            "k | x_s",
+            "",
+        ])
+        .prop_map(|l| format!("\"{l}\"")),
+        (1usize..40).prop_map(|n| format!("\"{}k{} | c\"", "(".repeat(n), ")".repeat(n))),
+        Just(format!("\"{}k\"", "(".repeat(100_000))),
+        Just("[\"k | c\", \"k | (c_s - b_s)\"]".to_string()),
+    ]
+}
 
 fn scalar() -> impl Strategy<Value = String> {
     prop_oneof![
@@ -98,6 +87,7 @@ fn scalar() -> impl Strategy<Value = String> {
         Just("\"inf\"".to_string()),
         Just("true".to_string()),
         Just("1979-05-27".to_string()),
+        layout(),
     ]
 }
 
@@ -127,7 +117,7 @@ fn axis() -> impl Strategy<Value = String> {
 }
 
 fn entries(values: impl Strategy<Value = String>) -> impl Strategy<Value = String> {
-    prop::collection::vec((prop::sample::select(KEYS), values), 0..8).prop_map(|kv| {
+    prop::collection::vec((prop::sample::select(keys()), values), 0..8).prop_map(|kv| {
         kv.into_iter()
             .map(|(k, v)| {
                 format!(
@@ -174,7 +164,7 @@ fn mutated_valid_study() -> impl Strategy<Value = String> {
         "name = \"pp\"\nmodel = \"pitch_plane\"\n[fixed]\nl = 2.6\nchi = 0.5\nm_s = 1000.0\nk2 = 28000.0\nbeta = 0.09\neta = 0.95\nrho = 0.95\n",
         "name = \"hc\"\nmodel = \"half_car\"\n[fixed]\nm_s = 1000.0\nJ_y = 1620.0\na1 = 1.2\na2 = 1.5\nk1 = 31500.0\nk2 = 28000.0\nbeta = 0.09\nmn_ms = 0.1\np_k = 8.0\nx_seat = -0.3\n[road]\nclass = \"C\"\nu = 20.0\n",
     ];
-    (prop::sample::select(bases), prop::sample::select(KEYS), axis(), any::<bool>()).prop_map(
+    (prop::sample::select(bases), prop::sample::select(keys()), axis(), any::<bool>()).prop_map(
         |(base, key, value, swept)| {
             // replace the key's line if the base has it, then add it fixed or as an axis
             let mut text: String =
@@ -194,8 +184,37 @@ fn mutated_valid_study() -> impl Strategy<Value = String> {
     )
 }
 
+/// Quarter cars with a layout (fixed or swept) and its elements k_s … b_n given hostile
+/// values: the layout parser and the element checks see every shape of input.
+fn layout_study() -> impl Strategy<Value = String> {
+    let elements = prop::collection::vec(
+        (prop::sample::select(vec!["k_s", "c_s", "b_s", "k_n", "c_n", "b_n", "c", "b"]), scalar()),
+        0..5,
+    );
+    (layout(), any::<bool>(), elements).prop_map(|(layout, swept, elements)| {
+        let base =
+            "name = \"l\"\nmodel = \"quarter_car\"\n[fixed]\nm_s = 1000.0\nmn_ms = 0.1\nk = 70000.0\np_k = 8.0\n";
+        let mut text = base.to_string();
+        for (k, v) in &elements {
+            text.push_str(&format!("{k} = {v}\n"));
+        }
+        if swept {
+            let list = if layout.starts_with('[') { layout } else { format!("[{layout}]") };
+            text.push_str(&format!("[axes]\nlayout = {list}\n"));
+        } else {
+            text.push_str(&format!("layout = {layout}\n"));
+        }
+        text + "[road]\nclass = \"B\"\nu = 20.0\n"
+    })
+}
+
 proptest! {
     #![proptest_config(config())]
+
+    #[test]
+    fn layout_studies_never_panic(text in layout_study()) {
+        check(&text);
+    }
 
     #[test]
     fn mutated_valid_studies_never_panic(text in mutated_valid_study()) {

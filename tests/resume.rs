@@ -41,16 +41,22 @@ fn status_code(dir: &Path, folder: &str) -> i32 {
     ridestudy(dir).args(["status", folder]).output().unwrap().status.code().unwrap()
 }
 
-/// A small deterministic generator for the kill times (xorshift64).
+/// A small deterministic generator for the kill moments (xorshift64).
 struct Seeded(u64);
 
 impl Seeded {
-    fn next_ms(&mut self, lo: u64, hi: u64) -> u64 {
+    fn next(&mut self, lo: u64, hi: u64) -> u64 {
         self.0 ^= self.0 << 13;
         self.0 ^= self.0 >> 7;
         self.0 ^= self.0 << 17;
         lo + self.0 % (hi - lo)
     }
+}
+
+/// Completed parts in a results folder.
+fn parts_done(results: &Path) -> usize {
+    std::fs::read_dir(results)
+        .map_or(0, |d| d.flatten().filter(|e| e.file_name().to_string_lossy().ends_with(".parquet")).count())
 }
 
 /// Every file at a final name in a table folder is a complete Parquet file.
@@ -70,17 +76,23 @@ fn killed_runs_resume_to_the_uninterrupted_table() {
     let reference = read_table(&tmp.path().join("reference/crash/results"));
     let mut rng = Seeded(0x5eed_2026);
     let mut stale_reported = false;
-    for round in 0..4 {
+    let results = tmp.path().join("killed/crash/results");
+    // kill on progress, not on time: once the run has written a given number of its 44
+    // parts (more each round), at a random moment within the next part
+    for (round, target) in [2, 10, 21, 33].into_iter().enumerate() {
         let mut args = vec!["run", "crash.toml", "--out", "killed"];
         if round > 0 {
             args.push("--resume");
         }
         let mut child = ridestudy(tmp.path()).args(&args).stderr(std::process::Stdio::piped()).spawn().unwrap();
-        std::thread::sleep(Duration::from_millis(rng.next_ms(150, 900)));
+        while parts_done(&results) < target {
+            assert!(child.try_wait().unwrap().is_none(), "round {round}: the run ended before {target} parts");
+            std::thread::sleep(Duration::from_micros(200));
+        }
+        std::thread::sleep(Duration::from_micros(rng.next(0, 3000)));
         child.kill().unwrap(); // SIGKILL
         let out = child.wait_with_output().unwrap();
         stale_reported |= String::from_utf8_lossy(&out.stderr).contains("stale lock");
-        let results = tmp.path().join("killed/crash/results");
         if results.exists() {
             assert_every_part_readable(&results);
         }

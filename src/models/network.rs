@@ -61,7 +61,7 @@ impl Network {
     pub fn parse(expression: &str) -> Result<Network, LayoutError> {
         let err = |problem: String| LayoutError { expression: expression.to_string(), problem };
         let tokens = tokenize(expression).map_err(err)?;
-        let mut parser = Parser { tokens: &tokens, pos: 0 };
+        let mut parser = Parser { tokens: &tokens, pos: 0, depth: 0 };
         let net = parser.parallel().map_err(err)?;
         if parser.pos != tokens.len() {
             return Err(err(format!("unexpected `{}` after a complete layout", tokens[parser.pos])));
@@ -254,9 +254,15 @@ fn tokenize(text: &str) -> Result<Vec<String>, String> {
     Ok(tokens)
 }
 
+/// Deepest nesting of parentheses a layout may have (a real suspension has two or three;
+/// the limit keeps the recursive parser's stack bounded whatever the input).
+pub const MAX_DEPTH: usize = 16;
+
 struct Parser<'a> {
     tokens: &'a [String],
     pos: usize,
+    /// Open parentheses around the current position.
+    depth: usize,
 }
 
 impl Parser<'_> {
@@ -285,8 +291,13 @@ impl Parser<'_> {
     fn factor(&mut self) -> Result<Network, String> {
         match self.peek() {
             Some("(") => {
+                if self.depth == MAX_DEPTH {
+                    return Err(format!("parentheses nest deeper than {MAX_DEPTH} levels"));
+                }
                 self.pos += 1;
+                self.depth += 1;
                 let inner = self.parallel()?;
+                self.depth -= 1;
                 if self.peek() != Some(")") {
                     return Err("a `(` is not closed".into());
                 }
@@ -320,6 +331,18 @@ impl Parser<'_> {
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+
+    /// Nesting up to the limit parses; beyond it (and a hostile 100 000 levels) is an error
+    /// that says so, not a stack overflow.
+    #[test]
+    fn nesting_is_bounded() {
+        let nested = |n: usize| format!("{}k{} | c", "(".repeat(n), ")".repeat(n));
+        assert!(Network::parse(&nested(MAX_DEPTH)).is_ok());
+        for n in [MAX_DEPTH + 1, 100_000] {
+            let e = Network::parse(&nested(n)).unwrap_err();
+            assert!(e.problem.contains("nest deeper"), "{}", e.problem);
+        }
+    }
 
     fn values(pairs: &[(&str, f64)]) -> [f64; ELEMENTS.len()] {
         let mut v = [0.0; ELEMENTS.len()];

@@ -106,12 +106,25 @@ impl Validator<'_> {
         let points = self.count_points(&axes, &dims, &raw)?;
         let layouts: Vec<String> = self.layouts.borrow().clone();
         let general = layouts.iter().any(|l| !Network::parse(l).is_ok_and(|n| n.is_default()));
-        self.check_layout_elements(model, &layouts, &inputs, &spans)?;
+        // a key given nowhere belongs in [road] (a road input of a study with a road) or in
+        // [fixed]: errors about it point there
+        let table_span = |t: &Option<Spanned<raw::RawTable>>| t.as_ref().map(|t| t.span());
+        let home = table_span(&raw.fixed).or_else(|| table_span(&raw.axes)).unwrap_or(0..0);
+        let road_home = raw.road.as_ref().map(|r| r.span()).unwrap_or_else(|| home.clone());
+        let missing = |key: &str| {
+            let is_road = model.input_index(key).is_some_and(|i| model.inputs()[i].road);
+            let span = if is_road { road_home.clone() } else { home.clone() };
+            span.start..span.start
+        };
+        self.check_layout_elements(model, &layouts, &inputs, &spans, &missing)?;
         let output = self.output(model, raw.output.as_ref(), road.is_some(), points, general)?;
         let given: Vec<bool> = inputs.iter().map(Option::is_some).collect();
         if let Err(e) = model.check(&given, road.is_some()) {
             let key = e.keys.first().copied().unwrap_or("");
-            let span = model.input_index(key).map(|i| spans[i].clone()).unwrap_or(0..0);
+            let span = match model.input_index(key).map(|i| spans[i].clone()) {
+                Some(span) if given[model.input_index(key).unwrap()] => span,
+                _ => missing(key),
+            };
             let hint = format!("{} accepts: {}", model, input_names(model));
             return self.err(span, key, e.message, hint);
         }
@@ -216,6 +229,7 @@ impl Validator<'_> {
         layouts: &[String],
         inputs: &[Option<Source>],
         spans: &[std::ops::Range<usize>],
+        missing: &dyn Fn(&str) -> std::ops::Range<usize>,
     ) -> Result<(), StudyError> {
         if !model.spec().layouts {
             return Ok(());
@@ -237,8 +251,9 @@ impl Validator<'_> {
                 _ => given(name),
             };
             if used[e] && !is_given {
+                let at = if given("layout") { span("layout") } else { missing(name) };
                 return self.err(
-                    span("layout"),
+                    at,
                     name,
                     format!("the layout uses element `{name}` but no value is given"),
                     format!("give `{name}` in [fixed] or [axes]"),
