@@ -7,6 +7,7 @@
 //! adapter to the engine (`point.rs`); this file registers them ([`ModelKind`]). Models map
 //! parameters to outputs; they know nothing of grids, threads or files.
 
+pub mod dense;
 pub mod half_car;
 pub mod network;
 pub mod pitch_plane;
@@ -113,6 +114,9 @@ impl fmt::Display for ModelKind {
         f.write_str(self.name())
     }
 }
+
+/// Standard gravity for the dynamic load coefficients [m/s²] (conventions).
+pub const G: f64 = 9.81;
 
 /// Whether a study gives a key (fixed, in `[road]` or as an axis).
 pub type Given<'a> = dyn Fn(&str) -> bool + 'a;

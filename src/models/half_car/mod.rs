@@ -14,6 +14,8 @@
 //! Units: kg, kg m², m, N/m, N s/m, kg (inertance). Frequency responses are per metre of
 //! road input ([`HalfCarFrf`]); the damped modes come from the 8×8 state space (10.32).
 
+#[cfg(test)]
+mod dense_tests;
 mod modes;
 mod point;
 mod resolve;

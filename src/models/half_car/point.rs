@@ -4,8 +4,7 @@
 use super::spec::{In, Out, ROAD};
 use crate::models::TwoAxle;
 use crate::models::half_car::{Axle, HalfCar};
-use crate::models::quarter_car::G;
-use crate::models::{FrfGrid, ModelConfig, ModelError, PointModel, note_accuracy};
+use crate::models::{FrfGrid, G, ModelConfig, ModelError, PointModel, note_accuracy};
 use crate::numeric::eig::EigenWorkspace;
 use crate::road::iso2631::comfort_label;
 use crate::road::{RoadSetup, RoadWorkspace};

@@ -16,6 +16,8 @@
 //! (Z − Y)/H = p m_s Ω²/(d + icΩe) and the body acceleration z̈/H = −Ω² G_z (the book plots
 //! its amplitude Ω²|G_z|). c = +∞ is the stuck damper of section 10.2.2.2.
 
+#[cfg(test)]
+mod dense_tests;
 mod exact;
 pub mod kernel;
 mod layout;
@@ -36,7 +38,7 @@ pub use exact::{
 pub use layout::{CharacteristicRoots, LayoutCar, LayoutSpectrum, LayoutVariances};
 pub use modes::{QuarterCarModes, characteristic_polynomial};
 pub use peaks::{Peak, PeakWorkspace, Response};
-pub use point::{G, QuarterCarPoints};
+pub use point::QuarterCarPoints;
 pub use road::QuarterCarRms;
 
 /// The quarter car as the engine, the validator and the listing see it.

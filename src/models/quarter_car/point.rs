@@ -5,7 +5,7 @@
 use super::spec::{In, Out, ROAD};
 use crate::models::network::{DEFAULT_LAYOUT, ELEMENTS, Network};
 use crate::models::quarter_car::{LayoutCar, PeakWorkspace, QuarterCar, QuarterCarRms, Response};
-use crate::models::{FrfGrid, ModelConfig, ModelError, PointModel, note, note_accuracy};
+use crate::models::{FrfGrid, G, ModelConfig, ModelError, PointModel, note, note_accuracy};
 use crate::numeric::eig::{DampedMode, EigenWorkspace};
 use crate::road::iso2631::comfort_label;
 use crate::road::{RoadPoint, RoadSetup, RoadWorkspace, Target};
@@ -29,9 +29,6 @@ fn put<const K: usize>(out: &mut [f64; MAX_OUTPUTS], slots: [Out; K], values: [f
         out[s] = v;
     }
 }
-
-/// Standard gravity for the dynamic load coefficient [m/s²] (conventions).
-pub const G: f64 = 9.81;
 
 /// The quarter car of one study.
 pub struct QuarterCarPoints {
