@@ -15,7 +15,7 @@ pub mod quarter_car;
 pub(crate) mod two_axle;
 
 use crate::road::Road;
-use crate::table::{Column, Field, FrfRows, InputSpec, MAX_OUTPUTS, ResolveError, Status, Values};
+use crate::table::{Column, Field, FrfRows, InputSpec, Kind, MAX_OUTPUTS, Mode, ResolveError, Status, Values};
 use std::borrow::Cow;
 use std::fmt;
 
@@ -84,22 +84,28 @@ impl ModelKind {
         self.outputs().iter().position(|c| c.name == name)
     }
 
-    /// Checks that the given keys determine every parameter (a study-level error otherwise);
-    /// `given` is indexed like [`Self::inputs`].
+    /// Checks that the given keys determine every parameter (a study-level error otherwise):
+    /// the model's own rules, run on a placeholder for every given key. `given` is indexed
+    /// like [`Self::inputs`].
     pub fn check(self, given: &[bool], road: bool) -> Result<(), ResolveError> {
         let spec = self.spec();
-        let has = |key: &str| spec.inputs.iter().position(|i| i.name == key).is_some_and(|i| given[i]);
-        (spec.check)(&has)?;
-        if spec.road.is_ok() {
-            crate::road::inputs::check(&has, road)?;
+        let mut values = [f64::NAN; crate::table::MAX_INPUTS];
+        for (i, input) in spec.inputs.iter().enumerate() {
+            if given[i] {
+                // a label or a layout is an index; any positive number stands for a value
+                values[i] = match input.kind {
+                    Kind::Label(_) | Kind::Layout => 0.0,
+                    _ => 1.0 + 0.01 * i as f64,
+                };
+            }
         }
-        Ok(())
+        (spec.resolve)(&mut values, Mode::Structure { road })
     }
 
     /// Resolves one point: `values` holds the given inputs (NaN elsewhere) and receives every
     /// input, absolute and ratio.
     pub fn resolve(self, values: &mut Values) -> Result<(), ResolveError> {
-        (self.spec().resolve)(values)
+        (self.spec().resolve)(values, Mode::Point)
     }
 
     /// Checks that a resolved point describes a valid car (the model's own validation);
@@ -117,9 +123,6 @@ impl fmt::Display for ModelKind {
 
 /// Standard gravity for the dynamic load coefficients [m/s²] (conventions).
 pub const G: f64 = 9.81;
-
-/// Whether a study gives a key (fixed, in `[road]` or as an axis).
-pub type Given<'a> = dyn Fn(&str) -> bool + 'a;
 
 /// Everything the engine, the validator, the listing and the plots know of a model.
 pub struct ModelSpec {
@@ -146,11 +149,9 @@ pub struct ModelSpec {
     pub part_points: u64,
     /// The columns a heatmap shows first.
     pub headline: &'static [&'static str],
-    /// The structure of the given keys (`has` tells whether a key is given); the road's
-    /// inputs are checked by the engine when the model takes a road.
-    pub check: fn(&Given) -> Result<(), ResolveError>,
-    /// Resolves one point's inputs.
-    pub resolve: fn(&mut Values) -> Result<(), ResolveError>,
+    /// The model's resolution rules, written once: they resolve a point's inputs
+    /// ([`Mode::Point`]) and check a study's structure on placeholders ([`Mode::Structure`]).
+    pub resolve: fn(&mut Values, Mode) -> Result<(), ResolveError>,
     /// Checks the car of a resolved point (with the study's layouts).
     pub check_car: fn(&Values, &[&str]) -> Result<(), ModelError>,
 }
@@ -338,5 +339,59 @@ mod tests {
             }
             assert!(spec.frf.iter().all(|f| !f.name.is_empty()));
         }
+    }
+
+    /// The structure check is the model's own rules on placeholders: every combination
+    /// here gives the documented first error (or none).
+    #[test]
+    fn structure_is_checked_by_the_rules() {
+        let check = |model: ModelKind, keys: &[&str], road: bool| {
+            let given: Vec<bool> = model.inputs().iter().map(|i| keys.contains(&i.name)).collect();
+            model.check(&given, road).map_err(|e| (e.keys, e.message))
+        };
+        let qc = ["m_s", "k", "mn_ms", "p_k", "c_copt"];
+        assert_eq!(check(ModelKind::QuarterCar, &qc, false), Ok(()));
+        let err = check(ModelKind::QuarterCar, &["m_s", "mn_ms", "p_k", "c_copt"], false).unwrap_err();
+        assert_eq!(err.0, ["k"]);
+        assert!(err.1.starts_with("under-determined: give the suspension stiffness"), "{}", err.1);
+        let err = check(ModelKind::QuarterCar, &["m_s", "k", "p_k", "c_copt"], false).unwrap_err();
+        assert_eq!(err.0, ["m_n", "mn_ms"]);
+        // a layout may leave out the damper `c`
+        assert_eq!(check(ModelKind::QuarterCar, &["m_s", "k", "mn_ms", "p_k", "layout"], false), Ok(()));
+        assert!(check(ModelKind::QuarterCar, &["m_s", "k", "mn_ms", "p_k"], false).is_err());
+        // the road: inputs only with [road], then a speed and a class or B, not both
+        assert_eq!(check(ModelKind::QuarterCar, &[&qc[..], &["u"]].concat(), false).unwrap_err().0, ["road"]);
+        assert_eq!(check(ModelKind::QuarterCar, &[&qc[..], &["class"]].concat(), true).unwrap_err().0, ["u"]);
+        assert_eq!(check(ModelKind::QuarterCar, &[&qc[..], &["u"]].concat(), true).unwrap_err().0, ["class", "B"]);
+        let err = check(ModelKind::QuarterCar, &[&qc[..], &["u", "class", "B"]].concat(), true).unwrap_err();
+        assert!(err.1.starts_with("over-determined: an ISO class fixes B"), "{}", err.1);
+        assert_eq!(check(ModelKind::QuarterCar, &[&qc[..], &["u", "B", "w"]].concat(), true), Ok(()));
+        // placeholders never disagree: keys given three ways are not over-determined here
+        assert_eq!(check(ModelKind::QuarterCar, &[&qc[..], &["m_n", "p", "c"]].concat(), false), Ok(()));
+
+        let pp = ["m_s", "l", "chi", "rho", "k2", "eta", "beta"];
+        assert_eq!(check(ModelKind::PitchPlane, &pp, false), Ok(()));
+        let err = check(ModelKind::PitchPlane, &["m_s", "l", "rho", "k2", "eta", "beta"], false).unwrap_err();
+        assert_eq!(err.0, ["a1", "a2", "l", "chi"]);
+        let err = check(ModelKind::PitchPlane, &["m_s", "l", "chi", "rho", "k_zz", "beta"], false).unwrap_err();
+        assert!(err.1.contains("needs all of `k_zz`"), "{}", err.1);
+        let full = ["m_s", "l", "chi", "rho", "k_zz", "k_ztheta", "k_thetatheta", "beta"];
+        assert_eq!(check(ModelKind::PitchPlane, &full, false), Ok(()));
+        assert_eq!(
+            check(ModelKind::PitchPlane, &["m_s", "l", "chi", "rho", "k2", "beta"], false).unwrap_err().0,
+            ["k1", "k2", "eta"]
+        );
+        assert_eq!(
+            check(ModelKind::PitchPlane, &["m_s", "l", "chi", "rho", "k2", "eta", "c1"], false).unwrap_err().0,
+            ["c1", "c2", "beta"]
+        );
+
+        let hc = ["m_s", "J_y", "a1", "a2", "k1", "k2", "beta", "mn_ms", "p_k", "x_seat", "u", "class"];
+        assert_eq!(check(ModelKind::HalfCar, &hc, true), Ok(()));
+        let no_seat: Vec<&str> = hc.iter().copied().filter(|k| *k != "x_seat").collect();
+        assert_eq!(check(ModelKind::HalfCar, &no_seat, true).unwrap_err().0, ["x_seat"]);
+        let no_wheels: Vec<&str> = hc.iter().copied().filter(|k| *k != "mn_ms").chain(["m_n1"]).collect();
+        assert_eq!(check(ModelKind::HalfCar, &no_wheels, true).unwrap_err().0, ["m_n1", "m_n2", "mn_ms"]);
+        assert_eq!(check(ModelKind::HalfCar, &hc[..10], true).unwrap_err().0, ["u"]);
     }
 }

@@ -2,34 +2,14 @@
 //! J_y or ρ = J_y/(m_s a1 a2) (10.80); axle stiffnesses from two of k1, k2, η = k1a1/(k2a2)
 //! (10.81); dampers c1, c2 or β = c1/k1 = c2/k2 (10.70).
 
-use crate::table::{ResolveError, given, need, one_of};
-
-/// Structural check of the geometry keys.
-pub(super) fn check_geometry(has: &dyn Fn(&str) -> bool) -> Result<(), ResolveError> {
-    let n = ["a1", "a2", "l", "chi"].iter().filter(|k| has(k)).count();
-    need(n >= 2, &["a1", "a2", "l", "chi"], "give two of `a1`, `a2`, `l`, `chi` (for example `l` and `chi`)")?;
-    need(has("J_y") || has("rho"), &["J_y", "rho"], "give `J_y` or `rho`")
-}
-
-/// Structural check of k1, k2, η.
-pub(super) fn check_axle_stiffness(has: &dyn Fn(&str) -> bool) -> Result<(), ResolveError> {
-    let n = ["k1", "k2", "eta"].iter().filter(|k| has(k)).count();
-    need(n >= 2, &["k1", "k2", "eta"], "give two of `k1`, `k2`, `eta`")
-}
-
-/// Structural check of c1, c2, β.
-pub(super) fn check_damping(has: &dyn Fn(&str) -> bool) -> Result<(), ResolveError> {
-    need(
-        (has("c1") && has("c2")) || has("beta"),
-        &["c1", "c2", "beta"],
-        "give `c1` and `c2`, or `beta` (beta = 0 for an undamped car)",
-    )
-}
+use crate::table::{Mode, ResolveError, given};
 
 /// (a1, a2) from whichever of a1, a2, l, χ are given (NaN when not), checked for agreement.
-pub(super) fn geometry(a1: f64, a2: f64, l: f64, chi: f64) -> Result<(f64, f64), ResolveError> {
+pub(super) fn geometry(mode: Mode, a1: f64, a2: f64, l: f64, chi: f64) -> Result<(f64, f64), ResolveError> {
     let keys = &["a1", "a2", "l", "chi"];
     let (ga1, ga2, gl, gchi) = (given(a1), given(a2), given(l), given(chi));
+    let n = [ga1, ga2, gl, gchi].iter().filter(|x| x.is_some()).count();
+    mode.need(n >= 2, keys, "give two of `a1`, `a2`, `l`, `chi` (for example `l` and `chi`)")?;
     let (r1, r2) = match (ga1, ga2, gl, gchi) {
         (Some(a1), Some(a2), _, _) => (a1, a2),
         (_, _, Some(l), Some(chi)) => (l * (1.0 - chi), l * chi),
@@ -39,36 +19,51 @@ pub(super) fn geometry(a1: f64, a2: f64, l: f64, chi: f64) -> Result<(f64, f64),
         (_, Some(a2), _, Some(chi)) => (a2 * (1.0 - chi) / chi, a2),
         _ => return Err(ResolveError::new(keys, "under-determined: give two of `a1`, `a2`, `l`, `chi`".into())),
     };
-    one_of("a1", a1, Some(r1), "the other geometry keys", keys)?;
-    one_of("a2", a2, Some(r2), "the other geometry keys", keys)?;
-    one_of("l", l, Some(r1 + r2), "`a1` + `a2`", keys)?;
-    one_of("chi", chi, Some(r2 / (r1 + r2)), "`a2`/(`a1` + `a2`)", keys)?;
+    mode.one_of("a1", a1, Some(r1), "the other geometry keys", keys)?;
+    mode.one_of("a2", a2, Some(r2), "the other geometry keys", keys)?;
+    mode.one_of("l", l, Some(r1 + r2), "`a1` + `a2`", keys)?;
+    mode.one_of("chi", chi, Some(r2 / (r1 + r2)), "`a2`/(`a1` + `a2`)", keys)?;
     Ok((r1, r2))
 }
 
 /// J_y from J_y or ρ.
-pub(super) fn inertia(j_y: f64, rho: f64, m_s: f64, a1: f64, a2: f64) -> Result<f64, ResolveError> {
-    one_of("J_y", j_y, given(rho).map(|r| r * m_s * a1 * a2), "`rho`·`m_s`·`a1`·`a2`", &["J_y", "rho"])
+pub(super) fn inertia(mode: Mode, j_y: f64, rho: f64, m_s: f64, a1: f64, a2: f64) -> Result<f64, ResolveError> {
+    mode.need(given(j_y).is_some() || given(rho).is_some(), &["J_y", "rho"], "give `J_y` or `rho`")?;
+    mode.one_of("J_y", j_y, given(rho).map(|r| r * m_s * a1 * a2), "`rho`·`m_s`·`a1`·`a2`", &["J_y", "rho"])
 }
 
 /// (k1, k2) from two of k1, k2, η.
-pub(super) fn axle_stiffness(k1: f64, k2: f64, eta: f64, a1: f64, a2: f64) -> Result<(f64, f64), ResolveError> {
+pub(super) fn axle_stiffness(
+    mode: Mode,
+    k1: f64,
+    k2: f64,
+    eta: f64,
+    a1: f64,
+    a2: f64,
+) -> Result<(f64, f64), ResolveError> {
     let keys = &["k1", "k2", "eta"];
+    let n = [k1, k2, eta].iter().filter(|x| given(**x).is_some()).count();
+    mode.need(n >= 2, keys, "give two of `k1`, `k2`, `eta`")?;
     let (r1, r2) = match (given(k1), given(k2), given(eta)) {
         (Some(k1), Some(k2), _) => (k1, k2),
         (Some(k1), None, Some(eta)) => (k1, k1 * a1 / (eta * a2)),
         (None, Some(k2), Some(eta)) => (eta * k2 * a2 / a1, k2),
         _ => return Err(ResolveError::new(keys, "under-determined: give two of `k1`, `k2`, `eta`".into())),
     };
-    one_of("eta", eta, Some(r1 * a1 / (r2 * a2)), "`k1`·`a1`/(`k2`·`a2`)", keys)?;
+    mode.one_of("eta", eta, Some(r1 * a1 / (r2 * a2)), "`k1`·`a1`/(`k2`·`a2`)", keys)?;
     Ok((r1, r2))
 }
 
 /// (c1, c2) from c1, c2 or β.
-pub(super) fn dampers(c1: f64, c2: f64, beta: f64, k1: f64, k2: f64) -> Result<(f64, f64), ResolveError> {
+pub(super) fn dampers(mode: Mode, c1: f64, c2: f64, beta: f64, k1: f64, k2: f64) -> Result<(f64, f64), ResolveError> {
     let b = given(beta);
-    let c1 = one_of("c1", c1, b.map(|b| b * k1), "`beta`·`k1`", &["c1", "beta"])?;
-    let c2 = one_of("c2", c2, b.map(|b| b * k2), "`beta`·`k2`", &["c2", "beta"])?;
+    mode.need(
+        (given(c1).is_some() && given(c2).is_some()) || b.is_some(),
+        &["c1", "c2", "beta"],
+        "give `c1` and `c2`, or `beta` (beta = 0 for an undamped car)",
+    )?;
+    let c1 = mode.one_of("c1", c1, b.map(|b| b * k1), "`beta`·`k1`", &["c1", "beta"])?;
+    let c2 = mode.one_of("c2", c2, b.map(|b| b * k2), "`beta`·`k2`", &["c2", "beta"])?;
     Ok((c1, c2))
 }
 

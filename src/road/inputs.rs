@@ -3,7 +3,7 @@
 //! class's geometric-mean Gd(n0)); their column descriptions and their resolution.
 
 use super::RoadPoint;
-use crate::table::{InputSpec, Kind, ResolveError, Values, Written, need};
+use crate::table::{InputSpec, Kind, Mode, ResolveError, Values, Written, given};
 
 /// ISO 8608 road classes, A (very good) to H (very poor).
 pub const ROAD_CLASSES: &[&str] = &["A", "B", "C", "D", "E", "F", "G", "H"];
@@ -51,8 +51,28 @@ impl RoadInputs {
         RoadPoint { b: v[self.b], w: v[self.w], u: v[self.u] }
     }
 
-    /// Fills B and w from the class when given; w defaults to 2 with `B`.
-    pub fn resolve(&self, values: &mut Values) {
+    /// Resolves the road inputs: B and w from the class when given (w defaults to 2 with
+    /// `B`). The structure: a speed and a class or a roughness, all only with a `[road]`.
+    pub fn resolve(&self, values: &mut Values, mode: Mode) -> Result<(), ResolveError> {
+        if let Mode::Structure { road } = mode {
+            let has = |i: usize| given(values[i]).is_some();
+            let any = [self.u, self.b, self.w, self.class].into_iter().any(has);
+            if !road {
+                return mode.need(!any, &["road"], "road inputs (u, B, w, class) need a [road] table");
+            }
+            mode.need(has(self.u), &["u"], "give the speed `u` [m/s] in [road] or as an axis")?;
+            if has(self.class) && (has(self.b) || has(self.w)) {
+                return Err(ResolveError::new(
+                    &["class", "B", "w"],
+                    "over-determined: an ISO class fixes B and w = 2; give `class` or `B` (with `w`), not both".into(),
+                ));
+            }
+            mode.need(
+                has(self.class) || has(self.b),
+                &["class", "B"],
+                "give an ISO 8608 `class` or the roughness `B`",
+            )?;
+        }
         let class = values[self.class];
         if !class.is_nan() {
             values[self.b] = iso_class_roughness(class as usize);
@@ -60,24 +80,8 @@ impl RoadInputs {
         } else if values[self.w].is_nan() && !values[self.b].is_nan() {
             values[self.w] = 2.0;
         }
+        Ok(())
     }
-}
-
-/// The structure of the road inputs: a speed and a class or a roughness, both only with a
-/// `[road]` table (`has` tells whether a study gives a key).
-pub fn check(has: &dyn Fn(&str) -> bool, road: bool) -> Result<(), ResolveError> {
-    let any = ["u", "B", "w", "class"].iter().any(|k| has(k));
-    if !road {
-        return need(!any, &["road"], "road inputs (u, B, w, class) need a [road] table");
-    }
-    need(has("u"), &["u"], "give the speed `u` [m/s] in [road] or as an axis")?;
-    if has("class") && (has("B") || has("w")) {
-        return Err(ResolveError::new(
-            &["class", "B", "w"],
-            "over-determined: an ISO class fixes B and w = 2; give `class` or `B` (with `w`), not both".into(),
-        ));
-    }
-    need(has("class") || has("B"), &["class", "B"], "give an ISO 8608 `class` or the roughness `B`")
 }
 
 #[cfg(test)]

@@ -4,8 +4,9 @@
 //! table reports.
 //!
 //! A parameter given two ways must agree (to 1e-9 relative), otherwise the point is
-//! over-determined; a parameter given no way is under-determined. The helpers here are the
-//! vocabulary of every model's rules: [`one_of`] per point, [`need`] for the structure.
+//! over-determined; a parameter given no way is under-determined. A model writes these rules
+//! once, with [`Mode::one_of`] and [`Mode::need`]: the same rules resolve a point and check a
+//! study's structure.
 
 /// Why a point's inputs do not determine a car.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -34,35 +35,54 @@ pub fn given(v: f64) -> Option<f64> {
     (!v.is_nan()).then_some(v)
 }
 
-/// The value of a parameter given directly (`direct`, NaN when not) and/or derived from
-/// other keys (`derived`, described by `how`); they must agree when both are present.
-pub fn one_of(
-    name: &'static str,
-    direct: f64,
-    derived: Option<f64>,
-    how: &str,
-    keys: &[&'static str],
-) -> Result<f64, ResolveError> {
-    match (given(direct), derived) {
-        (Some(a), Some(b)) => {
-            let scale = a.abs().max(b.abs());
-            if (a - b).abs() <= AGREE * scale || a.total_cmp(&b).is_eq() {
-                Ok(a)
-            } else {
-                Err(ResolveError {
-                    keys: keys.to_vec(),
-                    message: format!("over-determined: `{name}` = {a} but {how} gives {b}; give only one of them"),
-                    status: format!("over-determined: `{name}` disagrees with {how}"),
-                })
-            }
-        }
-        (Some(a), None) => Ok(a),
-        (None, Some(b)) => Ok(b),
-        (None, None) => Err(ResolveError::new(keys, format!("under-determined: give `{name}` or {how}"))),
-    }
+/// How a model's rules run. A model writes its resolution once; run on a point's values it
+/// resolves the point, run on placeholder values for the keys a study gives it checks the
+/// study's structure (is every parameter determined?) before any point exists.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    /// Resolving a point: two ways of giving a parameter that disagree are an error.
+    Point,
+    /// Checking a study's structure on placeholders: only a parameter given no way (or keys
+    /// that exclude each other) is an error. `road`: whether the study has a `[road]`.
+    Structure {
+        /// The study has a `[road]` table.
+        road: bool,
+    },
 }
 
-/// The structural counterpart of [`one_of`]: exactly the check that at least one way exists.
-pub fn need(ok: bool, keys: &[&'static str], message: &str) -> Result<(), ResolveError> {
-    if ok { Ok(()) } else { Err(ResolveError::new(keys, format!("under-determined: {message}"))) }
+impl Mode {
+    /// The value of a parameter given directly (`direct`, NaN when not) and/or derived from
+    /// other keys (`derived`, described by `how`); they must agree when both are present
+    /// (on a point).
+    pub fn one_of(
+        self,
+        name: &'static str,
+        direct: f64,
+        derived: Option<f64>,
+        how: &str,
+        keys: &[&'static str],
+    ) -> Result<f64, ResolveError> {
+        match (given(direct), derived) {
+            (Some(a), Some(b)) => {
+                let scale = a.abs().max(b.abs());
+                if self != Mode::Point || (a - b).abs() <= AGREE * scale || a.total_cmp(&b).is_eq() {
+                    Ok(a)
+                } else {
+                    Err(ResolveError {
+                        keys: keys.to_vec(),
+                        message: format!("over-determined: `{name}` = {a} but {how} gives {b}; give only one of them"),
+                        status: format!("over-determined: `{name}` disagrees with {how}"),
+                    })
+                }
+            }
+            (Some(a), None) => Ok(a),
+            (None, Some(b)) => Ok(b),
+            (None, None) => Err(ResolveError::new(keys, format!("under-determined: give `{name}` or {how}"))),
+        }
+    }
+
+    /// Requires `ok` (a way to determine the parameters `keys`), or says what to give.
+    pub fn need(self, ok: bool, keys: &[&'static str], message: &str) -> Result<(), ResolveError> {
+        if ok { Ok(()) } else { Err(ResolveError::new(keys, format!("under-determined: {message}"))) }
+    }
 }

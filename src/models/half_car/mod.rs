@@ -41,7 +41,6 @@ pub const SPEC: super::ModelSpec = super::ModelSpec {
     plain_only: &[],
     part_points: 1 << 15,
     headline: &["rms_seat_acc_wk", "f_d1", "f_d2"],
-    check: resolve::check,
     resolve: resolve::resolve,
     check_car: |v, _| point::car(v).map(|_| ()),
 };

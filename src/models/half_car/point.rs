@@ -8,7 +8,7 @@ use crate::models::{FrfGrid, G, ModelConfig, ModelError, PointModel, note_accura
 use crate::numeric::eig::EigenWorkspace;
 use crate::road::iso2631::comfort_label;
 use crate::road::{RoadSetup, RoadWorkspace};
-use crate::table::{FrfRows, MAX_OUTPUTS, Status, Values};
+use crate::table::{FrfRows, MAX_OUTPUTS, Mode, Status, Values};
 use std::borrow::Cow;
 use std::f64::consts::TAU;
 
@@ -70,7 +70,7 @@ impl PointModel for HalfCarPoints {
     }
 
     fn evaluate(&self, v: &mut Values, ws: &mut Workspace, out: &mut [f64; MAX_OUTPUTS]) -> Status {
-        super::resolve::resolve(v).map_err(|e| Cow::Owned(e.status))?;
+        super::resolve::resolve(v, Mode::Point).map_err(|e| Cow::Owned(e.status))?;
         let car = car(v).map_err(|e| Cow::Owned(e.status()))?;
         let mut status: Status = Ok(());
         if self.wants(&F_D) || self.wants(&ZETA) {

@@ -5,35 +5,32 @@
 
 use super::spec::{In, ROAD};
 use crate::models::two_axle::{self, axle_stiffness, dampers, geometry, inertia};
-use crate::table::{ResolveError, Values, given, need, one_of};
+use crate::table::{Mode, ResolveError, Values, given};
 
-pub(super) fn check(has: &dyn Fn(&str) -> bool) -> Result<(), ResolveError> {
-    need(has("m_s"), &["m_s"], "give the sprung mass `m_s`")?;
-    two_axle::check_geometry(has)?;
-    two_axle::check_axle_stiffness(has)?;
-    two_axle::check_damping(has)?;
-    need(
-        (has("m_n1") && has("m_n2")) || has("mn_ms"),
+pub(super) fn resolve(v: &mut Values, mode: Mode) -> Result<(), ResolveError> {
+    let has = |slot: In| given(v[slot]).is_some();
+    mode.need(has(In::m_s), &["m_s"], "give the sprung mass `m_s`")?;
+    let m_s = v[In::m_s];
+    let (a1, a2) = geometry(mode, v[In::a1], v[In::a2], v[In::l], v[In::chi])?;
+    let l = a1 + a2;
+    let j_y = inertia(mode, v[In::J_y], v[In::rho], m_s, a1, a2)?;
+    let (k1, k2) = axle_stiffness(mode, v[In::k1], v[In::k2], v[In::eta], a1, a2)?;
+    let (c1, c2) = dampers(mode, v[In::c1], v[In::c2], v[In::beta], k1, k2)?;
+    mode.need(
+        (has(In::m_n1) && has(In::m_n2)) || has(In::mn_ms),
         &["m_n1", "m_n2", "mn_ms"],
         "give `m_n1` and `m_n2`, or `mn_ms`",
     )?;
-    need((has("p1") && has("p2")) || has("p_k"), &["p1", "p2", "p_k"], "give `p1` and `p2`, or `p_k`")?;
-    need(has("x_seat"), &["x_seat"], "give the seat position `x_seat` [m from G_s, positive rearward]")
-}
-
-pub(super) fn resolve(v: &mut Values) -> Result<(), ResolveError> {
-    let m_s = v[In::m_s];
-    let (a1, a2) = geometry(v[In::a1], v[In::a2], v[In::l], v[In::chi])?;
-    let l = a1 + a2;
-    let j_y = inertia(v[In::J_y], v[In::rho], m_s, a1, a2)?;
-    let (k1, k2) = axle_stiffness(v[In::k1], v[In::k2], v[In::eta], a1, a2)?;
-    let (c1, c2) = dampers(v[In::c1], v[In::c2], v[In::beta], k1, k2)?;
+    mode.need((has(In::p1) && has(In::p2)) || has(In::p_k), &["p1", "p2", "p_k"], "give `p1` and `p2`, or `p_k`")?;
+    mode.need(has(In::x_seat), &["x_seat"], "give the seat position `x_seat` [m from G_s, positive rearward]")?;
     let ratio = given(v[In::mn_ms]);
-    let m_n1 = one_of("m_n1", v[In::m_n1], ratio.map(|r| r * m_s * a2 / l), "`mn_ms`·`m_s`·a2/l", &["m_n1", "mn_ms"])?;
-    let m_n2 = one_of("m_n2", v[In::m_n2], ratio.map(|r| r * m_s * a1 / l), "`mn_ms`·`m_s`·a1/l", &["m_n2", "mn_ms"])?;
+    let m_n1 =
+        mode.one_of("m_n1", v[In::m_n1], ratio.map(|r| r * m_s * a2 / l), "`mn_ms`·`m_s`·a2/l", &["m_n1", "mn_ms"])?;
+    let m_n2 =
+        mode.one_of("m_n2", v[In::m_n2], ratio.map(|r| r * m_s * a1 / l), "`mn_ms`·`m_s`·a1/l", &["m_n2", "mn_ms"])?;
     let pk = given(v[In::p_k]);
-    let p1 = one_of("p1", v[In::p1], pk.map(|r| r * k1), "`p_k`·`k1`", &["p1", "p_k"])?;
-    let p2 = one_of("p2", v[In::p2], pk.map(|r| r * k2), "`p_k`·`k2`", &["p2", "p_k"])?;
+    let p1 = mode.one_of("p1", v[In::p1], pk.map(|r| r * k1), "`p_k`·`k1`", &["p1", "p_k"])?;
+    let p2 = mode.one_of("p2", v[In::p2], pk.map(|r| r * k2), "`p_k`·`k2`", &["p2", "p_k"])?;
     [
         v[In::J_y],
         v[In::a1],
@@ -56,6 +53,5 @@ pub(super) fn resolve(v: &mut Values) -> Result<(), ResolveError> {
     v[In::beta] = two_axle::beta_of(c1, c2, k1, k2);
     v[In::mn_ms] = (m_n1 + m_n2) / m_s;
     v[In::p_k] = two_axle::beta_of(p1, p2, k1, k2);
-    ROAD.resolve(v);
-    Ok(())
+    ROAD.resolve(v, mode)
 }

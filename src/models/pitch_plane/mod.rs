@@ -47,7 +47,6 @@ pub const SPEC: super::ModelSpec = super::ModelSpec {
     plain_only: &[],
     part_points: 1 << 20,
     headline: &["d_front", "d_rear"],
-    check: resolve::check,
     resolve: resolve::resolve,
     check_car: |v, _| point::car(v).map(|_| ()),
 };

@@ -5,7 +5,7 @@ use super::spec::{In, Out};
 use crate::models::pitch_plane::PitchPlane;
 use crate::models::{ModelConfig, ModelError, PointModel};
 use crate::numeric::eig::EigenWorkspace;
-use crate::table::{MAX_OUTPUTS, Status, Values};
+use crate::table::{MAX_OUTPUTS, Mode, Status, Values};
 use std::borrow::Cow;
 use std::f64::consts::TAU;
 
@@ -46,7 +46,7 @@ impl PointModel for PitchPlanePoints {
     }
 
     fn evaluate(&self, v: &mut Values, ws: &mut EigenWorkspace, out: &mut [f64; MAX_OUTPUTS]) -> Status {
-        super::resolve::resolve(v).map_err(|e| Cow::Owned(e.status))?;
+        super::resolve::resolve(v, Mode::Point).map_err(|e| Cow::Owned(e.status))?;
         let car = car(v).map_err(|e| Cow::Owned(e.status()))?;
         let mut status: Status = Ok(());
         let undamped = car.undamped_modes();

@@ -4,42 +4,40 @@
 
 use super::spec::In;
 use crate::models::two_axle::{self, axle_stiffness, dampers, geometry, inertia};
-use crate::table::{ResolveError, Values, given, need, one_of};
+use crate::table::{Mode, ResolveError, Values, given};
 
 const MATRIX: [&str; 3] = ["k_zz", "k_ztheta", "k_thetatheta"];
 
-pub(super) fn check(has: &dyn Fn(&str) -> bool) -> Result<(), ResolveError> {
-    need(has("m_s"), &["m_s"], "give the sprung mass `m_s`")?;
-    two_axle::check_geometry(has)?;
-    let matrix = MATRIX.iter().filter(|k| has(k)).count();
-    if matrix > 0 {
-        need(matrix == 3, &MATRIX, "the general stiffness matrix needs all of `k_zz`, `k_ztheta`, `k_thetatheta`")?;
-    } else {
-        two_axle::check_axle_stiffness(has)?;
-    }
-    two_axle::check_damping(has)
-}
-
-pub(super) fn resolve(v: &mut Values) -> Result<(), ResolveError> {
+pub(super) fn resolve(v: &mut Values, mode: Mode) -> Result<(), ResolveError> {
+    let has = |slot: In| given(v[slot]).is_some();
+    mode.need(has(In::m_s), &["m_s"], "give the sprung mass `m_s`")?;
     let m_s = v[In::m_s];
-    let (a1, a2) = geometry(v[In::a1], v[In::a2], v[In::l], v[In::chi])?;
+    let (a1, a2) = geometry(mode, v[In::a1], v[In::a2], v[In::l], v[In::chi])?;
     let l = a1 + a2;
-    let j_y = inertia(v[In::J_y], v[In::rho], m_s, a1, a2)?;
+    let j_y = inertia(mode, v[In::J_y], v[In::rho], m_s, a1, a2)?;
+    let matrix = [In::k_zz, In::k_ztheta, In::k_thetatheta].into_iter().filter(|s| has(*s)).count();
+    if matrix > 0 {
+        mode.need(
+            matrix == 3,
+            &MATRIX,
+            "the general stiffness matrix needs all of `k_zz`, `k_ztheta`, `k_thetatheta`",
+        )?;
+    }
     let (k1, k2, k3) = if let Some(kzz) = given(v[In::k_zz]) {
         // 10.112 with the bounce-only k3: k_zz = k1 + k2 + k3, k_zθ = k1a1 − k2a2, k_θθ = k1a1² + k2a2²
         let (kzt, ktt) = (v[In::k_ztheta], v[In::k_thetatheta]);
         let k1 = (ktt + a2 * kzt) / (a1 * l);
         let k2 = (ktt - a1 * kzt) / (a2 * l);
         let keys = &["k1", "k2", "k3", "k_zz", "k_ztheta", "k_thetatheta"];
-        one_of("k1", v[In::k1], Some(k1), "the stiffness matrix", keys)?;
-        one_of("k2", v[In::k2], Some(k2), "the stiffness matrix", keys)?;
-        let k3 = one_of("k3", v[In::k3], Some(kzz - k1 - k2), "`k_zz` − k1 − k2", keys)?;
+        mode.one_of("k1", v[In::k1], Some(k1), "the stiffness matrix", keys)?;
+        mode.one_of("k2", v[In::k2], Some(k2), "the stiffness matrix", keys)?;
+        let k3 = mode.one_of("k3", v[In::k3], Some(kzz - k1 - k2), "`k_zz` − k1 − k2", keys)?;
         (k1, k2, k3)
     } else {
-        let (k1, k2) = axle_stiffness(v[In::k1], v[In::k2], v[In::eta], a1, a2)?;
+        let (k1, k2) = axle_stiffness(mode, v[In::k1], v[In::k2], v[In::eta], a1, a2)?;
         (k1, k2, given(v[In::k3]).unwrap_or(0.0))
     };
-    let (c1, c2) = dampers(v[In::c1], v[In::c2], v[In::beta], k1, k2)?;
+    let (c1, c2) = dampers(mode, v[In::c1], v[In::c2], v[In::beta], k1, k2)?;
     let c3 = given(v[In::c3]).unwrap_or(0.0);
     [v[In::J_y], v[In::a1], v[In::a2], v[In::k1], v[In::k2], v[In::c1], v[In::c2], v[In::k3], v[In::c3]] =
         [j_y, a1, a2, k1, k2, c1, c2, k3, c3];
@@ -70,7 +68,7 @@ mod tests {
         v[In::eta] = 0.9;
         v[In::k2] = 28000.0;
         v[In::beta] = 0.0936;
-        resolve(&mut v).unwrap();
+        resolve(&mut v, Mode::Point).unwrap();
         assert_relative_eq!(v[In::a1], 1.2, max_relative = 1e-12);
         assert_relative_eq!(v[In::J_y], 1620.0, max_relative = 1e-12);
         assert_relative_eq!(v[In::k1], 31500.0, max_relative = 1e-12);
@@ -80,7 +78,7 @@ mod tests {
         for i in [In::m_s, In::a1, In::a2, In::J_y, In::k_zz, In::k_ztheta, In::k_thetatheta, In::c1, In::c2] {
             m[i] = v[i];
         }
-        resolve(&mut m).unwrap();
+        resolve(&mut m, Mode::Point).unwrap();
         assert_relative_eq!(m[In::k1], 31500.0, max_relative = 1e-12);
         assert_relative_eq!(m[In::k3], 0.0, epsilon = 1e-9);
     }

@@ -66,7 +66,6 @@ pub const SPEC: super::ModelSpec = super::ModelSpec {
     ],
     part_points: 1 << 20,
     headline: &["rms_body_acc_wk", "dlc", "peak_tyre_load"],
-    check: resolve::check,
     resolve: resolve::resolve,
     check_car: point::check,
 };

@@ -9,7 +9,7 @@ use crate::models::{FrfGrid, G, ModelConfig, ModelError, PointModel, note, note_
 use crate::numeric::eig::{DampedMode, EigenWorkspace};
 use crate::road::iso2631::comfort_label;
 use crate::road::{RoadPoint, RoadSetup, RoadWorkspace, Target};
-use crate::table::{FrfRows, MAX_OUTPUTS, Status, Values};
+use crate::table::{FrfRows, MAX_OUTPUTS, Mode, Status, Values};
 use std::borrow::Cow;
 use std::f64::consts::TAU;
 
@@ -107,7 +107,7 @@ impl PointModel for QuarterCarPoints {
     }
 
     fn evaluate(&self, v: &mut Values, ws: &mut Workspace, out: &mut [f64; MAX_OUTPUTS]) -> Status {
-        super::resolve::resolve(v).map_err(|e| Cow::Owned(e.status))?;
+        super::resolve::resolve(v, Mode::Point).map_err(|e| Cow::Owned(e.status))?;
         if let Some(net) = self.general_network(v) {
             return self.evaluate_layout(net, v, ws, out);
         }
