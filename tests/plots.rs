@@ -167,25 +167,33 @@ c_copt = [0.5, 1.0]
 plots = ["pareto"]
 "#;
 
-/// A plot asked of a folder without its table: the run succeeds and reports it, and
-/// `ridestudy plot` fails with the documented message.
+/// A plot the study cannot draw is refused at check time (before any run), naming the plot,
+/// why, and what to add.
 #[test]
-fn a_plot_without_its_table_says_what_to_add() {
+fn a_plot_the_study_cannot_draw_is_refused_at_check_time() {
     let tmp = tempfile::tempdir().unwrap();
-    for (file, text, message) in [
-        ("no-frf.toml", NO_FRF, "has no frf/ table: the study needs `[output] frf = true` for frf_body_acc plots"),
-        ("no-road.toml", NO_ROAD, "`pareto` needs the column `rms_body_acc_wk` or `rms_body_acc`"),
+    for (file, text, message, fix) in [
+        (
+            "no-frf.toml",
+            NO_FRF,
+            "`frf_body_acc` cannot be drawn: it draws the frequency-response table",
+            "set `frf = true` in [output]",
+        ),
+        ("no-road.toml", NO_ROAD, "`pareto` cannot be drawn: it draws road statistics", "add a [road] table"),
     ] {
         let study = write_study(tmp.path(), file, text);
-        let o = ridestudy(tmp.path()).arg("run").arg(&study).arg("--out").arg(tmp.path()).arg("-q").output().unwrap();
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        let stderr = String::from_utf8_lossy(&o.stderr);
-        assert!(stderr.contains("plots: not drawn") && stderr.contains(message), "{stderr}");
-        let dir = tmp.path().join(file.trim_end_matches(".toml"));
-        let o = ridestudy(tmp.path()).arg("plot").arg(&dir).output().unwrap();
-        assert!(!o.status.success());
-        let stderr = String::from_utf8_lossy(&o.stderr);
-        assert!(stderr.contains(message), "{stderr}");
+        for cmd in ["check", "run"] {
+            let mut command = ridestudy(tmp.path());
+            command.arg(cmd).arg(&study);
+            if cmd == "run" {
+                command.arg("--out").arg(tmp.path());
+            }
+            let o = command.output().unwrap();
+            assert_eq!(o.status.code(), Some(2), "{cmd}");
+            let stderr = String::from_utf8_lossy(&o.stderr);
+            assert!(stderr.contains("output.plots") && stderr.contains(message) && stderr.contains(fix), "{stderr}");
+        }
+        assert!(!tmp.path().join(file.trim_end_matches(".toml")).exists(), "nothing is run");
     }
     let o = ridestudy(tmp.path()).arg("plot").arg(tmp.path().join("nowhere")).output().unwrap();
     assert!(!o.status.success());

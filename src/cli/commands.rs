@@ -174,7 +174,7 @@ pub fn check(path: &Path) -> Result<ExitCode> {
         println!("frequency responses: {n} frequencies over {lo}-{hi} Hz (frf/)");
     }
     if !study.output.plots.is_empty() {
-        println!("plots: {}", study.output.plots.join(", "));
+        println!("plots: {}", study.output.plots.iter().map(|p| p.name()).collect::<Vec<_>>().join(", "));
     }
     let grid = Grid::new(&study);
     let shown = study.points().min(3);

@@ -53,11 +53,9 @@ pub use error::PlotError;
 
 use crate::models::ModelKind;
 use crate::sink::OutputDir;
-use crate::study::Study;
+use crate::study::{PlotKind, Study};
 use read::Table;
 use std::path::{Path, PathBuf};
-
-pub use crate::study::PLOT_KINDS;
 
 /// What a plot needs: the study and its output folder.
 pub(crate) struct Plots<'a> {
@@ -128,17 +126,14 @@ pub fn draw(study: &Study, dir: &OutputDir) -> Result<Vec<PathBuf>, PlotError> {
     let p = Plots { study, dir };
     let mut written = Vec::new();
     for plot in &study.output.plots {
-        written.extend(match plot.as_str() {
-            "frf_body_acc" => frf::draw(&p, "frf_body_acc")?,
-            "frf_tyre_load" => frf::draw(&p, "frf_tyre_load")?,
-            "heatmap" => heatmap::draw(&p)?,
-            "nodes" => nodes::draw(&p)?,
-            "pareto" => pareto::draw(&p)?,
-            "free_oscillation" => free::draw(&p)?,
-            "layouts" => layouts::draw(&p)?,
-            other => {
-                return Err(p.unsuitable("plots", format!("unknown plot {other:?}; known: {}", PLOT_KINDS.join(", "))));
-            }
+        written.extend(match plot {
+            PlotKind::FrfBodyAcc => frf::draw(&p, "frf_body_acc")?,
+            PlotKind::FrfTyreLoad => frf::draw(&p, "frf_tyre_load")?,
+            PlotKind::Heatmap => heatmap::draw(&p)?,
+            PlotKind::Nodes => nodes::draw(&p)?,
+            PlotKind::Pareto => pareto::draw(&p)?,
+            PlotKind::FreeOscillation => free::draw(&p)?,
+            PlotKind::Layouts => layouts::draw(&p)?,
         });
     }
     Ok(written)

@@ -4,6 +4,7 @@
 //! checked. Everything downstream takes only [`Study`]. Every error names the key, the line
 //! and what would be valid.
 
+mod plots;
 pub mod raw;
 mod validate;
 
@@ -12,11 +13,8 @@ use crate::table::{Field, Kind, MAX_INPUTS, TableSchema, Values, Written};
 use std::path::{Path, PathBuf};
 
 pub use crate::road::{Band, Method, Road};
+pub use plots::PlotKind;
 pub use validate::{from_text, is_valid_name};
-
-/// The plots a study can ask for in `[output] plots` (drawn by [`crate::plot`]).
-pub const PLOT_KINDS: &[&str] =
-    &["frf_body_acc", "frf_tyre_load", "heatmap", "nodes", "pareto", "free_oscillation", "layouts"];
 
 /// Why a study file was refused.
 #[derive(Debug, thiserror::Error)]
@@ -138,7 +136,7 @@ pub struct Output {
     /// Requested output columns, as positions in the model's output list, in schema order.
     pub columns: Vec<usize>,
     /// Plots to draw.
-    pub plots: Vec<String>,
+    pub plots: Vec<PlotKind>,
     /// Frequency-response table: band [Hz] and number of log-spaced frequencies.
     pub frf: Option<(f64, f64, usize)>,
     /// Band of the peak search [Hz].

@@ -2,7 +2,7 @@
 //! names the key, its line and what would be valid.
 
 use super::raw::{self, RawOutput, RawRoad, RawStudy};
-use super::{Axis, AxisValues, Band, Method, Output, Road, Source, Study, StudyError};
+use super::{Axis, AxisValues, Band, Method, Output, PlotKind, Road, Source, Study, StudyError};
 use crate::models::ModelKind;
 use crate::models::network::{DEFAULT_LAYOUT, ELEMENTS, Network};
 use crate::table::Kind;
@@ -128,6 +128,12 @@ impl Validator<'_> {
             let hint = format!("{} accepts: {}", model, input_names(model));
             return self.err(span, key, e.message, hint);
         }
+        let plot_spans: Vec<std::ops::Range<usize>> = raw
+            .output
+            .as_ref()
+            .and_then(|o| o.get_ref().plots.as_ref())
+            .map(|l| l.get_ref().iter().map(|p| p.span()).collect())
+            .unwrap_or_default();
         let study = Study {
             path: self.path.to_path_buf(),
             text: self.text.to_string(),
@@ -150,8 +156,20 @@ impl Validator<'_> {
                     .into_boxed_slice(),
             ),
         };
+        self.check_plots(&study, &plot_spans)?;
         self.check_fixed_resolution(&study, &spans)?;
         Ok(study)
+    }
+
+    /// Every plot asked for suits the study (its model, its axes, its columns, its tables).
+    fn check_plots(&self, study: &Study, spans: &[std::ops::Range<usize>]) -> Result<(), StudyError> {
+        for (i, plot) in study.output.plots.iter().enumerate() {
+            if let Err((why, fix)) = plot.suits(study) {
+                let span = spans.get(i).cloned().unwrap_or(0..0);
+                return self.err(span, "output.plots", format!("`{plot}` cannot be drawn: {why}"), fix);
+            }
+        }
+        Ok(())
     }
 
     /// A point's inputs that conflict, or make an invalid car, using fixed values only are a
@@ -719,15 +737,16 @@ impl Validator<'_> {
             Some(list) => {
                 let mut out = Vec::new();
                 for p in list.get_ref() {
-                    if !super::PLOT_KINDS.contains(&p.get_ref().as_str()) {
+                    let Some(kind) = PlotKind::parse(p.get_ref()) else {
+                        let names: Vec<&str> = PlotKind::ALL.iter().map(|k| k.name()).collect();
                         return self.err(
                             p.span(),
                             "output.plots",
                             format!("unknown plot {:?}", p.get_ref()),
-                            format!("one of {}", super::PLOT_KINDS.join(", ")),
+                            format!("one of {}", names.join(", ")),
                         );
-                    }
-                    out.push(p.get_ref().clone());
+                    };
+                    out.push(kind);
                 }
                 out
             }

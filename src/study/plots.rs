@@ -1,0 +1,173 @@
+//! The plots a study can ask for (`[output] plots`) and the studies each suits, so that a
+//! study is refused at check time, not after its run, for a plot it cannot draw.
+
+use super::Study;
+use crate::models::ModelKind;
+use std::fmt;
+
+/// A plot of `[output] plots`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum PlotKind {
+    /// `frf_body_acc`: Ω²|G_z| against frequency with the fixed points (Figs. 10.7–10.13).
+    FrfBodyAcc,
+    /// `frf_tyre_load`: N/(pH) against frequency.
+    FrfTyreLoad,
+    /// `heatmap`: the model's headline columns over the two longest swept axes.
+    Heatmap,
+    /// `nodes`: node positions against η or ρ (Fig. 10.16, 10.22).
+    Nodes,
+    /// `pareto`: comfort against road holding, with the front.
+    Pareto,
+    /// `free_oscillation`: the free motion of each point (section 10.8).
+    FreeOscillation,
+    /// `layouts`: the best comfort and road holding of each suspension layout.
+    Layouts,
+}
+
+impl PlotKind {
+    /// Every plot, in the order the documentation lists them.
+    pub const ALL: [PlotKind; 7] = [
+        PlotKind::FrfBodyAcc,
+        PlotKind::FrfTyreLoad,
+        PlotKind::Heatmap,
+        PlotKind::Nodes,
+        PlotKind::Pareto,
+        PlotKind::FreeOscillation,
+        PlotKind::Layouts,
+    ];
+
+    /// The name in `[output] plots`.
+    pub fn name(self) -> &'static str {
+        match self {
+            PlotKind::FrfBodyAcc => "frf_body_acc",
+            PlotKind::FrfTyreLoad => "frf_tyre_load",
+            PlotKind::Heatmap => "heatmap",
+            PlotKind::Nodes => "nodes",
+            PlotKind::Pareto => "pareto",
+            PlotKind::FreeOscillation => "free_oscillation",
+            PlotKind::Layouts => "layouts",
+        }
+    }
+
+    /// Parses a name of `[output] plots`.
+    pub fn parse(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|p| p.name() == name)
+    }
+
+    /// The model the plot draws, when it draws one model's geometry or responses.
+    pub fn model(self) -> Option<ModelKind> {
+        match self {
+            PlotKind::FrfBodyAcc | PlotKind::FrfTyreLoad | PlotKind::Pareto | PlotKind::Layouts => {
+                Some(ModelKind::QuarterCar)
+            }
+            PlotKind::Nodes | PlotKind::FreeOscillation => Some(ModelKind::PitchPlane),
+            PlotKind::Heatmap => None,
+        }
+    }
+
+    /// Whether `study` can draw the plot: `Err((why not, what to do))` when it cannot. What
+    /// only the results can tell (a column that does not vary) is left to drawing.
+    pub fn suits(self, study: &Study) -> Result<(), (String, String)> {
+        if let Some(model) = self.model().filter(|m| *m != study.model) {
+            return Err((
+                format!("it is a {model} plot and the study's model is {}", study.model),
+                format!("remove `{}` from [output] plots", self.name()),
+            ));
+        }
+        let requested = |name: &str| study.output.columns.iter().any(|&c| study.model.outputs()[c].name == name);
+        let swept = (0..study.dims.len()).filter(|&d| study.axes[study.dims[d][0]].values.len() > 1).count();
+        let missing = |names: &[&str]| -> Result<(), (String, String)> {
+            if names.iter().any(|n| requested(n)) {
+                Ok(())
+            } else {
+                Err((
+                    format!("it draws {} and the study computes none of them", names.join(" or ")),
+                    format!("add {} to [output] columns", names[0]),
+                ))
+            }
+        };
+        match self {
+            PlotKind::FrfBodyAcc | PlotKind::FrfTyreLoad if study.output.frf.is_none() => Err((
+                "it draws the frequency-response table, which the study does not write".into(),
+                "set `frf = true` in [output]".into(),
+            )),
+            PlotKind::Heatmap if swept < 2 => {
+                Err(("it needs two swept axes of two or more values each".into(), "sweep two inputs in [axes]".into()))
+            }
+            PlotKind::Heatmap => missing(study.model.spec().headline),
+            PlotKind::Nodes if swept == 0 => {
+                Err(("it needs a swept axis".into(), "sweep `eta` or `rho` (best) in [axes]".into()))
+            }
+            PlotKind::Pareto if study.road.is_none() => {
+                Err(("it draws road statistics and the study has no road".into(), "add a [road] table".into()))
+            }
+            PlotKind::Pareto => {
+                missing(&["rms_body_acc_wk", "rms_body_acc"])?;
+                missing(&["dlc", "rms_tyre_load"])
+            }
+            PlotKind::Layouts => {
+                let layout_axis = study.axes.iter().any(|a| a.name == "layout");
+                if !layout_axis {
+                    return Err((
+                        "it compares layouts and `layout` is not an axis".into(),
+                        "sweep `layout` in [axes]".into(),
+                    ));
+                }
+                for column in ["best_rms_body_acc_wk", "best_rms_tyre_load"] {
+                    missing(&[column])?;
+                }
+                Ok(())
+            }
+            _ => Ok(()),
+        }
+    }
+}
+
+impl fmt::Display for PlotKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::path::Path;
+
+    const QC: &str = "name = \"s\"\nmodel = \"quarter_car\"\n[fixed]\nm_s = 1000.0\nmn_ms = 0.1\np_k = 8.0\n";
+
+    fn refusal(text: &str) -> Option<String> {
+        crate::study::from_text(Path::new("s.toml"), text).err().map(|e| e.to_string())
+    }
+
+    /// Each plot is refused for each study it cannot draw, with the reason, and accepted
+    /// for one it can.
+    #[test]
+    fn plots_suit_their_studies() {
+        let road = "[road]\nclass = \"C\"\nu = 20.0\n";
+        let two_axes = "[axes]\nk = [2e4, 4e4]\nc_copt = [0.5, 1.0]\n";
+        let cases = [
+            (format!("{QC}k = 7e4\nc_copt = 1.0\n[output]\nplots = [\"nodes\"]\n"), Some("pitch_plane plot")),
+            (
+                format!("{QC}c_copt = 1.0\n[axes]\nk = [2e4, 4e4]\n[output]\nplots = [\"heatmap\"]\n"),
+                Some("two swept axes"),
+            ),
+            (format!("{QC}{two_axes}{road}[output]\nplots = [\"heatmap\"]\n"), None),
+            (format!("{QC}{two_axes}[output]\nplots = [\"heatmap\"]\n"), None),
+            (
+                format!("{QC}{two_axes}[output]\ncolumns = [\"c_opt\"]\nplots = [\"heatmap\"]\n"),
+                Some("computes none of them"),
+            ),
+            (format!("{QC}{two_axes}[output]\nplots = [\"frf_body_acc\"]\n"), Some("frequency-response table")),
+            (format!("{QC}{two_axes}[output]\nplots = [\"frf_body_acc\"]\nfrf = true\n"), None),
+            (format!("{QC}{two_axes}{road}[output]\nplots = [\"pareto\"]\n"), None),
+            (format!("{QC}{two_axes}{road}[output]\nplots = [\"layouts\"]\n"), Some("`layout` is not an axis")),
+        ];
+        for (text, refused) in cases {
+            match (refusal(&text), refused) {
+                (None, None) => {}
+                (Some(e), Some(why)) => assert!(e.contains(why) && e.contains("output.plots"), "{e}\n{text}"),
+                (got, want) => panic!("{got:?} instead of {want:?}\n{text}"),
+            }
+        }
+    }
+}
