@@ -1,0 +1,82 @@
+//! The grid's shape: dimensions (zip groups) and the number of points.
+
+use super::*;
+
+impl Validator<'_> {
+    pub(super) fn dims(&self, raw: &RawStudy, axes: &[Axis]) -> Result<Vec<Vec<usize>>, StudyError> {
+        let mut group_of: Vec<Option<usize>> = vec![None; axes.len()];
+        let mut groups: Vec<Vec<usize>> = Vec::new();
+        if let Some(zip) = raw.grid.as_ref().and_then(|g| g.get_ref().zip.as_ref()) {
+            for group in zip.get_ref() {
+                let mut members = Vec::new();
+                for name in group {
+                    let Some(a) = axes.iter().position(|a| a.name == name.get_ref()) else {
+                        return self.err(
+                            name.span(),
+                            "grid.zip",
+                            format!("`{}` is not an axis", name.get_ref()),
+                            "zip groups list names from [axes]",
+                        );
+                    };
+                    if group_of[a].is_some() {
+                        return self.err(
+                            name.span(),
+                            "grid.zip",
+                            format!("`{}` is in two zip groups", name.get_ref()),
+                            "put each axis in at most one group",
+                        );
+                    }
+                    group_of[a] = Some(groups.len());
+                    members.push(a);
+                }
+                if let Some(&first) = members.first() {
+                    let n = axes[first].values.len();
+                    if let Some(&bad) = members.iter().find(|&&m| axes[m].values.len() != n) {
+                        return self.err(
+                            zip.span(),
+                            "grid.zip",
+                            format!(
+                                "`{}` has {} values but `{}` has {n}",
+                                axes[bad].name,
+                                axes[bad].values.len(),
+                                axes[first].name
+                            ),
+                            "axes zipped together need equal lengths",
+                        );
+                    }
+                }
+                members.sort_unstable();
+                groups.push(members);
+            }
+        }
+        // Each dimension sits at the place of its first member, in file order.
+        let mut dims = Vec::new();
+        for (a, group) in group_of.iter().enumerate() {
+            match group {
+                None => dims.push(vec![a]),
+                Some(g) if groups[*g].first() == Some(&a) => dims.push(groups[*g].clone()),
+                Some(_) => {}
+            }
+        }
+        Ok(dims)
+    }
+
+    pub(super) fn count_points(&self, axes: &[Axis], dims: &[Vec<usize>], raw: &RawStudy) -> Result<u64, StudyError> {
+        let mut total: u64 = 1;
+        for d in dims {
+            total = match total.checked_mul(axes[d[0]].values.len()) {
+                Some(t) => t,
+                None => {
+                    let span = raw.axes.as_ref().map(|a| a.span()).unwrap_or(0..0);
+                    return self.err(
+                        span,
+                        "axes",
+                        "the grid has more than 2^64 points",
+                        "use fewer or shorter axes, or zip some of them",
+                    );
+                }
+            };
+        }
+        Ok(total)
+    }
+}

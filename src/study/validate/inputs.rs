@@ -1,0 +1,283 @@
+//! The inputs of a study: each key placed (`[fixed]`, `[axes]`, `[road]`) once, its values
+//! checked (scalars, lists, linspace/logspace, layouts), the layout's elements against the
+//! given keys, and the values every point shares against the model.
+
+use super::*;
+
+impl Validator<'_> {
+    /// A point's inputs that conflict, or make an invalid car, using fixed values only are a
+    /// study-level error (the grid cannot change them).
+    pub(super) fn check_fixed_resolution(
+        &self,
+        study: &Study,
+        spans: &[std::ops::Range<usize>],
+    ) -> Result<(), StudyError> {
+        let mut values = study.first_point();
+        let is_fixed =
+            |k: &str| study.model.input_index(k).is_some_and(|i| matches!(study.inputs[i], Some(Source::Fixed(_))));
+        let span_of = |k: &str| study.model.input_index(k).map(|i| spans[i].clone()).unwrap_or(0..0);
+        match study.model.resolve(&mut values) {
+            Err(e) => {
+                let all_fixed = e
+                    .keys
+                    .iter()
+                    .filter(|k| study.model.input_index(k).is_some_and(|i| study.given(i)))
+                    .all(|k| is_fixed(k));
+                if all_fixed {
+                    let key = e
+                        .keys
+                        .iter()
+                        .copied()
+                        .find(|k| study.model.input_index(k).is_some_and(|i| study.given(i)))
+                        .unwrap_or("");
+                    return self.err(
+                        span_of(key),
+                        key,
+                        e.message,
+                        "every point has these values: correct or remove one of the keys",
+                    );
+                }
+            }
+            Ok(()) => {
+                if let Err(crate::models::ModelError::InvalidParameter { name, value, requirement }) =
+                    study.model.check_car(&values, study.layouts)
+                    && (is_fixed(name) || study.axes.is_empty())
+                {
+                    return self.err(
+                        span_of(name),
+                        name,
+                        format!("{value} is invalid: {requirement}"),
+                        "every point has this value: correct it",
+                    );
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Parses a layout value; returns its index in the study's list of layouts.
+    pub(super) fn layout(&self, text: &str, span: std::ops::Range<usize>, key: &str) -> Result<f64, StudyError> {
+        let net = match Network::parse(text) {
+            Ok(net) => net,
+            Err(e) => return self.err(span, key, e.problem, LAYOUT_HINT),
+        };
+        if !net.elements().contains(&0) {
+            return self.err(
+                span,
+                key,
+                format!("layout {text:?} has no main spring `k`"),
+                "every layout keeps the main spring k (it sets c_opt and p/k); add `k |`",
+            );
+        }
+        let mut layouts = self.layouts.borrow_mut();
+        let index = layouts.iter().position(|l| l == text).unwrap_or_else(|| {
+            layouts.push(text.to_string());
+            layouts.len() - 1
+        });
+        Ok(index as f64)
+    }
+
+    /// Every element the layouts use is given, and every element given is used.
+    pub(super) fn check_layout_elements(
+        &self,
+        model: ModelKind,
+        layouts: &[String],
+        inputs: &[Option<Source>],
+        spans: &[std::ops::Range<usize>],
+        missing: &dyn Fn(&str) -> std::ops::Range<usize>,
+    ) -> Result<(), StudyError> {
+        if !model.spec().layouts {
+            return Ok(());
+        }
+        let default = [DEFAULT_LAYOUT.to_string()];
+        let layouts = if layouts.is_empty() { &default[..] } else { layouts };
+        let mut used = [false; ELEMENTS.len()];
+        for l in layouts {
+            for e in Network::parse(l).expect("validated").elements() {
+                used[e] = true;
+            }
+        }
+        let given = |name: &str| model.input_index(name).is_some_and(|i| inputs[i].is_some());
+        let span = |name: &str| model.input_index(name).map(|i| spans[i].clone()).unwrap_or(0..0);
+        for (e, name) in ELEMENTS.iter().enumerate() {
+            let is_given = match *name {
+                "c" => given("c") || given("c_copt"),
+                "b" => true, // defaults to 0
+                _ => given(name),
+            };
+            if used[e] && !is_given {
+                let at = if given("layout") { span("layout") } else { missing(name) };
+                return self.err(
+                    at,
+                    name,
+                    format!("the layout uses element `{name}` but no value is given"),
+                    format!("give `{name}` in [fixed] or [axes]"),
+                );
+            }
+            let explicitly = if *name == "c" { given("c") || given("c_copt") } else { given(name) };
+            if !used[e] && explicitly {
+                let key = if *name == "c" && !given("c") { "c_copt" } else { name };
+                return self.err(
+                    span(key),
+                    key,
+                    format!("`{name}` is not in any of the study's layouts"),
+                    format!("remove it, or use it in the layout (layouts: {})", layouts.join("; ")),
+                );
+            }
+        }
+        Ok(())
+    }
+
+    pub(super) fn input_key(
+        &self,
+        model: ModelKind,
+        key: &Spanned<String>,
+        table: &str,
+        road_ok: bool,
+    ) -> Result<usize, StudyError> {
+        let name = key.get_ref();
+        match model.input_index(name) {
+            Some(i) if model.inputs()[i].road && !road_ok => self.err(
+                key.span(),
+                &format!("{table}.{name}"),
+                "road inputs belong in [road] (or [axes] to sweep them)",
+                "move it to [road]",
+            ),
+            Some(i) => Ok(i),
+            None => {
+                let hint = format!("{model} accepts: {}", input_names(model));
+                self.err(key.span(), &format!("{table}.{name}"), format!("`{name}` is not an input of {model}"), hint)
+            }
+        }
+    }
+
+    pub(super) fn claim(
+        &self,
+        inputs: &mut [Option<Source>],
+        spans: &mut [std::ops::Range<usize>],
+        i: usize,
+        key: &Spanned<String>,
+        table: &str,
+    ) -> Result<(), StudyError> {
+        if inputs[i].is_some() {
+            return self.err(
+                key.span(),
+                &format!("{table}.{}", key.get_ref()),
+                "given twice",
+                "give each parameter once: in [fixed], [axes] or [road]",
+            );
+        }
+        spans[i] = key.span();
+        Ok(())
+    }
+
+    /// A single number (or, for a label input such as `class`, one of its labels).
+    pub(super) fn scalar(
+        &self,
+        model: ModelKind,
+        i: usize,
+        value: &Spanned<toml::Value>,
+        key: &str,
+    ) -> Result<f64, StudyError> {
+        let input = &model.inputs()[i];
+        match (input.kind, value.get_ref()) {
+            (Kind::Label(labels), toml::Value::String(s)) => match labels.iter().position(|l| l == s) {
+                Some(p) => Ok(p as f64),
+                None => self.err(
+                    value.span(),
+                    key,
+                    format!("unknown {} {s:?}", input.name),
+                    format!("one of {}", labels.join(", ")),
+                ),
+            },
+            (Kind::Label(labels), _) => {
+                self.err(value.span(), key, "expected a string", format!("one of {}", labels.join(", ")))
+            }
+            (Kind::Layout, toml::Value::String(s)) => self.layout(s, value.span(), key),
+            (Kind::Layout, _) => self.err(value.span(), key, "expected a layout string", LAYOUT_HINT),
+            (_, toml::Value::Float(x)) if x.is_nan() => {
+                self.err(value.span(), key, "nan is not a value", format!("a number in {}", input.unit))
+            }
+            (_, toml::Value::Float(x)) => Ok(*x),
+            (_, toml::Value::Integer(x)) => Ok(*x as f64),
+            (_, toml::Value::String(s)) if s == "inf" => Ok(f64::INFINITY),
+            _ => self.err(
+                value.span(),
+                key,
+                format!("expected a number, found {}", type_name(value.get_ref())),
+                format!("a number in {} (for example `{} = 1.0`)", input.unit, input.name),
+            ),
+        }
+    }
+
+    pub(super) fn axis(
+        &self,
+        model: ModelKind,
+        i: usize,
+        value: &Spanned<toml::Value>,
+    ) -> Result<AxisValues, StudyError> {
+        let key = format!("axes.{}", model.inputs()[i].name);
+        let span = value.span();
+        let values = match value.get_ref() {
+            toml::Value::Array(items) => {
+                if items.is_empty() {
+                    return self.err(
+                        span,
+                        &key,
+                        "an axis needs at least one value",
+                        "a list such as [1.0, 2.0], or { linspace = [a, b, n] }",
+                    );
+                }
+                let mut out = Vec::with_capacity(items.len());
+                for item in items {
+                    out.push(self.scalar(model, i, &Spanned::new(span.clone(), item.clone()), &key)?);
+                }
+                AxisValues::List(out)
+            }
+            toml::Value::Table(t) => self.spaced(model, i, t, span.clone(), &key)?,
+            _ => AxisValues::List(vec![self.scalar(model, i, value, &key)?]),
+        };
+        if values.len() > MAX_AXIS {
+            return self.err(
+                span,
+                &key,
+                format!("{} values is more than an axis can have", values.len()),
+                format!("at most {MAX_AXIS}"),
+            );
+        }
+        Ok(values)
+    }
+
+    pub(super) fn spaced(
+        &self,
+        model: ModelKind,
+        i: usize,
+        t: &toml::Table,
+        span: std::ops::Range<usize>,
+        key: &str,
+    ) -> Result<AxisValues, StudyError> {
+        let hint = "{ linspace = [a, b, n] } or { logspace = [a, b, n] } with n >= 1 (logspace: a, b > 0)";
+        if t.len() != 1 || matches!(model.inputs()[i].kind, Kind::Label(_)) {
+            return self.err(span, key, "an axis table has exactly one key, linspace or logspace", hint);
+        }
+        let (kind, spec) = t.iter().next().expect("one entry");
+        let nums: Option<Vec<f64>> = spec
+            .as_array()
+            .map(|a| a.iter().map(|v| v.as_float().or(v.as_integer().map(|x| x as f64))).collect())
+            .unwrap_or(None);
+        let n_ok = spec.as_array().and_then(|a| a.get(2)).and_then(toml::Value::as_integer);
+        let (Some(nums), Some(n)) = (nums, n_ok) else {
+            return self.err(span, key, format!("`{kind}` needs [a, b, n] with numbers a, b and an integer n"), hint);
+        };
+        if nums.len() != 3 || n < 1 || !nums[0].is_finite() || !nums[1].is_finite() {
+            return self.err(span, key, format!("invalid {kind} {nums:?}"), hint);
+        }
+        let (a, b, n) = (nums[0], nums[1], n as u64);
+        match kind.as_str() {
+            "linspace" => Ok(AxisValues::Linspace { a, b, n }),
+            "logspace" if a > 0.0 && b > 0.0 => Ok(AxisValues::Logspace { a, b, n }),
+            "logspace" => self.err(span, key, "logspace endpoints must be > 0 (they are values, not exponents)", hint),
+            other => self.err(span, key, format!("unknown axis form `{other}`"), hint),
+        }
+    }
+}

@@ -1,0 +1,190 @@
+//! Stage two of reading a study: from the raw mirror to a validated [`Study`]. Each check
+//! names the key, its line and what would be valid. One file per concern: [`inputs`] (keys,
+//! values, layouts, the point every grid shares), [`road`], [`grid`] (dimensions and the
+//! count of points) and [`output`]; this file holds the order in which they run.
+
+mod grid;
+mod inputs;
+mod output;
+mod road;
+
+use super::raw::{self, RawOutput, RawRoad, RawStudy};
+use super::{Axis, AxisValues, Band, Method, Output, PlotKind, Road, Source, Study, StudyError};
+use crate::models::ModelKind;
+use crate::models::network::{DEFAULT_LAYOUT, ELEMENTS, Network};
+use crate::table::Kind;
+
+/// What a layout looks like, for errors.
+const LAYOUT_HINT: &str = "a layout such as \"k | c | b\" or \"k | (c_s - b_s)\": `|` parallel, `-` series (tighter), parentheses; elements k, c, b, k_s, c_s, b_s, k_n, c_n, b_n (first letter: k spring, c damper, b inerter)";
+use std::path::Path;
+use toml::Spanned;
+
+/// Largest axis length (a longer list or linspace is surely a mistake).
+const MAX_AXIS: u64 = 1 << 40;
+/// Largest number of quadrature or response frequencies.
+const MAX_FREQUENCIES: i64 = 1 << 20;
+/// Default quadrature frequencies of `[road] points` (see the README for its accuracy).
+pub const DEFAULT_ROAD_POINTS: usize = 512;
+/// Default band of the road statistics: ISO 2631-1's whole-body range [Hz].
+pub const DEFAULT_BAND: (f64, f64) = (0.5, 80.0);
+/// Default band of the peak search [Hz] (conventions).
+pub const DEFAULT_PEAK_BAND: (f64, f64) = (0.1, 100.0);
+
+/// Whether `name` is a valid study name: 1–64 of lower-case letters, digits, '-' and '_',
+/// starting with a letter or digit (so it can never be a path like `../x` or `/etc`).
+pub fn is_valid_name(name: &str) -> bool {
+    !name.is_empty()
+        && name.len() <= 64
+        && name.bytes().all(|b| b.is_ascii_lowercase() || b.is_ascii_digit() || b == b'-' || b == b'_')
+        && name.bytes().next().is_some_and(|b| b.is_ascii_alphanumeric())
+}
+
+/// Validates the text of a study file read from `path`.
+pub fn from_text(path: &Path, text: &str) -> Result<Study, StudyError> {
+    let raw = raw::parse(text).map_err(|e| StudyError::Syntax { path: path.to_path_buf(), message: e.to_string() })?;
+    Validator { path, text, layouts: Default::default() }.study(raw)
+}
+
+struct Validator<'a> {
+    path: &'a Path,
+    text: &'a str,
+    /// The layout expressions met so far (the `layout` input's values index this list).
+    layouts: std::cell::RefCell<Vec<String>>,
+}
+
+impl Validator<'_> {
+    fn line(&self, span: std::ops::Range<usize>) -> usize {
+        self.text[..span.start.min(self.text.len())].bytes().filter(|&b| b == b'\n').count() + 1
+    }
+
+    fn err<T>(
+        &self,
+        span: std::ops::Range<usize>,
+        key: &str,
+        problem: impl Into<String>,
+        hint: impl Into<String>,
+    ) -> Result<T, StudyError> {
+        Err(StudyError::Invalid {
+            path: self.path.to_path_buf(),
+            line: self.line(span),
+            key: key.to_string(),
+            problem: problem.into(),
+            hint: hint.into(),
+        })
+    }
+
+    fn study(&self, raw: RawStudy) -> Result<Study, StudyError> {
+        let name = raw.name.get_ref().clone();
+        if !is_valid_name(&name) {
+            return self.err(raw.name.span(), "name", format!("{name:?} is not a valid study name"), "use 1-64 lower-case letters, digits, '-' and '_', starting with a letter or digit (it names the output folder)");
+        }
+        let Some(model) = ModelKind::parse(raw.model.get_ref()) else {
+            let valid: Vec<&str> = ModelKind::ALL.iter().map(|m| m.name()).collect();
+            return self.err(
+                raw.model.span(),
+                "model",
+                format!("unknown model {:?}", raw.model.get_ref()),
+                format!("one of {}", valid.join(", ")),
+            );
+        };
+        let mut inputs: Vec<Option<Source>> = vec![None; model.inputs().len()];
+        let mut spans: Vec<std::ops::Range<usize>> = vec![0..0; model.inputs().len()];
+        let mut axes = Vec::new();
+        if let Some(fixed) = &raw.fixed {
+            for (key, value) in fixed.get_ref() {
+                let i = self.input_key(model, key, "fixed", false)?;
+                self.claim(&mut inputs, &mut spans, i, key, "fixed")?;
+                inputs[i] = Some(Source::Fixed(self.scalar(model, i, value, &format!("fixed.{}", key.get_ref()))?));
+            }
+        }
+        if let Some(table) = &raw.axes {
+            for (key, value) in table.get_ref() {
+                let i = self.input_key(model, key, "axes", true)?;
+                self.claim(&mut inputs, &mut spans, i, key, "axes")?;
+                inputs[i] = Some(Source::Axis(axes.len()));
+                axes.push(Axis { input: i, name: model.inputs()[i].name, values: self.axis(model, i, value)? });
+            }
+        }
+        let road = match &raw.road {
+            Some(road) => Some(self.road(model, road, &mut inputs, &mut spans)?),
+            None => None,
+        };
+        let dims = self.dims(&raw, &axes)?;
+        let points = self.count_points(&axes, &dims, &raw)?;
+        let layouts: Vec<String> = self.layouts.borrow().clone();
+        let general = layouts.iter().any(|l| !Network::parse(l).is_ok_and(|n| n.is_default()));
+        // a key given nowhere belongs in [road] (a road input of a study with a road) or in
+        // [fixed]: errors about it point there
+        let table_span = |t: &Option<Spanned<raw::RawTable>>| t.as_ref().map(|t| t.span());
+        let home = table_span(&raw.fixed).or_else(|| table_span(&raw.axes)).unwrap_or(0..0);
+        let road_home = raw.road.as_ref().map(|r| r.span()).unwrap_or_else(|| home.clone());
+        let missing = |key: &str| {
+            let is_road = model.input_index(key).is_some_and(|i| model.inputs()[i].road);
+            let span = if is_road { road_home.clone() } else { home.clone() };
+            span.start..span.start
+        };
+        self.check_layout_elements(model, &layouts, &inputs, &spans, &missing)?;
+        let output = self.output(model, raw.output.as_ref(), road.is_some(), points, general)?;
+        let given: Vec<bool> = inputs.iter().map(Option::is_some).collect();
+        if let Err(e) = model.check(&given, road.is_some()) {
+            let key = e.keys.first().copied().unwrap_or("");
+            let span = match model.input_index(key).map(|i| spans[i].clone()) {
+                Some(span) if given[model.input_index(key).unwrap()] => span,
+                _ => missing(key),
+            };
+            let hint = format!("{} accepts: {}", model, input_names(model));
+            return self.err(span, key, e.message, hint);
+        }
+        let plot_spans: Vec<std::ops::Range<usize>> = raw
+            .output
+            .as_ref()
+            .and_then(|o| o.get_ref().plots.as_ref())
+            .map(|l| l.get_ref().iter().map(|p| p.span()).collect())
+            .unwrap_or_default();
+        let study = Study {
+            path: self.path.to_path_buf(),
+            text: self.text.to_string(),
+            name,
+            model,
+            description: raw.description.map(|d| d.into_inner()).unwrap_or_default(),
+            manual: raw.manual.map(|m| m.into_inner()).unwrap_or(false),
+            inputs,
+            axes,
+            dims,
+            road,
+            output,
+            // leaked once per study read: a few strings, kept for the process's life so that
+            // the layout column can be a label column like the others
+            layouts: Box::leak(
+                layouts
+                    .into_iter()
+                    .map(|l| &*Box::leak(l.into_boxed_str()))
+                    .collect::<Vec<&'static str>>()
+                    .into_boxed_slice(),
+            ),
+        };
+        self.check_plots(&study, &plot_spans)?;
+        self.check_fixed_resolution(&study, &spans)?;
+        Ok(study)
+    }
+}
+
+fn road_span(r: &RawRoad) -> std::ops::Range<usize> {
+    r.method.as_ref().map(|m| m.span()).or(r.band.as_ref().map(|b| b.span())).unwrap_or(0..0)
+}
+
+fn input_names(model: ModelKind) -> String {
+    model.inputs().iter().map(|i| i.name).collect::<Vec<_>>().join(", ")
+}
+
+fn type_name(v: &toml::Value) -> &'static str {
+    match v {
+        toml::Value::String(_) => "a string",
+        toml::Value::Integer(_) => "an integer",
+        toml::Value::Float(_) => "a float",
+        toml::Value::Boolean(_) => "a boolean",
+        toml::Value::Datetime(_) => "a date",
+        toml::Value::Array(_) => "an array",
+        toml::Value::Table(_) => "a table",
+    }
+}

@@ -1,0 +1,162 @@
+//! `[road]`: the road's inputs, the band, the method and its tolerance.
+
+use super::*;
+
+impl Validator<'_> {
+    pub(super) fn road(
+        &self,
+        model: ModelKind,
+        road: &Spanned<RawRoad>,
+        inputs: &mut [Option<Source>],
+        spans: &mut [std::ops::Range<usize>],
+    ) -> Result<Road, StudyError> {
+        if let Err((why, fix)) = model.spec().road {
+            return self.err(road.span(), "road", why, fix);
+        }
+        let r = road.get_ref();
+        for (name, value) in [("class", &r.class), ("B", &r.B), ("w", &r.w), ("u", &r.u)] {
+            if let Some(value) = value {
+                let i = model.input_index(name).expect("road inputs are in every road model");
+                let key = Spanned::new(value.span(), name.to_string());
+                self.claim(inputs, spans, i, &key, "road")?;
+                inputs[i] = Some(Source::Fixed(self.scalar(model, i, value, &format!("road.{name}"))?));
+            }
+        }
+        self.check_road_values(model, inputs, spans)?;
+        let band = match &r.band {
+            None => Band::Hz(DEFAULT_BAND.0, DEFAULT_BAND.1),
+            Some(b) => self.band(b)?,
+        };
+        let points = match &r.points {
+            None => DEFAULT_ROAD_POINTS,
+            Some(p) if (8..=MAX_FREQUENCIES).contains(p.get_ref()) => *p.get_ref() as usize,
+            Some(p) => {
+                return self.err(
+                    p.span(),
+                    "road.points",
+                    format!("{} quadrature frequencies", p.get_ref()),
+                    format!("an integer from 8 to {MAX_FREQUENCIES} (default {DEFAULT_ROAD_POINTS})"),
+                );
+            }
+        };
+        let method = match r.method.as_ref().map(|m| (m.get_ref().as_str(), m.span())) {
+            None | Some(("auto", _)) => Method::Auto,
+            Some(("exact", _)) => Method::Exact,
+            Some(("quadrature", _)) => Method::Quadrature,
+            Some((other, span)) => {
+                return self.err(
+                    span,
+                    "road.method",
+                    format!("unknown method {other:?}"),
+                    "\"auto\" (certified: exact where it applies, adaptive quadrature elsewhere), \"exact\" or \"quadrature\" (the fixed grid of `points`)",
+                );
+            }
+        };
+        let rtol = match &r.rtol {
+            None => crate::road::DEFAULT_RTOL,
+            Some(t) if (crate::road::MIN_RTOL..=0.1).contains(t.get_ref()) => *t.get_ref(),
+            Some(t) => {
+                return self.err(
+                    t.span(),
+                    "road.rtol",
+                    format!("a relative tolerance of {}", t.get_ref()),
+                    format!(
+                        "a number from {:e} to 0.1 (default {:e}): the accuracy every variance is certified to",
+                        crate::road::MIN_RTOL,
+                        crate::road::DEFAULT_RTOL
+                    ),
+                );
+            }
+        };
+        let road = Road { band, points, method, rtol };
+        self.check_method(model, road, inputs, road_span(r))?;
+        Ok(road)
+    }
+
+    pub(super) fn check_road_values(
+        &self,
+        model: ModelKind,
+        inputs: &[Option<Source>],
+        spans: &[std::ops::Range<usize>],
+    ) -> Result<(), StudyError> {
+        for (name, ok, hint) in [
+            ("u", 0.0, "a speed > 0 in m/s"),
+            ("B", 0.0, "a roughness > 0"),
+            ("w", f64::NAN, "a waviness exponent, typically 2 (ISO 8608); 1 < w < 5 for a full band"),
+        ] {
+            let i = model.input_index(name).expect("road input");
+            if let Some(Source::Fixed(v)) = inputs[i] {
+                let bad = !v.is_finite() || (!ok.is_nan() && v <= ok);
+                if bad {
+                    return self.err(spans[i].clone(), &format!("road.{name}"), format!("{v} is not valid"), hint);
+                }
+            }
+        }
+        Ok(())
+    }
+
+    pub(super) fn band(&self, b: &Spanned<toml::Value>) -> Result<Band, StudyError> {
+        let hint = "[f_lo, f_hi] in Hz with 0 < f_lo < f_hi, or \"full\" (default [0.5, 80])";
+        match b.get_ref() {
+            toml::Value::String(s) if s == "full" => Ok(Band::Full),
+            toml::Value::Array(a) if a.len() == 2 => {
+                let lo = a[0].as_float().or(a[0].as_integer().map(|x| x as f64));
+                let hi = a[1].as_float().or(a[1].as_integer().map(|x| x as f64));
+                match (lo, hi) {
+                    (Some(lo), Some(hi)) if lo > 0.0 && hi > lo && hi.is_finite() => Ok(Band::Hz(lo, hi)),
+                    _ => self.err(b.span(), "road.band", "invalid band", hint),
+                }
+            }
+            _ => self.err(b.span(), "road.band", "invalid band", hint),
+        }
+    }
+
+    /// The exact (Lyapunov) path needs w = 2 and a full band, and does not apply to the half
+    /// car's wheelbase delay; a full band needs 1 < w < 5 for the integrals to converge.
+    pub(super) fn check_method(
+        &self,
+        model: ModelKind,
+        road: Road,
+        inputs: &[Option<Source>],
+        span: std::ops::Range<usize>,
+    ) -> Result<(), StudyError> {
+        let w_values = self.w_values(model, inputs);
+        if road.band == Band::Full
+            && let Some(w) = w_values.iter().find(|w| !(**w > 1.0 && **w < 5.0))
+        {
+            return self.err(
+                span,
+                "road.band",
+                format!("the full-band integrals diverge for w = {w}"),
+                "use a band [f_lo, f_hi], or 1 < w < 5",
+            );
+        }
+        if road.method == Method::Exact {
+            if let Err(why) = model.spec().exact {
+                return self.err(
+                    span,
+                    "road.method",
+                    why,
+                    "use method = \"auto\" (certified adaptive quadrature) or \"quadrature\"",
+                );
+            }
+            if let Some(w) = w_values.iter().find(|w| !crate::road::is_white_velocity(**w)) {
+                return self.err(
+                    span,
+                    "road.method",
+                    format!("the exact path needs white road velocity, w = 2, not {w}"),
+                    "use w = 2 (or an ISO class), or method = \"auto\"",
+                );
+            }
+        }
+        Ok(())
+    }
+
+    /// Every value w takes in the study (2 for an ISO class or by default).
+    pub(super) fn w_values(&self, model: ModelKind, inputs: &[Option<Source>]) -> Vec<f64> {
+        match inputs[model.input_index("w").expect("road input")] {
+            Some(Source::Fixed(w)) => vec![w],
+            _ => vec![2.0], // an axis of w is checked per point
+        }
+    }
+}
