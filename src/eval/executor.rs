@@ -4,7 +4,7 @@
 //! stays off the compute threads and the files come out the same whatever the thread count.
 
 use super::{Chunk, FrfRows, MAX_OUTPUTS, OK, PointModel, TableSchema};
-use crate::points::{Cursor, Grid, Part};
+use crate::points::{Part, PointSource};
 use crate::sink::{ChunkEncoder, Sink, SinkError};
 use std::borrow::Cow;
 use std::collections::BTreeMap;
@@ -45,11 +45,11 @@ pub struct Progress {
     pub done: AtomicU64,
 }
 
-/// What to evaluate: some parts of a study's grid, written with its table schema.
-#[derive(Clone, Copy, Debug)]
+/// What to evaluate: some parts of a study's points, written with its table schema.
+#[derive(Clone, Copy)]
 pub struct Job<'a> {
-    /// The study's grid.
-    pub grid: &'a Grid,
+    /// Where the study's points come from.
+    pub points: &'a dyn PointSource,
     /// The columns to produce.
     pub schema: &'a TableSchema,
     /// The parts to evaluate, in order.
@@ -94,7 +94,7 @@ impl Executor {
         progress: &Progress,
         mut tick: impl FnMut(),
     ) -> Result<(), RunError> {
-        let Job { grid, schema, parts } = job;
+        let Job { points, schema, parts } = job;
         let chunks = ChunkList::new(parts, self.chunk);
         let next = AtomicU64::new(0);
         let abort = AtomicBool::new(false);
@@ -123,7 +123,7 @@ impl Executor {
                             w = written.1.wait(w).expect("window lock");
                         }
                         drop(w);
-                        let chunk = evaluate_chunk(model, grid, schema, chunks.get(i), &mut ws);
+                        let chunk = evaluate_chunk(model, points, schema, chunks.get(i), &mut ws);
                         if self.fail_fast
                             && let Some(k) = chunk.status.iter().position(|s| s != OK)
                         {
@@ -245,7 +245,7 @@ impl<'a> ChunkList<'a> {
 
 fn evaluate_chunk<M: PointModel>(
     model: &M,
-    grid: &Grid,
+    source: &dyn PointSource,
     schema: &TableSchema,
     spec: ChunkSpec,
     ws: &mut M::Workspace,
@@ -256,7 +256,7 @@ fn evaluate_chunk<M: PointModel>(
     let mut status = Vec::with_capacity(n);
     let mut frf = schema.frf.as_ref().map(|f| FrfRows { columns: vec![Vec::new(); f.len()], ..FrfRows::default() });
     let mut out = [f64::NAN; MAX_OUTPUTS];
-    let mut cursor = Cursor::new(grid, spec.start);
+    let mut cursor = source.walk(spec.start);
     for point in spec.start..spec.end {
         let mut values = *cursor.values();
         cursor.advance();

@@ -1,8 +1,11 @@
-//! The grid of a study: its points are generated from their index and never materialised, so
-//! a 10⁹-point study starts at once and memory stays flat. The index enumerates the grid as
-//! nested loops over the dimensions in file order, the last fastest; a zip group is one
-//! dimension. [`Parts`] cuts the index range into the units that are written, resumed and
-//! sharded.
+//! Where a study's points come from. A [`PointSource`] maps a point index to the point's
+//! given inputs and walks runs of consecutive points; everything downstream (parts, shards,
+//! resume, Slurm, the executor) sees only the index, so a new source (space-filling samples,
+//! the outer points of an optimisation) needs nothing else. [`Grid`] is today's source: its
+//! points are generated from their index and never materialised, so a 10⁹-point study starts
+//! at once and memory stays flat; the index enumerates the grid as nested loops over the
+//! dimensions in file order, the last fastest, a zip group being one dimension. [`Parts`]
+//! cuts the index range into the units that are written, resumed and sharded.
 
 mod parts;
 
@@ -10,6 +13,62 @@ pub use parts::{Part, Parts, Shard};
 
 use crate::study::{AxisValues, Source, Study};
 use crate::table::Values;
+
+/// A source of points: point index → given inputs (NaN where not given). Deterministic: the
+/// same index gives the same values bit for bit, whatever the thread, part or shard.
+pub trait PointSource: Sync {
+    /// Number of points.
+    fn len(&self) -> u64;
+
+    /// Whether the source has no points.
+    fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Writes the given inputs of point `index` into `values`.
+    fn fill(&self, index: u64, values: &mut Values);
+
+    /// A walk over consecutive points from `start` (one per chunk of work).
+    fn walk(&self, start: u64) -> Box<dyn PointWalk + '_>;
+}
+
+/// A walk over consecutive points of a [`PointSource`].
+pub trait PointWalk {
+    /// The current point's index.
+    fn point(&self) -> u64;
+    /// The current point's given inputs.
+    fn values(&self) -> &Values;
+    /// Moves to the next point.
+    fn advance(&mut self);
+}
+
+impl PointSource for Grid {
+    fn len(&self) -> u64 {
+        self.total
+    }
+
+    fn fill(&self, index: u64, values: &mut Values) {
+        Grid::fill(self, index, values);
+    }
+
+    fn walk(&self, start: u64) -> Box<dyn PointWalk + '_> {
+        Box::new(Cursor::new(self, start))
+    }
+}
+
+impl PointWalk for Cursor<'_> {
+    fn point(&self) -> u64 {
+        Cursor::point(self)
+    }
+
+    fn values(&self) -> &Values {
+        Cursor::values(self)
+    }
+
+    fn advance(&mut self) {
+        Cursor::advance(self);
+    }
+}
 
 /// One dimension: its length and the (input, values) pairs that advance together.
 #[derive(Clone, Debug)]

@@ -54,7 +54,7 @@ impl ModelVisitor for Sample<'_> {
         let mut sink = Measure { encoder: TableEncoder::new(&schema)?, bytes: 0 };
         let start = Instant::now();
         let parts = [Part { index: 0, start: 0, end: n }];
-        let job = Job { grid: &Grid::new(self.study), schema: &schema, parts: &parts };
+        let job = Job { points: &Grid::new(self.study), schema: &schema, parts: &parts };
         executor.run(model, job, &mut sink, &Progress::default(), || {})?;
         Ok((start.elapsed().as_secs_f64() / n as f64, sink.bytes as f64 / n as f64))
     }

@@ -397,7 +397,7 @@ impl ModelVisitor for Evaluate<'_> {
         let observer = self.observer;
         let result = self.executor.run(
             model,
-            Job { grid: &grid, schema: &schema, parts: self.parts },
+            Job { points: &grid, schema: &schema, parts: self.parts },
             &mut sink,
             progress,
             || observer.tick(progress.done.load(std::sync::atomic::Ordering::Relaxed)),
