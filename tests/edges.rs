@@ -1,7 +1,8 @@
 //! Physics edge cases never panic or print a silent NaN: η = 1, η = ρ = 1, c = 0, c = ∞, an
 //! inertance large enough that k − bΩ² changes sign in the band, overdamped modes, p → ∞,
 //! masses near zero and values at 1e±300. Every row either has finite (or meaningfully
-//! infinite) outputs or a status that says why not.
+//! infinite) outputs or a status that says why not; and the cars that make sense among them
+//! compute (status `ok`, finite RMS), while the undamped ones give +inf with their status.
 
 mod common;
 
@@ -42,6 +43,13 @@ fn statuses(df: &DataFrame) -> Vec<String> {
     df.column("status").unwrap().str().unwrap().iter().map(|s| s.unwrap().to_string()).collect()
 }
 
+fn col(df: &DataFrame, name: &str) -> Vec<f64> {
+    df.column(name).unwrap().f64().unwrap().iter().map(|v| v.unwrap_or(f64::NAN)).collect()
+}
+
+/// The status every row with an undamped resonance in the band must have.
+const UNDAMPED: &str = "an undamped resonance inside the band makes the variance infinite";
+
 #[test]
 fn quarter_car_edges() {
     let df = run_and_check(
@@ -65,7 +73,19 @@ band = [0.5, 80.0]
     );
     assert_eq!(df.height(), 4 * 2 * 3 * 4 * 2);
     let s = statuses(&df);
-    assert!(s.iter().filter(|s| *s == "ok").count() > 20, "the plausible cars compute: {s:?}");
+    let (m_s, mn_ms, p_k, c_copt) = (col(&df, "m_s"), col(&df, "mn_ms"), col(&df, "p_k"), col(&df, "c_copt"));
+    let acc = col(&df, "rms_body_acc");
+    for i in 0..df.height() {
+        let plausible = m_s[i] == 1000.0 && mn_ms[i] == 0.1 && p_k[i] == 8.0;
+        if plausible && (c_copt[i] == 0.0 || c_copt[i].is_infinite()) {
+            // c = 0 and the stuck damper resonate undamped: +inf kept, with the status
+            assert_eq!(s[i], UNDAMPED, "row {i}");
+            assert!(acc[i].is_infinite(), "row {i}: {}", acc[i]);
+        } else if plausible {
+            assert_eq!(s[i], "ok", "row {i}: c/c_opt = {}", c_copt[i]);
+            assert!(acc[i].is_finite() && acc[i] > 0.0, "row {i}");
+        }
+    }
 }
 
 #[test]
@@ -110,12 +130,19 @@ beta = [0.0, 0.09, 5.0]
 "#,
     );
     let s = statuses(&df);
-    assert!(s.iter().any(|s| s.contains("every point a node")), "eta = rho = 1 is reported");
+    let (m_s, eta, rho) = (col(&df, "m_s"), col(&df, "eta"), col(&df, "rho"));
+    for i in 0..df.height() {
+        if eta[i] == 1.0 && rho[i] == 1.0 {
+            assert!(s[i].starts_with("degenerate: eta = rho = 1"), "row {i}: {}", s[i]);
+        } else if m_s[i] == 1000.0 {
+            assert_eq!(s[i], "ok", "row {i}: eta {} rho {}", eta[i], rho[i]);
+        }
+    }
 }
 
 #[test]
 fn half_car_edges() {
-    run_and_check(
+    let df = run_and_check(
         "edge-hc",
         r#"
 name = "edge-hc"
@@ -137,4 +164,19 @@ class = "C"
 u = 20.0
 "#,
     );
+    let s = statuses(&df);
+    let (m_s, beta, p_k) = (col(&df, "m_s"), col(&df, "beta"), col(&df, "p_k"));
+    let seat = col(&df, "rms_seat_acc");
+    for i in 0..df.height() {
+        if m_s[i] != 1000.0 || p_k[i] != 8.0 {
+            continue;
+        }
+        if beta[i] == 0.0 {
+            assert_eq!(s[i], UNDAMPED, "row {i}");
+            assert!(seat[i].is_infinite(), "row {i}");
+        } else {
+            assert_eq!(s[i], "ok", "row {i}: beta {}", beta[i]);
+            assert!(seat[i].is_finite() && seat[i] > 0.0, "row {i}");
+        }
+    }
 }

@@ -2,8 +2,9 @@
 //! into one folder, a grid too large to start without asking. Each gives a clear error and
 //! leaves earlier results intact.
 //!
-//! The disk tests mount small tmpfs file systems and so need root (CI runs as root); set
-//! RIDESTUDY_SKIP_MOUNT_TESTS=1 to skip them elsewhere.
+//! The disk tests mount small tmpfs file systems and so need root: they are `#[ignore]`d, so
+//! that `cargo test` reports them as ignored rather than passing them unrun, and CI (as root)
+//! runs them with `cargo test --release --test faults -- --ignored`.
 
 mod common;
 
@@ -47,11 +48,7 @@ columns = ["c_opt", "rms_body_acc", "rms_tyre_load", "rms_travel"]
 struct Mount(tempfile::TempDir);
 
 impl Mount {
-    fn new(size: &str) -> Option<Mount> {
-        if std::env::var_os("RIDESTUDY_SKIP_MOUNT_TESTS").is_some() {
-            eprintln!("skipped: RIDESTUDY_SKIP_MOUNT_TESTS is set");
-            return None;
-        }
+    fn new(size: &str) -> Mount {
         let dir = tempfile::tempdir().unwrap();
         let ok = Command::new("mount")
             .args(["-t", "tmpfs", "-o", &format!("size={size}"), "tmpfs"])
@@ -59,8 +56,8 @@ impl Mount {
             .status()
             .unwrap()
             .success();
-        assert!(ok, "cannot mount a tmpfs (these tests need root; set RIDESTUDY_SKIP_MOUNT_TESTS=1 to skip them)");
-        Some(Mount(dir))
+        assert!(ok, "cannot mount a tmpfs: these tests need root");
+        Mount(dir)
     }
 
     fn path(&self) -> &Path {
@@ -90,8 +87,9 @@ fn run(dir: &Path, study: &str, out: &Path, extra: &[&str]) -> std::process::Out
 }
 
 #[test]
+#[ignore = "mounts a tmpfs, so needs root: cargo test --release --test faults -- --ignored"]
 fn full_disk_fails_clearly_and_keeps_earlier_results() {
-    let Some(disk) = Mount::new("2m") else { return };
+    let disk = Mount::new("2m");
     let tmp = tempfile::tempdir().unwrap();
     write_study(tmp.path(), "small.toml", SMALL);
     write_study(tmp.path(), "big.toml", BIG);
@@ -109,8 +107,9 @@ fn full_disk_fails_clearly_and_keeps_earlier_results() {
 }
 
 #[test]
+#[ignore = "mounts a tmpfs, so needs root: cargo test --release --test faults -- --ignored"]
 fn read_only_folder_fails_clearly_and_keeps_earlier_results() {
-    let Some(disk) = Mount::new("8m") else { return };
+    let disk = Mount::new("8m");
     let tmp = tempfile::tempdir().unwrap();
     write_study(tmp.path(), "small.toml", SMALL);
     assert!(run(tmp.path(), "small.toml", disk.path(), &[]).status.success());
