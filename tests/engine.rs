@@ -267,3 +267,24 @@ band = "full"
         assert!(err.contains(needle), "expected {needle:?} in:\n{err}");
     }
 }
+
+/// `ridestudy model` lists every input and output of each model from its specification, and
+/// `--help` names every registered model; an unknown model is a usage error.
+#[test]
+fn model_listing_reads_the_specifications() {
+    let tmp = tempfile::tempdir().unwrap();
+    let help = String::from_utf8(ridestudy(tmp.path()).arg("--help").output().unwrap().stdout).unwrap();
+    for model in ridestudy::models::ModelKind::ALL {
+        assert!(help.contains(model.name()), "--help lists {model}");
+        let o = ridestudy(tmp.path()).args(["model", model.name()]).output().unwrap();
+        assert!(o.status.success());
+        let text = String::from_utf8(o.stdout).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        for name in model.inputs().iter().map(|i| i.name).chain(model.outputs().iter().map(|c| c.name)) {
+            assert!(lines.iter().any(|l| l.split_whitespace().next() == Some(name)), "{model}: {name}");
+        }
+    }
+    let (code, err) = stderr_of(&["model", "quater_car"], tmp.path());
+    assert_eq!(code, 2);
+    assert!(err.contains("quarter_car, pitch_plane, half_car"), "{err}");
+}

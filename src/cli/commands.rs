@@ -235,6 +235,44 @@ pub fn list(dir: &Path) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// `ridestudy model`: a model's inputs and outputs, read from its specification.
+pub fn model(name: Option<&str>) -> Result<ExitCode> {
+    use ridestudy::models::ModelKind;
+    let models: Vec<ModelKind> = match name {
+        None => ModelKind::ALL.to_vec(),
+        Some(name) => match ModelKind::parse(name) {
+            Some(m) => vec![m],
+            None => {
+                let names: Vec<&str> = ModelKind::ALL.iter().map(|m| m.name()).collect();
+                return Err(UsageError(format!("unknown model `{name}`; the models are {}", names.join(", "))).into());
+            }
+        },
+    };
+    for (n, m) in models.into_iter().enumerate() {
+        let spec = m.spec();
+        if n > 0 {
+            println!();
+        }
+        println!("{}: {}", spec.name, spec.doc);
+        println!("\ninputs ([fixed], [axes], or [road] for the road's):");
+        for i in spec.inputs {
+            let unit = if i.unit.is_empty() { String::new() } else { format!("[{}]", i.unit) };
+            println!("  {:<14} {:<12} {}", i.name, unit, i.doc);
+        }
+        println!("\noutputs (* on request in [output] columns, R with a [road]):");
+        for c in spec.outputs {
+            let unit = if c.unit.is_empty() { String::new() } else { format!("[{}]", c.unit) };
+            let flags = format!("{}{}", if c.on_request { "*" } else { "" }, if c.needs_road { "R" } else { "" });
+            println!("  {:<22} {:<2} {:<10} {}", c.name, flags, unit, c.doc);
+        }
+        if !spec.frf.is_empty() {
+            let names: Vec<&str> = spec.frf.iter().map(|f| f.name).collect();
+            println!("\nfrequency-response columns ([output] frf = true): f, {}", names.join(", "));
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
 /// `ridestudy status`.
 pub fn status(dir: &Path) -> Result<ExitCode> {
     let report = run::dataset_status(dir)?;

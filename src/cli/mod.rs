@@ -16,15 +16,20 @@ ridestudy expands a declarative study (a TOML file naming a model, fixed paramet
 axes to sweep) into its grid of designs, evaluates every design in parallel — natural \
 frequencies and modes, nodes of bounce and pitch, c_opt and damper tuning, RMS body \
 acceleration (ISO 2631-1 weighted), tyre load and travel on ISO 8608 random roads — and \
-writes Parquet tables (one row per design) and plots.
+writes Parquet tables (one row per design) and plots.";
 
-Models: quarter_car (Fig. 10.4, with inerter), pitch_plane (Fig. 10.15, bounce and pitch on \
-rigid tyres), half_car (the 4-DOF model of eqs. 10.5-10.8).";
+/// The long help: the text above and every registered model with its one-line doc.
+fn long_about() -> String {
+    let models: Vec<String> =
+        ridestudy::models::ModelKind::ALL.iter().map(|m| format!("  {:<12} {}", m.name(), m.spec().doc)).collect();
+    format!("{LONG_ABOUT}\n\nModels (`model = \"...\"` in a study):\n{}", models.join("\n"))
+}
 
 const AFTER_HELP: &str = "\
 Examples:
   ridestudy run studies/                  run every shipped study (skips manual ones)
   ridestudy check studies/damper-map.toml  validate a study and show its first points
+  ridestudy model half_car                the keys a half-car study takes, and its columns
   ridestudy run studies/overnight.toml --threads 2 --resume
   ridestudy run my-study.toml --shard 0/4 --out /scratch/runs
   ridestudy status outputs/damper-map     is the dataset complete?
@@ -37,7 +42,7 @@ Exit codes: 0 done, 1 the run failed, 2 the study or the command line is invalid
 
 /// The command line.
 #[derive(Debug, Parser)]
-#[command(name = "ridestudy", version, about = ABOUT, long_about = LONG_ABOUT, after_help = AFTER_HELP)]
+#[command(name = "ridestudy", version, about = ABOUT, long_about = long_about(), after_help = AFTER_HELP)]
 pub struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -57,6 +62,12 @@ enum Command {
         /// The folder (default: studies).
         #[arg(default_value = "studies")]
         dir: PathBuf,
+    },
+    /// List a model's inputs (keys of a study, with units) and output columns, from its
+    /// specification; every model without a name.
+    Model {
+        /// A model name (quarter_car, pitch_plane, half_car, ...).
+        name: Option<String>,
     },
     /// Report whether an output folder holds every point exactly once (exit 0 only then).
     Status {
@@ -136,6 +147,7 @@ pub fn run() -> anyhow::Result<ExitCode> {
         Command::Run(args) => commands::run(&args),
         Command::Check { study } => commands::check(&study),
         Command::List { dir } => commands::list(&dir),
+        Command::Model { name } => commands::model(name.as_deref()),
         Command::Status { dir } => commands::status(&dir),
         Command::Plot { dir } => commands::plot(&dir),
         Command::Slurm(args) => commands::slurm(&args),

@@ -31,7 +31,7 @@ pub use road::HalfCarRms;
 /// The half car as the engine, the validator and the listing see it.
 pub const SPEC: super::ModelSpec = super::ModelSpec {
     name: "half_car",
-    doc: "the 4-DOF half car of eqs. 10.5-10.8, with inerters and the wheelbase delay",
+    doc: "the 4-DOF half car (eqs. 10.5-10.8), inerters, wheelbase delay",
     inputs: spec::INPUTS,
     outputs: spec::OUTPUTS,
     frf: spec::FRF,

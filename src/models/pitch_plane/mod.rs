@@ -34,7 +34,7 @@ pub use point::PitchPlanePoints;
 /// The pitch plane as the engine, the validator and the listing see it.
 pub const SPEC: super::ModelSpec = super::ModelSpec {
     name: "pitch_plane",
-    doc: "bounce and pitch on rigid tyres (Fig. 10.15), with the interconnection of section 10.9",
+    doc: "bounce and pitch on rigid tyres (Fig. 10.15), interconnection (10.9)",
     inputs: spec::INPUTS,
     outputs: spec::OUTPUTS,
     frf: &[],

@@ -44,7 +44,7 @@ pub use road::QuarterCarRms;
 /// The quarter car as the engine, the validator and the listing see it.
 pub const SPEC: super::ModelSpec = super::ModelSpec {
     name: "quarter_car",
-    doc: "the book's full car as a quarter car with inerter (Fig. 10.4) and any suspension layout (section 10.4)",
+    doc: "the whole car as a quarter car with inerter (Fig. 10.4), any layout (10.4)",
     inputs: spec::INPUTS,
     outputs: spec::OUTPUTS,
     frf: spec::FRF,
