@@ -106,6 +106,22 @@ fn invalid_studies_are_refused_with_the_key_and_line() {
         (QUARTER.replace("m_s = 1000.0\n", ""), "`m_s`", ":6:", "under-determined"),
         (QUARTER.replace("k = 70000.0\n", ""), "`k`", ":6:", "give `k` in [fixed] or [axes]"),
         (QUARTER.replace("u = 20.0\n", ""), "`u`", ":16:", "give the speed `u`"),
+        // a band says which end is wrong
+        (
+            QUARTER.replace("band = [0.5, 80.0]", "band = [80.0, 0.5]"),
+            "`road.band`",
+            ":19:",
+            "f_lo = 80 Hz is not below",
+        ),
+        // typos get the closest valid name
+        (QUARTER.replace("[road]", "[raod]"), "raod", "line 16", "did you mean `road`?"),
+        (QUARTER.replace("m_s = 1000.0", "ms = 1000.0"), "`fixed.ms`", ":7:", "did you mean `m_s`?"),
+        (
+            QUARTER.replace("model = \"quarter_car\"", "model = \"quater_car\""),
+            "`model`",
+            ":3:",
+            "did you mean `quarter_car`?",
+        ),
     ];
     for (text, key, line, hint) in cases {
         write_study(tmp.path(), "bad.toml", &text);

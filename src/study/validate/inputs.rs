@@ -145,7 +145,11 @@ impl Validator<'_> {
             ),
             Some(i) => Ok(i),
             None => {
-                let hint = format!("{model} accepts: {}", input_names(model));
+                let names: Vec<&str> = model.inputs().iter().map(|i| i.name).collect();
+                let hint = match did_you_mean(name, &names) {
+                    Some(close) => format!("did you mean `{close}`? ({model} accepts: {})", input_names(model)),
+                    None => format!("{model} accepts: {}", input_names(model)),
+                };
                 self.err(key.span(), &format!("{table}.{name}"), format!("`{name}` is not an input of {model}"), hint)
             }
         }

@@ -41,7 +41,8 @@ pub fn is_valid_name(name: &str) -> bool {
 
 /// Validates the text of a study file read from `path`.
 pub fn from_text(path: &Path, text: &str) -> Result<Study, StudyError> {
-    let raw = raw::parse(text).map_err(|e| StudyError::Syntax { path: path.to_path_buf(), message: e.to_string() })?;
+    let raw = raw::parse(text)
+        .map_err(|e| StudyError::Syntax { path: path.to_path_buf(), message: with_suggestion(&e.to_string()) })?;
     Validator { path, text, layouts: Default::default() }.study(raw)
 }
 
@@ -80,12 +81,12 @@ impl Validator<'_> {
         }
         let Some(model) = ModelKind::parse(raw.model.get_ref()) else {
             let valid: Vec<&str> = ModelKind::ALL.iter().map(|m| m.name()).collect();
-            return self.err(
-                raw.model.span(),
-                "model",
-                format!("unknown model {:?}", raw.model.get_ref()),
-                format!("one of {}", valid.join(", ")),
-            );
+            let given = raw.model.get_ref();
+            let hint = match did_you_mean(given, &valid) {
+                Some(close) => format!("did you mean `{close}`? (one of {})", valid.join(", ")),
+                None => format!("one of {}", valid.join(", ")),
+            };
+            return self.err(raw.model.span(), "model", format!("unknown model {given:?}"), hint);
         };
         let mut inputs: Vec<Option<Source>> = vec![None; model.inputs().len()];
         let mut spans: Vec<std::ops::Range<usize>> = vec![0..0; model.inputs().len()];
@@ -186,5 +187,83 @@ fn type_name(v: &toml::Value) -> &'static str {
         toml::Value::Datetime(_) => "a date",
         toml::Value::Array(_) => "an array",
         toml::Value::Table(_) => "a table",
+    }
+}
+
+/// What is wrong with a band [lo, hi] Hz, saying which end is which; `None` when it is valid.
+pub(crate) fn band_problem(lo: f64, hi: f64) -> Option<String> {
+    if !(lo > 0.0 && lo.is_finite()) {
+        Some(format!("the band's lower end f_lo = {lo} Hz must be a finite frequency > 0"))
+    } else if !hi.is_finite() {
+        Some(format!("the band's upper end f_hi = {hi} Hz must be finite"))
+    } else if hi <= lo {
+        Some(format!("the band's lower end f_lo = {lo} Hz is not below its upper end f_hi = {hi} Hz: swap them"))
+    } else {
+        None
+    }
+}
+
+/// The valid name closest to `word` by edit distance, when it is close enough to be a typo
+/// (at most one edit in four characters, and at least one).
+pub(crate) fn did_you_mean<'a>(word: &str, valid: &[&'a str]) -> Option<&'a str> {
+    let limit = (word.chars().count() / 4).max(1);
+    valid
+        .iter()
+        .map(|v| (edit_distance(word, v), *v))
+        .filter(|(d, _)| *d <= limit)
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, v)| v)
+}
+
+/// Edit distance with adjacent transpositions (optimal string alignment), by characters:
+/// `raod` is one edit from `road`.
+fn edit_distance(a: &str, b: &str) -> usize {
+    let (a, b): (Vec<char>, Vec<char>) = (a.chars().collect(), b.chars().collect());
+    let mut d = vec![vec![0usize; b.len() + 1]; a.len() + 1];
+    for (i, row) in d.iter_mut().enumerate() {
+        row[0] = i;
+    }
+    for (j, cell) in d[0].iter_mut().enumerate() {
+        *cell = j;
+    }
+    for i in 1..=a.len() {
+        for j in 1..=b.len() {
+            let cost = usize::from(a[i - 1] != b[j - 1]);
+            d[i][j] = (d[i - 1][j] + 1).min(d[i][j - 1] + 1).min(d[i - 1][j - 1] + cost);
+            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
+                d[i][j] = d[i][j].min(d[i - 2][j - 2] + 1);
+            }
+        }
+    }
+    d[a.len()][b.len()]
+}
+
+/// A TOML error about an unknown field or table (`unknown field `raod`, expected one of
+/// `name`, …`) with the closest valid name appended.
+fn with_suggestion(message: &str) -> String {
+    let Some(rest) = message.split("unknown field `").nth(1) else { return message.to_string() };
+    let Some((word, rest)) = rest.split_once('`') else { return message.to_string() };
+    let valid: Vec<&str> = rest.split('`').skip(1).step_by(2).collect();
+    match did_you_mean(word, &valid) {
+        Some(close) => format!("{}\ndid you mean `{close}`?", message.trim_end()),
+        None => message.to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn typos_get_the_closest_name() {
+        assert_eq!(edit_distance("raod", "road"), 1);
+        assert_eq!(edit_distance("kitten", "sitting"), 3);
+        assert_eq!(edit_distance("quater_car", "quarter_car"), 1);
+        assert_eq!(did_you_mean("quater_car", &["quarter_car", "pitch_plane", "half_car"]), Some("quarter_car"));
+        assert_eq!(did_you_mean("raod", &["road", "fixed", "axes"]), Some("road"));
+        assert_eq!(did_you_mean("zzz", &["road", "fixed"]), None);
+        let message = "TOML parse error at line 5\nunknown field `raod`, expected one of `name`, `road`, `fixed`\n";
+        assert!(with_suggestion(message).ends_with("did you mean `road`?"), "{}", with_suggestion(message));
+        assert_eq!(with_suggestion("unknown field `zzzzzz`, expected `a`"), "unknown field `zzzzzz`, expected `a`");
     }
 }

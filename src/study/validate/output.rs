@@ -76,12 +76,11 @@ impl Validator<'_> {
                 for p in list.get_ref() {
                     let Some(kind) = PlotKind::parse(p.get_ref()) else {
                         let names: Vec<&str> = PlotKind::ALL.iter().map(|k| k.name()).collect();
-                        return self.err(
-                            p.span(),
-                            "output.plots",
-                            format!("unknown plot {:?}", p.get_ref()),
-                            format!("one of {}", names.join(", ")),
-                        );
+                        let hint = match did_you_mean(p.get_ref(), &names) {
+                            Some(close) => format!("did you mean `{close}`? (one of {})", names.join(", ")),
+                            None => format!("one of {}", names.join(", ")),
+                        };
+                        return self.err(p.span(), "output.plots", format!("unknown plot {:?}", p.get_ref()), hint);
                     };
                     out.push(kind);
                 }
@@ -159,15 +158,21 @@ impl Validator<'_> {
     ) -> Result<(f64, f64), StudyError> {
         match value {
             None => Ok(default),
-            Some(v) => match v.get_ref().as_slice() {
-                &[lo, hi] if lo > 0.0 && hi > lo && hi.is_finite() => Ok((lo, hi)),
-                _ => self.err(
+            Some(v) => {
+                let problem = match v.get_ref().as_slice() {
+                    &[lo, hi] => match band_problem(lo, hi) {
+                        None => return Ok((lo, hi)),
+                        Some(problem) => problem,
+                    },
+                    other => format!("a band is two frequencies [f_lo, f_hi], not {} values", other.len()),
+                };
+                self.err(
                     v.span(),
                     key,
-                    format!("invalid band {:?}", v.get_ref()),
+                    problem,
                     format!("[f_lo, f_hi] in Hz with 0 < f_lo < f_hi (default {default:?})"),
-                ),
-            },
+                )
+            }
         }
     }
 

@@ -103,11 +103,14 @@ impl Validator<'_> {
                 let lo = a[0].as_float().or(a[0].as_integer().map(|x| x as f64));
                 let hi = a[1].as_float().or(a[1].as_integer().map(|x| x as f64));
                 match (lo, hi) {
-                    (Some(lo), Some(hi)) if lo > 0.0 && hi > lo && hi.is_finite() => Ok(Band::Hz(lo, hi)),
-                    _ => self.err(b.span(), "road.band", "invalid band", hint),
+                    (Some(lo), Some(hi)) => match band_problem(lo, hi) {
+                        None => Ok(Band::Hz(lo, hi)),
+                        Some(problem) => self.err(b.span(), "road.band", problem, hint),
+                    },
+                    _ => self.err(b.span(), "road.band", "the band's two ends must be numbers", hint),
                 }
             }
-            _ => self.err(b.span(), "road.band", "invalid band", hint),
+            _ => self.err(b.span(), "road.band", "invalid band: give two frequencies or \"full\"", hint),
         }
     }
 
