@@ -117,12 +117,13 @@ fn print_summary(study: &Study, s: &RunSummary) {
     let rate = s.computed as f64 / s.elapsed.as_secs_f64().max(1e-9);
     let shard = if s.shard == Shard::ALL { String::new() } else { format!(" (shard {})", s.shard) };
     println!(
-        "{}{shard}: {} points computed in {} ({:.0} points/s, {} threads){}; {} of {} points in {dir}/",
+        "{}{shard}: {} points computed in {} ({:.0} points/s, {} thread{}){}; {} of {} points in {dir}/",
         study.name,
         s.computed,
         human_seconds(s.elapsed.as_secs_f64()),
         rate,
         s.threads,
+        if s.threads == 1 { "" } else { "s" },
         if s.kept > 0 { format!(", {} kept from before", s.kept) } else { String::new() },
         s.points_done,
         s.points
@@ -283,6 +284,9 @@ pub fn status(dir: &Path) -> Result<ExitCode> {
 /// `ridestudy plot`.
 pub fn plot(dir: &Path) -> Result<ExitCode> {
     let written = ridestudy::plot::redraw(dir)?;
+    if written.is_empty() {
+        println!("{}: the study asks for no plots (name some in `[output] plots`)", dir.display());
+    }
     for file in written {
         println!("{}", file.display());
     }
