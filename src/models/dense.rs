@@ -152,6 +152,24 @@ impl DenseModel {
     }
 }
 
+/// Every output a model computes unasked (its on-request optimisers aside).
+pub fn default_columns(spec: &super::ModelSpec) -> Vec<usize> {
+    (0..spec.outputs.len()).filter(|&c| !spec.outputs[c].on_request).collect()
+}
+
+/// The configuration of an engine adapter for `columns` on `road` (the certified default
+/// method) with waviness `w`: no layouts, no frequency-response table.
+pub fn road_config<'a>(columns: &'a [usize], road: &'a crate::road::Road, w: f64) -> super::ModelConfig<'a> {
+    super::ModelConfig {
+        columns,
+        road: Some(road),
+        w_values: vec![w],
+        peak_band: (0.1, 100.0),
+        frf: None,
+        layouts: &[],
+    }
+}
+
 /// Evaluates one point through a model's engine adapter: `values` holds the given inputs and
 /// receives the resolved ones; returns the status and the outputs.
 pub fn evaluate<M: super::PointModel>(

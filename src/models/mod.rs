@@ -300,6 +300,19 @@ pub(crate) fn non_negative(name: &'static str, value: f64) -> Result<f64, ModelE
     }
 }
 
+/// Requires a finite damping coefficient ≥ 0: the two-axle models have no stuck damper.
+pub(crate) fn finite_damping(name: &'static str, value: f64) -> Result<f64, ModelError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(ModelError::InvalidParameter {
+            name,
+            value,
+            requirement: "must be finite and >= 0 (c = inf, the stuck damper, exists only in quarter_car)",
+        })
+    }
+}
+
 /// Requires a damping coefficient ≥ 0, allowing +∞ (the stuck damper of section 10.2.2.2).
 pub(crate) fn damping(name: &'static str, value: f64) -> Result<f64, ModelError> {
     if value >= 0.0 && !value.is_nan() {

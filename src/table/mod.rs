@@ -12,7 +12,7 @@ mod schema;
 mod spec;
 
 pub use error::ModelError;
-pub use resolve::{AGREE, Mode, ResolveError, given};
+pub use resolve::{Mode, ResolveError, given};
 pub use row::{Chunk, FrfRows, MAX_INPUTS, MAX_OUTPUTS, OK, Outputs, Status, Values};
 pub use schema::TableSchema;
-pub use spec::{Column, Field, InputSpec, Kind, Slot, Written};
+pub use spec::{Column, Field, InputSpec, Kind, Written};

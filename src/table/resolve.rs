@@ -28,7 +28,7 @@ impl ResolveError {
 }
 
 /// Relative tolerance within which two ways of giving a parameter agree.
-pub const AGREE: f64 = 1e-9;
+const AGREE: f64 = 1e-9;
 
 /// `Some(v)` unless v is NaN (not given).
 pub fn given(v: f64) -> Option<f64> {

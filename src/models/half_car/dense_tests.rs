@@ -4,8 +4,8 @@
 
 use super::HalfCarPoints;
 use super::spec::{In, Out};
+use crate::models::G;
 use crate::models::dense::{self, DenseModel, Input, Output};
-use crate::models::{G, ModelConfig};
 use crate::road::{Band, Method, Road, RoadPoint};
 use nalgebra::DVector;
 use std::f64::consts::TAU;
@@ -54,17 +54,9 @@ fn dense_half_car(body: (f64, f64, f64, f64), front: Axle, rear: Axle, x_seat: f
 
 fn check(body: (f64, f64, f64, f64), front: Axle, rear: Axle, x_seat: f64, road: RoadPoint) {
     let (m_s, j_y, a1, a2) = body;
-    let spec = &super::SPEC;
-    let columns: Vec<usize> = (0..spec.outputs.len()).filter(|&c| !spec.outputs[c].on_request).collect();
+    let columns = dense::default_columns(&super::SPEC);
     let config_road = Road { band: Band::Hz(0.5, 80.0), points: 512, method: Method::Auto, rtol: 1e-8 };
-    let config = ModelConfig {
-        columns: &columns,
-        road: Some(&config_road),
-        w_values: vec![road.w],
-        peak_band: (0.1, 100.0),
-        frf: None,
-        layouts: &[],
-    };
+    let config = dense::road_config(&columns, &config_road, road.w);
     let mut v = [f64::NAN; crate::table::MAX_INPUTS];
     for (slot, value) in [
         (In::m_s, m_s),

@@ -49,7 +49,7 @@ pub use response::{AxleResponses, HalfCarFrf, Outputs};
 
 use super::pitch_plane::PitchPlane;
 use super::quarter_car::QuarterCar;
-use super::{ModelError, non_negative, positive};
+use super::{ModelError, finite_damping, non_negative, positive};
 use crate::models::TwoAxle;
 use nalgebra::{Matrix4, Vector4};
 
@@ -102,19 +102,6 @@ pub struct HalfCar {
     pub p2: f64,
     /// Seat position x_seat, from G_s, positive rearward [m]: z_seat = z_s − x_seat θ.
     pub x_seat: f64,
-}
-
-/// Requires a finite damping coefficient ≥ 0.
-fn finite_damping(name: &'static str, value: f64) -> Result<f64, ModelError> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(value)
-    } else {
-        Err(ModelError::InvalidParameter {
-            name,
-            value,
-            requirement: "must be finite and >= 0 (c = inf, the stuck damper, exists only in quarter_car)",
-        })
-    }
 }
 
 impl HalfCar {

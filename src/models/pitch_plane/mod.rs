@@ -56,7 +56,7 @@ pub use free::{FreeOscillation, FreeSample, InitialConditions, ModalState};
 pub use proportional::{PROPORTIONAL_RTOL, PrincipalCoordinates};
 pub use undamped::{DEGENERATE_GAP, ModeShapes, UndampedModes, nodes_closed_form};
 
-use super::{ModelError, non_negative, positive};
+use super::{ModelError, finite_damping, non_negative, positive};
 use crate::models::TwoAxle;
 use nalgebra::Matrix2;
 
@@ -96,19 +96,6 @@ pub struct StiffnessMatrix {
     pub k_ztheta: f64,
     /// k_θθ: pitch moment per unit pitch [N m/rad].
     pub k_thetatheta: f64,
-}
-
-/// Requires a finite damping coefficient ≥ 0 (a stuck damper has no meaning here).
-fn finite_damping(name: &'static str, value: f64) -> Result<f64, ModelError> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(value)
-    } else {
-        Err(ModelError::InvalidParameter {
-            name,
-            value,
-            requirement: "must be finite and >= 0 (c = inf, the stuck damper, exists only in quarter_car)",
-        })
-    }
 }
 
 impl PitchPlane {

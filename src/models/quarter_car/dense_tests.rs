@@ -4,7 +4,6 @@
 
 use super::QuarterCarPoints;
 use super::spec::{In, Out};
-use crate::models::ModelConfig;
 use crate::models::dense::{self, DenseModel, Input, Output};
 use crate::road::{Band, Method, Road, RoadPoint};
 use nalgebra::DVector;
@@ -35,17 +34,9 @@ fn dense_quarter_car(m_s: f64, m_n: f64, k: f64, c: f64, b: f64, p: f64) -> Dens
 
 fn check(car: [f64; 6], road: RoadPoint, band: (f64, f64)) {
     let [m_s, m_n, k, c, b, p] = car;
-    let spec = &super::SPEC;
-    let columns: Vec<usize> = (0..spec.outputs.len()).filter(|&i| !spec.outputs[i].on_request).collect();
+    let columns = dense::default_columns(&super::SPEC);
     let config_road = Road { band: Band::Hz(band.0, band.1), points: 512, method: Method::Auto, rtol: 1e-8 };
-    let config = ModelConfig {
-        columns: &columns,
-        road: Some(&config_road),
-        w_values: vec![road.w],
-        peak_band: (0.1, 100.0),
-        frf: None,
-        layouts: &[],
-    };
+    let config = dense::road_config(&columns, &config_road, road.w);
     let mut v = [f64::NAN; crate::table::MAX_INPUTS];
     for (slot, value) in [
         (In::m_s, m_s),

@@ -67,9 +67,7 @@ impl QuarterCarPoints {
 
     /// The element values of a resolved point, indexed like [`ELEMENTS`].
     fn element_values(v: &Values) -> [f64; ELEMENTS.len()] {
-        let mut e = [v[In::k], v[In::c], v[In::b], 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
-        e[3..].copy_from_slice(&[v[In::k_s], v[In::c_s], v[In::b_s], v[In::k_n], v[In::c_n], v[In::b_n]]);
-        e
+        [In::k, In::c, In::b, In::k_s, In::c_s, In::b_s, In::k_n, In::c_n, In::b_n].map(|slot| v[slot])
     }
 
     /// Whether the study asks for any of `slots`.
