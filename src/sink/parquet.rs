@@ -13,7 +13,7 @@ use crate::table::{Chunk, Field, FrfRows, TableSchema};
 use polars::prelude::*;
 use polars_parquet::write::{
     CompressedPage, CompressionOptions, Compressor, DynIter, DynStreamingIterator, Encoding, FileWriter, ParquetType,
-    StatisticsOptions, Version, WriteOptions, array_to_columns, fallible_streaming_iterator, schema_to_metadata_key,
+    StatisticsOptions, Version, WriteOptions, array_to_columns, fallible_streaming_iterator,
     to_parquet_schema,
 };
 use std::collections::BTreeMap;
@@ -245,17 +245,29 @@ impl ParquetSink {
         Ok(OpenTable { writer, tmp, dest })
     }
 
-    /// File metadata: the Arrow schema (with the units) and the study.
-    fn key_values(&self, schema: &ArrowSchema) -> Vec<polars_parquet::write::KeyValue> {
-        let kv = |k: &str, v: &str| polars_parquet::write::KeyValue { key: k.into(), value: Some(v.into()) };
-        vec![
-            schema_to_metadata_key(schema),
-            kv("ridestudy.version", env!("CARGO_PKG_VERSION")),
-            kv("ridestudy.model", &self.meta.model),
-            kv("ridestudy.study_hash", &self.meta.study_hash),
-            kv("ridestudy.method", &self.meta.method),
-            kv("ridestudy.study", &self.meta.study_text),
+    /// The study's keys, as they appear in every file's metadata.
+    fn study_keys(&self) -> [(&'static str, &str); 5] {
+        [
+            ("ridestudy.version", env!("CARGO_PKG_VERSION")),
+            ("ridestudy.model", &self.meta.model),
+            ("ridestudy.study_hash", &self.meta.study_hash),
+            ("ridestudy.method", &self.meta.method),
+            ("ridestudy.study", &self.meta.study_text),
         ]
+    }
+
+    /// File metadata: the study's keys, and the Arrow schema (with the units) carrying the
+    /// same keys in its own metadata, where pyarrow and pandas look for them
+    /// (`pq.read_table(f).schema.metadata`); polars and DuckDB read the footer's.
+    fn key_values(&self, schema: &ArrowSchema) -> Vec<polars_parquet::write::KeyValue> {
+        let keys = self.study_keys();
+        let mut kv: Vec<_> = keys
+            .iter()
+            .map(|(k, v)| polars_parquet::write::KeyValue { key: (*k).into(), value: Some((*v).into()) })
+            .collect();
+        let custom = keys.iter().map(|(k, v)| (PlSmallStr::from(*k), PlSmallStr::from(*v))).collect();
+        kv.insert(0, arrow_schema_key(schema, &custom));
+        kv
     }
 
     fn append(table: &mut OpenTable, rows: u64, pages: &[Vec<CompressedPage>]) -> Result<(), SinkError> {
@@ -320,6 +332,23 @@ impl Sink for ParquetSink {
             (self.on_part)(chunk.part, std::mem::take(&mut self.counts))?;
         }
         Ok(())
+    }
+}
+
+/// The `ARROW:schema` key as Arrow writers store it (the IPC schema message, length-prefixed
+/// as the legacy format wants, in base64), with `custom` as the schema's metadata. The
+/// tables have no nested columns, so the schema is serialised as it is.
+fn arrow_schema_key(schema: &ArrowSchema, custom: &BTreeMap<PlSmallStr, PlSmallStr>) -> polars_parquet::write::KeyValue {
+    use base64::Engine as _;
+    use polars_arrow::io::ipc::write::{default_ipc_fields, schema_to_bytes};
+    let message = schema_to_bytes(schema, &default_ipc_fields(schema.iter_values()), Some(custom));
+    let mut prefixed = Vec::with_capacity(message.len() + 8);
+    prefixed.extend_from_slice(&[255, 255, 255, 255]);
+    prefixed.extend_from_slice(&(message.len() as u32).to_le_bytes());
+    prefixed.extend_from_slice(&message);
+    polars_parquet::write::KeyValue {
+        key: "ARROW:schema".into(),
+        value: Some(base64::engine::general_purpose::STANDARD.encode(&prefixed)),
     }
 }
 

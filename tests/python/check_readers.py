@@ -57,6 +57,12 @@ def main() -> int:
         part = pq.ParquetFile(next(results.glob("*.parquet")))
         assert part.schema_arrow.field("rms_body_acc").metadata[b"unit"] == b"m/s^2"
         assert b'name = "readers"' in part.metadata.metadata[b"ridestudy.study"]
+        # pyarrow (and so pandas) read the schema's metadata from the Arrow schema, not the footer
+        table_meta = pq.read_table(next(results.glob("*.parquet"))).schema.metadata or {}
+        for key in (b"ridestudy.study", b"ridestudy.study_hash", b"ridestudy.model", b"ridestudy.version", b"ridestudy.method"):
+            assert key in table_meta, f"pyarrow: no {key!r} in the schema metadata: {list(table_meta)}"
+        assert b'name = "readers"' in table_meta[b"ridestudy.study"]
+        assert table_meta[b"ridestudy.study_hash"] == part.metadata.metadata[b"ridestudy.study_hash"]
         count = duckdb.sql(f"select count(*) from read_parquet('{results}/*.parquet')").fetchall()[0][0]
         assert count == 21, f"duckdb: {count} rows"
         print(f"polars {pl.__version__}, pandas {pd.__version__}, duckdb {duckdb.__version__}: 21 rows, units and rms_body_acc = {value:.6f} m/s^2 read back")
