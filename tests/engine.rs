@@ -174,6 +174,62 @@ fn reruns_and_other_studies() {
     assert!(floats(&df, "u").iter().all(|&u| u == 25.0));
 }
 
+/// A folder with an invalid study in the middle runs the valid ones before and after it,
+/// then reports the invalid one with its error and exits 2.
+#[test]
+fn folder_runs_every_valid_study_and_reports_the_invalid_ones() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("studies");
+    std::fs::create_dir(&dir).unwrap();
+    write_study(&dir, "a.toml", &QUARTER.replace("name = \"qc\"", "name = \"first\""));
+    write_study(
+        &dir,
+        "b.toml",
+        &QUARTER.replace("name = \"qc\"", "name = \"broken\"").replace("m_s = 1000.0", "m_s = -1.0"),
+    );
+    write_study(&dir, "c.toml", &QUARTER.replace("name = \"qc\"", "name = \"last\""));
+    let out = ridestudy(tmp.path()).args(["run", "studies", "-q"]).output().unwrap();
+    let (stdout, stderr) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    for name in ["first", "last"] {
+        assert_eq!(status_of(tmp.path(), &format!("outputs/{name}")), 0, "{name} ran: {stdout}");
+    }
+    assert!(!tmp.path().join("outputs/broken").exists());
+    // the error comes after the runs, with its file and line
+    let error = stderr.find("error: studies/b.toml:7: `m_s`").unwrap_or_else(|| panic!("{stderr}"));
+    assert!(stderr[error..].contains("must be finite and > 0"), "{stderr}");
+    assert!(stderr.contains("1 of 3 studies are invalid (their errors are above); the other 2 ran"), "{stderr}");
+    assert!(stdout.find("first:").unwrap() < stdout.find("last:").unwrap(), "{stdout}");
+}
+
+fn status_of(dir: &std::path::Path, folder: &str) -> i32 {
+    ridestudy(dir).args(["status", folder]).output().unwrap().status.code().unwrap()
+}
+
+/// `check` evaluates (a sample of) the points and counts their statuses before any run.
+#[test]
+fn check_counts_the_statuses_before_the_run() {
+    let tmp = tempfile::tempdir().unwrap();
+    let study = QUARTER.replace("p_k = 8.0", "p_k = 8.0\nm_n = 100.0");
+    // m_n = 100 kg agrees with m_s = 1000 kg only where mn_ms = 0.1, a third of the points
+    write_study(tmp.path(), "qc.toml", &study);
+    let out = ridestudy(tmp.path()).args(["check", "qc.toml"]).output().unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let statuses = stdout.find("statuses of all").unwrap_or_else(|| panic!("{stdout}"));
+    let counts: Vec<(u64, &str)> = stdout[statuses..]
+        .lines()
+        .skip(1)
+        .map(|l| l.trim().split_once("  ").unwrap())
+        .map(|(n, s)| (n.parse().unwrap(), s))
+        .collect();
+    let total: u64 = counts.iter().map(|c| c.0).sum();
+    let ok = counts.iter().find(|c| c.1 == "ok").unwrap().0;
+    assert_eq!(ok * 3, total, "{stdout}");
+    assert!(counts.iter().any(|c| c.1.starts_with("over-determined")), "{stdout}");
+    assert!(!tmp.path().join("outputs").exists(), "check writes nothing");
+}
+
 /// The frequency-response table: one row per point and frequency, gains against the model.
 #[test]
 fn frequency_response_table() {

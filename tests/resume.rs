@@ -140,3 +140,52 @@ fn shard_from_slurm_environment() {
     let parts = ridestudy::sink::OutputDir::parts_present(&tmp.path().join("slurm/crash/results"));
     assert!(!parts.is_empty() && parts.iter().all(|j| j % 4 == 1), "{parts:?}");
 }
+
+/// Ctrl-C and SIGTERM end a run cleanly: exit 130 or 143, the manifest says `interrupted`,
+/// no temporary file is left, the printed command resumes it, and the resumed table equals
+/// the uninterrupted one.
+#[test]
+fn signals_stop_cleanly_and_the_printed_command_resumes() {
+    let tmp = tempfile::tempdir().unwrap();
+    write_study(tmp.path(), "crash.toml", STUDY);
+    run(tmp.path(), "reference", &[]);
+    let reference = read_table(&tmp.path().join("reference/crash/results"));
+    let results = tmp.path().join("stopped/crash/results");
+    let mut resume = Vec::new();
+    for (round, (signal, code, target)) in [(libc::SIGINT, 130, 5), (libc::SIGTERM, 143, 20)].into_iter().enumerate() {
+        let mut args = vec!["run", "crash.toml", "--out", "stopped", "--threads", "2"];
+        if round > 0 {
+            args.push("--resume");
+        }
+        let mut child = ridestudy(tmp.path()).args(&args).stderr(std::process::Stdio::piped()).spawn().unwrap();
+        while parts_done(&results) < target {
+            assert!(child.try_wait().unwrap().is_none(), "round {round}: the run ended before {target} parts");
+            std::thread::sleep(Duration::from_micros(200));
+        }
+        // SAFETY: signalling our own child process.
+        assert_eq!(unsafe { libc::kill(child.id() as i32, signal) }, 0);
+        let out = child.wait_with_output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(code), "round {round}: {stderr}");
+        let name = if signal == libc::SIGINT { "SIGINT" } else { "SIGTERM" };
+        assert!(stderr.contains(&format!("crash: interrupted by {name}")), "{stderr}");
+        let line = stderr.lines().find_map(|l| l.strip_prefix("resume with: ")).unwrap_or_else(|| panic!("{stderr}"));
+        resume = line.split(' ').skip(1).map(str::to_string).collect();
+        assert_eq!(resume, ["run", "crash.toml", "--out", "stopped", "--threads", "2", "--resume"]);
+        let manifest = std::fs::read_to_string(tmp.path().join("stopped/crash/manifest.json")).unwrap();
+        let manifest: serde_json::Value = serde_json::from_str(&manifest).unwrap();
+        assert_eq!(manifest["shards"]["0/1"]["state"], "interrupted", "{manifest}");
+        let status = ridestudy(tmp.path()).args(["status", "stopped/crash"]).output().unwrap();
+        assert_eq!(status.status.code(), Some(1));
+        assert!(String::from_utf8_lossy(&status.stdout).contains("shard 0/1: interrupted"));
+        assert_every_part_readable(&results);
+        let done = parts_done(&results);
+        assert!((target..44).contains(&done), "{done} parts after stopping at {target}");
+        let tmp_files = std::fs::read_dir(tmp.path().join("stopped/crash/.ridestudy/tmp")).unwrap().count();
+        assert_eq!(tmp_files, 0, "the part in flight is dropped, not left behind");
+    }
+    let out = ridestudy(tmp.path()).args(&resume).arg("-q").output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(status_code(tmp.path(), "stopped/crash"), 0);
+    assert_tables_identical(&reference, &read_table(&results));
+}

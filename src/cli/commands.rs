@@ -5,7 +5,7 @@ use super::progress::{Display, human_seconds};
 use super::{RunArgs, SlurmArgs};
 use anyhow::{Context, Result, bail};
 use ridestudy::points::{Grid, Parts, Shard};
-use ridestudy::run::{self, RunOptions, RunSummary};
+use ridestudy::run::{self, RunFailure, RunOptions, RunSummary};
 use ridestudy::study::{AxisValues, Study};
 use ridestudy::table::Kind;
 use ridestudy::table::MAX_INPUTS;
@@ -58,7 +58,9 @@ fn shard_of(args: &RunArgs) -> Result<Shard> {
     }
 }
 
-/// `ridestudy run`.
+/// `ridestudy run`. A folder run checks every study first, runs the valid ones and reports
+/// the invalid ones (with their errors) at the end, with exit code 2; a signal stops it
+/// cleanly with the command that resumes it.
 pub fn run(args: &RunArgs) -> Result<ExitCode> {
     let files = study_files(&args.study)?;
     let folder = args.study.is_dir();
@@ -71,41 +73,93 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
         shard,
         fail_fast: args.fail_fast,
     };
-    let mut failed = Vec::new();
+    let mut studies = Vec::new();
+    let mut invalid: Vec<String> = Vec::new();
     for file in &files {
-        let study = Study::load(file)?;
+        match Study::load(file) {
+            Ok(study) => studies.push(study),
+            Err(e) if folder => {
+                eprintln!("{}: invalid, skipped (the error is repeated at the end)", file.display());
+                invalid.push(e.to_string());
+            }
+            Err(e) => return Err(e.into()),
+        }
+    }
+    super::signals::install();
+    let mut failed = Vec::new();
+    for (n, study) in studies.iter().enumerate() {
         if folder && study.manual {
             eprintln!("{}: skipped (manual = true: run it by naming the file)", study.name);
             continue;
         }
+        if let Some(signal) = ridestudy::eval::stop::requested() {
+            return Ok(interrupted(signal, &studies[n..], None));
+        }
         if study.points() > ASK_ABOVE && !args.yes {
-            let estimate = run::estimate(&study, args.threads).context("estimating the run")?;
-            return Err(UsageError(format!(
+            let estimate = run::estimate(study, args.threads).context("estimating the run")?;
+            let refusal = format!(
                 "{} has {} points: about {} and {:.1} GB of Parquet on this machine; run again with --yes to go ahead",
                 study.name,
                 study.points(),
                 human_seconds(estimate.seconds),
                 estimate.bytes / 1e9
-            ))
-            .into());
+            );
+            if !folder {
+                return Err(UsageError(refusal).into());
+            }
+            eprintln!("{}: refused, skipped (the reason is repeated at the end)", study.name);
+            invalid.push(refusal);
+            continue;
         }
         let mut display = Display::new(args.quiet);
-        match run::run_study(&study, &opts, &mut display) {
+        match run::run_study(study, &opts, &mut display) {
             Ok(summary) => {
-                print_summary(&study, &summary);
-                draw_plots(&study, &summary);
+                print_summary(study, &summary);
+                draw_plots(study, &summary);
+            }
+            Err(e @ RunFailure::Interrupted { signal, .. }) => {
+                return Ok(interrupted(signal, &studies[n + 1..], Some((study, &e))));
             }
             Err(e) if folder => {
                 eprintln!("error: {}: {e}", study.name);
                 failed.push(study.name.clone());
             }
-            Err(e) => return Err(e).with_context(|| format!("running {}", file.display())),
+            Err(e) => return Err(e).with_context(|| format!("running {}", study.name)),
         }
     }
+    for error in &invalid {
+        eprintln!("error: {error}");
+    }
+    let ran = studies.len() - failed.len();
     if !failed.is_empty() {
-        bail!("{} of {} studies failed: {}", failed.len(), files.len(), failed.join(", "));
+        let also = if invalid.is_empty() { String::new() } else { format!("; {} invalid", invalid.len()) };
+        bail!("{} of {} studies failed: {}{also}", failed.len(), files.len(), failed.join(", "));
+    }
+    if !invalid.is_empty() {
+        return Err(UsageError(format!(
+            "{} of {} studies are invalid (their errors are above); the other {ran} ran",
+            invalid.len(),
+            files.len()
+        ))
+        .into());
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Reports a run stopped by `signal` (the study it stopped, if one was running, and those
+/// not started) with the command that resumes it; the exit code a shell expects.
+fn interrupted(signal: i32, not_started: &[Study], stopped: Option<(&Study, &RunFailure)>) -> ExitCode {
+    if let Some((study, e)) = stopped {
+        eprintln!("{}: {e}", study.name);
+    } else {
+        eprintln!("interrupted by {}", run::signal_name(signal));
+    }
+    let rest: Vec<&str> = not_started.iter().filter(|s| !s.manual).map(|s| s.name.as_str()).collect();
+    if !rest.is_empty() {
+        eprintln!("not started: {}", rest.join(", "));
+    }
+    eprintln!("resume with: {}", super::signals::resume_command());
+    ExitCode::from(super::signals::exit_code(signal))
 }
 
 fn print_summary(study: &Study, s: &RunSummary) {
@@ -195,6 +249,8 @@ pub fn check(path: &Path) -> Result<ExitCode> {
             resolved.err().map(|e| format!("  [status: {}]", e.message)).unwrap_or_default()
         );
     }
+    let preview = run::preview_statuses(&study, 0).context("evaluating the preview of the statuses")?;
+    print!("{}", preview.render());
     Ok(ExitCode::SUCCESS)
 }
 

@@ -3,6 +3,7 @@
 
 mod commands;
 mod progress;
+mod signals;
 
 use clap::{Parser, Subcommand};
 use ridestudy::points::Shard;
@@ -38,7 +39,11 @@ Examples:
 Results: outputs/<name>/results/*.parquet, read with
   pl.read_parquet(\"outputs/<name>/results/*.parquet\")   or   pd.read_parquet(\"outputs/<name>/results\")
 
-Exit codes: 0 done, 1 the run failed, 2 the study or the command line is invalid.";
+Ctrl-C or SIGTERM (Slurm's pre-emption) stops a run cleanly: completed parts are kept, the
+manifest says `interrupted`, the command that resumes it is printed; a second signal stops at once.
+
+Exit codes: 0 done, 1 a run failed, 2 a study or the command line is invalid (a folder run
+runs every valid study first), 130 stopped by Ctrl-C, 143 by SIGTERM.";
 
 /// The command line.
 #[derive(Debug, Parser)]

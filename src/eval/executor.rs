@@ -28,6 +28,12 @@ pub enum RunError {
         /// Its status.
         status: String,
     },
+    /// A signal asked the run to stop (see [`super::stop`]); completed parts are kept.
+    #[error("interrupted by signal {signal}")]
+    Interrupted {
+        /// The signal number (2 for SIGINT, 15 for SIGTERM).
+        signal: i32,
+    },
     /// The thread pool could not be built.
     #[error("cannot start {threads} worker threads: {message}")]
     Threads {
@@ -85,7 +91,9 @@ impl Executor {
     }
 
     /// Evaluates `parts` of the grid with `model` and writes them to `sink`; `tick` is called
-    /// on the calling thread a few times a second (for progress output).
+    /// on the calling thread a few times a second (for progress output). A stop request
+    /// ([`super::stop`]) ends it early with [`RunError::Interrupted`] once the chunks in
+    /// flight are written; the sink then holds an unfinished part to abandon.
     pub fn run<M: PointModel, S: Sink>(
         &self,
         model: &M,
@@ -105,7 +113,7 @@ impl Executor {
         let window = (self.threads * WINDOW_PER_THREAD) as u64;
         type Encoded<S> = <<S as Sink>::Encoder as ChunkEncoder>::Encoded;
         let (tx, rx) = mpsc::sync_channel::<(u64, Encoded<S>)>(self.threads * 2);
-        let mut result = Ok(());
+        let mut result = Ok(0);
         self.pool.in_place_scope(|scope| {
             for _ in 0..self.threads {
                 let tx = tx.clone();
@@ -115,7 +123,7 @@ impl Executor {
                     let mut ws = model.workspace();
                     loop {
                         let i = next.fetch_add(1, Ordering::Relaxed);
-                        if i >= chunks.len() || abort.load(Ordering::Relaxed) {
+                        if i >= chunks.len() || abort.load(Ordering::Relaxed) || super::stop::requested().is_some() {
                             break;
                         }
                         let mut w = written.0.lock().expect("window lock");
@@ -160,13 +168,17 @@ impl Executor {
             }
             drop(rx);
         });
-        result?;
+        let written_chunks = result?;
         if let Some(e) = encode_error.into_inner().expect("error lock") {
             return Err(e.into());
         }
         match failure.into_inner().expect("failure lock") {
             Some((point, status)) => Err(RunError::FailFast { point, status }),
-            None => Ok(()),
+            // a stop that came after the last chunk was written interrupted nothing
+            None => match super::stop::requested() {
+                Some(signal) if written_chunks < chunks.len() => Err(RunError::Interrupted { signal }),
+                _ => Ok(()),
+            },
         }
     }
 
@@ -177,7 +189,7 @@ impl Executor {
         written: &(Mutex<u64>, Condvar),
         abort: &AtomicBool,
         tick: &mut dyn FnMut(),
-    ) -> Result<(), RunError> {
+    ) -> Result<u64, RunError> {
         let mut pending = BTreeMap::new();
         let mut next_out = 0u64;
         loop {
@@ -186,7 +198,7 @@ impl Executor {
                     pending.insert(i, chunk);
                     while let Some(chunk) = pending.remove(&next_out) {
                         if abort.load(Ordering::Relaxed) {
-                            return Ok(());
+                            return Ok(next_out);
                         }
                         sink.write(chunk)?;
                         next_out += 1;
@@ -195,7 +207,7 @@ impl Executor {
                     }
                 }
                 Err(mpsc::RecvTimeoutError::Timeout) => {}
-                Err(mpsc::RecvTimeoutError::Disconnected) => return Ok(()),
+                Err(mpsc::RecvTimeoutError::Disconnected) => return Ok(next_out),
             }
             tick();
         }

@@ -3,6 +3,7 @@
 //! rows flow to a sink as [`Chunk`]s of the study's [`TableSchema`].
 
 pub mod executor;
+pub mod stop;
 
 pub use executor::{Executor, Job, Progress, RunError};
 

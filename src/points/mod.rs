@@ -8,8 +8,10 @@
 //! cuts the index range into the units that are written, resumed and sharded.
 
 mod parts;
+mod spread;
 
 pub use parts::{Part, Parts, Shard};
+pub use spread::Spread;
 
 use crate::study::{AxisValues, Source, Study};
 use crate::table::Values;

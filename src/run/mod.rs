@@ -4,10 +4,12 @@
 //! manifest as it lands, so that an interrupted run resumes where it stopped.
 
 mod estimate;
+mod preview;
 mod status;
 mod summary;
 
 pub use estimate::{Estimate, estimate};
+pub use preview::{StatusPreview, preview_points, preview_statuses};
 pub use status::{DatasetStatus, dataset_status};
 pub use summary::{SUMMARY_ROWS, SummaryTable, format_number, summary_table};
 
@@ -89,9 +91,35 @@ pub enum RunFailure {
     /// Writing failed.
     #[error("{0}\n  (completed parts are kept: fix the cause and run again with --resume)")]
     Sink(SinkError),
+    /// A signal stopped the run (Ctrl-C, SIGTERM); its completed parts are kept.
+    #[error(
+        "interrupted by {}: {points_done} of {points} points are in {} (the parts in flight were dropped)",
+        signal_name(*signal),
+        dir.display()
+    )]
+    Interrupted {
+        /// The signal number.
+        signal: i32,
+        /// Points in the folder.
+        points_done: u64,
+        /// Points in the study.
+        points: u64,
+        /// The output folder.
+        dir: PathBuf,
+    },
     /// Evaluation stopped.
     #[error(transparent)]
     Run(#[from] RunError),
+}
+
+/// A signal's name, for messages.
+pub fn signal_name(signal: i32) -> String {
+    match signal {
+        2 => "SIGINT (Ctrl-C)".into(),
+        15 => "SIGTERM".into(),
+        1 => "SIGHUP".into(),
+        s => format!("signal {s}"),
+    }
 }
 
 impl From<SinkError> for RunFailure {
@@ -197,7 +225,15 @@ pub fn run_study(study: &Study, opts: &RunOptions, observer: &mut dyn RunObserve
     let executor = Executor::new(opts.threads, chunk_points(study), opts.fail_fast)?;
     let outcome = Evaluate { study, dir: &dir, parts: &todo, executor: &executor, progress: &progress, observer }.run();
     let computed = progress.done.load(std::sync::atomic::Ordering::Relaxed);
-    let state = if outcome.is_ok() { "done" } else { "failed" };
+    let interrupted = match &outcome {
+        Err(RunFailure::Run(RunError::Interrupted { signal })) => Some(*signal),
+        _ => None,
+    };
+    let state = match (&outcome, interrupted) {
+        (Ok(()), _) => "done",
+        (_, Some(_)) => "interrupted",
+        _ => "failed",
+    };
     let manifest = Manifest::update(&dir, |m| {
         if let Some(s) = m.shards.get_mut(&opts.shard.to_string()) {
             s.state = state.into();
@@ -205,6 +241,10 @@ pub fn run_study(study: &Study, opts: &RunOptions, observer: &mut dyn RunObserve
         }
         Ok(())
     })?;
+    if let Some(signal) = interrupted {
+        let (points_done, points) = (manifest.points_done, study.points());
+        return Err(RunFailure::Interrupted { signal, points_done, points, dir: dir.root().to_path_buf() });
+    }
     outcome?;
     drop(lock);
     Ok(summary(&dir, opts, study, computed, kept, &manifest, started.elapsed(), executor.threads(), false))

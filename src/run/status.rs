@@ -22,7 +22,7 @@ pub struct DatasetStatus {
     pub stray: u64,
     /// Parts not at their final name.
     pub missing_parts: Vec<u64>,
-    /// Shards by state: (shard, state) where state is done, running, failed or died.
+    /// Shards by state: (shard, state) where state is done, running, failed, interrupted or died.
     pub shards: Vec<(String, String)>,
     /// Rows per status.
     pub status_counts: Vec<(String, u64)>,
@@ -102,6 +102,9 @@ pub fn dataset_status(root: &Path) -> Result<DatasetStatus, SinkError> {
                 "died (pid {} on {} stopped without finishing; run it again with --resume)",
                 record.pid, record.host
             );
+        }
+        if state == "interrupted" {
+            state = "interrupted (stopped by a signal; run it again with --resume)".into();
         }
         status.shards.push((name.clone(), state));
     }

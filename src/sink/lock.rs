@@ -4,7 +4,7 @@
 //! construction: the next run acquires it, says whose it was, and carries on.
 
 use super::OutputDir;
-use super::manifest::{host_name, now_unix};
+use super::manifest::{host_name, local_time, now_unix};
 use crate::points::Shard;
 use std::fs::{File, OpenOptions, TryLockError};
 use std::io::{Read, Seek, Write};
@@ -69,7 +69,7 @@ impl RunLock {
                 Err(TryLockError::Error(e)) => return Err(io(e)),
             }
         }
-        let me = format!("pid {} on {} since {}", std::process::id(), host_name(), now_unix());
+        let me = format!("pid {} on {} since {}", std::process::id(), host_name(), local_time(now_unix()));
         file.set_len(0)
             .and_then(|_| file.rewind())
             .and_then(|_| file.write_all(me.as_bytes()))

@@ -21,7 +21,7 @@ pub struct PartRecord {
 /// A shard that ran (or runs) into this folder.
 #[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct ShardRecord {
-    /// "running", "done" or "failed".
+    /// "running", "done", "failed" or "interrupted" (by a signal).
     pub state: String,
     /// Host name.
     pub host: String,
@@ -116,10 +116,40 @@ pub fn now_unix() -> u64 {
     std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_secs()).unwrap_or(0)
 }
 
+/// A Unix time as this machine's local time, e.g. `2026-12-16 19:30:02 CET` (the TZ
+/// environment variable and /etc/localtime decide the zone, as for `date`).
+pub fn local_time(unix: u64) -> String {
+    let t = unix as libc::time_t;
+    // SAFETY: localtime_r and strftime write only into the buffers given; tm is plain data.
+    unsafe {
+        let mut tm: libc::tm = std::mem::zeroed();
+        if libc::localtime_r(&t, &mut tm).is_null() {
+            return format!("{unix} s after the Unix epoch");
+        }
+        let mut buf = [0u8; 64];
+        let n = libc::strftime(buf.as_mut_ptr().cast(), buf.len(), c"%Y-%m-%d %H:%M:%S %Z".as_ptr(), &tm);
+        String::from_utf8_lossy(&buf[..n]).into_owned()
+    }
+}
+
 /// This machine's host name.
 pub fn host_name() -> String {
     std::fs::read_to_string("/proc/sys/kernel/hostname")
         .or_else(|_| std::fs::read_to_string("/etc/hostname"))
         .map(|s| s.trim().to_string())
         .unwrap_or_else(|_| "unknown".into())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::local_time;
+
+    #[test]
+    fn local_time_is_a_calendar_time() {
+        // 2026-12-16 19:26:21 UTC; whatever the zone, the year and the clock's shape show
+        let text = local_time(1_797_449_181);
+        assert!(text.starts_with("2026-12-1"), "{text}");
+        assert_eq!(text.as_bytes()[13], b':', "{text}");
+        assert!(!text.contains("1797449181"), "{text}");
+    }
 }

@@ -10,7 +10,7 @@ mod parquet;
 
 pub use dir::OutputDir;
 pub use lock::{LockError, RunLock};
-pub use manifest::{Manifest, PartRecord, ShardRecord, host_name, now_unix};
+pub use manifest::{Manifest, PartRecord, ShardRecord, host_name, local_time, now_unix};
 pub use parquet::{EncodedChunk, ParquetSink, TableEncoder, TableMeta, read_points, read_statuses};
 
 use crate::table::Chunk;

@@ -13,8 +13,7 @@ use crate::table::{Chunk, Field, FrfRows, TableSchema};
 use polars::prelude::*;
 use polars_parquet::write::{
     CompressedPage, CompressionOptions, Compressor, DynIter, DynStreamingIterator, Encoding, FileWriter, ParquetType,
-    StatisticsOptions, Version, WriteOptions, array_to_columns, fallible_streaming_iterator,
-    to_parquet_schema,
+    StatisticsOptions, Version, WriteOptions, array_to_columns, fallible_streaming_iterator, to_parquet_schema,
 };
 use std::collections::BTreeMap;
 use std::fs::File;
@@ -338,7 +337,10 @@ impl Sink for ParquetSink {
 /// The `ARROW:schema` key as Arrow writers store it (the IPC schema message, length-prefixed
 /// as the legacy format wants, in base64), with `custom` as the schema's metadata. The
 /// tables have no nested columns, so the schema is serialised as it is.
-fn arrow_schema_key(schema: &ArrowSchema, custom: &BTreeMap<PlSmallStr, PlSmallStr>) -> polars_parquet::write::KeyValue {
+fn arrow_schema_key(
+    schema: &ArrowSchema,
+    custom: &BTreeMap<PlSmallStr, PlSmallStr>,
+) -> polars_parquet::write::KeyValue {
     use base64::Engine as _;
     use polars_arrow::io::ipc::write::{default_ipc_fields, schema_to_bytes};
     let message = schema_to_bytes(schema, &default_ipc_fields(schema.iter_values()), Some(custom));
