@@ -206,6 +206,29 @@ fn status_of(dir: &std::path::Path, folder: &str) -> i32 {
     ridestudy(dir).args(["status", folder]).output().unwrap().status.code().unwrap()
 }
 
+/// `summary_sort` shows the best rows of the whole table (over every part), least first.
+#[test]
+fn summary_shows_the_best_rows() {
+    let tmp = tempfile::tempdir().unwrap();
+    let study =
+        format!("{QUARTER}[output]\nsummary = [\"c_copt\", \"rms_body_acc_wk\"]\nsummary_sort = \"rms_body_acc_wk\"\n");
+    write_study(tmp.path(), "qc.toml", &study);
+    let out = ridestudy(tmp.path()).args(["run", "qc.toml", "-q"]).output().unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success() && stdout.contains("the 12 ok rows with the least rms_body_acc_wk:"), "{stdout}");
+    let df = read_table(&tmp.path().join("outputs/qc/results"));
+    let mut all: Vec<(f64, u64)> = floats(&df, "rms_body_acc_wk")
+        .into_iter()
+        .zip(df.column("point").unwrap().u64().unwrap().into_no_null_iter())
+        .collect();
+    all.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    let start = stdout.lines().position(|l| l.trim_start().starts_with("point")).unwrap() + 1;
+    let shown: Vec<u64> =
+        stdout.lines().skip(start).take(12).map(|l| l.split_whitespace().next().unwrap().parse().unwrap()).collect();
+    let best: Vec<u64> = all.iter().take(12).map(|r| r.1).collect();
+    assert_eq!(shown, best, "{stdout}");
+}
+
 /// `check` evaluates (a sample of) the points and counts their statuses before any run.
 #[test]
 fn check_counts_the_statuses_before_the_run() {

@@ -70,7 +70,7 @@ fn check_plots(dir: &Path, stems: &[&str], labels: &[&str]) {
 fn run_and_redraw(study: &str, stems: &[&str], labels: &[&str]) -> (tempfile::TempDir, PathBuf) {
     let tmp = tempfile::tempdir().unwrap();
     let stdout = run(study, tmp.path());
-    assert!(stdout.contains("plots: "), "{study}: {stdout}");
+    assert!(stdout.contains("plots (PNG and SVG) in "), "{study}: {stdout}");
     let dir = tmp.path().join(study);
     check_plots(&dir, stems, labels);
     std::fs::remove_dir_all(dir.join("plots")).unwrap();
@@ -105,8 +105,24 @@ fn damper_map_heatmaps_and_pareto_fronts() {
         "heatmap-dlc-mn_ms-0.12",
         "heatmap-dlc-mn_ms-0.16",
         "pareto",
+        "heatmap-rms_body_acc_wk-c-k-mn_ms-0.08",
+        "heatmap-rms_body_acc_wk-c-k-mn_ms-0.12",
+        "heatmap-rms_body_acc_wk-c-k-mn_ms-0.16",
+        "heatmap-rms_travel-c-k-mn_ms-0.08",
+        "heatmap-rms_travel-c-k-mn_ms-0.12",
+        "heatmap-rms_travel-c-k-mn_ms-0.16",
     ];
     let (_tmp, plots) = run_and_redraw("damper-map", &stems, &["damper-map"]);
+    // the chosen heatmaps: the feasible set and its best point, the travel's contour levels
+    check_svg(
+        &plots.join("heatmap-rms_body_acc_wk-c-k-mn_ms-0.12.svg"),
+        &[
+            "Red: the bounds rms_travel",
+            "0.012, dlc &lt;= 0.3; shaded: outside them.",
+            "Marked: the least rms_body_acc_wk within them",
+        ],
+    );
+    check_svg(&plots.join("heatmap-rms_travel-c-k-mn_ms-0.08.svg"), &["rms_travel [m]", "0.01 m"]);
     check_svg(
         &plots.join("heatmap-rms_body_acc_wk-mn_ms-0.08.svg"),
         &["c [N s/m]", "k [N/m]", "rms_body_acc_wk [m/s²]", "1.6 m/s²"],

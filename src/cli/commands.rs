@@ -186,6 +186,9 @@ fn print_summary(study: &Study, s: &RunSummary) {
     println!("  status  {}", counts.join(", "));
     match run::summary_table(study, &s.dir, run::SUMMARY_ROWS) {
         Ok(table) if !table.rows.is_empty() => {
+            if let Some(by) = &study.output.summary_sort {
+                println!("  the {} ok rows with the least {by}:", table.rows.len());
+            }
             for line in table.render().lines() {
                 println!("  {line}");
             }
@@ -202,8 +205,17 @@ fn draw_plots(study: &Study, s: &RunSummary) {
     }
     match ridestudy::plot::draw(study, &s.dir) {
         Ok(files) => {
-            let names: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
-            println!("  plots: {}", names.join(", "));
+            let stems: Vec<String> = files
+                .iter()
+                .filter(|f| f.extension().is_some_and(|e| e == "png"))
+                .filter_map(|f| f.file_stem().map(|s| s.to_string_lossy().into_owned()))
+                .collect();
+            let shown = if stems.len() > 4 {
+                format!("{}, … ({} in all)", stems[..4].join(", "), stems.len())
+            } else {
+                stems.join(", ")
+            };
+            println!("  plots (PNG and SVG) in {}/: {shown}", s.dir.plots().display());
         }
         Err(e) => eprintln!("  plots: not drawn: {e}"),
     }

@@ -8,8 +8,11 @@ use super::colour::ColourScale;
 use super::contour::{contour, label_point, pieces};
 use super::figure::{AXIS, DrawResult, Figure, NOTE, TICK, header, save, text};
 use super::frf::evenly;
+use super::read::Table;
 use super::sweep::Sweep;
 use super::{PlotError, Plots, label};
+use crate::study::expr::Constraint;
+use crate::study::{Best, HeatmapSpec};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -25,6 +28,9 @@ pub(crate) const ISO_LIMITS: [f64; 5] = [0.315, 0.63, 1.0, 1.6, 2.5];
 /// Node positions are coloured within ±this [m] and within their 2–98 % quantiles.
 const NODE_CLIP: f64 = 5.0;
 
+/// The colour of the feasibility boundaries.
+const BOUNDARY: RGBColor = RGBColor(200, 20, 30);
+
 /// A contour piece gets a label when it has at least this many segments.
 const LABEL_FROM: usize = 6;
 
@@ -37,21 +43,56 @@ struct Heatmap {
     z: Vec<Vec<f64>>,
     scale: ColourScale,
     bar: String,
+    /// Labelled contours of z, and the unit their labels carry.
     contours: Vec<f64>,
+    unit: String,
+    /// Feasibility boundaries: each constraint's column on the grid and its bound.
+    boundaries: Vec<(Vec<Vec<f64>>, f64)>,
+    /// Cells outside the feasible set (shaded).
+    infeasible: Vec<Vec<bool>>,
+    /// The best cell (column, row) and its label.
+    best: Option<((usize, usize), String)>,
+}
+
+/// What a heatmap draws besides its colours.
+struct Extras<'a> {
+    /// Contour levels to draw where the values cross them.
+    levels: &'a [f64],
+    /// The feasible set.
+    feasible: &'a [Constraint],
+    /// The point to mark.
+    best: Best,
+    /// The file stem.
+    stem: String,
 }
 
 /// The grid dimensions on x and y (the two longest swept, y the earlier in file order) and
 /// the other swept dimensions.
-fn layout(p: &Plots) -> Result<(usize, usize, Vec<usize>), PlotError> {
+fn layout(p: &Plots, x: Option<&str>, y: Option<&str>) -> Result<(usize, usize, Vec<usize>), PlotError> {
     let study = p.study;
     let len = |d: usize| study.axes[study.dims[d][0]].values.len();
     let swept: Vec<usize> = (0..study.dims.len()).filter(|&d| len(d) > 1).collect();
     if swept.len() < 2 {
         return Err(p.unsuitable("heatmap", "it needs two swept axes of two or more values each".into()));
     }
-    let mut longest = swept.clone();
+    let dim_of =
+        |name: &str| swept.iter().copied().find(|&d| study.dims[d].iter().any(|&a| study.axes[a].name == name));
+    let chosen = |name: Option<&str>| match name {
+        None => Ok(None),
+        Some(n) => dim_of(n).map(Some).ok_or_else(|| p.unsuitable("heatmap", format!("`{n}` is not a swept axis"))),
+    };
+    let (cx, cy) = (chosen(x)?, chosen(y)?);
+    let mut longest: Vec<usize> = swept.iter().copied().filter(|&d| Some(d) != cx && Some(d) != cy).collect();
     longest.sort_by_key(|&d| std::cmp::Reverse(len(d)));
-    let (ydim, xdim) = (longest[0].min(longest[1]), longest[0].max(longest[1]));
+    let (xdim, ydim) = match (cx, cy) {
+        (Some(x), Some(y)) => (x, y),
+        (Some(x), None) => (x, longest[0]),
+        (None, Some(y)) => (longest[0], y),
+        (None, None) => (longest[0].max(longest[1]), longest[0].min(longest[1])),
+    };
+    if xdim == ydim {
+        return Err(p.unsuitable("heatmap", "x and y are one zip group".into()));
+    }
     Ok((xdim, ydim, swept.into_iter().filter(|&d| d != xdim && d != ydim).collect()))
 }
 
@@ -74,10 +115,9 @@ impl Slice<'_> {
     }
 }
 
-/// Draws the heatmaps of a study.
+/// Draws the headline heatmaps of a study (`plots = ["heatmap"]`).
 pub(crate) fn draw(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
-    let study = p.study;
-    let names = study.model.spec().headline;
+    let names = p.study.model.spec().headline;
     let t = p.results(&[&["status"], names].concat())?;
     let varies = |v: &[f64]| v.iter().any(|x| x.is_finite() && (x - v[0]).abs() > 1e-12 * v[0].abs());
     let columns: Vec<&str> = names.iter().copied().filter(|c| t.num(c).is_some_and(varies)).take(2).collect();
@@ -86,45 +126,129 @@ pub(crate) fn draw(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
             format!("none of {} is in the results and varies; add one to `[output] columns`", names.join(", "));
         return Err(p.unsuitable("heatmap", reason));
     }
-    let (xdim, ydim, rest) = layout(p)?;
-    let indices: Vec<Vec<usize>> = t.points().into_iter().map(|pt| p.dim_indices(pt)).collect();
-    let (x, y) = (Sweep::new(study, xdim), Sweep::new(study, ydim));
+    let (xdim, ydim, rest) = layout(p, None, None)?;
     let mut written = Vec::new();
     for column in columns {
-        let raw = t.num(column).unwrap_or_default();
-        let values: Vec<f64> = raw.iter().enumerate().map(|(i, &v)| if t.ok(i) { v } else { f64::NAN }).collect();
-        let (scale, clipped) = colour_range(column, &values);
-        let bar = format!("{column} [{}]{}", label::unit(t.unit(column)), if clipped { ", clipped" } else { "" });
         let wk = column.ends_with("_wk");
-        let iso = if wk { " Contours: the ISO 2631-1 Annex C comfort limits." } else { "" };
-        let grid = Slice { values: &values, indices: &indices, dims: (xdim, ydim) };
-        for slice in slices(p, &rest) {
-            let z = grid.grid(&x, &y, &slice);
-            let fixed: Vec<(&str, String)> = slice
-                .iter()
-                .map(|&(d, k)| (study.axes[study.dims[d][0]].name, Sweep::new(study, d).value_text(k)))
-                .collect();
-            let at: String = fixed.iter().map(|(n, v)| format!(", {} = {v}", label::symbol(n))).collect();
-            let stem: String = fixed.iter().fold(format!("heatmap-{column}"), |s, (n, v)| format!("{s}-{n}-{v}"));
-            let fig = Heatmap {
-                title: format!(
-                    "{}: {column} over {} and {}{at}",
-                    study.name,
-                    label::symbol(y.name),
-                    label::symbol(x.name)
-                ),
-                subtitle: format!("{}{iso}", label::sentence(&study.description)),
-                x: x.clone(),
-                y: y.clone(),
-                contours: if wk { ISO_LIMITS.iter().copied().filter(|l| in_range(&z, *l)).collect() } else { vec![] },
-                z,
-                scale,
-                bar: bar.clone(),
-            };
-            written.extend(save(&fig, &p.plots_dir()?, &stem)?);
-        }
+        let levels: Vec<f64> = if wk { ISO_LIMITS.to_vec() } else { Vec::new() };
+        let extras = Extras { levels: &levels, feasible: &[], best: Best::None, stem: format!("heatmap-{column}") };
+        written.extend(draw_column(p, &t, column, (xdim, ydim, &rest), &extras)?);
     }
     Ok(written)
+}
+
+/// Draws a heatmap of a chosen column (`plots = [{ heatmap = "rms_travel", x = "c", y = "k" }]`).
+pub(crate) fn draw_chosen(p: &Plots, spec: &HeatmapSpec) -> Result<Vec<PathBuf>, PlotError> {
+    let mut wanted = vec!["status", spec.column.as_str()];
+    wanted.extend(spec.feasible.iter().map(|c| c.column.as_str()));
+    let t = p.results(&wanted)?;
+    for name in &wanted[1..] {
+        if t.num(name).is_none() {
+            return Err(p.unsuitable("heatmap", format!("the results have no numeric column `{name}`")));
+        }
+    }
+    let (xdim, ydim, rest) = layout(p, spec.x.as_deref(), spec.y.as_deref())?;
+    let extras = Extras { levels: &spec.levels, feasible: &spec.feasible, best: spec.best, stem: spec.stem() };
+    draw_column(p, &t, &spec.column, (xdim, ydim, &rest), &extras)
+}
+
+/// One column's heatmaps over (x, y), one per slice of the other swept dimensions.
+fn draw_column(
+    p: &Plots,
+    t: &Table,
+    column: &str,
+    (xdim, ydim, rest): (usize, usize, &[usize]),
+    extras: &Extras,
+) -> Result<Vec<PathBuf>, PlotError> {
+    let study = p.study;
+    let indices: Vec<Vec<usize>> = t.points().into_iter().map(|pt| p.dim_indices(pt)).collect();
+    let (x, y) = (Sweep::new(study, xdim), Sweep::new(study, ydim));
+    let ok_values = |name: &str| -> Vec<f64> {
+        let raw = t.num(name).unwrap_or_default();
+        raw.iter().enumerate().map(|(i, &v)| if t.ok(i) { v } else { f64::NAN }).collect()
+    };
+    let values = ok_values(column);
+    let limits: Vec<Vec<f64>> = extras.feasible.iter().map(|c| ok_values(&c.column)).collect();
+    let (scale, clipped) = colour_range(column, &values);
+    let unit = label::unit(t.unit(column));
+    let bar = format!("{column} [{unit}]{}", if clipped { ", clipped" } else { "" });
+    let mut notes = Vec::new();
+    if column.ends_with("_wk") && extras.levels == ISO_LIMITS {
+        notes.push("Contours: the ISO 2631-1 Annex C comfort limits.".to_string());
+    }
+    if !extras.feasible.is_empty() {
+        let list: Vec<String> = extras.feasible.iter().map(|c| c.to_string()).collect();
+        notes.push(format!("Red: the bounds {}; shaded: outside them.", list.join(", ")));
+    }
+    let grid = Slice { values: &values, indices: &indices, dims: (xdim, ydim) };
+    let mut written = Vec::new();
+    for slice in slices(p, rest) {
+        let z = grid.grid(&x, &y, &slice);
+        let fixed: Vec<(&str, String)> = slice
+            .iter()
+            .map(|&(d, k)| (study.axes[study.dims[d][0]].name, Sweep::new(study, d).value_text(k)))
+            .collect();
+        let at: String = fixed.iter().map(|(n, v)| format!(", {} = {v}", label::symbol(n))).collect();
+        let stem: String = fixed.iter().fold(extras.stem.clone(), |s, (n, v)| format!("{s}-{n}-{v}"));
+        let grids: Vec<Vec<Vec<f64>>> = limits
+            .iter()
+            .map(|v| Slice { values: v, indices: &indices, dims: (xdim, ydim) }.grid(&x, &y, &slice))
+            .collect();
+        let infeasible: Vec<Vec<bool>> = (0..y.values.len())
+            .map(|r| {
+                (0..x.values.len())
+                    .map(|c| extras.feasible.iter().zip(&grids).any(|(k, g)| !k.holds(g[r][c])))
+                    .collect()
+            })
+            .collect();
+        let best = best_cell(&z, &infeasible, extras.best).map(|(c, r)| {
+            let within = if extras.feasible.is_empty() { "" } else { " within them" };
+            let words = format!(
+                "Marked: the {} {column}{within}, {} {unit} at {} = {}, {} = {}.",
+                if extras.best == Best::Max { "greatest" } else { "least" },
+                label::value(z[r][c]),
+                label::symbol(x.name),
+                x.value_text(c),
+                label::symbol(y.name),
+                y.value_text(r)
+            );
+            ((c, r), words)
+        });
+        let mut subtitle = label::sentence(&study.description);
+        for n in notes.iter().chain(best.as_ref().map(|b| &b.1)) {
+            subtitle = format!("{subtitle} {}", label::sentence(n));
+        }
+        let fig = Heatmap {
+            title: format!("{}: {column} over {} and {}{at}", study.name, label::symbol(y.name), label::symbol(x.name)),
+            subtitle,
+            x: x.clone(),
+            y: y.clone(),
+            contours: extras.levels.iter().copied().filter(|l| in_range(&z, *l)).collect(),
+            unit: unit.clone(),
+            boundaries: extras.feasible.iter().zip(grids).map(|(c, g)| (g, c.value)).collect(),
+            infeasible,
+            best,
+            z,
+            scale,
+            bar: bar.clone(),
+        };
+        written.extend(save(&fig, &p.plots_dir()?, &stem)?);
+    }
+    Ok(written)
+}
+
+/// The feasible finite cell with the least (or greatest) value.
+fn best_cell(z: &[Vec<f64>], infeasible: &[Vec<bool>], best: Best) -> Option<(usize, usize)> {
+    let sign = match best {
+        Best::Min => 1.0,
+        Best::Max => -1.0,
+        Best::None => return None,
+    };
+    let cells = z.iter().enumerate().flat_map(|(r, row)| row.iter().enumerate().map(move |(c, &v)| (c, r, v)));
+    cells
+        .filter(|&(c, r, v)| v.is_finite() && !infeasible[r][c])
+        .min_by(|a, b| (sign * a.2).total_cmp(&(sign * b.2)))
+        .map(|(c, r, _)| (c, r))
 }
 
 /// The (dimension, index) pairs of each heatmap: up to [`MAX_SLICES`] of the combinations of
@@ -197,7 +321,30 @@ impl Figure for Heatmap {
             })
         });
         chart.draw_series(cells)?;
+        let shade = self.infeasible.iter().enumerate().flat_map(|(r, row)| {
+            row.iter().enumerate().filter(|(_, out)| **out).map(move |(c, _)| {
+                let ((x0, x1), (y0, y1)) = (self.x.edges(c), self.y.edges(r));
+                Rectangle::new([(x0, y0), (x1, y1)], WHITE.mix(0.55).filled())
+            })
+        });
+        chart.draw_series(shade)?;
         let place = |(c, r): (f64, f64)| (self.x.at(c), self.y.at(r));
+        for (grid, bound) in &self.boundaries {
+            let segments = contour(grid, *bound);
+            for (style, width) in [(WHITE, 6), (BOUNDARY, 3)] {
+                let lines = segments
+                    .iter()
+                    .map(|&(a, b)| PathElement::new(vec![place(a), place(b)], style.stroke_width(width)));
+                chart.draw_series(lines)?;
+            }
+        }
+        if let Some(((c, r), _)) = &self.best {
+            let at = (self.x.at(*c as f64), self.y.at(*r as f64));
+            chart.draw_series([EmptyElement::at(at)
+                + Circle::new((0, 0), 11, WHITE.stroke_width(5))
+                + Circle::new((0, 0), 11, BLACK.stroke_width(2))
+                + Cross::new((0, 0), 6, BLACK.stroke_width(2))])?;
+        }
         for &level in &self.contours {
             let segments = contour(&self.z, level);
             for (style, width) in [(BLACK, 4), (WHITE, 2)] {
@@ -206,7 +353,7 @@ impl Figure for Heatmap {
                     .map(|&(a, b)| PathElement::new(vec![place(a), place(b)], style.stroke_width(width)));
                 chart.draw_series(lines)?;
             }
-            let words = format!("{} m/s²", label::value(level));
+            let words = format!("{} {}", label::value(level), self.unit);
             let style = text(NOTE).pos(Pos::new(HPos::Center, VPos::Center));
             let (w, h) = main.estimate_text_size(&words, &style)?;
             let (w, h) = (w as i32 / 2 + 5, h as i32 / 2 + 3);
@@ -236,6 +383,20 @@ mod tests {
         for l in ISO_LIMITS {
             assert_ne!(comfort_label(l * (1.0 - 1e-9)), comfort_label(l * (1.0 + 1e-9)), "{l}");
         }
+    }
+
+    #[test]
+    fn the_best_cell_is_the_extreme_of_the_feasible_ones() {
+        let z = vec![vec![3.0, 1.0, f64::NAN], vec![0.5, 2.0, 4.0]];
+        let none = vec![vec![false; 3]; 2];
+        assert_eq!(best_cell(&z, &none, Best::Min), Some((0, 1)));
+        assert_eq!(best_cell(&z, &none, Best::Max), Some((2, 1)));
+        assert_eq!(best_cell(&z, &none, Best::None), None);
+        // the least cell infeasible: the next one
+        let mut out = none.clone();
+        out[1][0] = true;
+        assert_eq!(best_cell(&z, &out, Best::Min), Some((1, 0)));
+        assert_eq!(best_cell(&z, &vec![vec![true; 3]; 2], Best::Min), None);
     }
 
     #[test]

@@ -7,6 +7,7 @@
 //! | --- | --- | --- |
 //! | `frf_body_acc`, `frf_tyre_load` | quarter car, `frf = true` | `frf_body_acc.*`, `frf_tyre_load.*` |
 //! | `heatmap` | any, two swept axes | `heatmap-<column>[-<axis>-<value>…].*` |
+//! | `{ heatmap = "column", x, y, levels, feasible, best }` | any, two swept axes | `heatmap-<column>[-<x>][-<y>][-<axis>-<value>…].*` |
 //! | `nodes` | pitch plane | `nodes.*` |
 //! | `pareto` | quarter car with a road | `pareto.*` |
 //! | `free_oscillation` | pitch plane | `free_oscillation-<point>.*` |
@@ -25,6 +26,10 @@
 //!   positions coloured within ±5 m and their 2–98 % quantiles; Wk accelerations with the
 //!   ISO 2631-1 Annex C limits (0.315, 0.63, 1, 1.6, 2.5 m/s²) as labelled contours; the road
 //!   class and irregular lists at equal spacing.
+//! - chosen heatmaps: the same, for the column and axes named, with labelled contours at
+//!   `levels`, each `feasible` bound drawn in red over a white halo and the cells outside
+//!   any bound shaded, and the least (or greatest) feasible cell circled and named in the
+//!   subtitle.
 //! - nodes: versus η (or ρ when it takes more values), one curve per value of the other (at
 //!   most 5), other axes at their first value; y within ±8 m; the exercise tables' d_rear,
 //!   d_front with markers for a few points, the modes' d_1, d_2 as curves otherwise.
@@ -135,6 +140,9 @@ pub fn draw(study: &Study, dir: &OutputDir) -> Result<Vec<PathBuf>, PlotError> {
             PlotKind::FreeOscillation => free::draw(&p)?,
             PlotKind::Layouts => layouts::draw(&p)?,
         });
+    }
+    for spec in &study.output.heatmaps {
+        written.extend(heatmap::draw_chosen(&p, spec)?);
     }
     Ok(written)
 }

@@ -82,10 +82,15 @@ pub fn summary_table(study: &Study, dir: &OutputDir, rows: usize) -> Result<Summ
         return Ok(SummaryTable::default());
     };
     let path = OutputDir::part_file(&dir.results(), first);
-    let file = File::open(&path).map_err(SinkError::io("cannot open", &path))?;
     let err = |e: PolarsError| SinkError::Parquet { path: path.clone(), message: e.to_string() };
-    let df = ParquetReader::new(file).with_slice(Some((0, rows))).finish().map_err(err)?;
     let cols = columns(study);
+    let df = match &study.output.summary_sort {
+        Some(by) => best_rows(dir, &cols, by, rows)?,
+        None => {
+            let file = File::open(&path).map_err(SinkError::io("cannot open", &path))?;
+            ParquetReader::new(file).with_slice(Some((0, rows))).finish().map_err(err)?
+        }
+    };
     let mut table = SummaryTable { headers: vec!["point".into()], rows: Vec::new() };
     for c in &cols {
         table.headers.push(c.clone());
@@ -108,6 +113,53 @@ pub fn summary_table(study: &Study, dir: &OutputDir, rows: usize) -> Result<Summ
         table.rows.push(cells);
     }
     Ok(table)
+}
+
+/// The `rows` rows with status `ok` and the least finite `by`, over every part (one part in
+/// memory at a time), least first; ties in point order.
+fn best_rows(dir: &OutputDir, cols: &[String], by: &str, rows: usize) -> Result<DataFrame, SinkError> {
+    let mut wanted: Vec<PlSmallStr> = vec!["point".into(), "status".into(), by.into()];
+    for c in cols {
+        if !wanted.iter().any(|w| w.as_str() == c) {
+            wanted.push(c.as_str().into());
+        }
+    }
+    let mut best: Option<DataFrame> = None;
+    for j in OutputDir::parts_present(&dir.results()) {
+        let path = OutputDir::part_file(&dir.results(), j);
+        let err = |e: PolarsError| SinkError::Parquet { path: path.clone(), message: e.to_string() };
+        let file = File::open(&path).map_err(SinkError::io("cannot open", &path))?;
+        let schema_names: Vec<PlSmallStr> = {
+            let f = File::open(&path).map_err(SinkError::io("cannot open", &path))?;
+            ParquetReader::new(f).with_slice(Some((0, 0))).finish().map_err(err)?.get_column_names_owned()
+        };
+        let present: Vec<PlSmallStr> = wanted.iter().filter(|w| schema_names.contains(w)).cloned().collect();
+        let present = present.iter().map(|p| p.to_string()).collect();
+        let part = ParquetReader::new(file).with_columns(Some(present)).finish().map_err(err)?;
+        let part = match best.take() {
+            Some(b) => b.vstack(&part).map_err(err)?,
+            None => part,
+        };
+        best = Some(least(&part, by, rows).map_err(err)?);
+    }
+    Ok(best.unwrap_or_default())
+}
+
+/// The `rows` ok rows of `df` with the least finite `by`, least first (ties by point).
+fn least(df: &DataFrame, by: &str, rows: usize) -> PolarsResult<DataFrame> {
+    let values = df.column(by)?.cast(&DataType::Float64)?;
+    let values = values.f64()?;
+    let status = df.column("status")?.str()?.clone();
+    let points = df.column("point")?.u64()?.clone();
+    let mut order: Vec<IdxSize> = (0..df.height() as IdxSize)
+        .filter(|&i| status.get(i as usize) == Some("ok") && values.get(i as usize).is_some_and(f64::is_finite))
+        .collect();
+    order.sort_by(|&a, &b| {
+        let (va, vb) = (values.get(a as usize).unwrap_or(f64::NAN), values.get(b as usize).unwrap_or(f64::NAN));
+        va.total_cmp(&vb).then(points.get(a as usize).cmp(&points.get(b as usize)))
+    });
+    order.truncate(rows);
+    df.take(&IdxCa::from_vec("idx".into(), order))
 }
 
 fn cell(df: &DataFrame, name: &str, row: usize) -> String {

@@ -4,6 +4,7 @@
 //! checked. Everything downstream takes only [`Study`]. Every error names the key, the line
 //! and what would be valid.
 
+pub mod expr;
 mod plots;
 pub mod raw;
 mod validate;
@@ -13,7 +14,7 @@ use crate::table::{Field, Kind, MAX_INPUTS, TableSchema, Values, Written};
 use std::path::{Path, PathBuf};
 
 pub use crate::road::{Band, Method, Road};
-pub use plots::PlotKind;
+pub use plots::{Best, HeatmapSpec, PlotKind};
 pub use validate::{from_text, is_valid_name};
 
 /// Why a study file was refused.
@@ -137,6 +138,10 @@ pub struct Output {
     pub columns: Vec<usize>,
     /// Plots to draw.
     pub plots: Vec<PlotKind>,
+    /// Heatmaps of chosen columns (the table entries of `plots`).
+    pub heatmaps: Vec<HeatmapSpec>,
+    /// The column the terminal summary sorts by (ascending: the best rows first), if any.
+    pub summary_sort: Option<String>,
     /// Frequency-response table: band [Hz] and number of log-spaced frequencies.
     pub frf: Option<(f64, f64, usize)>,
     /// Band of the peak search [Hz].

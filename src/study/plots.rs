@@ -2,6 +2,7 @@
 //! study is refused at check time, not after its run, for a plot it cannot draw.
 
 use super::Study;
+use super::expr::Constraint;
 use crate::models::ModelKind;
 use std::fmt;
 
@@ -123,6 +124,111 @@ impl PlotKind {
     }
 }
 
+/// A heatmap of a chosen column, `{ heatmap = "rms_travel", x = "c", y = "k", levels = [0.01],
+/// feasible = ["dlc <= 0.3"], best = "min" }` in `[output] plots`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HeatmapSpec {
+    /// The column coloured (an input or a computed output).
+    pub column: String,
+    /// The axis along x (default: the longer of the two longest swept, the later in file order).
+    pub x: Option<String>,
+    /// The axis along y.
+    pub y: Option<String>,
+    /// Contour levels of the column, labelled.
+    pub levels: Vec<f64>,
+    /// Constraints: the boundary of each drawn, the cells outside any of them shaded.
+    pub feasible: Vec<Constraint>,
+    /// Which point to mark as the best (within the feasible cells).
+    pub best: Best,
+}
+
+/// The point a heatmap marks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Best {
+    /// The least value (the default).
+    Min,
+    /// The greatest value.
+    Max,
+    /// None.
+    None,
+}
+
+impl HeatmapSpec {
+    /// The keys of the table form, for the did-you-mean of an unknown key.
+    pub const KEYS: [&'static str; 6] = ["heatmap", "x", "y", "levels", "feasible", "best"];
+
+    /// The file stem of its images (before any slice suffix).
+    pub fn stem(&self) -> String {
+        let mut stem = format!("heatmap-{}", self.column);
+        for axis in [&self.x, &self.y].into_iter().flatten() {
+            stem = format!("{stem}-{axis}");
+        }
+        stem
+    }
+
+    /// Whether `study` can draw it: `Err((why not, what to do))` when it cannot.
+    pub fn suits(&self, study: &Study) -> Result<(), (String, String)> {
+        let schema = study.table();
+        let numeric = |name: &str| -> Result<(), (String, String)> {
+            let field = schema.fields.iter().find(|f| f.name == name);
+            match field {
+                Some(f)
+                    if matches!(
+                        f.kind,
+                        crate::table::Kind::F64 | crate::table::Kind::U32 | crate::table::Kind::Bool
+                    ) =>
+                {
+                    Ok(())
+                }
+                Some(_) => Err((format!("`{name}` is a label column"), "colour a numeric column".into())),
+                None if study.model.output_index(name).is_some() => {
+                    Err((format!("the study does not compute `{name}`"), format!("add \"{name}\" to [output] columns")))
+                }
+                None => {
+                    let names: Vec<&str> = schema.fields.iter().map(|f| f.name).collect();
+                    let close = crate::study::validate::did_you_mean(name, &names)
+                        .map(|c| format!("did you mean `{c}`? "))
+                        .unwrap_or_default();
+                    Err((
+                        format!("`{name}` is not a column of the study"),
+                        format!("{close}name one of {}", names.join(", ")),
+                    ))
+                }
+            }
+        };
+        numeric(&self.column)?;
+        for c in &self.feasible {
+            numeric(&c.column)?;
+        }
+        let swept: Vec<&str> = (0..study.dims.len())
+            .filter(|&d| study.axes[study.dims[d][0]].values.len() > 1)
+            .flat_map(|d| study.dims[d].iter().map(|&a| study.axes[a].name))
+            .collect();
+        if swept.len() < 2 {
+            return Err((
+                "it needs two swept axes of two or more values each".into(),
+                "sweep two inputs in [axes]".into(),
+            ));
+        }
+        let dim_of =
+            |name: &str| (0..study.dims.len()).find(|&d| study.dims[d].iter().any(|&a| study.axes[a].name == name));
+        for axis in [&self.x, &self.y].into_iter().flatten() {
+            if !swept.contains(&axis.as_str()) {
+                return Err((format!("`{axis}` is not a swept axis"), format!("name one of {}", swept.join(", "))));
+            }
+        }
+        if let (Some(x), Some(y)) = (&self.x, &self.y)
+            && dim_of(x) == dim_of(y)
+        {
+            return Err((
+                format!("`{x}` and `{y}` advance together (one zip group)"),
+                "put two independent axes on x and y".into(),
+            ));
+        }
+        Ok(())
+    }
+}
+
 impl fmt::Display for PlotKind {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.name())
@@ -169,5 +275,50 @@ mod tests {
                 (got, want) => panic!("{got:?} instead of {want:?}\n{text}"),
             }
         }
+    }
+
+    /// A heatmap of a chosen column is refused at check time, at its line, for each thing that
+    /// would stop it from being drawn.
+    #[test]
+    fn chosen_heatmaps_are_checked() {
+        let base =
+            format!("{QC}[axes]\nk = [2e4, 4e4]\nc = [500.0, 1000.0]\n[road]\nclass = \"C\"\nu = 20.0\n[output]\n");
+        let plot = |entry: &str| format!("{base}plots = [\n  \"pareto\",\n  {entry},\n]\n");
+        let cases = [
+            (r#"{ heatmap = "rms_travel", x = "c", y = "k", levels = [0.01], feasible = ["dlc <= 0.3"] }"#, None),
+            (r#"{ heatmap = "rms_travel" }"#, None),
+            (r#"{ heatmap = "rms_travle" }"#, Some("did you mean `rms_travel`?")),
+            (r#"{ heatmap = "comfort" }"#, Some("`comfort` is a label column")),
+            (r#"{ heatmap = "rms_travel", x = "b" }"#, Some("`b` is not a swept axis")),
+            (r#"{ heatmap = "rms_travel", x = "c", y = "c" }"#, Some("advance together")),
+            (r#"{ heatmap = "rms_travel", xaxis = "c" }"#, Some("unknown key `xaxis` in a heatmap")),
+            (
+                r#"{ heatmap = "rms_travel", feasible = ["dlc < 0.3"] }"#,
+                Some("feasible expression \"dlc < 0.3\": expected `<=` or `>=`"),
+            ),
+            (r#"{ heatmap = "rms_travel", feasible = ["dlc <= 0.3 m"] }"#, Some("at character 12")),
+            (
+                r#"{ heatmap = "rms_travel", feasible = ["c_road_holding <= 3"] }"#,
+                Some("does not compute `c_road_holding`"),
+            ),
+            (r#"{ heatmap = "rms_travel", levels = ["a"] }"#, Some("not a list of numbers")),
+            (r#"{ heatmap = "rms_travel", best = "least" }"#, Some("\"min\" (default), \"max\" or \"none\"")),
+            (r#"{ x = "c" }"#, Some("without `heatmap`")),
+            ("3", Some("a integer among the plots")),
+        ];
+        for (entry, refused) in cases {
+            let text = plot(entry);
+            match (refusal(&text), refused) {
+                (None, None) => {}
+                (Some(e), Some(why)) => {
+                    assert!(e.contains(why) && e.contains("output.plots") && e.contains("s.toml:16:"), "{e}\n{text}")
+                }
+                (got, want) => panic!("{got:?} instead of {want:?}\n{text}"),
+            }
+        }
+        let sorted = format!("{base}summary_sort = \"rms_travle\"\n");
+        assert!(refusal(&sorted).is_some_and(|e| e.contains("did you mean `rms_travel`?")));
+        let sorted = format!("{base}columns = [\"dlc\"]\nsummary_sort = \"rms_travel\"\n");
+        assert!(refusal(&sorted).is_some_and(|e| e.contains("add \"rms_travel\" to [output] columns")));
     }
 }

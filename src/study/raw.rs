@@ -90,9 +90,10 @@ pub struct RawOutput {
     /// Columns to compute (default: every column that is not on request).
     #[serde(default)]
     pub columns: Option<Spanned<Vec<Spanned<String>>>>,
-    /// Plots to draw.
+    /// Plots to draw: names, or tables (`{ heatmap = "column", ... }`), checked by hand for
+    /// errors that name the key.
     #[serde(default)]
-    pub plots: Option<Spanned<Vec<Spanned<String>>>>,
+    pub plots: Option<Spanned<Vec<Spanned<toml::Value>>>>,
     /// Write the frequency-response table.
     #[serde(default)]
     pub frf: Option<Spanned<bool>>,
@@ -108,6 +109,9 @@ pub struct RawOutput {
     /// Columns of the terminal summary table.
     #[serde(default)]
     pub summary: Option<Spanned<Vec<Spanned<String>>>>,
+    /// The column the terminal summary sorts by.
+    #[serde(default)]
+    pub summary_sort: Option<Spanned<String>>,
     /// Published values to print beside the summary: column → one value per point.
     #[serde(default)]
     pub reference: Option<Spanned<RawReference>>,

@@ -136,11 +136,11 @@ impl Validator<'_> {
             let hint = format!("{} accepts: {}", model, input_names(model));
             return self.err(span, key, e.message, hint);
         }
-        let plot_spans: Vec<std::ops::Range<usize>> = raw
+        let plot_spans: Vec<(bool, std::ops::Range<usize>)> = raw
             .output
             .as_ref()
             .and_then(|o| o.get_ref().plots.as_ref())
-            .map(|l| l.get_ref().iter().map(|p| p.span()).collect())
+            .map(|l| l.get_ref().iter().map(|p| (p.get_ref().is_table(), p.span())).collect())
             .unwrap_or_default();
         let study = Study {
             path: self.path.to_path_buf(),

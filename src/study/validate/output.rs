@@ -2,6 +2,8 @@
 //! the peak band and the terminal summary.
 
 use super::*;
+use crate::study::expr::Constraint;
+use crate::study::{Best, HeatmapSpec};
 
 impl Validator<'_> {
     pub(super) fn output(
@@ -24,6 +26,8 @@ impl Validator<'_> {
             return Ok(Output {
                 columns: default_columns(),
                 plots: Vec::new(),
+                heatmaps: Vec::new(),
+                summary_sort: None,
                 frf: None,
                 peak_band: DEFAULT_PEAK_BAND,
                 summary: Vec::new(),
@@ -69,24 +73,7 @@ impl Validator<'_> {
                 cols
             }
         };
-        let plots = match &r.plots {
-            None => Vec::new(),
-            Some(list) => {
-                let mut out = Vec::new();
-                for p in list.get_ref() {
-                    let Some(kind) = PlotKind::parse(p.get_ref()) else {
-                        let names: Vec<&str> = PlotKind::ALL.iter().map(|k| k.name()).collect();
-                        let hint = match did_you_mean(p.get_ref(), &names) {
-                            Some(close) => format!("did you mean `{close}`? (one of {})", names.join(", ")),
-                            None => format!("one of {}", names.join(", ")),
-                        };
-                        return self.err(p.span(), "output.plots", format!("unknown plot {:?}", p.get_ref()), hint);
-                    };
-                    out.push(kind);
-                }
-                out
-            }
-        };
+        let (plots, heatmaps) = self.plots(r.plots.as_ref())?;
         let frf = match r.frf.as_ref().map(|f| *f.get_ref()) {
             Some(true) => {
                 let band = self.pair(r.frf_band.as_ref(), "output.frf_band", DEFAULT_PEAK_BAND)?;
@@ -147,7 +134,37 @@ impl Validator<'_> {
                 reference.push((key.get_ref().clone(), values.get_ref().clone()));
             }
         }
-        Ok(Output { columns, plots, frf, peak_band, summary, reference })
+        let summary_sort = match &r.summary_sort {
+            None => None,
+            Some(s) if model.input_index(s.get_ref()).is_some() => Some(s.get_ref().clone()),
+            Some(s) if model.output_index(s.get_ref()).is_some_and(|c| columns.contains(&c)) => {
+                Some(s.get_ref().clone())
+            }
+            Some(s) if model.output_index(s.get_ref()).is_some() => {
+                let name = s.get_ref();
+                return self.err(
+                    s.span(),
+                    "output.summary_sort",
+                    format!("the study does not compute `{name}`"),
+                    format!("add \"{name}\" to [output] columns"),
+                );
+            }
+            Some(s) => {
+                let names: Vec<&str> =
+                    model.inputs().iter().map(|i| i.name).chain(model.outputs().iter().map(|c| c.name)).collect();
+                let hint = match did_you_mean(s.get_ref(), &names) {
+                    Some(close) => format!("did you mean `{close}`? (an input or output of {model})"),
+                    None => format!("name an input or output of {model}"),
+                };
+                return self.err(
+                    s.span(),
+                    "output.summary_sort",
+                    format!("`{}` is not a column of {model}", s.get_ref()),
+                    hint,
+                );
+            }
+        };
+        Ok(Output { columns, plots, heatmaps, summary_sort, frf, peak_band, summary, reference })
     }
 
     pub(super) fn pair(
@@ -176,12 +193,169 @@ impl Validator<'_> {
         }
     }
 
+    /// The entries of `[output] plots`: names of plots, and tables of chosen heatmaps.
+    fn plots(
+        &self,
+        raw: Option<&Spanned<Vec<Spanned<toml::Value>>>>,
+    ) -> Result<(Vec<PlotKind>, Vec<HeatmapSpec>), StudyError> {
+        let (mut plots, mut heatmaps) = (Vec::new(), Vec::new());
+        for entry in raw.map(|l| l.get_ref().as_slice()).unwrap_or_default() {
+            let span = entry.span();
+            match entry.get_ref() {
+                toml::Value::String(name) => {
+                    let Some(kind) = PlotKind::parse(name) else {
+                        let names: Vec<&str> = PlotKind::ALL.iter().map(|k| k.name()).collect();
+                        let hint = match did_you_mean(name, &names) {
+                            Some(close) => format!(
+                                "did you mean `{close}`? (one of {}, or a table {{ heatmap = \"column\" }})",
+                                names.join(", ")
+                            ),
+                            None => format!(
+                                "one of {}, or a table {{ heatmap = \"column\", x = \"axis\", y = \"axis\" }}",
+                                names.join(", ")
+                            ),
+                        };
+                        return self.err(span, "output.plots", format!("unknown plot {name:?}"), hint);
+                    };
+                    plots.push(kind);
+                }
+                toml::Value::Table(table) => heatmaps.push(self.heatmap(span, table)?),
+                other => {
+                    return self.err(
+                        span,
+                        "output.plots",
+                        format!("a {} among the plots", other.type_str()),
+                        "name a plot (\"heatmap\", \"pareto\", ...) or give a table { heatmap = \"column\", x = \"axis\", y = \"axis\" }",
+                    );
+                }
+            }
+        }
+        Ok((plots, heatmaps))
+    }
+
+    /// `{ heatmap = "column", x = "axis", y = "axis", levels = [...], feasible = [...], best = "min" }`.
+    fn heatmap(&self, span: std::ops::Range<usize>, table: &toml::Table) -> Result<HeatmapSpec, StudyError> {
+        let key = "output.plots";
+        for k in table.keys() {
+            if !HeatmapSpec::KEYS.contains(&k.as_str()) {
+                let hint = match did_you_mean(k, &HeatmapSpec::KEYS) {
+                    Some(close) => {
+                        format!("did you mean `{close}`? (a heatmap takes {})", HeatmapSpec::KEYS.join(", "))
+                    }
+                    None => format!("a heatmap takes {}", HeatmapSpec::KEYS.join(", ")),
+                };
+                return self.err(span, key, format!("unknown key `{k}` in a heatmap"), hint);
+            }
+        }
+        let text = |name: &str| -> Result<Option<String>, StudyError> {
+            match table.get(name) {
+                None => Ok(None),
+                Some(toml::Value::String(s)) => Ok(Some(s.clone())),
+                Some(v) => self.err(
+                    span.clone(),
+                    key,
+                    format!("heatmap `{name}` is a {}", v.type_str()),
+                    "give a column or axis name as a string",
+                ),
+            }
+        };
+        let Some(column) = text("heatmap")? else {
+            return self.err(
+                span,
+                key,
+                "a table among the plots without `heatmap`",
+                "give the column to colour: { heatmap = \"rms_travel\", x = \"c\", y = \"k\" }",
+            );
+        };
+        let numbers =
+            |v: &toml::Value| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)).filter(|x| x.is_finite());
+        let levels = match table.get("levels") {
+            None => Vec::new(),
+            Some(toml::Value::Array(a)) if a.iter().all(|v| numbers(v).is_some()) => {
+                a.iter().filter_map(numbers).collect()
+            }
+            Some(_) => {
+                return self.err(
+                    span,
+                    key,
+                    "heatmap `levels` is not a list of numbers",
+                    "give the contour levels, e.g. levels = [0.005, 0.01]",
+                );
+            }
+        };
+        let feasible = match table.get("feasible") {
+            None => Vec::new(),
+            Some(toml::Value::Array(a)) => {
+                let mut out = Vec::new();
+                for v in a {
+                    let Some(s) = v.as_str() else {
+                        return self.err(
+                            span,
+                            key,
+                            "heatmap `feasible` holds a non-string",
+                            "give constraints as strings, e.g. feasible = [\"dlc <= 0.3\"]",
+                        );
+                    };
+                    match Constraint::parse(s) {
+                        Ok(c) => out.push(c),
+                        Err(e) => {
+                            return self.err(
+                                span,
+                                key,
+                                format!("feasible expression {s:?}: {e}"),
+                                "write `column <= number` or `column >= number`",
+                            );
+                        }
+                    }
+                }
+                out
+            }
+            Some(_) => {
+                return self.err(
+                    span,
+                    key,
+                    "heatmap `feasible` is not a list",
+                    "give constraints as strings, e.g. feasible = [\"dlc <= 0.3\"]",
+                );
+            }
+        };
+        let best = match text("best")?.as_deref() {
+            None | Some("min") => Best::Min,
+            Some("max") => Best::Max,
+            Some("none") => Best::None,
+            Some(other) => {
+                return self.err(
+                    span,
+                    key,
+                    format!("heatmap best = {other:?}"),
+                    "\"min\" (default), \"max\" or \"none\"",
+                );
+            }
+        };
+        Ok(HeatmapSpec { column, x: text("x")?, y: text("y")?, levels, feasible, best })
+    }
+
     /// Every plot asked for suits the study (its model, its axes, its columns, its tables).
-    pub(super) fn check_plots(&self, study: &Study, spans: &[std::ops::Range<usize>]) -> Result<(), StudyError> {
-        for (i, plot) in study.output.plots.iter().enumerate() {
+    pub(super) fn check_plots(
+        &self,
+        study: &Study,
+        spans: &[(bool, std::ops::Range<usize>)],
+    ) -> Result<(), StudyError> {
+        let named = spans.iter().filter(|s| !s.0).map(|s| s.1.clone());
+        for (plot, span) in study.output.plots.iter().zip(named) {
             if let Err((why, fix)) = plot.suits(study) {
-                let span = spans.get(i).cloned().unwrap_or(0..0);
                 return self.err(span, "output.plots", format!("`{plot}` cannot be drawn: {why}"), fix);
+            }
+        }
+        let tables = spans.iter().filter(|s| s.0).map(|s| s.1.clone());
+        for (heatmap, span) in study.output.heatmaps.iter().zip(tables) {
+            if let Err((why, fix)) = heatmap.suits(study) {
+                return self.err(
+                    span,
+                    "output.plots",
+                    format!("the heatmap of `{}` cannot be drawn: {why}", heatmap.column),
+                    fix,
+                );
             }
         }
         Ok(())
