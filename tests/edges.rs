@@ -180,3 +180,36 @@ u = 20.0
         }
     }
 }
+
+/// At ρ = 1 the nodes sit exactly on the axles (10.80): a node on an axle is in the
+/// wheelbase, and a node within 1e-9·l of one is on it, so `node_in_wheelbase_*` is 1 for
+/// both modes on either side of ρ = 1 and at it, for every η ≠ 1, never flickering.
+#[test]
+fn nodes_on_the_axles_are_in_the_wheelbase() {
+    let df = run_and_check(
+        "edge-axle",
+        r#"
+name = "edge-axle"
+model = "pitch_plane"
+[fixed]
+l = 2.6
+chi = 0.45
+m_s = 1000.0
+k2 = 28000.0
+beta = 0.09
+[axes]
+rho = [0.999999999999, 1.0, 1.000000000001]
+eta = [0.5, 0.6, 0.7, 0.8, 0.9, 1.1, 1.2, 1.3, 1.4, 1.5]
+[output]
+columns = ["d_1", "d_2", "node_in_wheelbase_1", "node_in_wheelbase_2"]
+"#,
+    );
+    let (d1, d2) = (col(&df, "d_1"), col(&df, "d_2"));
+    let (w1, w2) = (col(&df, "node_in_wheelbase_1"), col(&df, "node_in_wheelbase_2"));
+    for i in 0..df.height() {
+        for d in [d1[i], d2[i]] {
+            assert!((d - 1.17).abs() < 1e-9 || (d + 1.43).abs() < 1e-9, "row {i}: node {d} is not on an axle");
+        }
+        assert_eq!((w1[i], w2[i]), (1.0, 1.0), "row {i}");
+    }
+}

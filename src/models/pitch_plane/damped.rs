@@ -104,8 +104,12 @@ impl PitchPlane {
         let [xz, xt] = shape;
         let q = if xt.norm() == 0.0 { Complex::new(f64::INFINITY, 0.0) } else { xz / xt };
         let synchronous = q.re.is_infinite() || q.im.abs() <= SYNCHRONOUS_RTOL * q.norm().max(self.l());
+        // A node within SYNCHRONOUS_RTOL·l of an axle is on it, and a node on an axle is in
+        // the wheelbase: at ρ = 1 the nodes sit exactly on the axles (10.80), and rounding
+        // must not flip the answer between 0 and 1.
+        let on_axle = SYNCHRONOUS_RTOL * self.l();
         if synchronous {
-            let inside = (-self.a1..=self.a2).contains(&q.re);
+            let inside = q.re >= -self.a1 - on_axle && q.re <= self.a2 + on_axle;
             return NodeMotion {
                 synchronous,
                 median: q.re,
@@ -118,6 +122,17 @@ impl PitchPlane {
         // The node lies between the axles when the body points over them move in opposite
         // directions; two sinusoids with phase gap Δ ∈ [0, π] do so for Δ/π of a period.
         let (front, rear) = (xz + xt * self.a1, xz - xt * self.a2);
+        if front.norm().min(rear.norm()) <= SYNCHRONOUS_RTOL * (front.norm() + rear.norm()) {
+            // one axle point does not move: the node stays on that axle
+            return NodeMotion {
+                synchronous,
+                median: q.re,
+                spread: q.im.abs(),
+                min: q.re,
+                max: q.re,
+                fraction_in_wheelbase: 1.0,
+            };
+        }
         let cross = front * rear.conj();
         let gap = cross.im.abs().atan2(cross.re);
         NodeMotion {
