@@ -345,6 +345,14 @@ band = "full"
     assert_relative_eq!(floats(&df, "rms_body_acc_wk")[0], v.body_acc_wk.sqrt(), max_relative = 1e-12);
     assert_relative_eq!(floats(&df, "rms_tyre_load")[0], v.tyre_load.sqrt(), max_relative = 1e-12);
     assert!(!df.get_column_names().iter().any(|c| c.as_str() == "f_u1"), "plain-only columns are not written");
+    // the inputs no layout uses are left out (no column of NaN for c and c_copt, nor of 0 for b)
+    let names: Vec<&str> = df.get_column_names().iter().map(|c| c.as_str()).collect();
+    for unused in ["c", "c_copt", "b", "k_s", "k_n", "c_n", "b_n"] {
+        assert!(!names.contains(&unused), "{unused} is written: {names:?}");
+    }
+    for used in ["k", "c_s", "b_s", "layout", "m_s", "m_n", "p"] {
+        assert!(names.contains(&used), "{used} is missing: {names:?}");
+    }
     let cases = [
         (base.replace("k | (c_s - b_s)", "k | (x_s - b_s)"), "first letter must be k"),
         (base.replace("k | (c_s - b_s)", "k | (c_q - b_s)"), "unknown element `c_q`"),

@@ -215,7 +215,9 @@ impl Study {
     /// frequency-response columns when asked for.
     pub fn table(&self) -> TableSchema {
         let road = self.road.is_some();
+        let unused = self.unused_elements();
         let inputs: Vec<usize> = (0..self.model.inputs().len())
+            .filter(|&i| !unused.contains(&self.model.inputs()[i].name))
             .filter(|&i| match self.model.inputs()[i].written {
                 Written::Always => true,
                 Written::WhenGiven => self.given(i),
@@ -237,6 +239,27 @@ impl Study {
         }));
         let frf = self.output.frf.map(|_| self.model.spec().frf.to_vec());
         TableSchema { inputs, outputs, fields, frf }
+    }
+
+    /// The suspension elements (and their ratios: `c_copt` for `c`) that none of the study's
+    /// layouts uses, so that they are not written as columns of NaN or of a default.
+    fn unused_elements(&self) -> Vec<&'static str> {
+        use crate::models::network::{DEFAULT_LAYOUT, ELEMENTS, Network};
+        if !self.model.spec().layouts {
+            return Vec::new();
+        }
+        let layouts: Vec<&str> = if self.layouts.is_empty() { vec![DEFAULT_LAYOUT] } else { self.layouts.to_vec() };
+        let mut used = [false; ELEMENTS.len()];
+        for network in layouts.iter().filter_map(|l| Network::parse(l).ok()) {
+            for e in network.elements() {
+                used[e] = true;
+            }
+        }
+        let mut unused: Vec<&'static str> = ELEMENTS.iter().zip(used).filter(|(_, u)| !u).map(|(n, _)| *n).collect();
+        if unused.contains(&"c") {
+            unused.push("c_copt");
+        }
+        unused
     }
 
     /// What the model's adapter takes from the study.
