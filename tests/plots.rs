@@ -215,3 +215,39 @@ fn a_plot_the_study_cannot_draw_is_refused_at_check_time() {
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("has no results/ table: run the study first"));
 }
+
+/// The frequency-response plot draws one curve per value of the damping axis, the other
+/// swept axis held at its first value and named in the title (not a stride through the
+/// points, which changed two inputs between curves).
+#[test]
+fn frequency_response_curves_follow_the_study_axes() {
+    let tmp = tempfile::tempdir().unwrap();
+    let study = r#"
+name = "frf-axes"
+model = "quarter_car"
+description = "two swept axes"
+[fixed]
+m_s = 1000.0
+k = 70000.0
+p = 560000.0
+[axes]
+mn_ms = [0.05, 0.1, 0.2]
+c_copt = [0.25, 0.5, 1.0, 2.0, 4.0]
+[output]
+columns = ["c_opt"]
+frf = true
+frf_points = 200
+plots = ["frf_body_acc"]
+"#;
+    write_study(tmp.path(), "frf-axes.toml", study);
+    let o = ridestudy(tmp.path()).args(["run", "frf-axes.toml", "-q", "--out", "."]).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let svg = tmp.path().join("frf-axes/plots/frf_body_acc.svg");
+    check_svg(&svg, &["(m_n/m_s = 0.05)"]);
+    let text = std::fs::read_to_string(&svg).unwrap();
+    for r in ["0.25", "0.5", "1", "2", "4"] {
+        assert!(text.contains(&format!("(c/c_opt = {r})")), "no curve for c/c_opt = {r}");
+    }
+    assert!(!text.contains("m_n/m_s = 0.1"), "m_n/m_s changes between curves");
+    assert_eq!(text.matches("(c/c_opt = ").count(), 5, "one legend entry per damping");
+}

@@ -9,6 +9,7 @@ use super::figure::{
 };
 use super::label::{point_label, varying};
 use super::read::Table;
+use super::sweep::Sweep;
 use super::{PlotError, Plots};
 use crate::models::quarter_car::QuarterCar;
 use plotters::coord::Shift;
@@ -58,7 +59,7 @@ pub(crate) fn draw(p: &Plots, plot: &'static str) -> Result<Vec<PathBuf>, PlotEr
     let gain = frf.require(plot, column, "it is written whenever `[output] frf = true`")?;
     let f = frf.require(plot, "f", "it is written whenever `[output] frf = true`")?;
     let results = p.results(&["status", "m_s", "m_n", "k", "c", "b", "p", "c_copt", "mn_ms", "p_k"])?;
-    let rows = evenly((0..results.rows).filter(|&i| results.ok(i)).collect(), MAX_CURVES);
+    let (rows, held) = curves_by_axes(p, &results);
     let names = varying(p.study, &results, &rows);
     let frf_points = frf.points();
     let curves: Vec<Curve> = rows
@@ -81,7 +82,7 @@ pub(crate) fn draw(p: &Plots, plot: &'static str) -> Result<Vec<PathBuf>, PlotEr
         "road holding, dynamic tyre load per unit road amplitude"
     };
     let fig = FrfPlot {
-        title: format!("{}: {what}", p.study.name),
+        title: format!("{}: {what}{held}", p.study.name),
         subtitle: p.study.description.clone(),
         y_desc,
         f: f_range,
@@ -90,6 +91,51 @@ pub(crate) fn draw(p: &Plots, plot: &'static str) -> Result<Vec<PathBuf>, PlotEr
         fixed,
     };
     save(&fig, &p.plots_dir()?, plot)
+}
+
+/// The rows drawn: one curve per value of one swept dimension (the damping's when it is
+/// swept, else the last swept one; at most [`MAX_CURVES`], evenly chosen), the other swept
+/// dimensions held at their first value, which the returned title suffix names.
+fn curves_by_axes(p: &Plots, results: &Table) -> (Vec<usize>, String) {
+    let study = p.study;
+    let len = |d: usize| study.axes[study.dims[d][0]].values.len();
+    let swept: Vec<usize> = (0..study.dims.len()).filter(|&d| len(d) > 1).collect();
+    let damping =
+        swept.iter().copied().find(|&d| study.dims[d].iter().any(|&a| matches!(study.axes[a].name, "c" | "c_copt")));
+    let Some(varied) = damping.or(swept.last().copied()) else {
+        return ((0..results.rows).filter(|&i| results.ok(i)).collect(), String::new());
+    };
+    let points = results.points();
+    let mut by_value: Vec<Option<usize>> = vec![None; len(varied) as usize];
+    for (i, &point) in points.iter().enumerate() {
+        let idx = p.dim_indices(point);
+        if results.ok(i) && swept.iter().all(|&d| d == varied || idx[d] == 0) {
+            by_value[idx[varied]].get_or_insert(i);
+        }
+    }
+    let rows = evenly(by_value.into_iter().flatten().collect(), MAX_CURVES);
+    let held: Vec<String> = swept
+        .iter()
+        .filter(|&&d| d != varied)
+        .flat_map(|&d| study.dims[d].iter().map(move |&a| (d, a)))
+        .map(|(d, a)| {
+            let sweep = Sweep::new(study, d);
+            let name = study.axes[a].name;
+            let value = if a == study.dims[d][0] {
+                sweep.value_text(0)
+            } else {
+                super::label::value(study.axes[a].values.value(0))
+            };
+            format!("{} = {value}", super::label::symbol(name))
+        })
+        .collect();
+    let held = if held.is_empty() { String::new() } else { format!(" ({})", held.join(", ")) };
+    (rows, held)
+}
+
+/// The colour of curve `i` of `n`: the palette while it lasts, evenly along viridis beyond.
+fn curve_colour(i: usize, n: usize) -> RGBColor {
+    if n <= super::figure::PALETTE.len() { colour(i) } else { super::colour::viridis(0.9 * i as f64 / (n - 1) as f64) }
 }
 
 /// Up to `n` of `items`, evenly spaced, first and last included.
@@ -157,7 +203,7 @@ impl Figure for FrfPlot {
             .y_max_light_lines(1)
             .draw()?;
         for (i, curve) in self.curves.iter().enumerate() {
-            let style = colour(i).stroke_width(if curve.limit { 2 } else { 3 });
+            let style = curve_colour(i, self.curves.len()).stroke_width(if curve.limit { 2 } else { 3 });
             for run in clip(&curve.points, 0.0, self.top) {
                 if curve.limit {
                     chart.draw_series(DashedLineSeries::new(run, 10, 6, style))?;
