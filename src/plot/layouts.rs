@@ -6,6 +6,7 @@
 
 use super::axis::AxisCoord;
 use super::figure::{AXIS, DrawResult, Figure, NOTE, TICK, colour, header, legend, quiet_corner, save, text};
+use super::place::Placer;
 use super::{PlotError, Plots, label};
 use crate::models::ModelKind;
 use plotters::coord::Shift;
@@ -128,11 +129,28 @@ impl Figure for LayoutPlot {
                 .draw_series(rows.iter().map(|r| Circle::new((r.1, r.2), 7, c.filled())))?
                 .label(name.clone())
                 .legend(move |(x, y)| Circle::new((x + 15, y), 7, c.filled()));
-            chart
-                .draw_series(rows.iter().map(|r| Text::new(format!("  {}", r.0), (r.1, r.2), text(NOTE).color(&c))))?;
         }
         let corner = quiet_corner(all().map(|r| ((r.1 - x0) / (x1 - x0), (r.2 - y0) / (y1 - y0))));
         legend(&mut chart.configure_series_labels(), corner).draw()?;
+        // the labels, placed in pixels so that none covers another or a point
+        let (px, py) = chart.plotting_area().get_pixel_range();
+        let pixel = |x: f64, y: f64| chart.backend_coord(&(x, y));
+        let markers: Vec<((i32, i32), i32)> = all().map(|r| (pixel(r.1, r.2), 8)).collect();
+        let mut placer = Placer::new((px.start, py.start, px.end, py.end), markers);
+        for (k, (_, rows)) in self.groups.iter().enumerate() {
+            let c = colour(k);
+            for r in rows {
+                let style = text(NOTE).color(&c);
+                let (w, h) = root.estimate_text_size(&r.0, &style)?;
+                let anchor = pixel(r.1, r.2);
+                let placed = placer.place(anchor, (w as i32 + 4, h as i32 + 2));
+                if placed.leader {
+                    let end = (placed.at.0.clamp(anchor.0 - 1, placed.at.0 + w as i32), placed.at.1 + h as i32 / 2);
+                    root.draw(&PathElement::new(vec![anchor, end], c.mix(0.6).stroke_width(1)))?;
+                }
+                root.draw(&Text::new(r.0.clone(), (placed.at.0 + 2, placed.at.1 + 1), style))?;
+            }
+        }
         Ok(())
     }
 }

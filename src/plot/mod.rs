@@ -51,6 +51,7 @@ mod label;
 mod layouts;
 mod nodes;
 mod pareto;
+mod place;
 mod read;
 mod sweep;
 
