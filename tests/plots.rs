@@ -33,6 +33,18 @@ fn check_png(path: &Path) {
     assert!(ink > 1200 * 800 / 40, "{}: nearly blank ({ink} coloured pixels)", path.display());
 }
 
+/// Every shipped study that folder runs run (not `manual`) draws at least one plot.
+#[test]
+fn every_shipped_study_draws_a_plot() {
+    for entry in std::fs::read_dir(studies()).unwrap().flatten() {
+        let study = ridestudy::study::Study::load(&entry.path()).unwrap();
+        if !study.manual {
+            let plots = study.output.plots.len() + study.output.heatmaps.len();
+            assert!(plots > 0, "{} draws no plot", study.name);
+        }
+    }
+}
+
 /// Checks an SVG: an <svg> with text, including each of `labels`.
 fn check_svg(path: &Path, labels: &[&str]) {
     let svg = std::fs::read_to_string(path).unwrap();
@@ -151,6 +163,13 @@ fn nodes_and_free_oscillations_of_the_pitch_plane() {
     let nodes = ["node position d [m], positive rearward", "rear axle", "front axle", "G_s", "d_rear"];
     run_and_redraw("exercise-10-10-1", &["nodes"], &nodes);
     run_and_redraw("exercise-10-10-2", &["nodes"], &[&nodes[..], &["ρ [-]", "η = 0.95"]].concat());
+    let modes =
+        ["x from G_s, positive rearward [m]", "mode 1: bounce, f_1 = 1.21 Hz, node d_1 = 3.34 m", "J_y = 1980 kg m²"];
+    run_and_redraw(
+        "example-10-7-2",
+        &["modes"],
+        &[&modes[..], &["mode 2: bounce, f_2 = 1.24 Hz, node d_2 = −2.93 m"]].concat(),
+    );
     let free = ["time t [s]", "z_s [m]", "θ [rad]", "node d_j [m]", "mode 1 alone (bounce"];
     run_and_redraw("fig-10-16-22", &["free_oscillation-0", "free_oscillation-1"], &free);
 }

@@ -12,6 +12,7 @@
 //! | `pareto` | quarter car with a road | `pareto.*` |
 //! | `free_oscillation` | pitch plane | `free_oscillation-<point>.*` |
 //! | `layouts` | quarter car sweeping `layout` | `layouts.*` |
+//! | `modes` | pitch plane | `modes.*` |
 //!
 //! The choices, plot by plot:
 //! - frequency responses: up to 10 curves (evenly chosen points), legend naming the swept
@@ -35,6 +36,9 @@
 //!   d_front with markers for a few points, the modes' d_1, d_2 as curves otherwise.
 //! - Pareto: every point grey, the non-dominated points (minimising both) joined, one front
 //!   per m_n/m_s when it is swept.
+//! - modes: up to 4 points, one panel each: the body at rest and displaced in each mode, its
+//!   line through the node (marked, or an arrow with its value beyond ±6 m), with f and
+//!   whether the mode is bounce or pitch.
 //! - free oscillations: the first 4 points, 3 s from rest with the body lifted 0.05 m at the
 //!   front axle (the rear at rest), each mode's z_s(t) and θ(t), and its node within ±6 m.
 
@@ -49,6 +53,7 @@ mod frf;
 mod heatmap;
 mod label;
 mod layouts;
+mod modes;
 mod nodes;
 mod pareto;
 mod place;
@@ -140,6 +145,7 @@ pub fn draw(study: &Study, dir: &OutputDir) -> Result<Vec<PathBuf>, PlotError> {
             PlotKind::Pareto => pareto::draw(&p)?,
             PlotKind::FreeOscillation => free::draw(&p)?,
             PlotKind::Layouts => layouts::draw(&p)?,
+            PlotKind::Modes => modes::draw(&p)?,
         });
     }
     for spec in &study.output.heatmaps {

@@ -23,11 +23,13 @@ pub enum PlotKind {
     FreeOscillation,
     /// `layouts`: the best comfort and road holding of each suspension layout.
     Layouts,
+    /// `modes`: the two mode shapes with their nodes on the car's side view (section 10.7).
+    Modes,
 }
 
 impl PlotKind {
     /// Every plot, in the order the documentation lists them.
-    pub const ALL: [PlotKind; 7] = [
+    pub const ALL: [PlotKind; 8] = [
         PlotKind::FrfBodyAcc,
         PlotKind::FrfTyreLoad,
         PlotKind::Heatmap,
@@ -35,6 +37,7 @@ impl PlotKind {
         PlotKind::Pareto,
         PlotKind::FreeOscillation,
         PlotKind::Layouts,
+        PlotKind::Modes,
     ];
 
     /// The name in `[output] plots`.
@@ -47,6 +50,7 @@ impl PlotKind {
             PlotKind::Pareto => "pareto",
             PlotKind::FreeOscillation => "free_oscillation",
             PlotKind::Layouts => "layouts",
+            PlotKind::Modes => "modes",
         }
     }
 
@@ -61,7 +65,7 @@ impl PlotKind {
             PlotKind::FrfBodyAcc | PlotKind::FrfTyreLoad | PlotKind::Pareto | PlotKind::Layouts => {
                 Some(ModelKind::QuarterCar)
             }
-            PlotKind::Nodes | PlotKind::FreeOscillation => Some(ModelKind::PitchPlane),
+            PlotKind::Nodes | PlotKind::FreeOscillation | PlotKind::Modes => Some(ModelKind::PitchPlane),
             PlotKind::Heatmap => None,
         }
     }
@@ -96,6 +100,10 @@ impl PlotKind {
                 Err(("it needs two swept axes of two or more values each".into(), "sweep two inputs in [axes]".into()))
             }
             PlotKind::Heatmap => missing(study.model.spec().headline),
+            PlotKind::Modes => {
+                missing(&["d_1"])?;
+                missing(&["f_1"])
+            }
             PlotKind::Nodes if swept == 0 => {
                 Err(("it needs a swept axis".into(), "sweep `eta` or `rho` (best) in [axes]".into()))
             }
