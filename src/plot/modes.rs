@@ -54,7 +54,8 @@ pub(crate) fn draw(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
         .iter()
         .map(|&i| {
             let b = bounce.map_or(f64::NAN, |v| v[i]);
-            let is_bounce = |mode: f64| if b.is_finite() { b == mode } else { false };
+            // bounce_mode is 1 or 2 (a mode number stored as a float)
+            let is_bounce = |mode: f64| (b - mode).abs() < 0.5;
             let title = if names.is_empty() { "the car".to_string() } else { point_label(&t, &names, i) };
             Panel {
                 title,
