@@ -361,11 +361,22 @@ pub fn plot(dir: &Path) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// The cluster's MaxArraySize from `scontrol show config`, if scontrol answers.
+fn cluster_max_array_size() -> Option<u64> {
+    let out = std::process::Command::new("scontrol").args(["show", "config"]).output().ok()?;
+    let text = String::from_utf8_lossy(&out.stdout);
+    let line = text.lines().find(|l| l.trim_start().starts_with("MaxArraySize"))?;
+    line.split('=').nth(1)?.trim().parse().ok()
+}
+
 /// `ridestudy slurm`.
 pub fn slurm(args: &SlurmArgs) -> Result<ExitCode> {
-    use ridestudy::slurm::{ArraySpec, idle_tasks, sbatch_script, slurm_dir};
+    use ridestudy::slurm::{ArraySpec, DEFAULT_MAX_ARRAY_SIZE, idle_tasks, sbatch_scripts, slurm_dir};
     if args.tasks == 0 {
         return Err(UsageError("--tasks must be at least 1".into()).into());
+    }
+    if args.max_array_size == Some(0) || args.throttle == Some(0) {
+        return Err(UsageError("--max-array-size and --throttle must be at least 1".into()).into());
     }
     let study = Study::load(&args.study)?;
     let binary = std::env::current_exe().and_then(|p| p.canonicalize()).context("locating the ridestudy binary")?;
@@ -374,6 +385,7 @@ pub fn slurm(args: &SlurmArgs) -> Result<ExitCode> {
     let out_base = args.out.canonicalize().with_context(|| format!("resolving {}", args.out.display()))?;
     let dir = slurm_dir(&out_base, &study);
     std::fs::create_dir_all(dir.join("logs")).with_context(|| format!("creating {}", dir.display()))?;
+    let max_array_size = args.max_array_size.or_else(cluster_max_array_size).unwrap_or(DEFAULT_MAX_ARRAY_SIZE);
     let spec = ArraySpec {
         binary,
         study_file,
@@ -382,30 +394,50 @@ pub fn slurm(args: &SlurmArgs) -> Result<ExitCode> {
         partition: args.partition.clone(),
         time: args.time.clone(),
         cpus_per_task: args.cpus_per_task,
+        max_array_size,
+        throttle: args.throttle,
     };
-    let path = dir.join(format!("{}.sbatch", study.name));
-    std::fs::write(&path, sbatch_script(&study, &spec)).with_context(|| format!("writing {}", path.display()))?;
     if let Some(warning) = idle_tasks(&study, args.tasks) {
         eprintln!("warning: {warning}");
     }
-    println!("wrote {}", path.display());
+    let arrays = sbatch_scripts(&study, &spec);
+    if arrays.len() > 1 {
+        eprintln!(
+            "note: {} tasks exceed MaxArraySize {max_array_size}: {} job arrays, each running a range of the shards (submit them all)",
+            args.tasks,
+            arrays.len()
+        );
+    }
+    let mut paths = Vec::new();
+    for array in &arrays {
+        let path = dir.join(&array.file);
+        std::fs::write(&path, &array.text).with_context(|| format!("writing {}", path.display()))?;
+        println!(
+            "wrote {} (shards {}..{} of {})",
+            path.display(),
+            array.first,
+            array.first + array.tasks - 1,
+            args.tasks
+        );
+        paths.push(path);
+    }
     if !args.submit {
-        println!("submit it with: sbatch {}", path.display());
+        let files: Vec<String> = paths.iter().map(|p| p.display().to_string()).collect();
+        println!("submit with: {}", files.iter().map(|f| format!("sbatch {f}")).collect::<Vec<_>>().join(" && "));
         return Ok(ExitCode::SUCCESS);
     }
-    let out = std::process::Command::new("sbatch")
-        .arg("--parsable")
-        .arg(&path)
-        .output()
-        .context("running sbatch (is this a Slurm login node with sbatch on PATH?)")?;
-    if !out.status.success() {
-        bail!("sbatch refused the job: {}", String::from_utf8_lossy(&out.stderr).trim());
+    for path in &paths {
+        let out = std::process::Command::new("sbatch")
+            .arg("--parsable")
+            .arg(path)
+            .output()
+            .context("running sbatch (is this a Slurm login node with sbatch on PATH?)")?;
+        if !out.status.success() {
+            bail!("sbatch refused {}: {}", path.display(), String::from_utf8_lossy(&out.stderr).trim());
+        }
+        let id = String::from_utf8_lossy(&out.stdout).trim().split(';').next().unwrap_or("").to_string();
+        println!("submitted job array {id} ({}); follow it with: squeue -j {id}", path.display());
     }
-    let id = String::from_utf8_lossy(&out.stdout).trim().split(';').next().unwrap_or("").to_string();
-    println!(
-        "submitted job array {id} ({} tasks); follow it with: squeue -j {id}; check with: ridestudy status {}",
-        args.tasks,
-        spec.out_base.join(&study.name).display()
-    );
+    println!("check with: ridestudy status {}", spec.out_base.join(&study.name).display());
     Ok(ExitCode::SUCCESS)
 }

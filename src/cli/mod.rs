@@ -140,6 +140,13 @@ pub struct SlurmArgs {
     /// Output base folder (results in DIR/<name>/), on a file system every node sees.
     #[arg(long, value_name = "DIR", default_value = "outputs")]
     pub out: PathBuf,
+    /// The cluster's MaxArraySize (default: read from `scontrol show config`, else Slurm's
+    /// default 1001); more tasks are split into several arrays.
+    #[arg(long, value_name = "N")]
+    pub max_array_size: Option<u64>,
+    /// Run at most K tasks of each array at once (`--array=...%K`).
+    #[arg(long, value_name = "K")]
+    pub throttle: Option<u32>,
     /// Submit the script with sbatch after writing it.
     #[arg(long)]
     pub submit: bool,

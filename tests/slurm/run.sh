@@ -3,7 +3,8 @@
 # slurm-client; no systemd, as root), runs a shipped study as a 4-task job array with
 # `ridestudy slurm --submit`, checks it with `ridestudy status` and against a single-process
 # run point by point, then kills a task of a larger array part-way with SIGKILL, runs that task
-# again and checks that the dataset is still exact. Every job is cancelled and every daemon it
+# again and checks that the dataset is still exact, then runs a study split into two arrays by
+# --max-array-size. Every job is cancelled and every daemon it
 # started is stopped by its PID, whatever happens.
 #
 # usage: tests/slurm/run.sh PATH/TO/ridestudy
@@ -89,7 +90,7 @@ CONF
   sinfo
 }
 
-# Submits with `ridestudy slurm --submit`, prints the job id.
+# Submits with `ridestudy slurm --submit`, prints the job ids (one per array).
 submit() {
   "$BIN" slurm "$@" --submit | tee "$W/log/submit.txt" >&2
   sed -n 's/^submitted job array \([0-9]*\).*/\1/p' "$W/log/submit.txt"
@@ -131,4 +132,13 @@ wait_job "$rerun"
 "$BIN" status "$W/out/killed/damper-map-large"
 "$BIN" run "$W/large.toml" --out "$W/out/single" -q >/dev/null
 python3 "$REPO/tests/python/compare_tables.py" "$results" "$W/out/single/damper-map-large/results"
+
+say "3. more tasks than MaxArraySize: split into arrays that together run every shard"
+jobs=$(submit "$W/large.toml" --tasks 4 --max-array-size 3 --throttle 2 --out "$W/out/split")
+[ "$(echo "$jobs" | wc -l)" -eq 2 ] || { say "expected two job arrays, got: $jobs"; exit 1; }
+grep -q -- '--array=0-2%2' "$W/out/split/damper-map-large/slurm/damper-map-large-0.sbatch"
+grep -q -- '--array=0-0%2' "$W/out/split/damper-map-large/slurm/damper-map-large-1.sbatch"
+for j in $jobs; do wait_job "$j"; done
+"$BIN" status "$W/out/split/damper-map-large"
+python3 "$REPO/tests/python/compare_tables.py" "$W/out/split/damper-map-large/results" "$W/out/single/damper-map-large/results"
 say "passed"
