@@ -93,7 +93,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
             continue;
         }
         if let Some(signal) = ridestudy::eval::stop::requested() {
-            return Ok(interrupted(signal, &studies[n..], None));
+            return Ok(interrupted(signal, &studies[n..], None, &invalid));
         }
         if study.points() > ASK_ABOVE && !args.yes {
             let estimate = run::estimate(study, args.threads).context("estimating the run")?;
@@ -118,7 +118,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
                 draw_plots(study, &summary);
             }
             Err(e @ RunFailure::Interrupted { signal, .. }) => {
-                return Ok(interrupted(signal, &studies[n + 1..], Some((study, &e))));
+                return Ok(interrupted(signal, &studies[n + 1..], Some((study, &e)), &invalid));
             }
             Err(e) if folder => {
                 eprintln!("error: {}: {e}", study.name);
@@ -146,9 +146,18 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// Reports a run stopped by `signal` (the study it stopped, if one was running, and those
-/// not started) with the command that resumes it; the exit code a shell expects.
-fn interrupted(signal: i32, not_started: &[Study], stopped: Option<(&Study, &RunFailure)>) -> ExitCode {
+/// Reports a run stopped by `signal` (the study it stopped, if one was running, those not
+/// started and the invalid ones) with the command that resumes it; the exit code a shell
+/// expects.
+fn interrupted(
+    signal: i32,
+    not_started: &[Study],
+    stopped: Option<(&Study, &RunFailure)>,
+    invalid: &[String],
+) -> ExitCode {
+    for error in invalid {
+        eprintln!("error: {error}");
+    }
     if let Some((study, e)) = stopped {
         eprintln!("{}: {e}", study.name);
     } else {

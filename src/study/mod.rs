@@ -314,6 +314,14 @@ impl Study {
             self.output.frf,
             self.output.peak_band
         ) + &format!("|{:?}", self.layouts);
+        // inputs that would be written but no layout uses are left out of the table: a study
+        // whose table lost them is not the study whose table had them (its parts differ)
+        let dropped: Vec<&str> = self
+            .unused_elements()
+            .into_iter()
+            .filter(|n| self.model.input_index(n).is_some_and(|i| self.model.inputs()[i].written == Written::Always))
+            .collect();
+        let canonical = if dropped.is_empty() { canonical } else { canonical + &format!("|without {dropped:?}") };
         format!("{:016x}", fnv1a(canonical.as_bytes()))
     }
 }
