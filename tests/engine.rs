@@ -206,6 +206,47 @@ fn status_of(dir: &std::path::Path, folder: &str) -> i32 {
     ridestudy(dir).args(["status", folder]).output().unwrap().status.code().unwrap()
 }
 
+/// `[output] feasible` adds a boolean column: status ok and every bound met, on outputs and
+/// on inputs alike; malformed or unknown bounds are refused at their line.
+#[test]
+fn feasible_column() {
+    let tmp = tempfile::tempdir().unwrap();
+    let study = format!(
+        "{QUARTER}[output]\ncolumns = [\"rms_travel\", \"dlc\"]\nfeasible = [\"rms_travel <= 0.0035\", \"c_copt >= 1.0\"]\n"
+    );
+    write_study(tmp.path(), "qc.toml", &study);
+    let out = ridestudy(tmp.path()).args(["run", "qc.toml", "-q"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let df = read_table(&tmp.path().join("outputs/qc/results"));
+    let feasible: Vec<bool> = df.column("feasible").unwrap().bool().unwrap().iter().map(|b| b.unwrap()).collect();
+    let (travel, ratio) = (floats(&df, "rms_travel"), floats(&df, "c_copt"));
+    let status: Vec<&str> = df.column("status").unwrap().str().unwrap().iter().map(|s| s.unwrap()).collect();
+    let mut counts = [0, 0];
+    for i in 0..df.height() {
+        let want = status[i] == "ok" && travel[i] <= 0.0035 && ratio[i] >= 1.0;
+        assert_eq!(feasible[i], want, "row {i}: travel {} c/c_opt {}", travel[i], ratio[i]);
+        counts[usize::from(want)] += 1;
+    }
+    assert!(counts[0] > 0 && counts[1] > 0, "both feasible and infeasible rows: {counts:?}");
+    let line = 22; // the feasible line: QUARTER ends at line 19, then [output] and columns
+    let cases = [
+        ("\"rms_travel < 0.01\"", "expected `<=` or `>=`"),
+        ("\"rms_travle <= 0.01\"", "did you mean `rms_travel`?"),
+        ("\"rms_tyre_load <= 900\"", "add \"rms_tyre_load\" to [output] columns"),
+        ("\"dlc <= 0.3 or\"", "at character 12"),
+    ];
+    for (bound, needle) in cases {
+        let text = format!("{QUARTER}[output]\ncolumns = [\"rms_travel\", \"dlc\"]\nfeasible = [{bound}]\n");
+        write_study(tmp.path(), "bad.toml", &text);
+        let (code, err) = stderr_of(&["check", "bad.toml"], tmp.path());
+        assert_eq!(code, 2, "{needle}: {err}");
+        assert!(
+            err.contains(needle) && err.contains(&format!("bad.toml:{line}:")) && err.contains("output.feasible"),
+            "{needle}: {err}"
+        );
+    }
+}
+
 /// `summary_sort` shows the best rows of the whole table (over every part), least first.
 #[test]
 fn summary_shows_the_best_rows() {

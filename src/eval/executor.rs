@@ -287,6 +287,10 @@ fn evaluate_chunk<M: PointModel>(
         for (col, &c) in columns[schema.inputs.len()..].iter_mut().zip(&schema.outputs) {
             col.push(out[c]);
         }
+        if !schema.feasible.is_empty() {
+            let feasible = st.is_ok() && schema.feasible.iter().all(|b| b.holds(&values, &out));
+            columns[schema.fields.len() - 1].push(if feasible { 1.0 } else { 0.0 });
+        }
         if let Some(rows) = frf.as_mut() {
             model.frf(point, &values, ws, rows);
         }

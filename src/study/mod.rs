@@ -10,7 +10,7 @@ pub mod raw;
 mod validate;
 
 use crate::models::{ModelConfig, ModelKind};
-use crate::table::{Field, Kind, MAX_INPUTS, TableSchema, Values, Written};
+use crate::table::{Bounded, ColumnRef, Field, Kind, MAX_INPUTS, TableSchema, Values, Written};
 use std::path::{Path, PathBuf};
 
 pub use crate::road::{Band, Method, Road};
@@ -142,6 +142,8 @@ pub struct Output {
     pub heatmaps: Vec<HeatmapSpec>,
     /// The column the terminal summary sorts by (ascending: the best rows first), if any.
     pub summary_sort: Option<String>,
+    /// The bounds of the `feasible` column (`[output] feasible`).
+    pub feasible: Vec<expr::Constraint>,
     /// Frequency-response table: band [Hz] and number of log-spaced frequencies.
     pub frf: Option<(f64, f64, usize)>,
     /// Band of the peak search [Hz].
@@ -237,8 +239,24 @@ impl Study {
             let x = &self.model.outputs()[c];
             Field { name: x.name, unit: x.unit, kind: x.kind }
         }));
+        let feasible: Vec<Bounded> = self
+            .output
+            .feasible
+            .iter()
+            .filter_map(|c| {
+                let column = match (self.model.input_index(&c.column), self.model.output_index(&c.column)) {
+                    (Some(i), _) => ColumnRef::Input(i),
+                    (None, Some(o)) => ColumnRef::Output(o),
+                    (None, None) => return None, // refused by the validator
+                };
+                Some(Bounded { column, at_most: c.bound == expr::Bound::AtMost, value: c.value })
+            })
+            .collect();
+        if !feasible.is_empty() {
+            fields.push(Field { name: "feasible", unit: "", kind: Kind::Bool });
+        }
         let frf = self.output.frf.map(|_| self.model.spec().frf.to_vec());
-        TableSchema { inputs, outputs, fields, frf }
+        TableSchema { inputs, outputs, fields, frf, feasible }
     }
 
     /// The suspension elements (and their ratios: `c_copt` for `c`) that none of the study's
@@ -321,7 +339,11 @@ impl Study {
             .into_iter()
             .filter(|n| self.model.input_index(n).is_some_and(|i| self.model.inputs()[i].written == Written::Always))
             .collect();
-        let canonical = if dropped.is_empty() { canonical } else { canonical + &format!("|without {dropped:?}") };
+        let mut canonical = if dropped.is_empty() { canonical } else { canonical + &format!("|without {dropped:?}") };
+        if !self.output.feasible.is_empty() {
+            let bounds: Vec<String> = self.output.feasible.iter().map(|c| c.to_string()).collect();
+            canonical += &format!("|feasible {bounds:?}");
+        }
         format!("{:016x}", fnv1a(canonical.as_bytes()))
     }
 }

@@ -112,6 +112,9 @@ pub struct RawOutput {
     /// The column the terminal summary sorts by.
     #[serde(default)]
     pub summary_sort: Option<Spanned<String>>,
+    /// Bounds whose conjunction is the `feasible` column.
+    #[serde(default)]
+    pub feasible: Option<Spanned<Vec<Spanned<String>>>>,
     /// Published values to print beside the summary: column → one value per point.
     #[serde(default)]
     pub reference: Option<Spanned<RawReference>>,

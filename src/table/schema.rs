@@ -1,5 +1,6 @@
 //! The columns of a study's tables as written: `point`, `status`, every resolved input, then
-//! the requested outputs; and for the frequency-response table `point`, `f` and the gains.
+//! the requested outputs (and `feasible`, when the study bounds some columns); and for the
+//! frequency-response table `point`, `f` and the gains.
 
 use super::spec::Field;
 
@@ -11,10 +12,44 @@ pub struct TableSchema {
     pub inputs: Vec<usize>,
     /// Outputs written, as positions in the model's output table.
     pub outputs: Vec<usize>,
-    /// Result columns, inputs then outputs.
+    /// Result columns, inputs then outputs (then `feasible`, when `feasible` is not empty).
     pub fields: Vec<Field>,
     /// Frequency-response columns, when asked for.
     pub frf: Option<Vec<Field>>,
+    /// The bounds of the `feasible` column (`[output] feasible`): a row is feasible when its
+    /// status is ok and every bound holds.
+    pub feasible: Vec<Bounded>,
+}
+
+/// The column a bound applies to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ColumnRef {
+    /// A position in the model's input table (the resolved value).
+    Input(usize),
+    /// A position in the model's output table.
+    Output(usize),
+}
+
+/// `column <= value` (or `>=` when not `at_most`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bounded {
+    /// The column.
+    pub column: ColumnRef,
+    /// `<=` (else `>=`).
+    pub at_most: bool,
+    /// The bound.
+    pub value: f64,
+}
+
+impl Bounded {
+    /// Whether the row's `inputs` and `outputs` meet the bound (never with NaN).
+    pub fn holds(&self, inputs: &[f64], outputs: &[f64]) -> bool {
+        let v = match self.column {
+            ColumnRef::Input(i) => inputs[i],
+            ColumnRef::Output(c) => outputs[c],
+        };
+        if self.at_most { v <= self.value } else { v >= self.value }
+    }
 }
 
 impl TableSchema {

@@ -28,6 +28,7 @@ impl Validator<'_> {
                 plots: Vec::new(),
                 heatmaps: Vec::new(),
                 summary_sort: None,
+                feasible: Vec::new(),
                 frf: None,
                 peak_band: DEFAULT_PEAK_BAND,
                 summary: Vec::new(),
@@ -164,7 +165,49 @@ impl Validator<'_> {
                 );
             }
         };
-        Ok(Output { columns, plots, heatmaps, summary_sort, frf, peak_band, summary, reference })
+        let mut feasible = Vec::new();
+        for entry in r.feasible.as_ref().map(|l| l.get_ref().as_slice()).unwrap_or_default() {
+            let (text, span) = (entry.get_ref(), entry.span());
+            let c = match Constraint::parse(text) {
+                Ok(c) => c,
+                Err(e) => {
+                    return self.err(
+                        span,
+                        "output.feasible",
+                        format!("expression {text:?}: {e}"),
+                        "write `column <= number` or `column >= number`, e.g. \"rms_travel <= 0.01\"",
+                    );
+                }
+            };
+            match (model.input_index(&c.column), model.output_index(&c.column)) {
+                (Some(_), _) => {}
+                (None, Some(o)) if columns.contains(&o) => {}
+                (None, Some(_)) => {
+                    return self.err(
+                        span,
+                        "output.feasible",
+                        format!("expression {text:?}: the study does not compute `{}`", c.column),
+                        format!("add \"{}\" to [output] columns", c.column),
+                    );
+                }
+                (None, None) => {
+                    let names: Vec<&str> =
+                        model.inputs().iter().map(|i| i.name).chain(model.outputs().iter().map(|c| c.name)).collect();
+                    let hint = match did_you_mean(&c.column, &names) {
+                        Some(close) => format!("did you mean `{close}`? (an input or output of {model})"),
+                        None => format!("name an input or output of {model}"),
+                    };
+                    return self.err(
+                        span,
+                        "output.feasible",
+                        format!("expression {text:?}: `{}` is not a column of {model}", c.column),
+                        hint,
+                    );
+                }
+            }
+            feasible.push(c);
+        }
+        Ok(Output { columns, plots, heatmaps, summary_sort, feasible, frf, peak_band, summary, reference })
     }
 
     pub(super) fn pair(
