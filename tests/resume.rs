@@ -53,6 +53,16 @@ impl Seeded {
     }
 }
 
+/// Starts a run (stderr captured) and returns once `results` holds `target` completed parts.
+fn run_until_parts(dir: &Path, args: &[&str], results: &Path, target: usize) -> std::process::Child {
+    let mut child = ridestudy(dir).args(args).stderr(std::process::Stdio::piped()).spawn().unwrap();
+    while parts_done(results) < target {
+        assert!(child.try_wait().unwrap().is_none(), "{args:?}: the run ended before {target} parts");
+        std::thread::sleep(Duration::from_micros(200));
+    }
+    child
+}
+
 /// Completed parts in a results folder.
 fn parts_done(results: &Path) -> usize {
     std::fs::read_dir(results)
@@ -84,11 +94,7 @@ fn killed_runs_resume_to_the_uninterrupted_table() {
         if round > 0 {
             args.push("--resume");
         }
-        let mut child = ridestudy(tmp.path()).args(&args).stderr(std::process::Stdio::piped()).spawn().unwrap();
-        while parts_done(&results) < target {
-            assert!(child.try_wait().unwrap().is_none(), "round {round}: the run ended before {target} parts");
-            std::thread::sleep(Duration::from_micros(200));
-        }
+        let mut child = run_until_parts(tmp.path(), &args, &results, target);
         std::thread::sleep(Duration::from_micros(rng.next(0, 3000)));
         child.kill().unwrap(); // SIGKILL
         let out = child.wait_with_output().unwrap();
@@ -157,11 +163,7 @@ fn signals_stop_cleanly_and_the_printed_command_resumes() {
         if round > 0 {
             args.push("--resume");
         }
-        let mut child = ridestudy(tmp.path()).args(&args).stderr(std::process::Stdio::piped()).spawn().unwrap();
-        while parts_done(&results) < target {
-            assert!(child.try_wait().unwrap().is_none(), "round {round}: the run ended before {target} parts");
-            std::thread::sleep(Duration::from_micros(200));
-        }
+        let child = run_until_parts(tmp.path(), &args, &results, target);
         // SAFETY: signalling our own child process.
         assert_eq!(unsafe { libc::kill(child.id() as i32, signal) }, 0);
         let out = child.wait_with_output().unwrap();

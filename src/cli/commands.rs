@@ -86,7 +86,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
         }
     }
     super::signals::install();
-    let mut failed = Vec::new();
+    let (mut failed, mut ran) = (Vec::new(), 0);
     for (n, study) in studies.iter().enumerate() {
         if folder && study.manual {
             eprintln!("{}: skipped (manual = true: run it by naming the file)", study.name);
@@ -112,6 +112,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
             continue;
         }
         let mut display = Display::new(args.quiet);
+        ran += 1;
         match run::run_study(study, &opts, &mut display) {
             Ok(summary) => {
                 print_summary(study, &summary);
@@ -130,7 +131,6 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
     for error in &invalid {
         eprintln!("error: {error}");
     }
-    let ran = studies.len() - failed.len();
     if !failed.is_empty() {
         let also = if invalid.is_empty() { String::new() } else { format!("; {} invalid", invalid.len()) };
         bail!("{} of {} studies failed: {}{also}", failed.len(), files.len(), failed.join(", "));

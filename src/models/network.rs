@@ -24,6 +24,21 @@ pub const ELEMENTS: &[&str] = &["k", "c", "b", "k_s", "c_s", "b_s", "k_n", "c_n"
 /// The chapter's suspension: spring, damper and inerter in parallel.
 pub const DEFAULT_LAYOUT: &str = "k | c | b";
 
+/// Which of [`ELEMENTS`] a study's layouts use (the chapter's `k | c | b` when it names none);
+/// a layout that does not parse uses nothing (the validator refuses it).
+pub fn used_elements<S: AsRef<str>>(layouts: &[S]) -> [bool; ELEMENTS.len()] {
+    let mut used = [false; ELEMENTS.len()];
+    let default = [DEFAULT_LAYOUT];
+    let names: Vec<&str> =
+        if layouts.is_empty() { default.to_vec() } else { layouts.iter().map(AsRef::as_ref).collect() };
+    for network in names.into_iter().filter_map(|l| Network::parse(l).ok()) {
+        for e in network.elements() {
+            used[e] = true;
+        }
+    }
+    used
+}
+
 /// The type of an element, from its first letter.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ElementKind {

@@ -39,16 +39,16 @@ impl Placer {
         for ring in 0..12 {
             let d = ring * (h + 2);
             let candidates = [
-                (anchor.0 + gap + d / 2, anchor.1 - h / 2, false),
-                (anchor.0 - gap - w - d / 2, anchor.1 - h / 2, false),
-                (anchor.0 - w / 2, anchor.1 - gap - h - d, false),
-                (anchor.0 - w / 2, anchor.1 + gap + d, false),
-                (anchor.0 + gap, anchor.1 - gap - h - d, false),
-                (anchor.0 + gap, anchor.1 + gap + d, false),
-                (anchor.0 - gap - w, anchor.1 - gap - h - d, false),
-                (anchor.0 - gap - w, anchor.1 + gap + d, false),
+                (anchor.0 + gap + d / 2, anchor.1 - h / 2),
+                (anchor.0 - gap - w - d / 2, anchor.1 - h / 2),
+                (anchor.0 - w / 2, anchor.1 - gap - h - d),
+                (anchor.0 - w / 2, anchor.1 + gap + d),
+                (anchor.0 + gap, anchor.1 - gap - h - d),
+                (anchor.0 + gap, anchor.1 + gap + d),
+                (anchor.0 - gap - w, anchor.1 - gap - h - d),
+                (anchor.0 - gap - w, anchor.1 + gap + d),
             ];
-            for (x, y, _) in candidates {
+            for (x, y) in candidates {
                 let rect = (x, y, x + w, y + h);
                 let inside = rect.0 >= self.bounds.0
                     && rect.1 >= self.bounds.1

@@ -85,7 +85,7 @@ pub fn summary_table(study: &Study, dir: &OutputDir, rows: usize) -> Result<Summ
     let err = |e: PolarsError| SinkError::Parquet { path: path.clone(), message: e.to_string() };
     let cols = columns(study);
     let df = match &study.output.summary_sort {
-        Some(by) => best_rows(dir, &cols, by, rows)?,
+        Some(by) => best_rows(study, dir, &cols, by, rows)?,
         None => {
             let file = File::open(&path).map_err(SinkError::io("cannot open", &path))?;
             ParquetReader::new(file).with_slice(Some((0, rows))).finish().map_err(err)?
@@ -117,11 +117,13 @@ pub fn summary_table(study: &Study, dir: &OutputDir, rows: usize) -> Result<Summ
 
 /// The `rows` rows with status `ok` and the least finite `by`, over every part (one part in
 /// memory at a time), least first; ties in point order.
-fn best_rows(dir: &OutputDir, cols: &[String], by: &str, rows: usize) -> Result<DataFrame, SinkError> {
-    let mut wanted: Vec<PlSmallStr> = vec!["point".into(), "status".into(), by.into()];
-    for c in cols {
-        if !wanted.iter().any(|w| w.as_str() == c) {
-            wanted.push(c.as_str().into());
+fn best_rows(study: &Study, dir: &OutputDir, cols: &[String], by: &str, rows: usize) -> Result<DataFrame, SinkError> {
+    // the columns wanted that the table has (every part has the study's schema)
+    let written: Vec<&str> = study.table().fields.iter().map(|f| f.name).collect();
+    let mut wanted: Vec<String> = vec!["point".into(), "status".into()];
+    for c in std::iter::once(by).chain(cols.iter().map(String::as_str)) {
+        if written.contains(&c) && !wanted.iter().any(|w| w == c) {
+            wanted.push(c.to_string());
         }
     }
     let mut best: Option<DataFrame> = None;
@@ -129,13 +131,7 @@ fn best_rows(dir: &OutputDir, cols: &[String], by: &str, rows: usize) -> Result<
         let path = OutputDir::part_file(&dir.results(), j);
         let err = |e: PolarsError| SinkError::Parquet { path: path.clone(), message: e.to_string() };
         let file = File::open(&path).map_err(SinkError::io("cannot open", &path))?;
-        let schema_names: Vec<PlSmallStr> = {
-            let f = File::open(&path).map_err(SinkError::io("cannot open", &path))?;
-            ParquetReader::new(f).with_slice(Some((0, 0))).finish().map_err(err)?.get_column_names_owned()
-        };
-        let present: Vec<PlSmallStr> = wanted.iter().filter(|w| schema_names.contains(w)).cloned().collect();
-        let present = present.iter().map(|p| p.to_string()).collect();
-        let part = ParquetReader::new(file).with_columns(Some(present)).finish().map_err(err)?;
+        let part = ParquetReader::new(file).with_columns(Some(wanted.clone())).finish().map_err(err)?;
         let part = match best.take() {
             Some(b) => b.vstack(&part).map_err(err)?,
             None => part,

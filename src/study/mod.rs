@@ -262,17 +262,11 @@ impl Study {
     /// The suspension elements (and their ratios: `c_copt` for `c`) that none of the study's
     /// layouts uses, so that they are not written as columns of NaN or of a default.
     fn unused_elements(&self) -> Vec<&'static str> {
-        use crate::models::network::{DEFAULT_LAYOUT, ELEMENTS, Network};
+        use crate::models::network::{ELEMENTS, used_elements};
         if !self.model.spec().layouts {
             return Vec::new();
         }
-        let layouts: Vec<&str> = if self.layouts.is_empty() { vec![DEFAULT_LAYOUT] } else { self.layouts.to_vec() };
-        let mut used = [false; ELEMENTS.len()];
-        for network in layouts.iter().filter_map(|l| Network::parse(l).ok()) {
-            for e in network.elements() {
-                used[e] = true;
-            }
-        }
+        let used = used_elements(self.layouts);
         let mut unused: Vec<&'static str> = ELEMENTS.iter().zip(used).filter(|(_, u)| !u).map(|(n, _)| *n).collect();
         if unused.contains(&"c") {
             unused.push("c_copt");

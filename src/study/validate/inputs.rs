@@ -89,14 +89,9 @@ impl Validator<'_> {
         if !model.spec().layouts {
             return Ok(());
         }
+        let used = used_elements(layouts);
         let default = [DEFAULT_LAYOUT.to_string()];
         let layouts = if layouts.is_empty() { &default[..] } else { layouts };
-        let mut used = [false; ELEMENTS.len()];
-        for l in layouts {
-            for e in Network::parse(l).expect("validated").elements() {
-                used[e] = true;
-            }
-        }
         let given = |name: &str| model.input_index(name).is_some_and(|i| inputs[i].is_some());
         let span = |name: &str| model.input_index(name).map(|i| spans[i].clone()).unwrap_or(0..0);
         for (e, name) in ELEMENTS.iter().enumerate() {

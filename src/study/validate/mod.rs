@@ -11,7 +11,7 @@ mod road;
 use super::raw::{self, RawOutput, RawRoad, RawStudy};
 use super::{Axis, AxisValues, Band, Method, Output, PlotKind, Road, Source, Study, StudyError};
 use crate::models::ModelKind;
-use crate::models::network::{DEFAULT_LAYOUT, ELEMENTS, Network};
+use crate::models::network::{DEFAULT_LAYOUT, ELEMENTS, Network, used_elements};
 use crate::table::Kind;
 
 /// What a layout looks like, for errors.

@@ -151,12 +151,7 @@ impl Validator<'_> {
                 );
             }
             Some(s) => {
-                let names: Vec<&str> =
-                    model.inputs().iter().map(|i| i.name).chain(model.outputs().iter().map(|c| c.name)).collect();
-                let hint = match did_you_mean(s.get_ref(), &names) {
-                    Some(close) => format!("did you mean `{close}`? (an input or output of {model})"),
-                    None => format!("name an input or output of {model}"),
-                };
+                let hint = column_hint(model, s.get_ref());
                 return self.err(
                     s.span(),
                     "output.summary_sort",
@@ -191,12 +186,7 @@ impl Validator<'_> {
                     );
                 }
                 (None, None) => {
-                    let names: Vec<&str> =
-                        model.inputs().iter().map(|i| i.name).chain(model.outputs().iter().map(|c| c.name)).collect();
-                    let hint = match did_you_mean(&c.column, &names) {
-                        Some(close) => format!("did you mean `{close}`? (an input or output of {model})"),
-                        None => format!("name an input or output of {model}"),
-                    };
+                    let hint = column_hint(model, &c.column);
                     return self.err(
                         span,
                         "output.feasible",
@@ -402,5 +392,15 @@ impl Validator<'_> {
             }
         }
         Ok(())
+    }
+}
+
+/// The hint for a name that is neither an input nor an output of `model`: the closest name.
+fn column_hint(model: ModelKind, name: &str) -> String {
+    let names: Vec<&str> =
+        model.inputs().iter().map(|i| i.name).chain(model.outputs().iter().map(|c| c.name)).collect();
+    match did_you_mean(name, &names) {
+        Some(close) => format!("did you mean `{close}`? (an input or output of {model})"),
+        None => format!("name an input or output of {model}"),
     }
 }
