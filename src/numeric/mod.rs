@@ -7,6 +7,7 @@
 pub mod eig;
 pub mod integrate;
 pub mod lyapunov;
+pub mod constrained;
 pub mod minimize;
 pub mod poly;
 pub mod rational;
