@@ -54,6 +54,20 @@ impl ModelKind {
         }
     }
 
+    /// Runs `f` with two adapters of the model, for two configurations (an optimisation's
+    /// search, which computes only what it needs, and its full row).
+    pub fn visit_pair<R>(self, first: &ModelConfig, second: &ModelConfig, f: impl PairVisitor<Output = R>) -> R {
+        match self {
+            ModelKind::QuarterCar => {
+                f.visit(&quarter_car::QuarterCarPoints::new(first), &quarter_car::QuarterCarPoints::new(second))
+            }
+            ModelKind::PitchPlane => {
+                f.visit(&pitch_plane::PitchPlanePoints::new(first), &pitch_plane::PitchPlanePoints::new(second))
+            }
+            ModelKind::HalfCar => f.visit(&half_car::HalfCarPoints::new(first), &half_car::HalfCarPoints::new(second)),
+        }
+    }
+
     /// The name used in study files.
     pub fn name(self) -> &'static str {
         self.spec().name
@@ -195,6 +209,19 @@ pub trait PointModel: Sync {
     /// that cannot be computed stay NaN and the status says why.
     fn evaluate(&self, values: &mut Values, ws: &mut Self::Workspace, out: &mut [f64; MAX_OUTPUTS]) -> Status;
 
+    /// Evaluates the row of point `point` (the engine's call): [`Self::evaluate`], unless
+    /// the row depends on its index beyond its inputs (a point of an optimisation's
+    /// trade-off curve).
+    fn evaluate_at(
+        &self,
+        _point: u64,
+        values: &mut Values,
+        ws: &mut Self::Workspace,
+        out: &mut [f64; MAX_OUTPUTS],
+    ) -> Status {
+        self.evaluate(values, ws, out)
+    }
+
     /// Appends the frequency-response rows of a resolved point (one per frequency).
     fn frf(&self, _point: u64, _values: &Values, _ws: &mut Self::Workspace, _rows: &mut FrfRows) {}
 }
@@ -205,6 +232,14 @@ pub trait ModelVisitor {
     type Output;
     /// Runs on the model.
     fn visit<M: PointModel>(self, model: &M) -> Self::Output;
+}
+
+/// A generic operation over two adapters of the model a study names.
+pub trait PairVisitor {
+    /// Result of the operation.
+    type Output;
+    /// Runs on the model's two adapters.
+    fn visit<M: PointModel>(self, first: &M, second: &M) -> Self::Output;
 }
 
 /// The frequencies of a study's frequency-response table.

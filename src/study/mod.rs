@@ -5,15 +5,17 @@
 //! and what would be valid.
 
 pub mod expr;
+pub mod optimize;
 mod plots;
 pub mod raw;
 mod validate;
 
 use crate::models::{ModelConfig, ModelKind};
-use crate::table::{Bounded, ColumnRef, Field, Kind, MAX_INPUTS, TableSchema, Values, Written};
+use crate::table::{Bounded, Field, Kind, MAX_INPUTS, TableSchema, Values, Written};
 use std::path::{Path, PathBuf};
 
 pub use crate::road::{Band, Method, Road};
+pub use optimize::{Optimize, Pareto, Vary};
 pub use plots::{Best, HeatmapSpec, PlotKind};
 pub use validate::{from_text, is_valid_name};
 
@@ -180,6 +182,8 @@ pub struct Study {
     pub road: Option<Road>,
     /// Outputs.
     pub output: Output,
+    /// A design optimisation per point of the axes, instead of a grid of designs.
+    pub optimize: Option<Optimize>,
     /// The suspension layouts the study uses (quarter car), in order of appearance: the
     /// `layout` input's values index this list. Empty when the study gives no layout (the
     /// chapter's `k | c | b`).
@@ -193,14 +197,25 @@ impl Study {
         from_text(path, &text)
     }
 
-    /// Number of grid points.
+    /// Number of points: of the grid, times the rows of each optimisation's trade-off
+    /// curve in an optimisation study.
     pub fn points(&self) -> u64 {
+        self.grid_points() * self.optimize.as_ref().map_or(1, Optimize::rows_per_point)
+    }
+
+    /// Number of points of the grid of the axes (the outer points of an optimisation).
+    pub fn grid_points(&self) -> u64 {
         self.dims.iter().map(|d| self.axes[d[0]].values.len()).product()
+    }
+
+    /// Whether input `i` is a design input of the optimisation.
+    pub fn varied(&self, i: usize) -> bool {
+        self.optimize.as_ref().is_some_and(|o| o.vary.iter().any(|v| v.input == i))
     }
 
     /// Whether input `i` is given (fixed or swept).
     pub fn given(&self, i: usize) -> bool {
-        self.inputs[i].is_some()
+        self.inputs[i].is_some() || self.varied(i)
     }
 
     /// How input `i` is stored: its schema kind, with a layout input as a label from the
@@ -239,19 +254,16 @@ impl Study {
             let x = &self.model.outputs()[c];
             Field { name: x.name, unit: x.unit, kind: x.kind }
         }));
-        let feasible: Vec<Bounded> = self
-            .output
-            .feasible
-            .iter()
-            .filter_map(|c| {
-                let column = match (self.model.input_index(&c.column), self.model.output_index(&c.column)) {
-                    (Some(i), _) => ColumnRef::Input(i),
-                    (None, Some(o)) => ColumnRef::Output(o),
-                    (None, None) => return None, // refused by the validator
-                };
-                Some(Bounded { column, at_most: c.bound == expr::Bound::AtMost, value: c.value })
-            })
-            .collect();
+        let mut outputs = outputs;
+        if let Some(opt) = &self.optimize {
+            for (slot, field) in opt.extra_fields(self.model) {
+                outputs.push(slot);
+                fields.push(field);
+            }
+        }
+        // names that are no column were refused by the validator
+        let feasible: Vec<Bounded> =
+            self.output.feasible.iter().filter_map(|c| optimize::bounded(self.model, c)).collect();
         if !feasible.is_empty() {
             fields.push(Field { name: "feasible", unit: "", kind: Kind::Bool });
         }
@@ -299,7 +311,8 @@ impl Study {
     }
 
     /// The given inputs of the first point (fixed values and every axis's first value; NaN
-    /// where not given), as the point source gives it.
+    /// where not given), as the point source gives it; the design inputs of an
+    /// optimisation at the centre of their box.
     pub fn first_point(&self) -> Values {
         let mut values = [f64::NAN; MAX_INPUTS];
         for (i, source) in self.inputs.iter().enumerate() {
@@ -308,6 +321,9 @@ impl Study {
                 Some(Source::Axis(a)) => self.axes[*a].values.value(0),
                 None => f64::NAN,
             };
+        }
+        for v in self.optimize.iter().flat_map(|o| &o.vary) {
+            values[v.input] = crate::numeric::constrained::Variable::new(v.lo, v.hi).at(0.5);
         }
         values
     }
@@ -337,6 +353,9 @@ impl Study {
         if !self.output.feasible.is_empty() {
             let bounds: Vec<String> = self.output.feasible.iter().map(|c| c.to_string()).collect();
             canonical += &format!("|feasible {bounds:?}");
+        }
+        if let Some(opt) = &self.optimize {
+            canonical += &format!("|optimize {opt:?}");
         }
         format!("{:016x}", fnv1a(canonical.as_bytes()))
     }

@@ -25,11 +25,14 @@ pub enum PlotKind {
     Layouts,
     /// `modes`: the two mode shapes with their nodes on the car's side view (section 10.7).
     Modes,
+    /// `optimum`: an optimisation's design, objective and constrained columns against the
+    /// swept axis.
+    Optimum,
 }
 
 impl PlotKind {
     /// Every plot, in the order the documentation lists them.
-    pub const ALL: [PlotKind; 8] = [
+    pub const ALL: [PlotKind; 9] = [
         PlotKind::FrfBodyAcc,
         PlotKind::FrfTyreLoad,
         PlotKind::Heatmap,
@@ -38,6 +41,7 @@ impl PlotKind {
         PlotKind::FreeOscillation,
         PlotKind::Layouts,
         PlotKind::Modes,
+        PlotKind::Optimum,
     ];
 
     /// The name in `[output] plots`.
@@ -51,6 +55,7 @@ impl PlotKind {
             PlotKind::FreeOscillation => "free_oscillation",
             PlotKind::Layouts => "layouts",
             PlotKind::Modes => "modes",
+            PlotKind::Optimum => "optimum",
         }
     }
 
@@ -66,7 +71,7 @@ impl PlotKind {
                 Some(ModelKind::QuarterCar)
             }
             PlotKind::Nodes | PlotKind::FreeOscillation | PlotKind::Modes => Some(ModelKind::PitchPlane),
-            PlotKind::Heatmap => None,
+            PlotKind::Heatmap | PlotKind::Optimum => None,
         }
     }
 
@@ -91,6 +96,29 @@ impl PlotKind {
                 ))
             }
         };
+        match (self, &study.optimize) {
+            (PlotKind::Optimum, None) => {
+                return Err((
+                    "it draws the optima of an [optimize] study".into(),
+                    "add an [optimize] table, or remove `optimum`".into(),
+                ));
+            }
+            (PlotKind::Optimum, Some(_)) if swept == 0 => {
+                return Err((
+                    "it draws the optimum against a swept axis and the study sweeps none".into(),
+                    "sweep an input in [axes] (the optimisation runs at each of its values)".into(),
+                ));
+            }
+            (PlotKind::Optimum, Some(_)) => return Ok(()),
+            (PlotKind::Pareto, Some(o)) if o.pareto.is_none() => {
+                return Err((
+                    "in an [optimize] study it draws the trade-off curve, which the study does not ask for".into(),
+                    "add pareto = { against = \"dlc\", points = 20 } to [optimize]".into(),
+                ));
+            }
+            (PlotKind::Pareto, Some(_)) => return Ok(()),
+            _ => {}
+        }
         match self {
             PlotKind::FrfBodyAcc | PlotKind::FrfTyreLoad if study.output.frf.is_none() => Err((
                 "it draws the frequency-response table, which the study does not write".into(),

@@ -41,6 +41,46 @@ pub struct RawStudy {
     /// What to compute and draw.
     #[serde(default)]
     pub output: Option<Spanned<RawOutput>>,
+    /// A design optimisation per point of the axes.
+    #[serde(default)]
+    pub optimize: Option<Spanned<RawOptimize>>,
+}
+
+/// `[optimize]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawOptimize {
+    /// Design inputs and their bounds (`k = [lo, hi]`), checked by hand.
+    #[serde(default)]
+    pub vary: Option<Spanned<RawTable>>,
+    /// The output to minimise.
+    #[serde(default)]
+    pub minimize: Option<Spanned<String>>,
+    /// The output to maximise.
+    #[serde(default)]
+    pub maximize: Option<Spanned<String>>,
+    /// Constraint expressions.
+    #[serde(default)]
+    pub subject_to: Option<Spanned<Vec<Spanned<String>>>>,
+    /// The ε-constraint trade-off curve.
+    #[serde(default)]
+    pub pareto: Option<Spanned<RawPareto>>,
+    /// Starts of the search besides the centre of the box.
+    #[serde(default)]
+    pub starts: Option<Spanned<i64>>,
+    /// Evaluations allowed per start.
+    #[serde(default)]
+    pub max_evaluations: Option<Spanned<i64>>,
+}
+
+/// `[optimize] pareto`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawPareto {
+    /// The column traded against the objective.
+    pub against: Spanned<String>,
+    /// Points of the curve.
+    pub points: Spanned<i64>,
 }
 
 /// `[grid]`.

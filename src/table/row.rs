@@ -8,7 +8,7 @@ use std::borrow::Cow;
 pub const MAX_INPUTS: usize = 32;
 
 /// Capacity of a point's output vector.
-pub const MAX_OUTPUTS: usize = 40;
+pub const MAX_OUTPUTS: usize = 48;
 
 /// The inputs of one point, indexed like the model's input table (by a slot's
 /// `index()`); NaN where not given.

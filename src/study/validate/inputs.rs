@@ -82,7 +82,7 @@ impl Validator<'_> {
         &self,
         model: ModelKind,
         layouts: &[String],
-        inputs: &[Option<Source>],
+        given: &[bool],
         spans: &[std::ops::Range<usize>],
         missing: &dyn Fn(&str) -> std::ops::Range<usize>,
     ) -> Result<(), StudyError> {
@@ -92,7 +92,7 @@ impl Validator<'_> {
         let used = used_elements(layouts);
         let default = [DEFAULT_LAYOUT.to_string()];
         let layouts = if layouts.is_empty() { &default[..] } else { layouts };
-        let given = |name: &str| model.input_index(name).is_some_and(|i| inputs[i].is_some());
+        let given = |name: &str| model.input_index(name).is_some_and(|i| given[i]);
         let span = |name: &str| model.input_index(name).map(|i| spans[i].clone()).unwrap_or(0..0);
         for (e, name) in ELEMENTS.iter().enumerate() {
             let is_given = match *name {

@@ -5,6 +5,7 @@
 
 mod grid;
 mod inputs;
+mod optimize;
 mod output;
 mod road;
 
@@ -110,6 +111,10 @@ impl Validator<'_> {
             Some(road) => Some(self.road(model, road, &mut inputs, &mut spans)?),
             None => None,
         };
+        let optimize = match &raw.optimize {
+            Some(o) => Some(self.optimize(model, o, &inputs, &mut spans, road.is_some())?),
+            None => None,
+        };
         let dims = self.dims(&raw, &axes)?;
         let points = self.count_points(&axes, &dims, &raw)?;
         let layouts: Vec<String> = self.layouts.borrow().clone();
@@ -124,9 +129,24 @@ impl Validator<'_> {
             let span = if is_road { road_home.clone() } else { home.clone() };
             span.start..span.start
         };
-        self.check_layout_elements(model, &layouts, &inputs, &spans, &missing)?;
-        let output = self.output(model, raw.output.as_ref(), road.is_some(), points, general)?;
-        let given: Vec<bool> = inputs.iter().map(Option::is_some).collect();
+        let varied = |i: usize| optimize.as_ref().is_some_and(|o| o.vary.iter().any(|v| v.input == i));
+        let given: Vec<bool> = inputs.iter().enumerate().map(|(i, s)| s.is_some() || varied(i)).collect();
+        self.check_layout_elements(model, &layouts, &given, &spans, &missing)?;
+        // the optimisation's objective and constrained outputs are computed whatever [output] asks
+        let required: Vec<usize> = optimize
+            .iter()
+            .flat_map(|o| {
+                let bounded: Vec<usize> = o
+                    .subject_to
+                    .iter()
+                    .filter(|c| model.input_index(&c.column).is_none())
+                    .filter_map(|c| model.output_index(&c.column))
+                    .collect();
+                std::iter::once(o.objective).chain(bounded).chain(o.pareto.as_ref().map(|p| p.against))
+            })
+            .collect();
+        let points = points.saturating_mul(optimize.as_ref().map_or(1, |o| o.rows_per_point()));
+        let output = self.output(model, raw.output.as_ref(), road.is_some(), points, general, &required)?;
         if let Err(e) = model.check(&given, road.is_some()) {
             let key = e.keys.first().copied().unwrap_or("");
             let span = match model.input_index(key).map(|i| spans[i].clone()) {
@@ -154,6 +174,7 @@ impl Validator<'_> {
             dims,
             road,
             output,
+            optimize,
             // leaked once per study read: a few strings, kept for the process's life so that
             // the layout column can be a label column like the others
             layouts: Box::leak(
@@ -165,6 +186,7 @@ impl Validator<'_> {
             ),
         };
         self.check_plots(&study, &plot_spans)?;
+        self.check_vary_bounds(&study, &spans)?;
         self.check_fixed_resolution(&study, &spans)?;
         Ok(study)
     }

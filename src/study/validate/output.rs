@@ -13,6 +13,7 @@ impl Validator<'_> {
         road: bool,
         points: u64,
         general_layout: bool,
+        required: &[usize],
     ) -> Result<Output, StudyError> {
         let plain_only = |c: usize| general_layout && model.spec().plain_only.contains(&model.outputs()[c].name);
         let default_columns = || -> Vec<usize> {
@@ -22,9 +23,15 @@ impl Validator<'_> {
                 })
                 .collect()
         };
+        let with_required = |mut cols: Vec<usize>| {
+            cols.extend(required);
+            cols.sort_unstable();
+            cols.dedup();
+            cols
+        };
         let Some(raw) = raw else {
             return Ok(Output {
-                columns: default_columns(),
+                columns: with_required(default_columns()),
                 plots: Vec::new(),
                 heatmaps: Vec::new(),
                 summary_sort: None,
@@ -70,10 +77,10 @@ impl Validator<'_> {
                         cols.push(c);
                     }
                 }
-                cols.sort_unstable();
                 cols
             }
         };
+        let columns = with_required(columns);
         let (plots, heatmaps) = self.plots(r.plots.as_ref())?;
         let frf = match r.frf.as_ref().map(|f| *f.get_ref()) {
             Some(true) => {
