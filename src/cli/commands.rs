@@ -253,11 +253,31 @@ pub fn check(path: &Path) -> Result<ExitCode> {
         println!("plots: {}", study.output.plots.iter().map(|p| p.name()).collect::<Vec<_>>().join(", "));
     }
     let grid = Grid::new(&study);
-    let shown = study.points().min(3);
-    println!("first {shown} points, resolved:");
+    let centre = study.first_point();
+    if let Some(opt) = &study.optimize {
+        let sense = if opt.maximize { "maximise" } else { "minimise" };
+        println!("optimisation: {sense} {} per point of the axes", opt.objective_name);
+        for v in &opt.vary {
+            let scale = if ridestudy::numeric::constrained::Variable::new(v.lo, v.hi).log { ", log scale" } else { "" };
+            println!("  vary {} in [{}, {}] {}{scale}", v.name, v.lo, v.hi, study.model.inputs()[v.input].unit);
+        }
+        for c in &opt.subject_to {
+            println!("  subject to {c}");
+        }
+        if let Some(p) = &opt.pareto {
+            println!("  trade-off curve: {} points against {} (pareto_index, pareto_epsilon)", p.points, p.name);
+        }
+        println!("  {} starts of up to {} evaluations each", opt.starts, opt.max_evaluations);
+    }
+    let shown = study.grid_points().min(3);
+    let note = if study.optimize.is_some() { " (design inputs at the centre of their box)" } else { "" };
+    println!("first {shown} points, resolved{note}:");
     for p in 0..shown {
         let mut v = [f64::NAN; MAX_INPUTS];
         grid.fill(p, &mut v);
+        for vary in study.optimize.iter().flat_map(|o| &o.vary) {
+            v[vary.input] = centre[vary.input];
+        }
         let resolved = study.model.resolve(&mut v);
         let cells: Vec<String> = schema
             .inputs

@@ -273,7 +273,7 @@ fn evaluate_chunk<M: PointModel>(
         let mut values = *cursor.values();
         cursor.advance();
         out.fill(f64::NAN);
-        let mut st = model.evaluate(&mut values, ws, &mut out);
+        let mut st = model.evaluate_at(point, &mut values, ws, &mut out);
         if st.is_ok()
             && let Some(&c) = schema.outputs.iter().find(|&&c| out[c].is_nan())
         {

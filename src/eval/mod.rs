@@ -3,6 +3,7 @@
 //! rows flow to a sink as [`Chunk`]s of the study's [`TableSchema`].
 
 pub mod executor;
+pub mod optimize;
 pub mod stop;
 
 pub use executor::{Executor, Job, Progress, RunError};
@@ -12,7 +13,43 @@ pub use crate::table::{Chunk, FrfRows, MAX_OUTPUTS, OK, Status, TableSchema};
 
 use crate::study::Study;
 
-/// Runs `f` with the study's model adapter.
+/// Runs `f` with the study's model adapter: the model's own, or, for an `[optimize]`
+/// study, the optimisation over it ([`optimize::Optimizing`]).
 pub fn with_model<R>(study: &Study, f: impl ModelVisitor<Output = R>) -> R {
-    study.model.visit(&study.model_config(), f)
+    let config = study.model_config();
+    match &study.optimize {
+        None => study.model.visit(&config, f),
+        Some(spec) => {
+            // the search computes the objective and the constrained columns, nothing else
+            let mut columns: Vec<usize> = study
+                .output
+                .columns
+                .iter()
+                .copied()
+                .filter(|&c| {
+                    c == spec.objective
+                        || spec.pareto.as_ref().is_some_and(|p| p.against == c)
+                        || spec.bounds(study.model).iter().any(|b| b.column == crate::table::ColumnRef::Output(c))
+                })
+                .collect();
+            columns.sort_unstable();
+            let search = crate::models::ModelConfig { columns: &columns, frf: None, ..study.model_config() };
+            study.model.visit_pair(&search, &config, Optimize { study, f })
+        }
+    }
+}
+
+/// [`with_model`]'s visitor for an optimisation study.
+struct Optimize<'a, F> {
+    study: &'a Study,
+    f: F,
+}
+
+impl<R, F: ModelVisitor<Output = R>> crate::models::PairVisitor for Optimize<'_, F> {
+    type Output = R;
+
+    fn visit<M: PointModel>(self, search: &M, full: &M) -> R {
+        let spec = self.study.optimize.as_ref().expect("an optimisation study");
+        self.f.visit(&optimize::Optimizing::new(spec, self.study.model, search, full))
+    }
 }

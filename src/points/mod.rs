@@ -72,6 +72,63 @@ impl PointWalk for Cursor<'_> {
     }
 }
 
+/// The points of a study: its grid, each point taken `rows` times in a row when an
+/// optimisation draws a trade-off curve of `rows` points at each point of the axes (point
+/// index = grid index · rows + curve index, as the conventions say).
+pub struct StudyPoints {
+    grid: Grid,
+    rows: u64,
+}
+
+impl StudyPoints {
+    /// The points of a validated study.
+    pub fn new(study: &Study) -> Self {
+        Self { grid: Grid::new(study), rows: study.optimize.as_ref().map_or(1, |o| o.rows_per_point()) }
+    }
+}
+
+impl PointSource for StudyPoints {
+    fn len(&self) -> u64 {
+        self.grid.len() * self.rows
+    }
+
+    fn fill(&self, index: u64, values: &mut Values) {
+        self.grid.fill(index / self.rows, values);
+    }
+
+    fn walk(&self, start: u64) -> Box<dyn PointWalk + '_> {
+        let cursor = Cursor::new(&self.grid, start / self.rows);
+        match self.rows {
+            1 => Box::new(cursor),
+            rows => Box::new(Repeated { cursor, rows, point: start }),
+        }
+    }
+}
+
+/// A walk over a grid whose points are each taken `rows` times.
+struct Repeated<'a> {
+    cursor: Cursor<'a>,
+    rows: u64,
+    point: u64,
+}
+
+impl PointWalk for Repeated<'_> {
+    fn point(&self) -> u64 {
+        self.point
+    }
+
+    fn values(&self) -> &Values {
+        self.cursor.values()
+    }
+
+    fn advance(&mut self) {
+        self.point += 1;
+        if self.point.is_multiple_of(self.rows) {
+            self.cursor.advance();
+        }
+    }
+}
+
 /// One dimension: its length and the (input, values) pairs that advance together.
 #[derive(Clone, Debug)]
 struct Dim {

@@ -2,7 +2,7 @@
 //! very large study starts.
 
 use crate::eval::{self, Job, ModelVisitor, PointModel, Progress};
-use crate::points::{Grid, Part};
+use crate::points::{Part, StudyPoints};
 use crate::sink::{EncodedChunk, Sink, SinkError, TableEncoder};
 use crate::study::Study;
 use std::time::Instant;
@@ -54,7 +54,7 @@ impl ModelVisitor for Sample<'_> {
         let mut sink = Measure { encoder: TableEncoder::new(&schema)?, bytes: 0 };
         let start = Instant::now();
         let parts = [Part { index: 0, start: 0, end: n }];
-        let job = Job { points: &Grid::new(self.study), schema: &schema, parts: &parts };
+        let job = Job { points: &StudyPoints::new(self.study), schema: &schema, parts: &parts };
         executor.run(model, job, &mut sink, &Progress::default(), || {})?;
         Ok((start.elapsed().as_secs_f64() / n as f64, sink.bytes as f64 / n as f64))
     }

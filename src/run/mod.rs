@@ -14,7 +14,7 @@ pub use status::{DatasetStatus, dataset_status};
 pub use summary::{SUMMARY_ROWS, SummaryTable, format_number, summary_table};
 
 use crate::eval::{self, Executor, Job, ModelVisitor, PointModel, Progress, RunError};
-use crate::points::{Grid, Part, Parts, Shard};
+use crate::points::{Part, Parts, Shard, StudyPoints};
 use crate::sink::now_unix;
 use crate::sink::{Manifest, OutputDir, ParquetSink, PartRecord, RunLock, ShardRecord, SinkError, TableMeta};
 use crate::study::{Band, Method, Study};
@@ -159,7 +159,10 @@ pub fn max_part_points(study: &Study) -> u64 {
     let outputs = study.model.outputs();
     let optimisers = study.output.columns.iter().any(|&c| outputs[c].on_request);
     let base = study.model.spec().part_points;
-    if optimisers {
+    if study.optimize.is_some() {
+        // a row is an optimisation, hundreds of evaluations: the smallest parts
+        1
+    } else if optimisers {
         base.min(1 << 12)
     } else if study.output.frf.is_some() {
         // every point adds a row per response frequency
@@ -432,7 +435,7 @@ impl ModelVisitor for Evaluate<'_> {
             .map(|_| ())
         });
         let mut sink = ParquetSink::new(self.dir.clone(), schema.clone(), meta, on_part)?;
-        let grid = Grid::new(self.study);
+        let grid = StudyPoints::new(self.study);
         let progress = self.progress;
         let observer = self.observer;
         let result = self.executor.run(

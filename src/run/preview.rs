@@ -5,7 +5,7 @@
 
 use super::max_part_points;
 use crate::eval::{self, Chunk, Executor, Job, ModelVisitor, PointModel, Progress, RunError};
-use crate::points::{Grid, Part, Spread};
+use crate::points::{Part, Spread, StudyPoints};
 use crate::sink::{ChunkEncoder, Sink, SinkError};
 use crate::study::Study;
 use std::collections::BTreeMap;
@@ -70,7 +70,7 @@ pub fn preview_points(study: &Study) -> u64 {
 /// Evaluates [`preview_points`] points of `study` spread over it (all of a small study) on
 /// `threads` workers (0: one per core), and counts their statuses.
 pub fn preview_statuses(study: &Study, threads: usize) -> Result<StatusPreview, RunError> {
-    let grid = Grid::new(study);
+    let grid = StudyPoints::new(study);
     let sample = Spread::new(&grid, preview_points(study));
     let evaluated = crate::points::PointSource::len(&sample);
     let counts = eval::with_model(study, Preview { study, sample: &sample, threads })?;

@@ -39,17 +39,29 @@ impl SummaryTable {
     }
 }
 
-/// The summary columns of a study: `[output] summary`, or the swept inputs and the first
-/// few outputs.
+/// The summary columns of a study: `[output] summary`, or the swept inputs (and an
+/// optimisation's design inputs) and the first few outputs (an optimisation's objective
+/// and constrained columns first, then its status columns).
 fn columns(study: &Study) -> Vec<String> {
     if !study.output.summary.is_empty() {
         return study.output.summary.clone();
     }
     let mut cols: Vec<String> = study.axes.iter().map(|a| a.name.to_string()).take(4).collect();
     let schema = study.table();
-    cols.extend(
-        schema.output_names().into_iter().filter(|n| *n != "comfort").take(8 - cols.len().min(4)).map(String::from),
-    );
+    let mut outputs: Vec<&str> = schema.output_names().into_iter().filter(|n| *n != "comfort").collect();
+    if let Some(opt) = &study.optimize {
+        cols.extend(opt.vary.iter().map(|v| v.name.to_string()));
+        let mut first = vec![opt.objective_name];
+        first.extend(opt.subject_to.iter().filter_map(|c| outputs.iter().copied().find(|n| *n == c.column)));
+        first.extend(opt.pareto.as_ref().map(|p| p.name));
+        first.extend(outputs.iter().copied().filter(|n| n.starts_with("pareto_") || *n == "evaluations"));
+        first.dedup();
+        outputs.retain(|n| !first.contains(n));
+        outputs.splice(0..0, first);
+        cols.extend(outputs.into_iter().take(10usize.saturating_sub(cols.len())).map(String::from));
+        return cols;
+    }
+    cols.extend(outputs.into_iter().take(8 - cols.len().min(4)).map(String::from));
     cols
 }
 
