@@ -55,6 +55,7 @@ mod label;
 mod layouts;
 mod modes;
 mod nodes;
+mod optimum;
 mod pareto;
 mod place;
 mod read;
@@ -142,7 +143,9 @@ pub fn draw(study: &Study, dir: &OutputDir) -> Result<Vec<PathBuf>, PlotError> {
             PlotKind::FrfTyreLoad => frf::draw(&p, "frf_tyre_load")?,
             PlotKind::Heatmap => heatmap::draw(&p)?,
             PlotKind::Nodes => nodes::draw(&p)?,
+            PlotKind::Pareto if study.optimize.is_some() => optimum::draw_curves(&p)?,
             PlotKind::Pareto => pareto::draw(&p)?,
+            PlotKind::Optimum => optimum::draw(&p)?,
             PlotKind::FreeOscillation => free::draw(&p)?,
             PlotKind::Layouts => layouts::draw(&p)?,
             PlotKind::Modes => modes::draw(&p)?,

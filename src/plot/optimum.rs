@@ -1,0 +1,286 @@
+//! The plots of an `[optimize]` study. `optimum`: the optimum per point of the axes against
+//! the first swept axis, one panel per design input, one for the objective and one per
+//! constrained output with its bound drawn dashed (a curve on it is an active
+//! constraint); one line per value of a second swept axis. `pareto`, with a trade-off
+//! curve: the ε-constraint curves, objective against the traded column, one per point of
+//! the axes.
+
+use super::axis::AxisCoord;
+use super::figure::{AXIS, DrawResult, Figure, NOTE, SAMPLE, TICK, colour, header, legend, quiet_corner, save, text};
+use super::sweep::Sweep;
+use super::{PlotError, Plots, label};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::path::PathBuf;
+
+/// One panel: a column against the swept axis, a line per group, and an optional bound.
+struct Panel {
+    name: String,
+    unit: String,
+    lines: Vec<Vec<(f64, f64)>>,
+    /// Rows that are not ok (infeasible, not converged), drawn as hollow red markers.
+    failed: Vec<(f64, f64)>,
+    bound: Option<(f64, &'static str)>,
+    /// A design input's box (its panel spans it, in log where the search does).
+    span: Option<AxisCoord>,
+}
+
+struct OptimumPlot {
+    title: String,
+    subtitle: String,
+    sweep: Sweep,
+    groups: Vec<String>,
+    panels: Vec<Panel>,
+}
+
+/// Draws `optimum`.
+pub(crate) fn draw(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
+    let study = p.study;
+    let Some(opt) = &study.optimize else {
+        return Err(p.unsuitable("optimum", "the study has no [optimize] table".into()));
+    };
+    let swept: Vec<usize> = (0..study.dims.len()).filter(|&d| study.axes[study.dims[d][0]].values.len() > 1).collect();
+    let Some(&xd) = swept.first() else {
+        return Err(p.unsuitable("optimum", "it needs a swept axis".into()));
+    };
+    let mut names: Vec<&str> = opt.vary.iter().map(|v| v.name).collect();
+    names.push(opt.objective_name);
+    let constrained: Vec<&str> = opt
+        .subject_to
+        .iter()
+        .filter_map(|c| study.model.outputs().iter().find(|o| o.name == c.column).map(|o| o.name))
+        .collect();
+    names.extend(constrained.iter().copied().filter(|n| *n != opt.objective_name));
+    let t = p.results(&[&["status", "pareto_index"][..], &names].concat())?;
+    let points = t.points();
+    let sweep = Sweep::new(study, xd);
+    let group_dim = swept.get(1).copied();
+    let groups: Vec<String> = match group_dim {
+        Some(g) => {
+            let s = Sweep::new(study, g);
+            (0..s.values.len().min(8)).map(|i| format!("{} = {}", label::symbol(s.name), s.value_text(i))).collect()
+        }
+        None => vec![String::new()],
+    };
+    let last = opt.pareto.as_ref().map(|c| (c.points - 1) as f64);
+    let index = t.num("pareto_index");
+    let outer_of = |i: usize| points[i] / opt.rows_per_point();
+    let mut panels = Vec::new();
+    for name in &names {
+        let v = t.require("optimum", name, "the optimisation's columns are always written")?;
+        let mut lines = vec![Vec::new(); groups.len()];
+        let mut failed = Vec::new();
+        for i in 0..t.rows {
+            if let (Some(last), Some(index)) = (last, index)
+                && index[i].total_cmp(&last).is_ne()
+            {
+                continue;
+            }
+            let idx = p.dim_indices(outer_of(i));
+            // the other swept axes at their first value
+            let others_first = swept.iter().all(|&d| d == xd || Some(d) == group_dim || idx[d] == 0);
+            let g = group_dim.map_or(0, |g| idx[g]);
+            if !others_first || g >= groups.len() {
+                continue;
+            }
+            let point = (sweep.centre(idx[xd]), v[i]);
+            if t.ok(i) {
+                lines[g].push(point);
+            } else {
+                failed.push(point);
+            }
+        }
+        for line in &mut lines {
+            line.sort_by(|a, b| a.0.total_cmp(&b.0));
+        }
+        let bound = opt
+            .subject_to
+            .iter()
+            .find(|c| c.column == *name)
+            .map(|c| (c.value, if c.bound == crate::study::expr::Bound::AtMost { "≤" } else { "≥" }));
+        let span = opt.vary.iter().find(|v| v.name == *name).map(|v| {
+            if crate::numeric::constrained::Variable::new(v.lo, v.hi).log {
+                AxisCoord::log(v.lo, v.hi)
+            } else {
+                AxisCoord::linear(v.lo, v.hi)
+            }
+        });
+        panels.push(Panel { name: name.to_string(), unit: t.unit(name).to_string(), lines, failed, bound, span });
+    }
+    let sense = if opt.maximize { "maximum" } else { "minimum" };
+    let fig = OptimumPlot {
+        title: format!("{}: {sense} of {} per {}", study.name, opt.objective_name, label::symbol(sweep.name)),
+        subtitle: format!(
+            "{} Dashed: the bounds (a line on one is an active constraint); red rings: rows not ok.",
+            label::sentence(&study.description)
+        ),
+        sweep,
+        groups,
+        panels,
+    };
+    save(&fig, &p.plots_dir()?, "optimum")
+}
+
+fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) =
+        values.filter(|v| v.is_finite()).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+    if !lo.is_finite() {
+        return (0.0, 1.0);
+    }
+    // at least 2 % of the values' size, so that a flat line is drawn flat, not as noise
+    let pad = 0.08 * (hi - lo).max(0.25 * 0.02 * lo.abs().max(hi.abs())).max(1e-300);
+    (lo - pad, hi + pad)
+}
+
+impl Figure for OptimumPlot {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult
+    where
+        DB::ErrorType: 'static,
+    {
+        let area = header(root, &self.title, &self.subtitle)?;
+        let n = self.panels.len();
+        let cols = if n > 3 { 2 } else { 1 };
+        let rows = n.div_ceil(cols);
+        let cells = area.split_evenly((rows, cols));
+        for (k, (panel, cell)) in self.panels.iter().zip(&cells).enumerate() {
+            let all = panel.lines.iter().flatten().chain(&panel.failed).map(|p| p.1);
+            let (y0, y1) = range(all.chain(panel.bound.map(|b| b.0)));
+            let y = panel.span.clone().unwrap_or(AxisCoord::linear(y0, y1));
+            let bottom = k + cols >= n;
+            let mut chart = ChartBuilder::on(cell)
+                .margin(8)
+                .margin_right(24)
+                .x_label_area_size(if bottom { 52 } else { 28 })
+                .y_label_area_size(96)
+                .build_cartesian_2d(self.sweep.coord(), y.clone())?;
+            let x_desc = if bottom { self.sweep.title() } else { String::new() };
+            chart
+                .configure_mesh()
+                .x_desc(x_desc)
+                .y_desc(label::titled(&panel.name, &panel.unit))
+                .label_style(text(TICK))
+                .axis_desc_style(text(AXIS * 0.8))
+                .bold_line_style(RGBColor(215, 215, 215))
+                .light_line_style(RGBColor(243, 243, 243))
+                .draw()?;
+            if let Some((b, sign)) = panel.bound {
+                let (x0, x1) = (self.sweep.edges(0).0, self.sweep.edges(self.sweep.values.len() - 1).1);
+                let red = RGBColor(200, 30, 30);
+                chart
+                    .draw_series(DashedLineSeries::new([(x0, b), (x1, b)], 8, 6, red.stroke_width(2)))?
+                    .label(format!("{} {sign} {}", panel.name, label::value(b)))
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + SAMPLE, y)], red.stroke_width(2)));
+            }
+            for (g, line) in panel.lines.iter().enumerate() {
+                let c = colour(g);
+                let series = chart.draw_series(LineSeries::new(line.iter().copied(), c.stroke_width(3)))?;
+                if k == 0 && !self.groups[g].is_empty() {
+                    let name = self.groups[g].clone();
+                    series
+                        .label(name)
+                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + SAMPLE, y)], c.stroke_width(3)));
+                }
+                chart.draw_series(line.iter().map(|&p| Circle::new(p, 3, c.filled())))?;
+            }
+            chart
+                .draw_series(panel.failed.iter().map(|&p| Circle::new(p, 6, RGBColor(200, 30, 30).stroke_width(2))))?;
+            let has_labels = panel.bound.is_some() || (k == 0 && self.groups.len() > 1);
+            if has_labels {
+                let xs = self.sweep.coord();
+                let pts = panel.lines.iter().flatten().map(|p| (xs.fraction(p.0), y.fraction(p.1)));
+                legend(&mut chart.configure_series_labels(), quiet_corner(pts)).label_font(text(NOTE * 0.9)).draw()?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The ε-constraint curves of a study with `[optimize] pareto`.
+struct CurvePlot {
+    title: String,
+    subtitle: String,
+    x_desc: String,
+    y_desc: String,
+    curves: Vec<(String, Vec<(f64, f64)>)>,
+}
+
+/// Draws `pareto` for an optimisation with a trade-off curve: objective (x) against the
+/// traded column (y), as the grid's Pareto plot draws comfort against road holding.
+pub(crate) fn draw_curves(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
+    let study = p.study;
+    let Some((opt, curve)) = study.optimize.as_ref().and_then(|o| o.pareto.as_ref().map(|c| (o, c))) else {
+        return Err(p.unsuitable("pareto", "the optimisation has no trade-off curve".into()));
+    };
+    let (xc, yc) = (opt.objective_name, curve.name);
+    let axes: Vec<&str> = study.axes.iter().map(|a| a.name).collect();
+    let t = p.results(&[&["status", xc, yc][..], &axes].concat())?;
+    let points = t.points();
+    let (x, y) = (t.require("pareto", xc, "always written")?, t.require("pareto", yc, "always written")?);
+    let mut curves: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
+    let mut by_outer: std::collections::BTreeMap<u64, Vec<(f64, f64)>> = Default::default();
+    let mut first_row: std::collections::BTreeMap<u64, usize> = Default::default();
+    for i in (0..t.rows).filter(|&i| t.ok(i)) {
+        by_outer.entry(points[i] / curve.points).or_default().push((x[i], y[i]));
+        first_row.entry(points[i] / curve.points).or_insert(i);
+    }
+    let names = if t.rows == 0 { Vec::new() } else { label::varying(study, &t, &(0..t.rows).collect::<Vec<_>>()) };
+    for (outer, mut line) in by_outer.into_iter().take(8) {
+        line.sort_by(|a, b| b.1.total_cmp(&a.1));
+        let row = first_row[&outer];
+        let name =
+            if names.is_empty() { "ε-constraint curve".to_string() } else { label::point_label(&t, &names, row) };
+        curves.push((name, line));
+    }
+    let fig = CurvePlot {
+        title: format!("{}: exact trade-off of {xc} against {yc}", study.name),
+        subtitle: format!(
+            "{} Each point is an optimum with {yc} ≤ ε (ε-constraint method); lower left is better.",
+            label::sentence(&study.description)
+        ),
+        x_desc: label::titled(xc, t.unit(xc)),
+        y_desc: label::titled(yc, t.unit(yc)),
+        curves,
+    };
+    save(&fig, &p.plots_dir()?, "pareto")
+}
+
+impl Figure for CurvePlot {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult
+    where
+        DB::ErrorType: 'static,
+    {
+        let area = header(root, &self.title, &self.subtitle)?;
+        let all = || self.curves.iter().flat_map(|c| c.1.iter().copied());
+        let ((x0, x1), (y0, y1)) = (range(all().map(|p| p.0)), range(all().map(|p| p.1)));
+        let (xa, ya) = (AxisCoord::linear(x0, x1), AxisCoord::linear(y0, y1));
+        let corner = quiet_corner(all().map(|p| (xa.fraction(p.0), ya.fraction(p.1))));
+        let mut chart = ChartBuilder::on(&area)
+            .margin(16)
+            .margin_right(36)
+            .x_label_area_size(64)
+            .y_label_area_size(90)
+            .build_cartesian_2d(xa, ya)?;
+        chart
+            .configure_mesh()
+            .x_desc(self.x_desc.as_str())
+            .y_desc(self.y_desc.as_str())
+            .label_style(text(TICK))
+            .axis_desc_style(text(AXIS))
+            .bold_line_style(RGBColor(215, 215, 215))
+            .light_line_style(RGBColor(243, 243, 243))
+            .draw()?;
+        for (k, (name, line)) in self.curves.iter().enumerate() {
+            let c = colour(k);
+            chart.draw_series(LineSeries::new(line.iter().copied(), c.stroke_width(3)))?;
+            chart.draw_series(line.iter().map(|&p| Circle::new(p, 4, c.filled())))?.label(name.clone()).legend(
+                move |(x, y)| {
+                    EmptyElement::at((x, y))
+                        + PathElement::new(vec![(0, 0), (SAMPLE, 0)], c.stroke_width(3))
+                        + Circle::new((SAMPLE / 2, 0), 4, c.filled())
+                },
+            );
+        }
+        legend(&mut chart.configure_series_labels(), corner).draw()?;
+        Ok(())
+    }
+}
