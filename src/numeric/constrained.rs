@@ -167,7 +167,8 @@ impl<F: FnMut(&[f64], &mut [f64]) -> f64> Tracker<F> {
             self.best_value = self.value;
             self.best.copy_from_slice(&self.x);
         }
-        if violation < self.least_violation || (violation == self.least_violation && self.value < self.least_value) {
+        let order = violation.total_cmp(&self.least_violation).then(self.value.total_cmp(&self.least_value));
+        if order.is_lt() {
             (self.least_violation, self.least_value) = (violation, self.value);
             self.least.copy_from_slice(&self.x);
         }
@@ -223,7 +224,13 @@ pub fn minimize<F: FnMut(&[f64], &mut [f64]) -> f64>(
         );
         converged |= matches!(
             result,
-            Ok((cobyla::SuccessStatus::Success | cobyla::SuccessStatus::XtolReached | cobyla::SuccessStatus::FtolReached, _, _))
+            Ok((
+                cobyla::SuccessStatus::Success
+                    | cobyla::SuccessStatus::XtolReached
+                    | cobyla::SuccessStatus::FtolReached,
+                _,
+                _
+            ))
         );
     }
     let t = tracker.into_inner();
@@ -256,8 +263,8 @@ mod tests {
         assert_relative_eq!(v.unit(3000.0), 0.5, max_relative = 1e-14);
         let v = Variable::new(-1.0, 3.0);
         assert!(!v.log);
-        assert_eq!(v.at(0.25), 0.0);
-        assert_eq!(v.unit(3.0), 1.0);
+        assert_eq!(v.at(0.25).to_bits(), 0.0f64.to_bits());
+        assert_eq!(v.unit(3.0).to_bits(), 1.0f64.to_bits());
     }
 
     #[test]

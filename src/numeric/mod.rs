@@ -4,10 +4,10 @@
 //! scalar minimisation, polynomial roots, exact band integrals of rational spectra and
 //! adaptive Gauss–Kronrod quadrature. Nothing here knows about vehicles.
 
+pub mod constrained;
 pub mod eig;
 pub mod integrate;
 pub mod lyapunov;
-pub mod constrained;
 pub mod minimize;
 pub mod poly;
 pub mod rational;
