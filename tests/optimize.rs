@@ -104,12 +104,15 @@ fn one_variable_matches_the_models_own_damper_optimum() {
     let dir = tmp.path();
     // k fixed: the comfort-optimal damping is the model's c_min_rms_body_acc_wk (Brent)
     let text = format!(
-        "name = \"c-only\"\nmodel = \"quarter_car\"\n{CAR}k = 70000.0\n{ROAD}[optimize]\nvary = {{ c = [300.0, 30000.0] }}\nminimize = \"rms_body_acc_wk\"\n[output]\ncolumns = [\"rms_body_acc_wk\", \"c_min_rms_body_acc_wk\"]\n"
+        "name = \"c-only\"\nmodel = \"quarter_car\"\n{CAR}k = 70000.0\n{ROAD}[optimize]\nvary = {{ c = [300.0, 30000.0] }}\nminimize = \"rms_body_acc_wk\"\n[output]\ncolumns = [\"rms_body_acc_wk\", \"c_min_rms_body_acc_wk\", \"rms_body_acc_wk_min\"]\n"
     );
     let df = run(dir, "c-only", &text, &[]);
     assert_eq!(statuses(&df), ["ok"]);
     let (c, brent) = (col(&df, "c")[0], col(&df, "c_min_rms_body_acc_wk")[0]);
     assert!((c / brent - 1.0).abs() < 1e-3, "COBYLA {c} vs Brent {brent}");
+    // the same least value, which each reports beside its argument
+    let (f, least) = (col(&df, "rms_body_acc_wk")[0], col(&df, "rms_body_acc_wk_min")[0]);
+    assert!((f / least - 1.0).abs() < 1e-7, "COBYLA {f} vs Brent {least}");
 }
 
 #[test]

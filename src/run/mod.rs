@@ -29,9 +29,17 @@ pub const CHUNK_POINTS: u64 = 16384;
 /// Frequency-response rows a chunk may hold (about 100 MB in memory for the quarter car).
 const MAX_FRF_ROWS: u64 = 1 << 20;
 
+/// Rows per chunk of an optimisation study: each row costs hundreds of evaluations, so that
+/// a part's chunks keep every worker busy.
+const OPTIMA_PER_CHUNK: u64 = 32;
+
 /// Points per chunk of a study: [`CHUNK_POINTS`], fewer when each point brings many
-/// frequency-response rows, so that memory stays bounded whatever `frf_points` is.
+/// frequency-response rows, so that memory stays bounded whatever `frf_points` is, or is
+/// an optimisation.
 pub fn chunk_points(study: &Study) -> u64 {
+    if study.optimize.is_some() {
+        return OPTIMA_PER_CHUNK;
+    }
     match study.output.frf {
         Some((_, _, n)) => (MAX_FRF_ROWS / n as u64).clamp(1, CHUNK_POINTS),
         None => CHUNK_POINTS,

@@ -141,7 +141,14 @@ impl PointModel for QuarterCarPoints {
                     Err(e) => note(&mut status, Err(e)),
                 }
             }
-            if self.wants(&[Out::c_min_rms_body_acc, Out::c_min_rms_body_acc_wk, Out::c_min_rms_tyre_load]) {
+            if self.wants(&[
+                Out::c_min_rms_body_acc,
+                Out::c_min_rms_body_acc_wk,
+                Out::c_min_rms_tyre_load,
+                Out::rms_body_acc_min,
+                Out::rms_body_acc_wk_min,
+                Out::rms_tyre_load_min,
+            ]) {
                 note(&mut status, self.optimal_dampers(road, &car, point, ws, out));
             }
             if self.wants(&[Out::best_rms_body_acc_wk, Out::best_rms_tyre_load]) {
@@ -290,13 +297,14 @@ impl QuarterCarPoints {
         ws: &mut Workspace,
         out: &mut [f64; MAX_OUTPUTS],
     ) -> Result<(), ModelError> {
-        for (slot, target) in [
-            (Out::c_min_rms_body_acc, Target::BodyAcc),
-            (Out::c_min_rms_body_acc_wk, Target::BodyAccWk),
-            (Out::c_min_rms_tyre_load, Target::TyreLoad),
+        for (slot, value, target) in [
+            (Out::c_min_rms_body_acc, Out::rms_body_acc_min, Target::BodyAcc),
+            (Out::c_min_rms_body_acc_wk, Out::rms_body_acc_wk_min, Target::BodyAccWk),
+            (Out::c_min_rms_tyre_load, Out::rms_tyre_load_min, Target::TyreLoad),
         ] {
-            if self.wants(&[slot]) {
-                out[slot] = road.quarter_car_optimal_damper(car, point, target, &mut ws.road)?;
+            if self.wants(&[slot, value]) {
+                let best = road.quarter_car_optimal_damper(car, point, target, &mut ws.road)?;
+                (out[slot], out[value]) = (best.x, best.value);
             }
         }
         Ok(())

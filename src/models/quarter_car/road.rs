@@ -198,7 +198,7 @@ impl RoadSetup {
         road: RoadPoint,
         target: Target,
         ws: &mut RoadWorkspace,
-    ) -> Result<f64, ModelError> {
+    ) -> Result<crate::numeric::minimize::Minimum, ModelError> {
         let c_opt = car.c_opt();
         let with_wk = target == Target::BodyAccWk;
         let mut failure = None;
@@ -221,7 +221,7 @@ impl RoadSetup {
         );
         match failure {
             Some(e) => Err(e),
-            None => Ok(best.x),
+            None => Ok(best),
         }
     }
 }

@@ -312,12 +312,17 @@ fn optimal_dampers() {
     let s = setup(Band::Full, 512, Method::Auto);
     let car = fig_10_7();
     let mut ws = RoadWorkspace::default();
-    let c_acc = s.quarter_car_optimal_damper(&car, ROAD, Target::BodyAcc, &mut ws).unwrap();
+    let acc = s.quarter_car_optimal_damper(&car, ROAD, Target::BodyAcc, &mut ws).unwrap();
+    let c_acc = acc.x;
     assert_relative_eq!(c_acc, 3102.42, max_relative = 2e-6);
+    // the value reached is the RMS there, and no damping does better
+    let at = |c: f64, ws: &mut RoadWorkspace| s.quarter_car(&car.with_c(c), ROAD, false, ws).unwrap().body_acc;
+    assert_relative_eq!(acc.value, at(c_acc, &mut ws), max_relative = 1e-12);
+    assert!(acc.value < at(c_acc * 1.01, &mut ws) && acc.value < at(c_acc / 1.01, &mut ws));
     assert_relative_eq!(c_acc, car.k * (car.total_mass() / car.p).sqrt(), max_relative = 1e-7);
-    let c_tyre = s.quarter_car_optimal_damper(&car, ROAD, Target::TyreLoad, &mut ws).unwrap();
+    let c_tyre = s.quarter_car_optimal_damper(&car, ROAD, Target::TyreLoad, &mut ws).unwrap().x;
     assert_relative_eq!(c_tyre, 6571.05, max_relative = 2e-6);
-    let c_wk = s.quarter_car_optimal_damper(&car, ROAD, Target::BodyAccWk, &mut ws).unwrap();
+    let c_wk = s.quarter_car_optimal_damper(&car, ROAD, Target::BodyAccWk, &mut ws).unwrap().x;
     assert_relative_eq!(c_wk, 1871.57, max_relative = 3e-6);
 }
 
