@@ -247,6 +247,48 @@ fn feasible_column() {
     }
 }
 
+/// `[output] pareto` flags the ok rows that no row of their group beats in both columns: null
+/// until the folder is complete, then filled in by the run that completes it (or by
+/// `ridestudy analyze`), the same however the folder was run.
+#[test]
+fn pareto_column() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    // 3 × 21 × 21 = 1323 points: two parts
+    let study = "name = \"front\"\nmodel = \"quarter_car\"\n[fixed]\nm_s = 1000.0\np = 560000.0\n[axes]\nmn_ms = [0.08, 0.12, 0.16]\nk = { linspace = [30000.0, 150000.0, 21] }\nc = { logspace = [500.0, 30000.0, 21] }\n[road]\nclass = \"C\"\nu = 25.0\n[output]\ncolumns = [\"rms_body_acc_wk\", \"dlc\"]\npareto = { columns = [\"rms_body_acc_wk\", \"dlc\"], by = [\"mn_ms\"] }\n";
+    write_study(dir, "front.toml", study);
+    let out = ridestudy(dir).args(["run", "front.toml", "-q"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let df = read_table(&dir.join("outputs/front/results"));
+    let flags: Vec<bool> = df.column("pareto").unwrap().bool().unwrap().iter().map(|b| b.unwrap()).collect();
+    let (m, x, y) = (floats(&df, "mn_ms"), floats(&df, "rms_body_acc_wk"), floats(&df, "dlc"));
+    for i in 0..df.height() {
+        let beaten =
+            (0..df.height()).any(|j| m[j] == m[i] && x[j] <= x[i] && y[j] <= y[i] && (x[j] < x[i] || y[j] < y[i]));
+        assert_eq!(flags[i], !beaten, "row {i}: ({}, {}) at m_n/m_s {}", x[i], y[i], m[i]);
+    }
+    let on = flags.iter().filter(|&&f| f).count();
+    assert!((3 * 5..200).contains(&on), "{on} rows on the fronts");
+    // by shards: null after the first, filled in by the second, equal to the single run
+    for shard in ["0/2", "1/2"] {
+        let out =
+            ridestudy(dir).args(["run", "front.toml", "-q", "--out", "sharded", "--shard", shard]).output().unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        if shard == "0/2" {
+            let part = read_table(&dir.join("sharded/front/results"));
+            assert_eq!(part.column("pareto").unwrap().null_count(), part.height(), "unknown until complete");
+            let (code, err) = stderr_of(&["analyze", "sharded/front"], dir);
+            assert!(code == 1 && err.contains("not complete"), "{code}: {err}");
+        }
+    }
+    assert_tables_identical(&df, &read_table(&dir.join("sharded/front/results")));
+    let out = ridestudy(dir).args(["analyze", "sharded/front"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stdout).contains(&format!("pareto: {on} of 1323 rows")));
+    assert_tables_identical(&df, &read_table(&dir.join("sharded/front/results")));
+    assert_eq!(status_of(dir, "sharded/front"), 0);
+}
+
 /// `summary_sort` shows the best rows of the whole table (over every part), least first.
 #[test]
 fn summary_shows_the_best_rows() {

@@ -378,6 +378,30 @@ pub fn status(dir: &Path) -> Result<ExitCode> {
     Ok(if report.complete() { ExitCode::SUCCESS } else { ExitCode::from(1) })
 }
 
+/// `ridestudy analyze`: what needs every row (the `pareto` column), once the folder is
+/// complete; then the plots again.
+pub fn analyze(dir: &Path) -> Result<ExitCode> {
+    let report = run::dataset_status(dir)?;
+    if !report.complete() {
+        print!("{}", report.render());
+        anyhow::bail!(
+            "{} is not complete: analyze needs every point (run the missing shards, or `ridestudy run ... --resume`)",
+            dir.display()
+        );
+    }
+    let study = ridestudy::plot::study_of(dir)?;
+    if study.output.pareto.is_none() {
+        println!("{}: nothing to analyze (the study asks for no `[output] pareto` column)", dir.display());
+        return Ok(ExitCode::SUCCESS);
+    }
+    let on = run::analyze::pareto_column(&study, &ridestudy::sink::OutputDir::existing(dir))?;
+    println!("pareto: {on} of {} rows are on their group's front", study.points());
+    for file in ridestudy::plot::draw(&study, &ridestudy::sink::OutputDir::existing(dir))? {
+        println!("{}", file.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
 /// `ridestudy plot`.
 pub fn plot(dir: &Path) -> Result<ExitCode> {
     let written = ridestudy::plot::redraw(dir)?;

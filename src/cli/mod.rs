@@ -35,6 +35,7 @@ Examples:
   ridestudy run my-study.toml --shard 0/4 --out /scratch/runs
   ridestudy status outputs/damper-map     is the dataset complete?
   ridestudy plot outputs/damper-map       redraw the plots from the Parquet files
+  ridestudy analyze outputs/damper-map    after the last shard: the `pareto` column
 
 Results: outputs/<name>/results/*.parquet, read with
   pl.read_parquet(\"outputs/<name>/results/*.parquet\")   or   pd.read_parquet(\"outputs/<name>/results\")
@@ -76,6 +77,13 @@ enum Command {
     },
     /// Report whether an output folder holds every point exactly once (exit 0 only then).
     Status {
+        /// The study's output folder, e.g. outputs/damper-map.
+        dir: PathBuf,
+    },
+    /// Fill in what needs every row of a complete folder (the `pareto` column of
+    /// `[output] pareto`), after a sharded or Slurm run; a run that completes the folder
+    /// does it itself.
+    Analyze {
         /// The study's output folder, e.g. outputs/damper-map.
         dir: PathBuf,
     },
@@ -162,6 +170,7 @@ pub fn run() -> anyhow::Result<ExitCode> {
         Command::Model { name } => commands::model(name.as_deref()),
         Command::Status { dir } => commands::status(&dir),
         Command::Plot { dir } => commands::plot(&dir),
+        Command::Analyze { dir } => commands::analyze(&dir),
         Command::Slurm(args) => commands::slurm(&args),
     }
 }

@@ -287,9 +287,14 @@ fn evaluate_chunk<M: PointModel>(
         for (col, &c) in columns[schema.inputs.len()..].iter_mut().zip(&schema.outputs) {
             col.push(out[c]);
         }
+        let extra = schema.inputs.len() + schema.outputs.len();
         if !schema.feasible.is_empty() {
             let feasible = st.is_ok() && schema.feasible.iter().all(|b| b.holds(&values, &out));
-            columns[schema.fields.len() - 1].push(if feasible { 1.0 } else { 0.0 });
+            columns[extra].push(if feasible { 1.0 } else { 0.0 });
+        }
+        if schema.pareto {
+            // null until every row of its group is known
+            columns[schema.fields.len() - 1].push(f64::NAN);
         }
         if let Some(rows) = frf.as_mut() {
             model.frf(point, &values, ws, rows);

@@ -160,11 +160,15 @@ pub fn draw(study: &Study, dir: &OutputDir) -> Result<Vec<PathBuf>, PlotError> {
 /// Redraws the plots of an output folder (`ridestudy plot DIR`): reads the study text from
 /// the metadata of a results file (key `ridestudy.study`), validates it, and [`draw`]s.
 pub fn redraw(root: &Path) -> Result<Vec<PathBuf>, PlotError> {
+    draw(&study_of(root)?, &OutputDir::existing(root))
+}
+
+/// The study an output folder holds, from the metadata of its first results file (key
+/// `ridestudy.study`), validated.
+pub fn study_of(root: &Path) -> Result<Study, PlotError> {
     let dir = OutputDir::existing(root);
     let first = read::part_files(&dir.results()).into_iter().next();
     let path = first.ok_or_else(|| PlotError::NoResults { dir: root.to_path_buf() })?;
     let text = read::study_text(&path)?;
-    let study =
-        crate::study::from_text(&path, &text).map_err(|source| PlotError::Study { path, source: Box::new(source) })?;
-    draw(&study, &dir)
+    crate::study::from_text(&path, &text).map_err(|source| PlotError::Study { path, source: Box::new(source) })
 }

@@ -25,18 +25,7 @@ struct ParetoPlot {
     fronts: Vec<(String, Vec<(f64, f64)>)>,
 }
 
-/// The non-dominated points (minimising both coordinates), sorted by x.
-pub(crate) fn front(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
-    let mut sorted: Vec<(f64, f64)> = points.iter().copied().filter(|p| p.0.is_finite() && p.1.is_finite()).collect();
-    sorted.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
-    let mut out: Vec<(f64, f64)> = Vec::new();
-    for p in sorted {
-        if out.last().is_none_or(|last| p.1 < last.1) {
-            out.push(p);
-        }
-    }
-    out
-}
+use crate::run::analyze::front;
 
 fn pick<'a>(t: &super::read::Table, names: &[&'a str]) -> Option<&'a str> {
     names.iter().copied().find(|n| t.has(n))
@@ -64,14 +53,9 @@ pub(crate) fn draw(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
             values.sort_by(f64::total_cmp);
             values.dedup();
             let member = |v: f64| rows.iter().filter(move |&&i| g[i].total_cmp(&v).is_eq()).map(|&i| (x[i], y[i]));
-            values
-                .iter()
-                .map(|&v| {
-                    (format!("Pareto front, m_n/m_s = {}", label::value(v)), front(&member(v).collect::<Vec<_>>()))
-                })
-                .collect()
+            values.iter().map(|&v| (format!("Pareto front, m_n/m_s = {}", label::value(v)), front(member(v)))).collect()
         }
-        None => vec![("Pareto front".to_string(), front(&points))],
+        None => vec![("Pareto front".to_string(), front(points.iter().copied()))],
     };
     let fig = ParetoPlot {
         title: format!("{}: comfort against road holding", p.study.name),
@@ -136,20 +120,5 @@ impl Figure for ParetoPlot {
         }
         legend(&mut chart.configure_series_labels(), corner).draw()?;
         Ok(())
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::front;
-
-    #[test]
-    fn the_front_keeps_exactly_the_non_dominated_points() {
-        let pts = [(1.0, 5.0), (2.0, 3.0), (2.5, 4.0), (3.0, 1.0), (4.0, 1.0), (0.5, 9.0), (f64::NAN, 0.0)];
-        assert_eq!(front(&pts), vec![(0.5, 9.0), (1.0, 5.0), (2.0, 3.0), (3.0, 1.0)]);
-        for p in &pts[..6] {
-            let dominated = pts[..6].iter().any(|q| q.0 <= p.0 && q.1 <= p.1 && q != p);
-            assert_eq!(!dominated, front(&pts).contains(p), "{p:?}");
-        }
     }
 }

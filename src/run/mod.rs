@@ -3,6 +3,7 @@
 //! unless forced), evaluates the parts still missing, and records each completed part in the
 //! manifest as it lands, so that an interrupted run resumes where it stopped.
 
+pub mod analyze;
 mod estimate;
 mod preview;
 mod status;
@@ -257,6 +258,13 @@ pub fn run_study(study: &Study, opts: &RunOptions, observer: &mut dyn RunObserve
         return Err(RunFailure::Interrupted { signal, points_done, points, dir: dir.root().to_path_buf() });
     }
     outcome?;
+    // the run that completes the dataset fills in what needs every row
+    let manifest = if study.output.pareto.is_some() && manifest.points_done == study.points() {
+        analyze::pareto_column(study, &dir)?;
+        Manifest::read(&dir)?.unwrap_or(manifest)
+    } else {
+        manifest
+    };
     drop(lock);
     Ok(summary(&dir, opts, study, computed, kept, &manifest, started.elapsed(), executor.threads(), false))
 }
@@ -407,6 +415,16 @@ fn mark_shard(dir: &OutputDir, shard: Shard, state: &str) -> Result<(), SinkErro
     .map(|_| ())
 }
 
+/// The keys every Parquet file of a study carries.
+fn table_meta(study: &Study) -> TableMeta {
+    TableMeta {
+        study_text: study.text.clone(),
+        study_hash: study.hash(),
+        model: study.model.name().into(),
+        method: method_description(study),
+    }
+}
+
 /// The evaluation of a list of parts, generic over the study's model.
 struct Evaluate<'a> {
     study: &'a Study,
@@ -428,12 +446,7 @@ impl ModelVisitor for Evaluate<'_> {
 
     fn visit<M: PointModel>(self, model: &M) -> Self::Output {
         let schema = self.study.table();
-        let meta = TableMeta {
-            study_text: self.study.text.clone(),
-            study_hash: self.study.hash(),
-            model: self.study.model.name().into(),
-            method: method_description(self.study),
-        };
+        let meta = table_meta(self.study);
         let dir = self.dir.clone();
         let on_part = Box::new(move |j: u64, record: PartRecord| {
             Manifest::update(&dir, |m| {

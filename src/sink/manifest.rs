@@ -60,6 +60,9 @@ pub struct Manifest {
     pub points_done: u64,
     /// Rows per status over the completed parts.
     pub status_counts: BTreeMap<String, u64>,
+    /// Whether the columns that need every row (`pareto`) have been filled in.
+    #[serde(default)]
+    pub analyzed: bool,
 }
 
 impl Manifest {

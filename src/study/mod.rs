@@ -146,6 +146,8 @@ pub struct Output {
     pub summary_sort: Option<String>,
     /// The bounds of the `feasible` column (`[output] feasible`).
     pub feasible: Vec<expr::Constraint>,
+    /// The `pareto` column (`[output] pareto`).
+    pub pareto: Option<ParetoColumn>,
     /// Frequency-response table: band [Hz] and number of log-spaced frequencies.
     pub frf: Option<(f64, f64, usize)>,
     /// Band of the peak search [Hz].
@@ -154,6 +156,16 @@ pub struct Output {
     pub summary: Vec<String>,
     /// Published values per summary column, one per point.
     pub reference: Vec<(String, Vec<f64>)>,
+}
+
+/// `[output] pareto`: a boolean column, true where an ok row is not dominated within its
+/// group (the rows that share the values of the `by` axes), minimising both columns.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ParetoColumn {
+    /// The two output columns, as positions in the model's output list.
+    pub columns: [usize; 2],
+    /// The axes that make the groups, as positions in the model's input list.
+    pub by: Vec<usize>,
 }
 
 /// A validated study.
@@ -267,8 +279,12 @@ impl Study {
         if !feasible.is_empty() {
             fields.push(Field { name: "feasible", unit: "", kind: Kind::Bool });
         }
+        let pareto = self.output.pareto.is_some();
+        if pareto {
+            fields.push(Field { name: "pareto", unit: "", kind: Kind::Bool });
+        }
         let frf = self.output.frf.map(|_| self.model.spec().frf.to_vec());
-        TableSchema { inputs, outputs, fields, frf, feasible }
+        TableSchema { inputs, outputs, fields, frf, feasible, pareto }
     }
 
     /// The suspension elements (and their ratios: `c_copt` for `c`) that none of the study's
@@ -356,6 +372,9 @@ impl Study {
         }
         if let Some(opt) = &self.optimize {
             canonical += &format!("|optimize {opt:?}");
+        }
+        if let Some(p) = &self.output.pareto {
+            canonical += &format!("|pareto {p:?}");
         }
         format!("{:016x}", fnv1a(canonical.as_bytes()))
     }

@@ -155,9 +155,23 @@ pub struct RawOutput {
     /// Bounds whose conjunction is the `feasible` column.
     #[serde(default)]
     pub feasible: Option<Spanned<Vec<Spanned<String>>>>,
+    /// The `pareto` column: the two columns minimised, and the axes that make the groups.
+    #[serde(default)]
+    pub pareto: Option<Spanned<RawParetoColumn>>,
     /// Published values to print beside the summary: column → one value per point.
     #[serde(default)]
     pub reference: Option<Spanned<RawReference>>,
+}
+
+/// `[output] pareto`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawParetoColumn {
+    /// The two output columns, both minimised.
+    pub columns: Spanned<Vec<Spanned<String>>>,
+    /// Axes whose values make the groups (default: none, one group).
+    #[serde(default)]
+    pub by: Option<Spanned<Vec<Spanned<String>>>>,
 }
 
 /// Parses the text of a study file (stage one).

@@ -1,5 +1,6 @@
 //! The columns of a study's tables as written: `point`, `status`, every resolved input, then
-//! the requested outputs (and `feasible`, when the study bounds some columns); and for the
+//! the requested outputs (and `feasible`, when the study bounds some columns, and
+//! `pareto`, when it asks for it); and for the
 //! frequency-response table `point`, `f` and the gains.
 
 use super::spec::Field;
@@ -19,6 +20,9 @@ pub struct TableSchema {
     /// The bounds of the `feasible` column (`[output] feasible`): a row is feasible when its
     /// status is ok and every bound holds.
     pub feasible: Vec<Bounded>,
+    /// Whether the table ends with the `pareto` column, which is written null and filled in
+    /// once every row is present (`run::analyze`).
+    pub pareto: bool,
 }
 
 /// The column a bound applies to.

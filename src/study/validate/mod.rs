@@ -146,7 +146,15 @@ impl Validator<'_> {
             })
             .collect();
         let points = points.saturating_mul(optimize.as_ref().map_or(1, |o| o.rows_per_point()));
-        let output = self.output(model, raw.output.as_ref(), road.is_some(), points, general, &required)?;
+        let context = output::OutputContext {
+            road: road.is_some(),
+            points,
+            general_layout: general,
+            required: &required,
+            axes: &axes,
+            optimizing: optimize.is_some(),
+        };
+        let output = self.output(model, raw.output.as_ref(), context)?;
         if let Err(e) = model.check(&given, road.is_some()) {
             let key = e.keys.first().copied().unwrap_or("");
             let span = match model.input_index(key).map(|i| spans[i].clone()) {

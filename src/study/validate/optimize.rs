@@ -327,4 +327,31 @@ mod tests {
         let e = crate::study::from_text(Path::new("s.toml"), text).unwrap_err().to_string();
         assert!(e.contains("needs a random road"), "{e}");
     }
+
+    /// `[output] pareto` names two computed outputs and axes, and is refused in an
+    /// optimisation study.
+    #[test]
+    fn pareto_columns_are_checked() {
+        let grid = "name = \"s\"\nmodel = \"quarter_car\"\n[fixed]\nm_s = 1000.0\nmn_ms = 0.1\np = 560000.0\n[axes]\nk = [2e4, 4e4]\nc = [500.0, 1000.0]\n[road]\nclass = \"C\"\nu = 20.0\n[output]\ncolumns = [\"rms_body_acc_wk\", \"dlc\"]\n";
+        let check = |entry: &str| {
+            crate::study::from_text(Path::new("s.toml"), &format!("{grid}pareto = {entry}\n"))
+                .map_err(|e| e.to_string())
+        };
+        let study = check("{ columns = [\"rms_body_acc_wk\", \"dlc\"], by = [\"k\"] }").unwrap();
+        assert_eq!(study.output.pareto.as_ref().unwrap().by, [study.model.input_index("k").unwrap()]);
+        assert!(study.table().pareto && study.table().fields.last().unwrap().name == "pareto");
+        let cases = [
+            ("{ columns = [\"dlc\"] }", "1 column named, two needed"),
+            ("{ columns = [\"dlc\", \"dlc\"] }", "the same column twice"),
+            ("{ columns = [\"dlc\", \"rms_travel\"] }", "add \"rms_travel\" to [output] columns"),
+            ("{ columns = [\"dlc\", \"rms_trave\"] }", "did you mean `rms_travel`"),
+            ("{ columns = [\"dlc\", \"rms_body_acc_wk\"], by = [\"mn_ms\"] }", "not an axis"),
+        ];
+        for (entry, needle) in cases {
+            let e = check(entry).err().unwrap_or_else(|| panic!("accepted {entry}"));
+            assert!(e.contains("s.toml:15:") && e.contains("output.pareto") && e.contains(needle), "{e}");
+        }
+        let e = refusal("vary = { k = [1e4, 1e5], c = [300.0, 1e4] }\nminimize = \"dlc\"\n[output]\npareto = { columns = [\"rms_body_acc_wk\", \"dlc\"] }\n").unwrap_err();
+        assert!(e.contains("has no grid to filter"), "{e}");
+    }
 }

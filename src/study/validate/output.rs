@@ -5,16 +5,30 @@ use super::*;
 use crate::study::expr::Constraint;
 use crate::study::{Best, HeatmapSpec};
 
+/// What `[output]` is checked against: the rest of the study.
+pub(super) struct OutputContext<'a> {
+    /// The study has a road.
+    pub road: bool,
+    /// Its points.
+    pub points: u64,
+    /// It uses a layout other than the chapter's.
+    pub general_layout: bool,
+    /// Outputs computed whatever `[output]` asks (an optimisation's).
+    pub required: &'a [usize],
+    /// Its axes.
+    pub axes: &'a [Axis],
+    /// It is an optimisation.
+    pub optimizing: bool,
+}
+
 impl Validator<'_> {
     pub(super) fn output(
         &self,
         model: ModelKind,
         raw: Option<&Spanned<RawOutput>>,
-        road: bool,
-        points: u64,
-        general_layout: bool,
-        required: &[usize],
+        cx: OutputContext<'_>,
     ) -> Result<Output, StudyError> {
+        let OutputContext { road, points, general_layout, required, axes, optimizing } = cx;
         let plain_only = |c: usize| general_layout && model.spec().plain_only.contains(&model.outputs()[c].name);
         let default_columns = || -> Vec<usize> {
             (0..model.outputs().len())
@@ -36,6 +50,7 @@ impl Validator<'_> {
                 heatmaps: Vec::new(),
                 summary_sort: None,
                 feasible: Vec::new(),
+                pareto: None,
                 frf: None,
                 peak_band: DEFAULT_PEAK_BAND,
                 summary: Vec::new(),
@@ -204,7 +219,95 @@ impl Validator<'_> {
             }
             feasible.push(c);
         }
-        Ok(Output { columns, plots, heatmaps, summary_sort, feasible, frf, peak_band, summary, reference })
+        let pareto = match &r.pareto {
+            None => None,
+            Some(p) => Some(self.pareto_column(model, p, &columns, axes, optimizing)?),
+        };
+        Ok(Output { columns, plots, heatmaps, summary_sort, feasible, pareto, frf, peak_band, summary, reference })
+    }
+
+    /// `[output] pareto = { columns = [two outputs], by = [axes] }`.
+    fn pareto_column(
+        &self,
+        model: ModelKind,
+        raw: &Spanned<raw::RawParetoColumn>,
+        computed: &[usize],
+        axes: &[Axis],
+        optimizing: bool,
+    ) -> Result<crate::study::ParetoColumn, StudyError> {
+        if optimizing {
+            return self.err(
+                raw.span(),
+                "output.pareto",
+                "an [optimize] study has no grid to filter",
+                "for its exact front, use pareto = { against = \"...\", points = N } in [optimize]",
+            );
+        }
+        let r = raw.get_ref();
+        let names = r.columns.get_ref();
+        if names.len() != 2 {
+            return self.err(
+                r.columns.span(),
+                "output.pareto.columns",
+                format!("{} column{} named, two needed", names.len(), if names.len() == 1 { "" } else { "s" }),
+                "name two outputs, both minimised, e.g. columns = [\"rms_body_acc_wk\", \"dlc\"]",
+            );
+        }
+        let mut columns = [0; 2];
+        for (slot, name) in columns.iter_mut().zip(names) {
+            match model.output_index(name.get_ref()) {
+                Some(c) if computed.contains(&c) && model.outputs()[c].kind == Kind::F64 => *slot = c,
+                Some(c) if computed.contains(&c) => {
+                    return self.err(
+                        name.span(),
+                        "output.pareto.columns",
+                        format!("`{}` is not a number", name.get_ref()),
+                        "name numeric outputs",
+                    );
+                }
+                Some(_) => {
+                    return self.err(
+                        name.span(),
+                        "output.pareto.columns",
+                        format!("the study does not compute `{}`", name.get_ref()),
+                        format!("add \"{}\" to [output] columns", name.get_ref()),
+                    );
+                }
+                None => {
+                    let hint = column_hint(model, name.get_ref());
+                    return self.err(
+                        name.span(),
+                        "output.pareto.columns",
+                        format!("`{}` is not an output of {model}", name.get_ref()),
+                        hint,
+                    );
+                }
+            }
+        }
+        if columns[0] == columns[1] {
+            return self.err(
+                r.columns.span(),
+                "output.pareto.columns",
+                "the same column twice",
+                "name two different outputs",
+            );
+        }
+        let mut by = Vec::new();
+        for name in r.by.as_ref().map(|b| b.get_ref().as_slice()).unwrap_or_default() {
+            match axes.iter().find(|a| a.name == name.get_ref()) {
+                Some(a) => by.push(a.input),
+                None => {
+                    let names: Vec<&str> = axes.iter().map(|a| a.name).collect();
+                    return self.err(
+                        name.span(),
+                        "output.pareto.by",
+                        format!("`{}` is not an axis of the study", name.get_ref()),
+                        format!("name axes whose values make the groups (axes: {})", names.join(", ")),
+                    );
+                }
+            }
+        }
+        Ok(crate::study::ParetoColumn { columns, by })
     }
 
     pub(super) fn pair(

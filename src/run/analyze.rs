@@ -1,0 +1,205 @@
+//! What needs every row of a study: the `pareto` column (`[output] pareto`), filled in by
+//! the run that completes the dataset and by `ridestudy analyze DIR` (after a sharded or
+//! Slurm run). Two passes over the parts, one part in memory at a time: the first builds
+//! each group's front of the two columns (minimising both), the second rewrites each part
+//! with its rows flagged, through the same sink as the run (a temporary file renamed into
+//! place), so that the files keep their schema and metadata and a crash leaves every part
+//! whole.
+
+use super::{RunFailure, table_meta};
+use crate::sink::{ChunkEncoder, Manifest, OutputDir, ParquetSink, Sink, SinkError};
+use crate::study::{ParetoColumn, Study};
+use crate::table::{Chunk, Kind, TableSchema};
+use polars::prelude::*;
+use std::borrow::Cow;
+use std::collections::BTreeMap;
+
+/// The non-dominated points of `points` (minimising both coordinates), sorted by x with y
+/// strictly decreasing: the staircase of a front. Points with a NaN are left out.
+pub fn front(points: impl IntoIterator<Item = (f64, f64)>) -> Vec<(f64, f64)> {
+    let mut sorted: Vec<(f64, f64)> = points.into_iter().filter(|p| !p.0.is_nan() && !p.1.is_nan()).collect();
+    sorted.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    let mut out: Vec<(f64, f64)> = Vec::new();
+    for p in sorted {
+        if out.last().is_none_or(|last| p.1 < last.1) {
+            out.push(p);
+        }
+    }
+    out
+}
+
+/// Whether `p` is dominated by a point of the staircase `front` (another point no worse in
+/// both coordinates and better in one); a point of the front itself is not.
+pub fn dominated(front: &[(f64, f64)], p: (f64, f64)) -> bool {
+    if p.0.is_nan() || p.1.is_nan() {
+        return true;
+    }
+    // the last front point with x ≤ p.x has the least y among those
+    let k = front.partition_point(|q| q.0 <= p.0);
+    k > 0 && {
+        let q = front[k - 1];
+        q.1 < p.1 || (q.1 <= p.1 && q.0 < p.0)
+    }
+}
+
+/// Fills in the `pareto` column of a complete study folder; returns the rows on a front.
+pub fn pareto_column(study: &Study, dir: &OutputDir) -> Result<u64, RunFailure> {
+    let Some(spec) = &study.output.pareto else { return Ok(0) };
+    let schema = study.table();
+    let parts = OutputDir::parts_present(&dir.results());
+    // pass 1: each group's front, merged part by part
+    let mut fronts: BTreeMap<Vec<u64>, Vec<(f64, f64)>> = BTreeMap::new();
+    for &j in &parts {
+        let rows = Rows::read(study, spec, &OutputDir::part_file(&dir.results(), j))?;
+        let mut local: BTreeMap<Vec<u64>, Vec<(f64, f64)>> = BTreeMap::new();
+        for i in (0..rows.xy.len()).filter(|&i| rows.ok[i]) {
+            local.entry(rows.group(i)).or_default().push(rows.xy[i]);
+        }
+        for (g, pts) in local {
+            let merged = fronts.remove(&g).unwrap_or_default().into_iter().chain(pts);
+            fronts.insert(g, front(merged));
+        }
+    }
+    // pass 2: flag each part's rows and write it back in place
+    let meta = table_meta(study);
+    let on_part = Box::new(|_: u64, _: crate::sink::PartRecord| Ok(()));
+    let writing = TableSchema { frf: None, ..schema.clone() };
+    let mut sink = ParquetSink::new(dir.clone(), writing, meta, on_part)?;
+    let encoder = sink.encoder();
+    let mut on_front = 0;
+    for &j in &parts {
+        let path = OutputDir::part_file(&dir.results(), j);
+        let mut chunk = read_chunk(&schema, &path, j)?;
+        let rows = Rows::read(study, spec, &path)?;
+        let flags = chunk.columns.last_mut().expect("the pareto column");
+        for (i, flag) in flags.iter_mut().enumerate() {
+            let on = rows.ok[i] && fronts.get(&rows.group(i)).is_some_and(|f| !dominated(f, rows.xy[i]));
+            on_front += u64::from(on);
+            *flag = if on { 1.0 } else { 0.0 };
+        }
+        sink.write(encoder.encode(chunk)?)?;
+    }
+    Manifest::update(dir, |m| {
+        m.analyzed = true;
+        Ok(())
+    })?;
+    Ok(on_front)
+}
+
+/// The two columns, the group keys and the ok flags of one part.
+struct Rows {
+    xy: Vec<(f64, f64)>,
+    keys: Vec<Vec<f64>>,
+    ok: Vec<bool>,
+}
+
+impl Rows {
+    fn read(study: &Study, spec: &ParetoColumn, path: &std::path::Path) -> Result<Rows, SinkError> {
+        let name = |i: usize| study.model.inputs()[i].name;
+        let mut wanted: Vec<String> = vec!["status".into()];
+        let outputs = spec.columns.map(|c| study.model.outputs()[c].name);
+        wanted.extend(outputs.iter().map(|s| s.to_string()));
+        wanted.extend(spec.by.iter().map(|&i| name(i).to_string()));
+        let df = read(path, Some(&wanted))?;
+        let num = |n: &str| -> Result<Vec<f64>, SinkError> {
+            let col = df.column(n).map_err(|e| bad(path, e))?;
+            let col = col.cast(&DataType::Float64).map_err(|e| bad(path, e))?;
+            Ok(col.f64().map_err(|e| bad(path, e))?.iter().map(|v| v.unwrap_or(f64::NAN)).collect())
+        };
+        let (x, y) = (num(outputs[0])?, num(outputs[1])?);
+        let mut keys = vec![Vec::new(); x.len()];
+        for &i in &spec.by {
+            // a label axis (the road class, a layout) is compared by its text
+            let values: Vec<f64> = match study.input_kind(i) {
+                Kind::Label(_) => {
+                    let col = df.column(name(i)).map_err(|e| bad(path, e))?;
+                    let text = col.str().map_err(|e| bad(path, e))?;
+                    text.iter().map(|t| crate::study::fnv1a(t.unwrap_or("").as_bytes()) as f64).collect()
+                }
+                _ => num(name(i))?,
+            };
+            for (k, v) in keys.iter_mut().zip(values) {
+                k.push(v);
+            }
+        }
+        let status = df.column("status").map_err(|e| bad(path, e))?;
+        let ok = status.str().map_err(|e| bad(path, e))?.iter().map(|s| s == Some(crate::table::OK)).collect();
+        Ok(Rows { xy: x.into_iter().zip(y).collect(), keys, ok })
+    }
+
+    fn group(&self, i: usize) -> Vec<u64> {
+        self.keys[i].iter().map(|v| v.to_bits()).collect()
+    }
+}
+
+fn bad(path: &std::path::Path, e: PolarsError) -> SinkError {
+    SinkError::Parquet { path: path.to_path_buf(), message: e.to_string() }
+}
+
+fn read(path: &std::path::Path, columns: Option<&[String]>) -> Result<DataFrame, SinkError> {
+    let file = std::fs::File::open(path).map_err(SinkError::io("cannot open", path))?;
+    let reader = ParquetReader::new(file);
+    let reader = match columns {
+        Some(c) => reader.with_columns(Some(c.to_vec())),
+        None => reader,
+    };
+    reader.finish().map_err(|e| bad(path, e))
+}
+
+/// A whole part as the chunk that wrote it (values as the engine holds them: labels as
+/// their index, booleans as 1/0, nulls as NaN).
+fn read_chunk(schema: &TableSchema, path: &std::path::Path, part: u64) -> Result<Chunk, SinkError> {
+    let df = read(path, None)?;
+    let col = |n: &str| df.column(n).map_err(|e| bad(path, e));
+    let points: Vec<u64> = col("point")?.u64().map_err(|e| bad(path, e))?.iter().map(|p| p.unwrap_or(0)).collect();
+    let status: Vec<Cow<'static, str>> = col("status")?
+        .str()
+        .map_err(|e| bad(path, e))?
+        .iter()
+        .map(|s| Cow::Owned(s.unwrap_or("").to_string()))
+        .collect();
+    let mut columns = Vec::with_capacity(schema.fields.len());
+    for field in &schema.fields {
+        let c = col(field.name)?;
+        let values: Vec<f64> = match field.kind {
+            Kind::Label(labels) => c
+                .str()
+                .map_err(|e| bad(path, e))?
+                .iter()
+                .map(|t| t.and_then(|t| labels.iter().position(|l| *l == t)).map_or(f64::NAN, |i| i as f64))
+                .collect(),
+            Kind::Bool => c
+                .bool()
+                .map_err(|e| bad(path, e))?
+                .iter()
+                .map(|b| b.map_or(f64::NAN, |b| f64::from(u8::from(b))))
+                .collect(),
+            _ => {
+                let c = c.cast(&DataType::Float64).map_err(|e| bad(path, e))?;
+                c.f64().map_err(|e| bad(path, e))?.iter().map(|v| v.unwrap_or(f64::NAN)).collect()
+            }
+        };
+        columns.push(values);
+    }
+    Ok(Chunk { part, last_in_part: true, points, status, columns, frf: None })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_front_keeps_exactly_the_non_dominated_points() {
+        let pts = [(1.0, 5.0), (2.0, 3.0), (2.5, 4.0), (3.0, 1.0), (4.0, 1.0), (0.5, 9.0), (f64::NAN, 0.0), (2.0, 3.0)];
+        let f = front(pts);
+        assert_eq!(f, vec![(0.5, 9.0), (1.0, 5.0), (2.0, 3.0), (3.0, 1.0)]);
+        for p in &pts[..6] {
+            let brute = pts[..6].iter().any(|q| q.0 <= p.0 && q.1 <= p.1 && q != p);
+            assert_eq!(dominated(&f, *p), brute, "{p:?}");
+        }
+        // a tie in one coordinate: (4, 1) is dominated by (3, 1), (2, 3) twice is not
+        assert!(dominated(&f, (4.0, 1.0)) && !dominated(&f, (2.0, 3.0)) && dominated(&f, (f64::NAN, 0.0)));
+        // beaten by the first point of the front only, and beaten by none
+        assert!(dominated(&f, (0.6, 9.5)) && !dominated(&f, (0.4, 9.5)) && !dominated(&f, (5.0, 0.5)));
+    }
+}
