@@ -7,6 +7,7 @@
 
 use super::axis::AxisCoord;
 use super::figure::{AXIS, DrawResult, Figure, NOTE, SAMPLE, TICK, colour, header, legend, quiet_corner, save, text};
+use super::read::{self, Table};
 use super::sweep::Sweep;
 use super::{PlotError, Plots, label};
 use plotters::coord::Shift;
@@ -202,6 +203,10 @@ struct CurvePlot {
     x_desc: String,
     y_desc: String,
     curves: Vec<(String, Vec<(f64, f64)>)>,
+    /// A grid study's designs matching each curve's point of the axes (`[output] cloud`).
+    clouds: Vec<Vec<(f64, f64)>>,
+    /// The cloud's study, when drawn.
+    cloud: Option<String>,
 }
 
 /// Draws `pareto` for an optimisation with a trade-off curve: objective (x) against the
@@ -224,24 +229,61 @@ pub(crate) fn draw_curves(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
         first_row.entry(points[i] / curve.points).or_insert(i);
     }
     let names = if t.rows == 0 { Vec::new() } else { label::varying(study, &t, &(0..t.rows).collect::<Vec<_>>()) };
+    let mut rows_of_curves = Vec::new();
     for (outer, mut line) in by_outer.into_iter().take(8) {
         line.sort_by(|a, b| b.1.total_cmp(&a.1));
         let row = first_row[&outer];
         let name =
             if names.is_empty() { "ε-constraint curve".to_string() } else { label::point_label(&t, &names, row) };
         curves.push((name, line));
+        rows_of_curves.push(row);
     }
+    let (clouds, cloud) = cloud(p, &t, &axes, (xc, yc), &rows_of_curves)?;
+    let cloud_note = match (&study.output.cloud, &cloud) {
+        (Some(_), Some(name)) => format!(" Dots: the {name} grid."),
+        (Some(name), None) => format!(" ({name}: no results beside this folder to draw.)"),
+        _ => String::new(),
+    };
     let fig = CurvePlot {
         title: format!("{}: exact trade-off of {xc} against {yc}", study.name),
         subtitle: format!(
-            "{} Each point is an optimum with {yc} ≤ ε (ε-constraint method); lower left is better.",
+            "{} Each point is an optimum with {yc} ≤ ε; lower left is better.{cloud_note}",
             label::sentence(&study.description)
         ),
         x_desc: label::titled(xc, t.unit(xc)),
         y_desc: label::titled(yc, t.unit(yc)),
         curves,
+        clouds,
+        cloud,
     };
     save(&fig, &p.plots_dir()?, "pareto")
+}
+
+/// The designs of the grid study named by `[output] cloud` (a folder beside this study's)
+/// whose values of this study's axes are those of each curve's row, and the study's name;
+/// nothing when it has no results there.
+type Clouds = (Vec<Vec<(f64, f64)>>, Option<String>);
+
+fn cloud(p: &Plots, t: &Table, axes: &[&str], (xc, yc): (&str, &str), rows: &[usize]) -> Result<Clouds, PlotError> {
+    let Some(name) = &p.study.output.cloud else { return Ok((Vec::new(), None)) };
+    let root = p.dir.root().parent().unwrap_or(std::path::Path::new(".")).join(name);
+    let grid = crate::sink::OutputDir::existing(&root);
+    if read::part_files(&grid.results()).is_empty() {
+        return Ok((Vec::new(), None));
+    }
+    let g = Table::read(&grid.results(), &[&["status", xc, yc][..], axes].concat())?;
+    let (Some(gx), Some(gy)) = (g.num(xc), g.num(yc)) else { return Ok((Vec::new(), None)) };
+    let matches = |i: usize, row: usize| {
+        axes.iter().all(|a| match (g.num(a), t.num(a)) {
+            (Some(gv), Some(tv)) => (gv[i] - tv[row]).abs() <= 1e-12 * tv[row].abs(),
+            _ => true,
+        })
+    };
+    let clouds = rows
+        .iter()
+        .map(|&row| (0..g.rows).filter(|&i| g.ok(i) && matches(i, row)).map(|i| (gx[i], gy[i])).collect())
+        .collect();
+    Ok((clouds, Some(name.clone())))
 }
 
 impl Figure for CurvePlot {
@@ -251,7 +293,13 @@ impl Figure for CurvePlot {
     {
         let area = header(root, &self.title, &self.subtitle)?;
         let all = || self.curves.iter().flat_map(|c| c.1.iter().copied());
-        let ((x0, x1), (y0, y1)) = (range(all().map(|p| p.0)), range(all().map(|p| p.1)));
+        // the axes span the curves and the part of the cloud near them
+        let (cx1, cy1) = (
+            all().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max) * 1.6,
+            all().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max) * 1.6,
+        );
+        let near = || self.clouds.iter().flatten().copied().filter(|p| p.0 <= cx1 && p.1 <= cy1);
+        let ((x0, x1), (y0, y1)) = (range(all().chain(near()).map(|p| p.0)), range(all().chain(near()).map(|p| p.1)));
         let (xa, ya) = (AxisCoord::linear(x0, x1), AxisCoord::linear(y0, y1));
         let corner = quiet_corner(all().map(|p| (xa.fraction(p.0), ya.fraction(p.1))));
         let mut chart = ChartBuilder::on(&area)
@@ -269,6 +317,19 @@ impl Figure for CurvePlot {
             .bold_line_style(RGBColor(215, 215, 215))
             .light_line_style(RGBColor(243, 243, 243))
             .draw()?;
+        for (k, cloud) in self.clouds.iter().enumerate() {
+            let c = colour(k).mix(0.3);
+            let inside = cloud.iter().copied().filter(|p| (x0..=x1).contains(&p.0) && (y0..=y1).contains(&p.1));
+            let series = chart.draw_series(inside.map(|p| Circle::new(p, 2, c.filled())))?;
+            if k == 0
+                && let Some(name) = &self.cloud
+            {
+                let grey = RGBColor(150, 150, 150);
+                series
+                    .label(format!("{name} grid designs"))
+                    .legend(move |(x, y)| Circle::new((x + SAMPLE / 2, y), 3, grey.filled()));
+            }
+        }
         for (k, (name, line)) in self.curves.iter().enumerate() {
             let c = colour(k);
             chart.draw_series(LineSeries::new(line.iter().copied(), c.stroke_width(3)))?;

@@ -148,6 +148,9 @@ pub struct Output {
     pub feasible: Vec<expr::Constraint>,
     /// The `pareto` column (`[output] pareto`).
     pub pareto: Option<ParetoColumn>,
+    /// The grid study whose designs the trade-off plot draws behind its curves
+    /// (`[output] cloud`, a folder beside this study's).
+    pub cloud: Option<String>,
     /// Frequency-response table: band [Hz] and number of log-spaced frequencies.
     pub frf: Option<(f64, f64, usize)>,
     /// Band of the peak search [Hz].

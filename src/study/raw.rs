@@ -155,6 +155,9 @@ pub struct RawOutput {
     /// Bounds whose conjunction is the `feasible` column.
     #[serde(default)]
     pub feasible: Option<Spanned<Vec<Spanned<String>>>>,
+    /// A grid study's output folder beside this one, drawn behind the trade-off curves.
+    #[serde(default)]
+    pub cloud: Option<Spanned<String>>,
     /// The `pareto` column: the two columns minimised, and the axes that make the groups.
     #[serde(default)]
     pub pareto: Option<Spanned<RawParetoColumn>>,

@@ -353,5 +353,15 @@ mod tests {
         }
         let e = refusal("vary = { k = [1e4, 1e5], c = [300.0, 1e4] }\nminimize = \"dlc\"\n[output]\npareto = { columns = [\"rms_body_acc_wk\", \"dlc\"] }\n").unwrap_err();
         assert!(e.contains("has no grid to filter"), "{e}");
+        // a cloud only behind the trade-off curves of an optimisation
+        let e = check("{ columns = [\"rms_body_acc_wk\", \"dlc\"] }\ncloud = \"damper-map\"").unwrap_err();
+        assert!(e.contains("output.cloud") && e.contains("only the trade-off plot"), "{e}");
+        let curve = "vary = { k = [1e4, 1e5], c = [300.0, 1e4] }\nminimize = \"rms_body_acc_wk\"\npareto = { against = \"dlc\", points = 5 }\n[output]\nplots = [\"pareto\"]\n";
+        assert_eq!(
+            refusal(&format!("{curve}cloud = \"damper-map\"\n")).unwrap().output.cloud.as_deref(),
+            Some("damper-map")
+        );
+        let e = refusal(&format!("{curve}cloud = \"../x\"\n")).unwrap_err();
+        assert!(e.contains("not a study name"), "{e}");
     }
 }

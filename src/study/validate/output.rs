@@ -51,6 +51,7 @@ impl Validator<'_> {
                 summary_sort: None,
                 feasible: Vec::new(),
                 pareto: None,
+                cloud: None,
                 frf: None,
                 peak_band: DEFAULT_PEAK_BAND,
                 summary: Vec::new(),
@@ -223,7 +224,39 @@ impl Validator<'_> {
             None => None,
             Some(p) => Some(self.pareto_column(model, p, &columns, axes, optimizing)?),
         };
-        Ok(Output { columns, plots, heatmaps, summary_sort, feasible, pareto, frf, peak_band, summary, reference })
+        let cloud = match &r.cloud {
+            None => None,
+            Some(c) if !is_valid_name(c.get_ref()) => {
+                return self.err(
+                    c.span(),
+                    "output.cloud",
+                    format!("{:?} is not a study name", c.get_ref()),
+                    "name a grid study whose output folder sits beside this one's, e.g. cloud = \"damper-map\"",
+                );
+            }
+            Some(c) if !(optimizing && plots.contains(&PlotKind::Pareto)) => {
+                return self.err(
+                    c.span(),
+                    "output.cloud",
+                    "only the trade-off plot of an [optimize] study draws a cloud",
+                    "add pareto = { ... } to [optimize] and \"pareto\" to [output] plots, or remove `cloud`",
+                );
+            }
+            Some(c) => Some(c.get_ref().clone()),
+        };
+        Ok(Output {
+            columns,
+            plots,
+            heatmaps,
+            summary_sort,
+            feasible,
+            pareto,
+            cloud,
+            frf,
+            peak_band,
+            summary,
+            reference,
+        })
     }
 
     /// `[output] pareto = { columns = [two outputs], by = [axes] }`.
