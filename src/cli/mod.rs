@@ -17,7 +17,10 @@ ridestudy expands a declarative study (a TOML file naming a model, fixed paramet
 axes to sweep) into its grid of designs, evaluates every design in parallel — natural \
 frequencies and modes, nodes of bounce and pitch, c_opt and damper tuning, RMS body \
 acceleration (ISO 2631-1 weighted), tyre load and travel on ISO 8608 random roads — and \
-writes Parquet tables (one row per design) and plots.";
+writes Parquet tables (one row per design) and plots. With an [optimize] table it finds \
+instead, for each point of the axes, the design that minimises an output under \
+constraints (`vary`, `minimize`, `subject_to`), or the exact trade-off curve against a \
+second output (`pareto = { against, points }`).";
 
 /// The long help: the text above and every registered model with its one-line doc.
 fn long_about() -> String {
@@ -31,6 +34,7 @@ Examples:
   ridestudy run studies/                  run every shipped study (skips manual ones)
   ridestudy check studies/damper-map.toml  validate a study and show its first points
   ridestudy model half_car                the keys a half-car study takes, and its columns
+  ridestudy run studies/optimum-comfort.toml   the best k and c per m_n/m_s and speed, constrained
   ridestudy run studies/overnight.toml --threads 2 --resume
   ridestudy run my-study.toml --shard 0/4 --out /scratch/runs
   ridestudy status outputs/damper-map     is the dataset complete?

@@ -46,7 +46,7 @@ pub struct Optimize {
     pub subject_to: Vec<Constraint>,
     /// The trade-off curve.
     pub pareto: Option<Pareto>,
-    /// Starts of the generated sequence (the centre of the box first).
+    /// COBYLA starts from the R_d sequence (the centre of the box the first).
     pub starts: usize,
     /// Evaluations allowed per start.
     pub max_evaluations: usize,

@@ -65,7 +65,7 @@ pub struct RawOptimize {
     /// The ε-constraint trade-off curve.
     #[serde(default)]
     pub pareto: Option<Spanned<RawPareto>>,
-    /// Starts of the search besides the centre of the box.
+    /// COBYLA starts (the centre of the box the first).
     #[serde(default)]
     pub starts: Option<Spanned<i64>>,
     /// Evaluations allowed per start.
