@@ -191,3 +191,17 @@ fn optimisations_are_the_same_on_any_thread_count_or_shard() {
     }
     assert_tables_identical(&one, &read_table(&dir.join("sharded/curve/results")));
 }
+
+#[test]
+fn a_ratio_varied_reaches_the_same_optimum() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    // c through c/c_opt (c_opt depends on k, which varies too): the same design
+    let by_c = optimum(dir, "by-c", "k = [5000.0, 150000.0], c = [200.0, 30000.0]", "\"rms_travel <= 0.012\"");
+    let by_ratio = optimum(dir, "by-ratio", "k = [5000.0, 150000.0], c_copt = [0.05, 5.0]", "\"rms_travel <= 0.012\"");
+    for name in ["k", "c", "rms_body_acc_wk"] {
+        let (a, b) = (col(&by_c, name)[0], col(&by_ratio, name)[0]);
+        assert!((a / b - 1.0).abs() < 1e-5, "{name}: {a} by c, {b} by c/c_opt");
+    }
+    assert!(col(&by_ratio, "c_copt")[0] > 0.05 && col(&by_ratio, "c_copt")[0] < 5.0);
+}
