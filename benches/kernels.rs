@@ -112,5 +112,24 @@ fn half_car(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, quarter_car, road, pitch_plane, half_car);
+fn samples(c: &mut Criterion) {
+    use ridestudy::points::sample::{Method, unit};
+    let mut g = c.benchmark_group("samples");
+    for (label, method) in [
+        ("Sobol' point, 6 coordinates", Method::Sobol),
+        ("LHS point, 6 coordinates", Method::Lhs),
+        ("random point, 6 coordinates", Method::Random),
+    ] {
+        let mut i = 0u64;
+        g.bench_function(label, |b| {
+            b.iter(|| {
+                i = (i + 7919) % (1 << 20);
+                (0..6).map(|d| unit(method, 1, 1 << 20, black_box(i), d)).sum::<f64>()
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, quarter_car, road, pitch_plane, half_car, samples);
 criterion_main!(benches);

@@ -8,6 +8,7 @@
 //! cuts the index range into the units that are written, resumed and sharded.
 
 mod parts;
+pub mod sample;
 mod spread;
 
 pub use parts::{Part, Parts, Shard};
