@@ -21,18 +21,7 @@ pub fn with_model<R>(study: &Study, f: impl ModelVisitor<Output = R>) -> R {
         None => study.model.visit(&config, f),
         Some(spec) => {
             // the search computes the objective and the constrained columns, nothing else
-            let mut columns: Vec<usize> = study
-                .output
-                .columns
-                .iter()
-                .copied()
-                .filter(|&c| {
-                    c == spec.objective
-                        || spec.pareto.as_ref().is_some_and(|p| p.against == c)
-                        || spec.bounds(study.model).iter().any(|b| b.column == crate::table::ColumnRef::Output(c))
-                })
-                .collect();
-            columns.sort_unstable();
+            let columns = spec.searched_outputs(study.model);
             let search = crate::models::ModelConfig { columns: &columns, frf: None, ..study.model_config() };
             study.model.visit_pair(&search, &config, Optimize { study, f })
         }

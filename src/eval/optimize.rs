@@ -83,15 +83,11 @@ impl<'a, M: PointModel> Optimizing<'a, M> {
         ws: &mut M::Workspace,
         target: (usize, bool),
         cap: Option<(usize, f64)>,
-        given: &[Vec<f64>],
+        given: &[&[f64]],
     ) -> Outcome {
-        let mut values = *base;
         let mut out = [f64::NAN; MAX_OUTPUTS];
         let problem = |x: &[f64], g: &mut [f64]| -> f64 {
-            values = *base;
-            for (&(i, _), &x) in self.vary.iter().zip(x) {
-                values[i] = x;
-            }
+            let mut values = self.at(base, x);
             out.fill(f64::NAN);
             if self.search.evaluate(&mut values, ws, &mut out).is_err() {
                 return f64::NAN;
@@ -115,7 +111,7 @@ impl<'a, M: PointModel> Optimizing<'a, M> {
     /// optimum without the curve's bound).
     fn ends(&self, base: &Values, ws: &mut M::Workspace, column: usize) -> Ends {
         let optimum = self.solve(base, ws, (self.objective, self.maximize), None, &[]);
-        let least = self.solve(base, ws, (column, false), None, std::slice::from_ref(&optimum.x));
+        let least = self.solve(base, ws, (column, false), None, &[&optimum.x]);
         let mut values = self.at(base, &optimum.x);
         let mut out = [f64::NAN; MAX_OUTPUTS];
         let at_optimum = match self.search.evaluate(&mut values, ws, &mut out) {
@@ -173,18 +169,17 @@ impl<M: PointModel> PointModel for Optimizing<'_, M> {
             }
             Some((column, n)) => {
                 let (outer, j) = (point / n, point % n);
-                if ws.curve.as_ref().is_none_or(|(p, _)| *p != outer) {
-                    let ends = self.ends(&base, &mut ws.search, column);
-                    ws.curve = Some((outer, ends));
+                let Workspace { search, curve, .. } = ws;
+                if curve.as_ref().is_none_or(|(p, _)| *p != outer) {
+                    *curve = Some((outer, self.ends(&base, search, column)));
                 }
-                let ends = &ws.curve.as_ref().expect("just set").1;
+                let ends = &curve.as_ref().expect("just set").1;
                 let (lo, hi) = (ends.least.value, ends.at_optimum.max(ends.least.value));
                 let epsilon = if j + 1 == n { hi } else { lo + (hi - lo) * (j as f64 / (n - 1) as f64) };
-                let given = [ends.least.x.clone(), ends.optimum.x.clone()];
+                let given = [ends.least.x.as_slice(), ends.optimum.x.as_slice()];
                 let before = ends.least.evaluations + ends.optimum.evaluations + 1;
                 let feasible_ends = ends.least.feasible && ends.optimum.feasible;
-                let o =
-                    self.solve(&base, &mut ws.search, (self.objective, self.maximize), Some((column, epsilon)), &given);
+                let o = self.solve(&base, search, (self.objective, self.maximize), Some((column, epsilon)), &given);
                 let evaluations = before + o.evaluations;
                 let o = Outcome { feasible: o.feasible && feasible_ends, ..o };
                 (o, evaluations, Some((j, epsilon)))

@@ -197,7 +197,7 @@ pub fn minimize<F: FnMut(&[f64], &mut [f64]) -> f64>(
     f: F,
     vars: &[Variable],
     m: usize,
-    given: &[Vec<f64>],
+    given: &[&[f64]],
     settings: &Settings,
 ) -> Outcome {
     let d = vars.len();
@@ -208,7 +208,7 @@ pub fn minimize<F: FnMut(&[f64], &mut [f64]) -> f64>(
     let cons: Vec<&dyn cobyla::Func<&RefCell<Tracker<F>>>> =
         constraints.iter().map(|c| c as &dyn cobyla::Func<&RefCell<Tracker<F>>>).collect();
     let bounds = vec![(0.0, 1.0); d];
-    let unit = |x: &Vec<f64>| -> Vec<f64> { x.iter().zip(vars).map(|(&x, v)| v.unit(x)).collect() };
+    let unit = |x: &&[f64]| -> Vec<f64> { x.iter().zip(vars).map(|(&x, v)| v.unit(x)).collect() };
     let mut converged = false;
     for t0 in given.iter().map(unit).chain(starts(d, settings.starts)) {
         let stop = cobyla::StopTols { xtol_abs: vec![settings.xtol; d], ..cobyla::StopTols::default() };

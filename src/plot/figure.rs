@@ -119,6 +119,34 @@ where
 
 /// Draws a title and a subtitle (wrapped to two lines at most) at the top of `root`; returns
 /// the area below them.
+/// A scatter or line chart filling `area`: room for the tick labels and the axis titles,
+/// and the mesh in the plots' greys, drawn.
+pub(crate) fn xy_chart<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    (x, y): (super::axis::AxisCoord, super::axis::AxisCoord),
+    (x_desc, y_desc): (&str, &str),
+) -> Result<ChartContext<'a, DB, Cartesian2d<super::axis::AxisCoord, super::axis::AxisCoord>>, Box<dyn std::error::Error>>
+where
+    DB::ErrorType: 'static,
+{
+    let mut chart = ChartBuilder::on(area)
+        .margin(16)
+        .margin_right(36)
+        .x_label_area_size(64)
+        .y_label_area_size(90)
+        .build_cartesian_2d(x, y)?;
+    chart
+        .configure_mesh()
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .label_style(text(TICK))
+        .axis_desc_style(text(AXIS))
+        .bold_line_style(RGBColor(215, 215, 215))
+        .light_line_style(RGBColor(243, 243, 243))
+        .draw()?;
+    Ok(chart)
+}
+
 pub(crate) fn header<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     title: &str,

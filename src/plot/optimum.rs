@@ -6,7 +6,9 @@
 //! the axes.
 
 use super::axis::AxisCoord;
-use super::figure::{AXIS, DrawResult, Figure, NOTE, SAMPLE, TICK, colour, header, legend, quiet_corner, save, text};
+use super::figure::{
+    AXIS, DrawResult, Figure, NOTE, SAMPLE, TICK, colour, header, legend, quiet_corner, save, text, xy_chart,
+};
 use super::read::{self, Table};
 use super::sweep::Sweep;
 use super::{PlotError, Plots, label};
@@ -302,21 +304,7 @@ impl Figure for CurvePlot {
         let ((x0, x1), (y0, y1)) = (range(all().chain(near()).map(|p| p.0)), range(all().chain(near()).map(|p| p.1)));
         let (xa, ya) = (AxisCoord::linear(x0, x1), AxisCoord::linear(y0, y1));
         let corner = quiet_corner(all().map(|p| (xa.fraction(p.0), ya.fraction(p.1))));
-        let mut chart = ChartBuilder::on(&area)
-            .margin(16)
-            .margin_right(36)
-            .x_label_area_size(64)
-            .y_label_area_size(90)
-            .build_cartesian_2d(xa, ya)?;
-        chart
-            .configure_mesh()
-            .x_desc(self.x_desc.as_str())
-            .y_desc(self.y_desc.as_str())
-            .label_style(text(TICK))
-            .axis_desc_style(text(AXIS))
-            .bold_line_style(RGBColor(215, 215, 215))
-            .light_line_style(RGBColor(243, 243, 243))
-            .draw()?;
+        let mut chart = xy_chart(&area, (xa, ya), (&self.x_desc, &self.y_desc))?;
         for (k, cloud) in self.clouds.iter().enumerate() {
             let c = colour(k).mix(0.3);
             let inside = cloud.iter().copied().filter(|p| (x0..=x1).contains(&p.0) && (y0..=y1).contains(&p.1));

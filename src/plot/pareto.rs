@@ -3,7 +3,7 @@
 //! point beats in both, minimising both) as a line, one per unsprung-mass ratio if swept.
 
 use super::axis::AxisCoord;
-use super::figure::{AXIS, DrawResult, Figure, SAMPLE, TICK, colour, header, legend, quiet_corner, save, text};
+use super::figure::{DrawResult, Figure, SAMPLE, colour, header, legend, quiet_corner, save, xy_chart};
 use super::{PlotError, Plots, label};
 use crate::models::ModelKind;
 use plotters::coord::Shift;
@@ -85,21 +85,7 @@ impl Figure for ParetoPlot {
         let (y0, y1) = padded(self.points.iter().map(|p| p.1));
         let (x, y) = (AxisCoord::linear(x0, x1), AxisCoord::linear(y0, y1));
         let corner = quiet_corner(self.points.iter().map(|p| (x.fraction(p.0), y.fraction(p.1))));
-        let mut chart = ChartBuilder::on(&area)
-            .margin(16)
-            .margin_right(36)
-            .x_label_area_size(64)
-            .y_label_area_size(90)
-            .build_cartesian_2d(x, y)?;
-        chart
-            .configure_mesh()
-            .x_desc(self.x_desc.as_str())
-            .y_desc(self.y_desc.as_str())
-            .label_style(text(TICK))
-            .axis_desc_style(text(AXIS))
-            .bold_line_style(RGBColor(215, 215, 215))
-            .light_line_style(RGBColor(243, 243, 243))
-            .draw()?;
+        let mut chart = xy_chart(&area, (x, y), (&self.x_desc, &self.y_desc))?;
         let grey = RGBColor(175, 175, 175);
         chart
             .draw_series(self.points.iter().map(|&p| Circle::new(p, 2, grey.filled())))?

@@ -49,8 +49,12 @@ pub fn pareto_column(study: &Study, dir: &OutputDir) -> Result<u64, RunFailure> 
     let parts = OutputDir::parts_present(&dir.results());
     // pass 1: each group's front, merged part by part
     let mut fronts: BTreeMap<Vec<u64>, Vec<(f64, f64)>> = BTreeMap::new();
+    let mut wanted: Vec<String> = vec!["status".into()];
+    wanted.extend(spec.columns.iter().map(|&c| study.model.outputs()[c].name.to_string()));
+    wanted.extend(spec.by.iter().map(|&i| study.model.inputs()[i].name.to_string()));
     for &j in &parts {
-        let rows = Rows::read(study, spec, &OutputDir::part_file(&dir.results(), j))?;
+        let path = OutputDir::part_file(&dir.results(), j);
+        let rows = Rows::of(study, spec, &read(&path, Some(&wanted))?, &path)?;
         let mut local: BTreeMap<Vec<u64>, Vec<(f64, f64)>> = BTreeMap::new();
         for i in (0..rows.xy.len()).filter(|&i| rows.ok[i]) {
             local.entry(rows.group(i)).or_default().push(rows.xy[i]);
@@ -69,8 +73,9 @@ pub fn pareto_column(study: &Study, dir: &OutputDir) -> Result<u64, RunFailure> 
     let mut on_front = 0;
     for &j in &parts {
         let path = OutputDir::part_file(&dir.results(), j);
-        let mut chunk = read_chunk(&schema, &path, j)?;
-        let rows = Rows::read(study, spec, &path)?;
+        let df = read(&path, None)?;
+        let rows = Rows::of(study, spec, &df, &path)?;
+        let mut chunk = chunk_of(&schema, &df, &path, j)?;
         let flags = chunk.columns.last_mut().expect("the pareto column");
         for (i, flag) in flags.iter_mut().enumerate() {
             let on = rows.ok[i] && fronts.get(&rows.group(i)).is_some_and(|f| !dominated(f, rows.xy[i]));
@@ -94,13 +99,10 @@ struct Rows {
 }
 
 impl Rows {
-    fn read(study: &Study, spec: &ParetoColumn, path: &std::path::Path) -> Result<Rows, SinkError> {
+    /// The rows of a part's table `df` (read from `path`, which errors name).
+    fn of(study: &Study, spec: &ParetoColumn, df: &DataFrame, path: &std::path::Path) -> Result<Rows, SinkError> {
         let name = |i: usize| study.model.inputs()[i].name;
-        let mut wanted: Vec<String> = vec!["status".into()];
         let outputs = spec.columns.map(|c| study.model.outputs()[c].name);
-        wanted.extend(outputs.iter().map(|s| s.to_string()));
-        wanted.extend(spec.by.iter().map(|&i| name(i).to_string()));
-        let df = read(path, Some(&wanted))?;
         let num = |n: &str| -> Result<Vec<f64>, SinkError> {
             let col = df.column(n).map_err(|e| bad(path, e))?;
             let col = col.cast(&DataType::Float64).map_err(|e| bad(path, e))?;
@@ -146,10 +148,9 @@ fn read(path: &std::path::Path, columns: Option<&[String]>) -> Result<DataFrame,
     reader.finish().map_err(|e| bad(path, e))
 }
 
-/// A whole part as the chunk that wrote it (values as the engine holds them: labels as
-/// their index, booleans as 1/0, nulls as NaN).
-fn read_chunk(schema: &TableSchema, path: &std::path::Path, part: u64) -> Result<Chunk, SinkError> {
-    let df = read(path, None)?;
+/// A whole part's table as the chunk that wrote it (values as the engine holds them: labels
+/// as their index, booleans as 1/0, nulls as NaN).
+fn chunk_of(schema: &TableSchema, df: &DataFrame, path: &std::path::Path, part: u64) -> Result<Chunk, SinkError> {
     let col = |n: &str| df.column(n).map_err(|e| bad(path, e));
     let points: Vec<u64> = col("point")?.u64().map_err(|e| bad(path, e))?.iter().map(|p| p.unwrap_or(0)).collect();
     let status: Vec<Cow<'static, str>> = col("status")?

@@ -83,6 +83,21 @@ impl Optimize {
         fields
     }
 
+    /// The outputs the search needs (objective, constrained outputs, the curve's column),
+    /// as positions in the model's output list, sorted and without repeats: computed
+    /// whatever `[output]` asks, and all that the search's evaluations compute.
+    pub fn searched_outputs(&self, model: ModelKind) -> Vec<usize> {
+        let bounded = self.bounds(model).into_iter().filter_map(|b| match b.column {
+            ColumnRef::Output(c) => Some(c),
+            ColumnRef::Input(_) => None,
+        });
+        let mut outputs: Vec<usize> =
+            std::iter::once(self.objective).chain(bounded).chain(self.pareto.as_ref().map(|p| p.against)).collect();
+        outputs.sort_unstable();
+        outputs.dedup();
+        outputs
+    }
+
     /// The constraints as bounds on the model's columns.
     pub fn bounds(&self, model: ModelKind) -> Vec<Bounded> {
         self.subject_to.iter().filter_map(|c| bounded(model, c)).collect()

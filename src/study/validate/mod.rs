@@ -133,18 +133,7 @@ impl Validator<'_> {
         let given: Vec<bool> = inputs.iter().enumerate().map(|(i, s)| s.is_some() || varied(i)).collect();
         self.check_layout_elements(model, &layouts, &given, &spans, &missing)?;
         // the optimisation's objective and constrained outputs are computed whatever [output] asks
-        let required: Vec<usize> = optimize
-            .iter()
-            .flat_map(|o| {
-                let bounded: Vec<usize> = o
-                    .subject_to
-                    .iter()
-                    .filter(|c| model.input_index(&c.column).is_none())
-                    .filter_map(|c| model.output_index(&c.column))
-                    .collect();
-                std::iter::once(o.objective).chain(bounded).chain(o.pareto.as_ref().map(|p| p.against))
-            })
-            .collect();
+        let required = optimize.as_ref().map(|o| o.searched_outputs(model)).unwrap_or_default();
         let points = points.saturating_mul(optimize.as_ref().map_or(1, |o| o.rows_per_point()));
         let context = output::OutputContext {
             road: road.is_some(),
