@@ -113,7 +113,7 @@ fn half_car(c: &mut Criterion) {
 }
 
 fn samples(c: &mut Criterion) {
-    use ridestudy::points::sample::{Method, unit};
+    use ridestudy::numeric::sample::{Method, unit};
     let mut g = c.benchmark_group("samples");
     for (label, method) in [
         ("Sobol' point, 6 coordinates", Method::Sobol),

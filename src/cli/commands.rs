@@ -205,6 +205,21 @@ fn print_summary(study: &Study, s: &RunSummary) {
         Ok(_) => {}
         Err(e) => eprintln!("  (cannot read the summary back: {e})"),
     }
+    print_indices(study, &s.indices);
+}
+
+/// The Sobol' indices on the terminal.
+fn print_indices(study: &Study, rows: &[run::analyze::sensitivity::IndexRow]) {
+    let table = run::indices_table(study, rows);
+    if table.rows.is_empty() {
+        return;
+    }
+    let groups = rows.iter().map(|r| r.group).max().unwrap_or(0) + 1;
+    let which = if groups > 1 { format!(" at the first of {groups} points of the other axes") } else { String::new() };
+    println!("  Sobol' indices (95 % half-widths){which}, sensitivity/indices.parquet:");
+    for line in table.render().lines() {
+        println!("  {line}");
+    }
 }
 
 /// Draws the study's plots once its dataset is complete; a failure is reported, not fatal.
@@ -235,9 +250,16 @@ pub fn check(path: &Path) -> Result<ExitCode> {
     let study = Study::load(path)?;
     println!("{} ({}): {}", study.name, study.model, study.description);
     println!("points: {}{}", study.points(), if study.manual { " (manual: skipped by folder runs)" } else { "" });
-    for (d, dim) in study.dims.iter().enumerate() {
-        let names: Vec<String> = dim.iter().map(|&a| describe_axis(&study, a)).collect();
-        println!("  dimension {}: {}", d + 1, names.join(" zipped with "));
+    let mut dims: Vec<String> = study
+        .dims
+        .iter()
+        .map(|dim| dim.iter().map(|&a| describe_axis(&study, a)).collect::<Vec<_>>().join(" zipped with "))
+        .collect();
+    if let Some(sample) = &study.sample {
+        dims.insert(sample.place, describe_sample(sample));
+    }
+    for (d, line) in dims.iter().enumerate() {
+        println!("  dimension {}: {line}", d + 1);
     }
     let parts = Parts::new(study.points(), run::max_part_points(&study));
     println!("parts: {} of up to {} points (the unit of writing, resuming and sharding)", parts.count(), parts.size());
@@ -300,6 +322,33 @@ fn input_text(study: &Study, i: usize, v: f64) -> String {
         Kind::Label(labels) if !v.is_nan() => labels[v as usize].to_string(),
         _ => run::format_number(v),
     }
+}
+
+fn describe_sample(sample: &ridestudy::study::Sample) -> String {
+    use ridestudy::numeric::sample::Method;
+    let method = match sample.method {
+        Method::Sobol => "scrambled Sobol'",
+        Method::Lhs => "Latin hypercube",
+        Method::Random => "random",
+    };
+    let inputs: Vec<String> = sample
+        .inputs
+        .iter()
+        .map(|s| {
+            let (lo, hi) = s.distribution.bounds();
+            let form = if s.distribution.is_log() { "log_uniform" } else { "uniform" };
+            format!("{} {form}({lo}, {hi})", s.name)
+        })
+        .collect();
+    let design = match &sample.sensitivity {
+        Some(_) => format!(
+            "; Saltelli design, {} rows per sample ({})",
+            sample.rows_per_sample(),
+            sample.blocks.iter().map(|b| b.to_string()).collect::<Vec<_>>().join(", ")
+        ),
+        None => String::new(),
+    };
+    format!("{} {method} samples (seed {}) of {}{design}", sample.n, sample.seed, inputs.join(", "))
 }
 
 fn describe_axis(study: &Study, a: usize) -> String {
@@ -390,12 +439,24 @@ pub fn analyze(dir: &Path) -> Result<ExitCode> {
         );
     }
     let study = ridestudy::plot::study_of(dir)?;
-    if study.output.pareto.is_none() {
-        println!("{}: nothing to analyze (the study asks for no `[output] pareto` column)", dir.display());
+    let sensitivity = study.sample.as_ref().is_some_and(|s| s.sensitivity.is_some());
+    if study.output.pareto.is_none() && !sensitivity {
+        println!(
+            "{}: nothing to analyze (the study asks for no `[output] pareto` column and no [sensitivity])",
+            dir.display()
+        );
         return Ok(ExitCode::SUCCESS);
     }
-    let on = run::analyze::pareto_column(&study, &ridestudy::sink::OutputDir::existing(dir))?;
-    println!("pareto: {on} of {} rows are on their group's front", study.points());
+    let out = ridestudy::sink::OutputDir::existing(dir);
+    if study.output.pareto.is_some() {
+        let on = run::analyze::pareto_column(&study, &out)?;
+        println!("pareto: {on} of {} rows are on their group's front", study.points());
+    }
+    if sensitivity {
+        let rows = run::analyze::sensitivity::compute(&study, &out)?;
+        print_indices(&study, &rows);
+        println!("{}", out.sensitivity().join(run::analyze::sensitivity::INDICES).display());
+    }
     for file in ridestudy::plot::draw(&study, &ridestudy::sink::OutputDir::existing(dir))? {
         println!("{}", file.display());
     }

@@ -2,7 +2,8 @@
 //! state-space eigenproblem (faer), damped-mode extraction, state spaces and their Lyapunov
 //! equations, bounded
 //! scalar minimisation, polynomial roots, exact band integrals of rational spectra and
-//! adaptive Gauss–Kronrod quadrature. Nothing here knows about vehicles.
+//! adaptive Gauss–Kronrod quadrature, space-filling samples of the unit cube
+//! (scrambled Sobol', Latin hypercube, random) and variance-based sensitivity estimators. Nothing here knows about vehicles.
 
 pub mod constrained;
 pub mod eig;
@@ -12,6 +13,8 @@ pub mod minimize;
 pub mod poly;
 pub mod rational;
 pub mod roots;
+pub mod sample;
+pub mod sensitivity;
 pub mod state_space;
 
 pub use eig::{DampedMode, EigenWorkspace};

@@ -8,13 +8,12 @@
 //! cuts the index range into the units that are written, resumed and sharded.
 
 mod parts;
-pub mod sample;
 mod spread;
 
 pub use parts::{Part, Parts, Shard};
 pub use spread::Spread;
 
-use crate::study::{AxisValues, Source, Study};
+use crate::study::{AxisValues, Sample, Source, Study};
 use crate::table::Values;
 
 /// A source of points: point index → given inputs (NaN where not given). Deterministic: the
@@ -130,19 +129,50 @@ impl PointWalk for Repeated<'_> {
     }
 }
 
-/// One dimension: its length and the (input, values) pairs that advance together.
+/// One factor of a study's points: a dimension of list axes (one axis, or a zip group whose
+/// axes advance together), or the sample group of the distribution axes. A study's points
+/// are the product of its factors, so a sample group combines with the axes exactly as a
+/// zip group does.
 #[derive(Clone, Debug)]
-struct Dim {
-    len: u64,
-    members: Vec<(usize, AxisValues)>,
+enum Factor {
+    /// Its length and the (input, values) pairs that advance together.
+    Axes { len: u64, members: Vec<(usize, AxisValues)> },
+    /// The sample group: row i of it sets every sampled input.
+    Sample(Sample),
 }
 
-/// Point index → input values.
+impl Factor {
+    fn len(&self) -> u64 {
+        match self {
+            Factor::Axes { len, .. } => *len,
+            Factor::Sample(s) => s.rows(),
+        }
+    }
+
+    /// Writes the inputs this factor sets at its index `i`.
+    fn write(&self, i: u64, values: &mut Values) {
+        match self {
+            Factor::Axes { members, .. } => {
+                for (input, axis) in members {
+                    values[*input] = axis.value(i);
+                }
+            }
+            Factor::Sample(s) => {
+                for (j, sampled) in s.inputs.iter().enumerate() {
+                    values[sampled.input] = s.value(i, j);
+                }
+            }
+        }
+    }
+}
+
+/// Point index → input values: the product of a study's factors (list axes, zip groups and
+/// the sample group), in file order, the last fastest.
 #[derive(Clone, Debug)]
 pub struct Grid {
     /// Fixed inputs (NaN where not given or swept).
     base: Values,
-    dims: Vec<Dim>,
+    dims: Vec<Factor>,
     total: u64,
 }
 
@@ -155,15 +185,18 @@ impl Grid {
                 base[i] = *v;
             }
         }
-        let dims: Vec<Dim> = study
+        let mut dims: Vec<Factor> = study
             .dims
             .iter()
-            .map(|members| Dim {
+            .map(|members| Factor::Axes {
                 len: study.axes[members[0]].values.len(),
                 members: members.iter().map(|&a| (study.axes[a].input, study.axes[a].values.clone())).collect(),
             })
             .collect();
-        let total = dims.iter().map(|d| d.len).product();
+        if let Some(sample) = &study.sample {
+            dims.insert(sample.place, Factor::Sample(sample.clone()));
+        }
+        let total = dims.iter().map(Factor::len).product();
         Self { base, dims, total }
     }
 
@@ -186,11 +219,9 @@ impl Grid {
         *values = self.base;
         let mut rest = index;
         for dim in self.dims.iter().rev() {
-            let i = rest % dim.len;
-            rest /= dim.len;
-            for (input, axis) in &dim.members {
-                values[*input] = axis.value(i);
-            }
+            let i = rest % dim.len();
+            rest /= dim.len();
+            dim.write(i, values);
         }
     }
 }
@@ -217,8 +248,8 @@ impl<'a> Cursor<'a> {
         let mut index = vec![0; grid.dims.len()];
         let mut rest = point;
         for (d, dim) in grid.dims.iter().enumerate().rev() {
-            index[d] = rest % dim.len;
-            rest /= dim.len;
+            index[d] = rest % dim.len();
+            rest /= dim.len();
         }
         Self { grid, index, values, point }
     }
@@ -239,13 +270,11 @@ impl<'a> Cursor<'a> {
         for d in (0..self.grid.dims.len()).rev() {
             let dim = &self.grid.dims[d];
             self.index[d] += 1;
-            let wrapped = self.index[d] == dim.len;
+            let wrapped = self.index[d] == dim.len();
             if wrapped {
                 self.index[d] = 0;
             }
-            for (input, axis) in &dim.members {
-                self.values[*input] = axis.value(self.index[d]);
-            }
+            dim.write(self.index[d], &mut self.values);
             if !wrapped {
                 return;
             }

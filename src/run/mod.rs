@@ -12,7 +12,7 @@ mod summary;
 pub use estimate::{Estimate, estimate};
 pub use preview::{StatusPreview, preview_points, preview_statuses};
 pub use status::{DatasetStatus, dataset_status};
-pub use summary::{SUMMARY_ROWS, SummaryTable, format_number, summary_table};
+pub use summary::{SUMMARY_ROWS, SummaryTable, format_number, indices_table, summary_table};
 
 use crate::eval::{self, Executor, Job, ModelVisitor, PointModel, Progress, RunError};
 use crate::points::{Part, Parts, Shard, StudyPoints};
@@ -160,6 +160,8 @@ pub struct RunSummary {
     pub threads: usize,
     /// The folder already held the complete results of this study: nothing was done.
     pub up_to_date: bool,
+    /// The Sobol' indices, when this run completed a `[sensitivity]` study.
+    pub indices: Vec<analyze::sensitivity::IndexRow>,
 }
 
 /// Largest points per part for a study, from a static estimate of its cost per point:
@@ -259,14 +261,17 @@ pub fn run_study(study: &Study, opts: &RunOptions, observer: &mut dyn RunObserve
     }
     outcome?;
     // the run that completes the dataset fills in what needs every row
-    let manifest = if study.output.pareto.is_some() && manifest.points_done == study.points() {
+    let complete = manifest.points_done == study.points();
+    let manifest = if study.output.pareto.is_some() && complete {
         analyze::pareto_column(study, &dir)?;
         Manifest::read(&dir)?.unwrap_or(manifest)
     } else {
         manifest
     };
+    let indices = if complete { analyze::sensitivity::compute(study, &dir)? } else { Vec::new() };
     drop(lock);
-    Ok(summary(&dir, opts, study, computed, kept, &manifest, started.elapsed(), executor.threads(), false))
+    let summary = summary(&dir, opts, study, computed, kept, &manifest, started.elapsed(), executor.threads(), false);
+    Ok(RunSummary { indices, ..summary })
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -292,6 +297,7 @@ fn summary(
         elapsed,
         threads,
         up_to_date,
+        indices: Vec::new(),
     }
 }
 

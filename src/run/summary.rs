@@ -47,6 +47,7 @@ fn columns(study: &Study) -> Vec<String> {
         return study.output.summary.clone();
     }
     let mut cols: Vec<String> = study.axes.iter().map(|a| a.name.to_string()).take(4).collect();
+    cols.extend(study.sample.iter().flat_map(|s| &s.inputs).map(|s| s.name.to_string()).take(6));
     let schema = study.table();
     let mut outputs: Vec<&str> = schema.output_names().into_iter().filter(|n| *n != "comfort").collect();
     if let Some(opt) = &study.optimize {
@@ -196,4 +197,38 @@ mod tests {
         assert_eq!(format_number(1.2e-7), "1.2e-7");
         assert_eq!(format_number(f64::INFINITY), "inf");
     }
+}
+
+/// Rows of the indices table shown on the terminal.
+const INDEX_ROWS: usize = 24;
+
+/// The Sobol' indices as a terminal table (the first point of the other axes when there
+/// are several: the file has them all): output, input, S1 ± half-width, ST ± half-width,
+/// inputs by decreasing ST within each output.
+pub fn indices_table(study: &Study, rows: &[super::analyze::sensitivity::IndexRow]) -> SummaryTable {
+    let Some(sample) = &study.sample else { return SummaryTable::default() };
+    let mut first: Vec<&super::analyze::sensitivity::IndexRow> = rows.iter().filter(|r| r.group == 0).collect();
+    first.sort_by(|a, b| a.output.cmp(&b.output).then(b.index.st.total_cmp(&a.index.st)));
+    let pm = |v: f64, h: f64| format!("{} ± {}", format_fixed(v), format_fixed(h));
+    SummaryTable {
+        headers: ["output", "input", "S1", "ST", "samples"].map(String::from).to_vec(),
+        rows: first
+            .iter()
+            .take(INDEX_ROWS)
+            .map(|r| {
+                vec![
+                    study.model.outputs()[r.output].name.to_string(),
+                    sample.inputs[r.input].name.to_string(),
+                    pm(r.index.s1, r.index.s1_conf),
+                    pm(r.index.st, r.index.st_conf),
+                    r.samples.to_string(),
+                ]
+            })
+            .collect(),
+    }
+}
+
+/// An index to three decimals (they are fractions of a variance).
+fn format_fixed(v: f64) -> String {
+    if v.is_nan() { "NaN".into() } else { format!("{v:.3}") }
 }

@@ -55,6 +55,11 @@ impl OutputDir {
         self.root.join("plots")
     }
 
+    /// `sensitivity/`, the Sobol' indices of a `[sensitivity]` study.
+    pub fn sensitivity(&self) -> PathBuf {
+        self.root.join("sensitivity")
+    }
+
     /// `manifest.json`.
     pub fn manifest(&self) -> PathBuf {
         self.root.join("manifest.json")
@@ -81,12 +86,13 @@ impl OutputDir {
     /// Removes everything a previous run wrote (parts, frequency responses, plots, the
     /// manifest) and nothing else, for `--force`.
     pub fn clear(&self) -> Result<(), SinkError> {
-        for table in [self.results(), self.frf(), self.plots()] {
+        for table in [self.results(), self.frf(), self.plots(), self.sensitivity()] {
             let Ok(entries) = std::fs::read_dir(&table) else { continue };
             for entry in entries.flatten() {
                 let name = entry.file_name();
                 let name = name.to_string_lossy();
                 let ours = (name.starts_with("part-") && name.ends_with(".parquet"))
+                    || name == "indices.parquet"
                     || name.ends_with(".png")
                     || name.ends_with(".svg");
                 if ours {

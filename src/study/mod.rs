@@ -8,6 +8,7 @@ pub mod expr;
 pub mod optimize;
 mod plots;
 pub mod raw;
+pub mod sample;
 mod validate;
 
 use crate::models::{ModelConfig, ModelKind};
@@ -17,6 +18,7 @@ use std::path::{Path, PathBuf};
 pub use crate::road::{Band, Method, Road};
 pub use optimize::{Optimize, Pareto, Vary};
 pub use plots::{Best, HeatmapSpec, PlotKind};
+pub use sample::{Distribution, Sample, Sampled, Sensitivity};
 pub use validate::{from_text, is_valid_name};
 
 /// Why a study file was refused.
@@ -63,6 +65,8 @@ pub enum Source {
     Fixed(f64),
     /// An axis, by its position in [`Study::axes`].
     Axis(usize),
+    /// A distribution axis, by its position in the sample group's inputs.
+    Sampled(usize),
 }
 
 /// The values an axis takes.
@@ -199,6 +203,8 @@ pub struct Study {
     pub output: Output,
     /// A design optimisation per point of the axes, instead of a grid of designs.
     pub optimize: Option<Optimize>,
+    /// The sample group of the distribution axes (`[sample]`, `[sensitivity]`).
+    pub sample: Option<Sample>,
     /// The suspension layouts the study uses (quarter car), in order of appearance: the
     /// `layout` input's values index this list. Empty when the study gives no layout (the
     /// chapter's `k | c | b`).
@@ -218,9 +224,20 @@ impl Study {
         self.grid_points() * self.optimize.as_ref().map_or(1, Optimize::rows_per_point)
     }
 
-    /// Number of points of the grid of the axes (the outer points of an optimisation).
+    /// Number of points of the axes and the sample group (the outer points of an
+    /// optimisation).
     pub fn grid_points(&self) -> u64 {
-        self.dims.iter().map(|d| self.axes[d[0]].values.len()).product()
+        self.dims.iter().map(|d| self.axes[d[0]].values.len()).product::<u64>()
+            * self.sample.as_ref().map_or(1, Sample::rows)
+    }
+
+    /// The sample group's row at point `point`, when the study samples: the group is one
+    /// factor of the product, so its row advances every `stride` points, the product of the
+    /// lengths of the dimensions after it.
+    pub fn sample_row(&self, point: u64) -> Option<u64> {
+        let sample = self.sample.as_ref()?;
+        let stride: u64 = self.dims[sample.place..].iter().map(|d| self.axes[d[0]].values.len()).product();
+        Some((point / stride) % sample.rows())
     }
 
     /// Whether input `i` is a design input of the optimisation.
@@ -276,6 +293,12 @@ impl Study {
                 fields.push(field);
             }
         }
+        if let Some(sample) = &self.sample {
+            for (slot, field) in sample.extra_fields(self.model) {
+                outputs.push(slot);
+                fields.push(field);
+            }
+        }
         // names that are no column were refused by the validator
         let feasible: Vec<Bounded> =
             self.output.feasible.iter().filter_map(|c| optimize::bounded(self.model, c)).collect();
@@ -325,6 +348,8 @@ impl Study {
                 let axis = &self.axes[a].values;
                 (0..axis.len()).map(|i| axis.value(i)).collect()
             }
+            // refused by the validator: the road's weights are computed once per value of w
+            Some(Source::Sampled(_)) => unreachable!("w is never sampled"),
             None => vec![2.0],
         }
     }
@@ -338,6 +363,7 @@ impl Study {
             values[i] = match source {
                 Some(Source::Fixed(v)) => *v,
                 Some(Source::Axis(a)) => self.axes[*a].values.value(0),
+                Some(Source::Sampled(j)) => self.sample.as_ref().expect("a sample group").value(0, *j),
                 None => f64::NAN,
             };
         }
@@ -378,6 +404,12 @@ impl Study {
         }
         if let Some(p) = &self.output.pareto {
             canonical += &format!("|pareto {p:?}");
+        }
+        if let Some(sample) = &self.sample {
+            // the rows, not the indices computed from them (`[sensitivity]`'s outputs and
+            // bootstrap can change without recomputing a row)
+            let Sample { method, n, seed, inputs, place, sensitivity, .. } = sample;
+            canonical += &format!("|sample {method:?} {n} {seed} {inputs:?} {place} {}", sensitivity.is_some());
         }
         format!("{:016x}", fnv1a(canonical.as_bytes()))
     }

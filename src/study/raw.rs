@@ -44,6 +44,37 @@ pub struct RawStudy {
     /// A design optimisation per point of the axes.
     #[serde(default)]
     pub optimize: Option<Spanned<RawOptimize>>,
+    /// How the distribution axes are sampled.
+    #[serde(default)]
+    pub sample: Option<Spanned<RawSample>>,
+    /// Sobol' indices from a Saltelli design.
+    #[serde(default)]
+    pub sensitivity: Option<Spanned<RawSensitivity>>,
+}
+
+/// `[sample]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawSample {
+    /// "sobol", "lhs" or "random".
+    #[serde(default)]
+    pub method: Option<Spanned<String>>,
+    /// Samples.
+    pub n: Spanned<i64>,
+    /// Seed (default 1).
+    #[serde(default)]
+    pub seed: Option<Spanned<i64>>,
+}
+
+/// `[sensitivity]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawSensitivity {
+    /// Outputs whose indices are estimated.
+    pub outputs: Spanned<Vec<Spanned<String>>>,
+    /// Bootstrap resamples (default 1000).
+    #[serde(default)]
+    pub bootstrap: Option<Spanned<i64>>,
 }
 
 /// `[optimize]`.

@@ -3,7 +3,7 @@
 use super::*;
 
 impl Validator<'_> {
-    pub(super) fn dims(&self, raw: &RawStudy, axes: &[Axis]) -> Result<Vec<Vec<usize>>, StudyError> {
+    pub(super) fn dims(&self, raw: &RawStudy, axes: &[Axis], sampled: &[&str]) -> Result<Vec<Vec<usize>>, StudyError> {
         let mut group_of: Vec<Option<usize>> = vec![None; axes.len()];
         let mut groups: Vec<Vec<usize>> = Vec::new();
         if let Some(zip) = raw.grid.as_ref().and_then(|g| g.get_ref().zip.as_ref()) {
@@ -11,6 +11,14 @@ impl Validator<'_> {
                 let mut members = Vec::new();
                 for name in group {
                     let Some(a) = axes.iter().position(|a| a.name == name.get_ref()) else {
+                        if sampled.contains(&name.get_ref().as_str()) {
+                            return self.err(
+                                name.span(),
+                                "grid.zip",
+                                format!("`{}` is a distribution axis", name.get_ref()),
+                                "the distribution axes advance together already (one sample group): zip only list axes",
+                            );
+                        }
                         return self.err(
                             name.span(),
                             "grid.zip",
@@ -61,10 +69,17 @@ impl Validator<'_> {
         Ok(dims)
     }
 
-    pub(super) fn count_points(&self, axes: &[Axis], dims: &[Vec<usize>], raw: &RawStudy) -> Result<u64, StudyError> {
+    pub(super) fn count_points(
+        &self,
+        axes: &[Axis],
+        dims: &[Vec<usize>],
+        raw: &RawStudy,
+        sample: Option<&crate::study::Sample>,
+    ) -> Result<u64, StudyError> {
         let mut total: u64 = 1;
-        for d in dims {
-            total = match total.checked_mul(axes[d[0]].values.len()) {
+        let lens = dims.iter().map(|d| axes[d[0]].values.len()).chain(sample.map(|s| s.rows()));
+        for len in lens {
+            total = match total.checked_mul(len) {
                 Some(t) => t,
                 None => {
                     let span = raw.axes.as_ref().map(|a| a.span()).unwrap_or(0..0);

@@ -8,6 +8,7 @@ mod inputs;
 mod optimize;
 mod output;
 mod road;
+mod sample;
 
 use super::raw::{self, RawOutput, RawRoad, RawStudy};
 use super::{Axis, AxisValues, Band, Method, Output, PlotKind, Road, Source, Study, StudyError};
@@ -92,6 +93,7 @@ impl Validator<'_> {
         let mut inputs: Vec<Option<Source>> = vec![None; model.inputs().len()];
         let mut spans: Vec<std::ops::Range<usize>> = vec![0..0; model.inputs().len()];
         let mut axes = Vec::new();
+        let mut sampled = sample::SampledAxes::default();
         if let Some(fixed) = &raw.fixed {
             for (key, value) in fixed.get_ref() {
                 let i = self.input_key(model, key, "fixed", false)?;
@@ -103,6 +105,15 @@ impl Validator<'_> {
             for (key, value) in table.get_ref() {
                 let i = self.input_key(model, key, "axes", true)?;
                 self.claim(&mut inputs, &mut spans, i, key, "axes")?;
+                if let Some(distribution) = self.distribution(model, i, value)? {
+                    if sampled.inputs.is_empty() {
+                        sampled.after_axes = axes.len();
+                    }
+                    inputs[i] = Some(Source::Sampled(sampled.inputs.len()));
+                    sampled.inputs.push(crate::study::Sampled { input: i, name: model.inputs()[i].name, distribution });
+                    sampled.spans.push(key.span());
+                    continue;
+                }
                 inputs[i] = Some(Source::Axis(axes.len()));
                 axes.push(Axis { input: i, name: model.inputs()[i].name, values: self.axis(model, i, value)? });
             }
@@ -115,8 +126,10 @@ impl Validator<'_> {
             Some(o) => Some(self.optimize(model, o, &inputs, &mut spans, road.is_some())?),
             None => None,
         };
-        let dims = self.dims(&raw, &axes)?;
-        let points = self.count_points(&axes, &dims, &raw)?;
+        let sampled_names: Vec<&str> = sampled.inputs.iter().map(|s| s.name).collect();
+        let dims = self.dims(&raw, &axes, &sampled_names)?;
+        let sample = self.sample(model, &raw, sampled, &dims, road.is_some())?;
+        let points = self.count_points(&axes, &dims, &raw, sample.as_ref())?;
         let layouts: Vec<String> = self.layouts.borrow().clone();
         let general = layouts.iter().any(|l| !Network::parse(l).is_ok_and(|n| n.is_default()));
         // a key given nowhere belongs in [road] (a road input of a study with a road) or in
@@ -133,7 +146,8 @@ impl Validator<'_> {
         let given: Vec<bool> = inputs.iter().enumerate().map(|(i, s)| s.is_some() || varied(i)).collect();
         self.check_layout_elements(model, &layouts, &given, &spans, &missing)?;
         // the optimisation's objective and constrained outputs are computed whatever [output] asks
-        let required = optimize.as_ref().map(|o| o.searched_outputs(model)).unwrap_or_default();
+        let mut required = optimize.as_ref().map(|o| o.searched_outputs(model)).unwrap_or_default();
+        required.extend(sample.iter().flat_map(|s| s.sensitivity.iter()).flat_map(|s| s.outputs.iter().copied()));
         let points = points.saturating_mul(optimize.as_ref().map_or(1, |o| o.rows_per_point()));
         let context = output::OutputContext {
             road: road.is_some(),
@@ -172,6 +186,7 @@ impl Validator<'_> {
             road,
             output,
             optimize,
+            sample,
             // leaked once per study read: a few strings, kept for the process's life so that
             // the layout column can be a label column like the others
             layouts: Box::leak(
@@ -184,6 +199,7 @@ impl Validator<'_> {
         };
         self.check_plots(&study, &plot_spans)?;
         self.check_vary_bounds(&study, &spans)?;
+        self.check_sample_bounds(&study, &spans)?;
         self.check_fixed_resolution(&study, &spans)?;
         Ok(study)
     }

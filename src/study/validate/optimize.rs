@@ -44,6 +44,7 @@ impl Validator<'_> {
             if let Some(source) = inputs[i] {
                 let place = match source {
                     Source::Axis(_) => "an axis",
+                    Source::Sampled(_) => "a distribution axis",
                     Source::Fixed(_) if input.road => "given in [road]",
                     Source::Fixed(_) => "fixed",
                 };
@@ -212,25 +213,40 @@ impl Validator<'_> {
     pub(super) fn check_vary_bounds(&self, study: &Study, spans: &[std::ops::Range<usize>]) -> Result<(), StudyError> {
         let Some(opt) = &study.optimize else { return Ok(()) };
         for v in &opt.vary {
-            for bound in [v.lo, v.hi] {
-                let mut values = study.first_point();
-                values[v.input] = bound;
-                if study.model.resolve(&mut values).is_err() {
-                    continue; // a conflict of the given keys is reported elsewhere
-                }
-                // the bound itself, or a parameter derived from it, is invalid (a given one is
-                // checked with the point it belongs to)
-                if let Err(crate::models::ModelError::InvalidParameter { name, value, requirement }) =
-                    study.model.check_car(&values, study.layouts)
-                    && (name == v.name || study.model.input_index(name).is_none_or(|i| !study.given(i)))
-                {
-                    return self.err(
-                        spans[v.input].clone(),
-                        &format!("optimize.vary.{}", v.name),
-                        format!("the bound {bound} makes {name} = {value}, which is invalid: {requirement}"),
-                        "keep both bounds where the car is valid",
-                    );
-                }
+            self.check_bounds(study, spans, v.input, v.name, [v.lo, v.hi], &format!("optimize.vary.{}", v.name))?;
+        }
+        Ok(())
+    }
+
+    /// Each of `bounds` of input `input` makes a valid car, with the study's other inputs at
+    /// their first point.
+    pub(super) fn check_bounds(
+        &self,
+        study: &Study,
+        spans: &[std::ops::Range<usize>],
+        input: usize,
+        name: &str,
+        bounds: [f64; 2],
+        key: &str,
+    ) -> Result<(), StudyError> {
+        for bound in bounds {
+            let mut values = study.first_point();
+            values[input] = bound;
+            if study.model.resolve(&mut values).is_err() {
+                continue; // a conflict of the given keys is reported elsewhere
+            }
+            // the bound itself, or a parameter derived from it, is invalid (a given one is
+            // checked with the point it belongs to)
+            if let Err(crate::models::ModelError::InvalidParameter { name: bad, value, requirement }) =
+                study.model.check_car(&values, study.layouts)
+                && (bad == name || study.model.input_index(bad).is_none_or(|i| !study.given(i) || i == input))
+            {
+                return self.err(
+                    spans[input].clone(),
+                    key,
+                    format!("the bound {bound} makes {bad} = {value}, which is invalid: {requirement}"),
+                    "keep both bounds where the car is valid",
+                );
             }
         }
         Ok(())

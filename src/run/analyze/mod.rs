@@ -1,10 +1,13 @@
-//! What needs every row of a study: the `pareto` column (`[output] pareto`), filled in by
-//! the run that completes the dataset and by `ridestudy analyze DIR` (after a sharded or
-//! Slurm run). Two passes over the parts, one part in memory at a time: the first builds
+//! What needs every row of a study, computed by the run that completes the dataset and by
+//! `ridestudy analyze DIR` (after a sharded or Slurm run): the Sobol' indices of a
+//! `[sensitivity]` study ([`sensitivity`]), and the `pareto` column (`[output] pareto`,
+//! here). Two passes over the parts, one part in memory at a time: the first builds
 //! each group's front of the two columns (minimising both), the second rewrites each part
 //! with its rows flagged, through the same sink as the run (a temporary file renamed into
 //! place), so that the files keep their schema and metadata and a crash leaves every part
 //! whole.
+
+pub mod sensitivity;
 
 use super::{RunFailure, table_meta};
 use crate::sink::{ChunkEncoder, Manifest, OutputDir, ParquetSink, Sink, SinkError};
@@ -134,11 +137,11 @@ impl Rows {
     }
 }
 
-fn bad(path: &std::path::Path, e: PolarsError) -> SinkError {
+pub(crate) fn bad(path: &std::path::Path, e: PolarsError) -> SinkError {
     SinkError::Parquet { path: path.to_path_buf(), message: e.to_string() }
 }
 
-fn read(path: &std::path::Path, columns: Option<&[String]>) -> Result<DataFrame, SinkError> {
+pub(crate) fn read(path: &std::path::Path, columns: Option<&[String]>) -> Result<DataFrame, SinkError> {
     let file = std::fs::File::open(path).map_err(SinkError::io("cannot open", path))?;
     let reader = ParquetReader::new(file);
     let reader = match columns {

@@ -1,0 +1,151 @@
+//! `[sample]` and `[sensitivity]`, validated: the distribution axes that form a study's
+//! sample group, how they are sampled, and the Saltelli design whose rows give Sobol'
+//! sensitivity indices. The group is one factor of the study's points, at the place of its
+//! first member among the axes, and the same samples meet every value of the other axes.
+
+use crate::models::ModelKind;
+use crate::numeric::sample::{self, Method};
+use crate::table::{Field, Kind};
+
+/// What a sampled input is drawn from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Distribution {
+    /// Uniform on [lo, hi].
+    Uniform {
+        /// Lower end.
+        lo: f64,
+        /// Upper end (> lo).
+        hi: f64,
+    },
+    /// Uniform in log on [lo, hi], lo > 0.
+    LogUniform {
+        /// Lower end (> 0).
+        lo: f64,
+        /// Upper end (> lo).
+        hi: f64,
+    },
+}
+
+impl Distribution {
+    /// The value at the fraction `u` ∈ [0, 1) of the distribution (its quantile).
+    pub fn at(&self, u: f64) -> f64 {
+        match *self {
+            Distribution::Uniform { lo, hi } => lo + (hi - lo) * u,
+            Distribution::LogUniform { lo, hi } => (lo.ln() + (hi.ln() - lo.ln()) * u).exp(),
+        }
+    }
+
+    /// The ends [lo, hi].
+    pub fn bounds(&self) -> (f64, f64) {
+        match *self {
+            Distribution::Uniform { lo, hi } | Distribution::LogUniform { lo, hi } => (lo, hi),
+        }
+    }
+
+    /// Whether it is uniform in log.
+    pub fn is_log(&self) -> bool {
+        matches!(self, Distribution::LogUniform { .. })
+    }
+}
+
+/// One input of the sample group.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sampled {
+    /// The input's position in the model's input list.
+    pub input: usize,
+    /// Its name.
+    pub name: &'static str,
+    /// What it is drawn from.
+    pub distribution: Distribution,
+}
+
+/// `[sensitivity]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sensitivity {
+    /// The outputs whose indices are estimated, as positions in the model's output list.
+    pub outputs: Vec<usize>,
+    /// Bootstrap resamples of the confidence half-widths.
+    pub bootstrap: u64,
+}
+
+/// Default of `[sensitivity] bootstrap`.
+pub const DEFAULT_BOOTSTRAP: u64 = 1000;
+
+/// The name of a Saltelli block that is not an input's: `A` and `B`.
+pub const BLOCKS: [&str; 2] = ["A", "B"];
+
+/// The columns a sampled study adds after the model's outputs, in slot order (after an
+/// optimisation's, which a sampled study never has).
+pub const EXTRA: [&str; 2] = ["sample", "block"];
+
+/// A study's sample group.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sample {
+    /// How the unit cube is filled.
+    pub method: Method,
+    /// Samples (for Sobol', a power of two).
+    pub n: u64,
+    /// The seed: every value is a pure function of (seed, sample index).
+    pub seed: u64,
+    /// The sampled inputs, in file order.
+    pub inputs: Vec<Sampled>,
+    /// The group's place among the study's dimensions: it comes before `dims[place]`.
+    pub place: usize,
+    /// The Saltelli design, when sensitivity indices are wanted.
+    pub sensitivity: Option<Sensitivity>,
+    /// The `block` column's labels: `A`, `B`, then the sampled inputs' names.
+    pub blocks: &'static [&'static str],
+}
+
+impl Sample {
+    /// The output slot of extra column `k` of [`EXTRA`] for `model` (after the three of an
+    /// optimisation).
+    pub fn extra_slot(model: ModelKind, k: usize) -> usize {
+        model.outputs().len() + crate::study::optimize::EXTRA.len() + k
+    }
+
+    /// The extra columns written (slot, field): `sample`, and `block` for the Saltelli
+    /// design.
+    pub fn extra_fields(&self, model: ModelKind) -> Vec<(usize, Field)> {
+        let mut fields = vec![(Self::extra_slot(model, 0), Field { name: EXTRA[0], unit: "1", kind: Kind::U32 })];
+        if self.sensitivity.is_some() {
+            fields
+                .push((Self::extra_slot(model, 1), Field { name: EXTRA[1], unit: "", kind: Kind::Label(self.blocks) }));
+        }
+        fields
+    }
+
+    /// Rows of the group: n, or n·(d + 2) for the Saltelli design.
+    pub fn rows(&self) -> u64 {
+        self.n * self.rows_per_sample()
+    }
+
+    /// Rows per sample: 1, or d + 2 (A, B, AB⁽¹⁾ … AB⁽ᵈ⁾).
+    pub fn rows_per_sample(&self) -> u64 {
+        match self.sensitivity {
+            Some(_) => self.inputs.len() as u64 + 2,
+            None => 1,
+        }
+    }
+
+    /// The sample index and block (0 A, 1 B, 2 + j AB⁽ʲ⁾) of row `row` of the group.
+    pub fn row(&self, row: u64) -> (u64, usize) {
+        let per = self.rows_per_sample();
+        (row / per, (row % per) as usize)
+    }
+
+    /// Coordinate j of the unit point of sample `i` in matrix A (`b = false`) or B: the
+    /// Saltelli design's A and B are the first and the second d coordinates of one
+    /// 2d-dimensional sequence.
+    pub fn unit(&self, i: u64, j: usize, b: bool) -> f64 {
+        let d = self.inputs.len();
+        sample::unit(self.method, self.seed, self.n, i, j + if b { d } else { 0 })
+    }
+
+    /// The value of sampled input j in row `row` of the group.
+    pub fn value(&self, row: u64, j: usize) -> f64 {
+        let (i, block) = self.row(row);
+        let from_b = block == 1 || block == j + 2;
+        self.inputs[j].distribution.at(self.unit(i, j, from_b))
+    }
+}

@@ -1,0 +1,287 @@
+//! `[sample]` and `[sensitivity]`: the distribution axes (`{ uniform = [lo, hi] }`,
+//! `{ log_uniform = [lo, hi] }`), the method, the count and the seed, and the Saltelli
+//! design's outputs, each refused at its line with what would be valid.
+
+use super::*;
+use crate::numeric::sample::Method as SampleMethod;
+use crate::study::sample::{BLOCKS, DEFAULT_BOOTSTRAP, Distribution, Sample, Sampled, Sensitivity};
+
+/// The methods of `[sample] method`.
+const METHODS: [&str; 3] = ["sobol", "lhs", "random"];
+/// Most samples a group may have (the Sobol' construction's 2³²).
+const MAX_SAMPLES: i64 = 1 << 32;
+/// Most bootstrap resamples.
+const MAX_BOOTSTRAP: i64 = 100_000;
+
+/// The distribution axes met in `[axes]`, with where they sit.
+#[derive(Default)]
+pub(super) struct SampledAxes {
+    /// The sampled inputs, in file order.
+    pub inputs: Vec<Sampled>,
+    /// The line of each.
+    pub spans: Vec<std::ops::Range<usize>>,
+    /// How many list axes come before the first of them.
+    pub after_axes: usize,
+}
+
+impl Validator<'_> {
+    /// The distribution of an `[axes]` value, `None` when it is a list or a spaced axis.
+    pub(super) fn distribution(
+        &self,
+        model: ModelKind,
+        i: usize,
+        value: &Spanned<toml::Value>,
+    ) -> Result<Option<Distribution>, StudyError> {
+        let Some(table) = value.get_ref().as_table() else { return Ok(None) };
+        let Some((kind, spec)) = table.iter().next().filter(|(k, _)| matches!(k.as_str(), "uniform" | "log_uniform"))
+        else {
+            return Ok(None);
+        };
+        let input = &model.inputs()[i];
+        let key = format!("axes.{}", input.name);
+        let span = value.span();
+        let hint = "{ uniform = [lo, hi] } or { log_uniform = [lo, hi] } with lo < hi (log_uniform: lo > 0)";
+        if table.len() != 1 {
+            return self.err(span, &key, format!("a `{kind}` axis has exactly one key"), hint);
+        }
+        if input.kind != Kind::F64 {
+            return self.err(
+                span,
+                &key,
+                format!("`{}` is not a continuous input and cannot be sampled", input.name),
+                "list its values as an axis: labels and layouts are swept, not drawn",
+            );
+        }
+        if input.name == "w" {
+            return self.err(
+                span,
+                &key,
+                "the road's waviness w cannot be sampled (the road's weights are computed once per value of w)",
+                "list the values of w as an axis, e.g. w = [1.5, 2.0, 2.5]",
+            );
+        }
+        let bounds: Option<Vec<f64>> = spec.as_array().filter(|a| a.len() == 2).and_then(|a| {
+            a.iter().map(|v| v.as_float().or(v.as_integer().map(|x| x as f64))).collect::<Option<Vec<f64>>>()
+        });
+        let Some([lo, hi]) = bounds.as_deref().map(|b| [b[0], b[1]]) else {
+            return self.err(span, &key, format!("`{kind}` needs [lo, hi], two numbers"), hint);
+        };
+        if !lo.is_finite() || !hi.is_finite() {
+            return self.err(span, &key, format!("{kind} [{lo}, {hi}] has an end that is not finite"), hint);
+        }
+        if lo >= hi {
+            return self.err(span, &key, format!("{kind} [{lo}, {hi}]: lo is not below hi"), hint);
+        }
+        if kind == "log_uniform" && lo <= 0.0 {
+            return self.err(
+                span,
+                &key,
+                format!("log_uniform [{lo}, {hi}] needs lo > 0 (it is uniform in the logarithm)"),
+                "use { uniform = [lo, hi] } for a range that reaches 0, or a positive lo",
+            );
+        }
+        for end in [lo, hi] {
+            self.scalar(model, i, &Spanned::new(span.clone(), toml::Value::Float(end)), &key)?;
+        }
+        Ok(Some(match kind.as_str() {
+            "uniform" => Distribution::Uniform { lo, hi },
+            _ => Distribution::LogUniform { lo, hi },
+        }))
+    }
+
+    /// The sample group: `[sample]` with the distribution axes, and `[sensitivity]`.
+    pub(super) fn sample(
+        &self,
+        model: ModelKind,
+        raw: &RawStudy,
+        sampled: SampledAxes,
+        dims: &[Vec<usize>],
+        road: bool,
+    ) -> Result<Option<Sample>, StudyError> {
+        let SampledAxes { inputs, spans, after_axes } = sampled;
+        let Some(table) = &raw.sample else {
+            if let Some(sensitivity) = &raw.sensitivity {
+                return self.err(
+                    sensitivity.span(),
+                    "sensitivity",
+                    "[sensitivity] needs a Sobol' sample of the inputs and the study has no [sample]",
+                    "make the inputs distributions, k = { uniform = [2e4, 6e4] }, and add [sample] with method = \"sobol\" and n = 1024",
+                );
+            }
+            if let (Some(first), Some(span)) = (inputs.first(), spans.first()) {
+                return self.err(
+                    span.clone(),
+                    &format!("axes.{}", first.name),
+                    "a distribution axis needs [sample], which says how many samples to draw and how",
+                    "add [sample] with method = \"sobol\", n = 1024 (a power of two) and seed = 1",
+                );
+            }
+            return Ok(None);
+        };
+        let s = table.get_ref();
+        if inputs.is_empty() {
+            return self.err(
+                table.span(),
+                "sample",
+                "[sample] is given but no axis is a distribution",
+                "make the inputs to sample distributions in [axes], e.g. k = { uniform = [2e4, 6e4] }, c = { log_uniform = [500.0, 5000.0] }",
+            );
+        }
+        if raw.optimize.is_some() {
+            return self.err(
+                table.span(),
+                "sample",
+                "a study cannot both sample designs and optimise them",
+                "sample in one study and optimise in another (an optimisation runs at each point of list axes)",
+            );
+        }
+        let method = match s.method.as_ref().map(|m| m.get_ref().as_str()) {
+            None | Some("sobol") => SampleMethod::Sobol,
+            Some("lhs") => SampleMethod::Lhs,
+            Some("random") => SampleMethod::Random,
+            Some(other) => {
+                let close = did_you_mean(other, &METHODS).map(|c| format!("did you mean `{c}`? ")).unwrap_or_default();
+                let span = s.method.as_ref().expect("a method").span();
+                return self.err(
+                    span,
+                    "sample.method",
+                    format!("unknown sampling method {other:?}"),
+                    format!("{close}one of \"sobol\" (scrambled Sobol', n a power of two), \"lhs\" (Latin hypercube), \"random\""),
+                );
+            }
+        };
+        let n = *s.n.get_ref();
+        if !(1..=MAX_SAMPLES).contains(&n) {
+            return self.err(s.n.span(), "sample.n", format!("n = {n} samples"), format!("1 to {MAX_SAMPLES}"));
+        }
+        if method == SampleMethod::Sobol && !(n as u64).is_power_of_two() {
+            let below = 1u64 << (63 - (n as u64).leading_zeros());
+            return self.err(
+                s.n.span(),
+                "sample.n",
+                format!("n = {n} is not a power of two, which a Sobol' sample needs to keep its balance"),
+                format!("use n = {below} or {}, or method = \"lhs\" for any n", below * 2),
+            );
+        }
+        let seed = match &s.seed {
+            None => 1,
+            Some(seed) if *seed.get_ref() >= 0 => *seed.get_ref() as u64,
+            Some(seed) => {
+                return self.err(seed.span(), "sample.seed", format!("seed = {}", seed.get_ref()), "a seed >= 0");
+            }
+        };
+        let sensitivity = match &raw.sensitivity {
+            None => None,
+            Some(_) if method != SampleMethod::Sobol => {
+                let span = s.method.as_ref().map(|m| m.span()).unwrap_or_else(|| table.span());
+                return self.err(
+                    span,
+                    "sample.method",
+                    "[sensitivity] estimates Sobol' indices from a Sobol' sample (the Saltelli design)",
+                    "set method = \"sobol\" with n a power of two, or remove [sensitivity]",
+                );
+            }
+            Some(table) => Some(self.sensitivity(model, table, road, n)?),
+        };
+        let place = dims.iter().filter(|d| d[0] < after_axes).count();
+        let blocks: Vec<&'static str> = BLOCKS.iter().copied().chain(inputs.iter().map(|s| s.name)).collect();
+        Ok(Some(Sample {
+            method,
+            n: n as u64,
+            seed,
+            inputs,
+            place,
+            sensitivity,
+            blocks: Box::leak(blocks.into_boxed_slice()),
+        }))
+    }
+
+    fn sensitivity(
+        &self,
+        model: ModelKind,
+        table: &Spanned<raw::RawSensitivity>,
+        road: bool,
+        n: i64,
+    ) -> Result<Sensitivity, StudyError> {
+        let t = table.get_ref();
+        if t.outputs.get_ref().is_empty() {
+            return self.err(
+                t.outputs.span(),
+                "sensitivity.outputs",
+                "no outputs",
+                "name the outputs whose indices to estimate, e.g. outputs = [\"rms_body_acc_wk\", \"dlc\"]",
+            );
+        }
+        if n < 2 {
+            return self.err(table.span(), "sensitivity", format!("{n} sample"), "at least n = 2 (better 1024)");
+        }
+        let mut outputs = Vec::new();
+        for name in t.outputs.get_ref() {
+            let names: Vec<&str> = model.outputs().iter().map(|o| o.name).collect();
+            let Some(c) = model.output_index(name.get_ref()) else {
+                let close =
+                    did_you_mean(name.get_ref(), &names).map(|c| format!("did you mean `{c}`? ")).unwrap_or_default();
+                return self.err(
+                    name.span(),
+                    "sensitivity.outputs",
+                    format!("`{}` is not an output of {model}", name.get_ref()),
+                    format!("{close}name one of {}", names.join(", ")),
+                );
+            };
+            let output = &model.outputs()[c];
+            if output.kind != Kind::F64 {
+                return self.err(
+                    name.span(),
+                    "sensitivity.outputs",
+                    format!("`{}` is not a number", output.name),
+                    "name numeric outputs (for comfort, rms_body_acc_wk)",
+                );
+            }
+            if output.needs_road && !road {
+                return self.err(
+                    name.span(),
+                    "sensitivity.outputs",
+                    format!("`{}` is a road statistic and the study has no road", output.name),
+                    "add a [road] table",
+                );
+            }
+            if outputs.contains(&c) {
+                return self.err(
+                    name.span(),
+                    "sensitivity.outputs",
+                    format!("`{}` twice", output.name),
+                    "name each once",
+                );
+            }
+            outputs.push(c);
+        }
+        let bootstrap = match &t.bootstrap {
+            None => DEFAULT_BOOTSTRAP,
+            Some(b) if (1..=MAX_BOOTSTRAP).contains(b.get_ref()) => *b.get_ref() as u64,
+            Some(b) => {
+                return self.err(
+                    b.span(),
+                    "sensitivity.bootstrap",
+                    format!("bootstrap = {}", b.get_ref()),
+                    format!("1 to {MAX_BOOTSTRAP} resamples (default {DEFAULT_BOOTSTRAP})"),
+                );
+            }
+        };
+        Ok(Sensitivity { outputs, bootstrap })
+    }
+
+    /// Both ends of every sampled input make a valid car, with the study's other inputs at
+    /// their first point.
+    pub(super) fn check_sample_bounds(
+        &self,
+        study: &Study,
+        spans: &[std::ops::Range<usize>],
+    ) -> Result<(), StudyError> {
+        let Some(sample) = &study.sample else { return Ok(()) };
+        for s in &sample.inputs {
+            let (lo, hi) = s.distribution.bounds();
+            self.check_bounds(study, spans, s.input, s.name, [lo, hi], &format!("axes.{}", s.name))?;
+        }
+        Ok(())
+    }
+}
