@@ -13,6 +13,8 @@
 //! | `free_oscillation` | pitch plane | `free_oscillation-<point>.*` |
 //! | `layouts` | quarter car sweeping `layout` | `layouts.*` |
 //! | `modes` | pitch plane | `modes.*` |
+//! | `sensitivity` | a `[sensitivity]` study (drawn whatever `plots` says) | `sensitivity[-<axis>-<value>…].*` |
+//! | `scatter` | a sampled study | `scatter.*` |
 //!
 //! The choices, plot by plot:
 //! - frequency responses: up to 10 curves (evenly chosen points), legend naming the swept
@@ -39,6 +41,12 @@
 //! - modes: up to 4 points, one panel each: the body at rest and displaced in each mode, its
 //!   line through the node (marked, or an arrow with its value beyond ±6 m), with f and
 //!   whether the mode is bounce or pitch.
+//! - sensitivity: one panel per output, S1 and ST bars per sampled input with their 95 %
+//!   bootstrap half-widths, one scale for all panels; one image per point of the other axes
+//!   (at most 6).
+//! - scatter: the sampled inputs (columns; log axes for log-uniform inputs) against the
+//!   `[sensitivity]` outputs or the headline columns (rows, at most 4), at most 3000 dots a
+//!   panel, coloured by the first list axis; a Saltelli design's A and B rows only.
 //! - free oscillations: the first 4 points, 3 s from rest with the body lifted 0.05 m at the
 //!   front axle (the rear at rest), each mode's z_s(t) and θ(t), and its node within ±6 m.
 
@@ -59,6 +67,8 @@ mod optimum;
 mod pareto;
 mod place;
 mod read;
+mod scatter;
+mod sensitivity;
 mod sweep;
 
 pub use error::PlotError;
@@ -108,14 +118,22 @@ impl Plots<'_> {
         Ok(path)
     }
 
-    /// The index along each grid dimension of a point (the last dimension fastest).
+    /// The index along each list dimension of a point (the last dimension fastest; a sample
+    /// group among them is stepped over).
     fn dim_indices(&self, point: u64) -> Vec<usize> {
-        let lens: Vec<u64> = self.study.dims.iter().map(|d| self.study.axes[d[0]].values.len()).collect();
+        let mut lens: Vec<u64> = self.study.dims.iter().map(|d| self.study.axes[d[0]].values.len()).collect();
+        let sample = self.study.sample.as_ref().map(|s| (s.place, s.rows()));
+        if let Some((place, rows)) = sample {
+            lens.insert(place, rows);
+        }
         let mut rest = point;
         let mut idx = vec![0; lens.len()];
         for d in (0..lens.len()).rev() {
             idx[d] = (rest % lens[d]) as usize;
             rest /= lens[d];
+        }
+        if let Some((place, _)) = sample {
+            idx.remove(place);
         }
         idx
     }
@@ -149,6 +167,8 @@ pub fn draw(study: &Study, dir: &OutputDir) -> Result<Vec<PathBuf>, PlotError> {
             PlotKind::FreeOscillation => free::draw(&p)?,
             PlotKind::Layouts => layouts::draw(&p)?,
             PlotKind::Modes => modes::draw(&p)?,
+            PlotKind::Sensitivity => sensitivity::draw(&p)?,
+            PlotKind::Scatter => scatter::draw(&p)?,
         });
     }
     for spec in &study.output.heatmaps {

@@ -28,11 +28,16 @@ pub enum PlotKind {
     /// `optimum`: an optimisation's design, objective and constrained columns against the
     /// swept axis.
     Optimum,
+    /// `sensitivity`: the Sobol' indices of a `[sensitivity]` study as bars with their
+    /// confidence half-widths (drawn whenever the study has `[sensitivity]`).
+    Sensitivity,
+    /// `scatter`: a scatter matrix of the sampled inputs against chosen outputs.
+    Scatter,
 }
 
 impl PlotKind {
     /// Every plot, in the order the documentation lists them.
-    pub const ALL: [PlotKind; 9] = [
+    pub const ALL: [PlotKind; 11] = [
         PlotKind::FrfBodyAcc,
         PlotKind::FrfTyreLoad,
         PlotKind::Heatmap,
@@ -42,6 +47,8 @@ impl PlotKind {
         PlotKind::Layouts,
         PlotKind::Modes,
         PlotKind::Optimum,
+        PlotKind::Sensitivity,
+        PlotKind::Scatter,
     ];
 
     /// The name in `[output] plots`.
@@ -56,6 +63,8 @@ impl PlotKind {
             PlotKind::Layouts => "layouts",
             PlotKind::Modes => "modes",
             PlotKind::Optimum => "optimum",
+            PlotKind::Sensitivity => "sensitivity",
+            PlotKind::Scatter => "scatter",
         }
     }
 
@@ -71,7 +80,7 @@ impl PlotKind {
                 Some(ModelKind::QuarterCar)
             }
             PlotKind::Nodes | PlotKind::FreeOscillation | PlotKind::Modes => Some(ModelKind::PitchPlane),
-            PlotKind::Heatmap | PlotKind::Optimum => None,
+            PlotKind::Heatmap | PlotKind::Optimum | PlotKind::Sensitivity | PlotKind::Scatter => None,
         }
     }
 
@@ -96,6 +105,29 @@ impl PlotKind {
                 ))
             }
         };
+        match (self, &study.sample) {
+            (PlotKind::Heatmap, Some(_)) => return Err(not_a_grid()),
+            (PlotKind::Nodes | PlotKind::Layouts, Some(_)) => {
+                return Err((
+                    format!("it draws curves along list axes and the study's {} are sampled", sampled_names(study)),
+                    "draw `scatter` (the sampled inputs against the outputs) or `pareto` instead".into(),
+                ));
+            }
+            (PlotKind::Sensitivity, s) if s.as_ref().is_none_or(|s| s.sensitivity.is_none()) => {
+                return Err((
+                    "it draws Sobol' indices and the study has no [sensitivity]".into(),
+                    "add [sensitivity] with outputs = [...] to a Sobol'-sampled study".into(),
+                ));
+            }
+            (PlotKind::Scatter, None) => {
+                return Err((
+                    "it draws sampled inputs against outputs and the study samples nothing".into(),
+                    "make inputs distributions in [axes] with a [sample] table, or draw a `heatmap` of the grid".into(),
+                ));
+            }
+            (PlotKind::Sensitivity | PlotKind::Scatter, Some(_)) => return Ok(()),
+            _ => {}
+        }
         match (self, &study.optimize) {
             (PlotKind::Optimum, None) => {
                 return Err((
@@ -204,6 +236,9 @@ impl HeatmapSpec {
 
     /// Whether `study` can draw it: `Err((why not, what to do))` when it cannot.
     pub fn suits(&self, study: &Study) -> Result<(), (String, String)> {
+        if study.sample.is_some() {
+            return Err(not_a_grid());
+        }
         let schema = study.table();
         let numeric = |name: &str| -> Result<(), (String, String)> {
             let field = schema.fields.iter().find(|f| f.name == name);
@@ -263,6 +298,20 @@ impl HeatmapSpec {
         }
         Ok(())
     }
+}
+
+/// Why a heatmap cannot draw a sampled study, and what to draw instead.
+fn not_a_grid() -> (String, String) {
+    (
+        "a heatmap needs a grid and the study's sampled inputs are scattered points".into(),
+        "draw `scatter` (each sampled input against the outputs) or `pareto` instead, or sweep the inputs as list axes"
+            .into(),
+    )
+}
+
+/// The names of a study's sampled inputs, for messages.
+fn sampled_names(study: &Study) -> String {
+    study.sample.iter().flat_map(|s| &s.inputs).map(|s| s.name).collect::<Vec<_>>().join(", ")
 }
 
 impl fmt::Display for PlotKind {

@@ -63,7 +63,7 @@ pub fn assert_tables_identical(a: &DataFrame, b: &DataFrame) {
     }
 }
 
-/// A float column as a vector.
+/// A numeric column as a vector of floats.
 pub fn floats(df: &DataFrame, name: &str) -> Vec<f64> {
-    df.column(name).unwrap().f64().unwrap().into_no_null_iter().collect()
+    df.column(name).unwrap().cast(&DataType::Float64).unwrap().f64().unwrap().into_no_null_iter().collect()
 }

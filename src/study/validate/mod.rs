@@ -173,7 +173,7 @@ impl Validator<'_> {
             .and_then(|o| o.get_ref().plots.as_ref())
             .map(|l| l.get_ref().iter().map(|p| (p.get_ref().is_table(), p.span())).collect())
             .unwrap_or_default();
-        let study = Study {
+        let mut study = Study {
             path: self.path.to_path_buf(),
             text: self.text.to_string(),
             name,
@@ -198,6 +198,11 @@ impl Validator<'_> {
             ),
         };
         self.check_plots(&study, &plot_spans)?;
+        // the indices are drawn whenever they are computed
+        let sensitivity = study.sample.as_ref().is_some_and(|s| s.sensitivity.is_some());
+        if sensitivity && !study.output.plots.contains(&PlotKind::Sensitivity) {
+            study.output.plots.push(PlotKind::Sensitivity);
+        }
         self.check_vary_bounds(&study, &spans)?;
         self.check_sample_bounds(&study, &spans)?;
         self.check_fixed_resolution(&study, &spans)?;
