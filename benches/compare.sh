@@ -3,7 +3,8 @@
 # baseline a user would otherwise write, in one run on the same machine; medians of RUNS runs.
 # W1 runs with the certified default (every RMS within 1e-8), beside the fixed 512-point grid
 # it replaced (w1-grid) and a lightly damped variant (w1-light, c/c_opt from 0.01). Also W2
-# (exact full band), W3 (pitch plane), W4 (half car), W5 (constrained optimisations), one
+# (exact full band), W3 (pitch plane), W4 (half car), W5 (constrained optimisations), W6 (W1's
+# box as a 2^20-point Sobol' sample), one
 # thread against two, and peak RSS at 1/16 and full size.
 #
 # usage: benches/compare.sh [RUNS]     (BASELINE=path/to/numpy_quarter_car_sweep.py to override)
@@ -33,6 +34,8 @@ w1_1=$(for _ in $(seq "$RUNS"); do rate benches/w1.toml 1; done | median)
 w2_2=$(for _ in $(seq "$RUNS"); do rate benches/w2.toml 2; done | median)
 w3_2=$(for _ in $(seq "$RUNS"); do rate benches/w3.toml 2; done | median)
 w4_2=$(for _ in $(seq 3); do rate benches/w4.toml 2; done | median)
+# W6: W1's box as a 2^20-point scrambled Sobol' sample
+w6_2=$(for _ in $(seq "$RUNS"); do rate benches/w6.toml 2; done | median)
 # W5: optimisations ("points") per second, and the mean evaluations per optimum
 w5_2=$(for _ in $(seq "$RUNS"); do rate benches/w5.toml 2; done | median)
 w5_1=$(for _ in $(seq "$RUNS"); do rate benches/w5.toml 1; done | median)
@@ -53,9 +56,11 @@ printf '%-44s %14s\n' "W1 certified, 1 thread" "$w1_1"
 printf '%-44s %14s\n' "W2 exact (closed form), 2 threads" "$w2_2"
 printf '%-44s %14s\n' "W3 pitch plane, 2 threads" "$w3_2"
 printf '%-44s %14s\n' "W4 half car with delay, 2 threads" "$w4_2"
+printf '%-44s %14s\n' "W6 Sobol' sample of W1's box, 2 threads" "$w6_2"
 printf '%-44s %14s\n' "W5 constrained optima, 2 threads (optima/s)" "$w5_2"
 printf '%-44s %14s\n' "W5 constrained optima, 1 thread (optima/s)" "$w5_1"
 echo "W5: $w5_evals evaluations per optimum on average"
+awk -v a="$w6_2" -v b="$w1_2" 'BEGIN {printf "W6 / W1: %.2fx (target 1x: a sample costs what a grid does)\n", a / b}'
 awk -v a="$w1_2" -v b="$base" 'BEGIN {printf "W1 / baseline: %.0fx (target 100x)\n", a / b}'
 awk -v a="$w1_2" -v b="$w1g_2" 'BEGIN {printf "W1 certified / W1 fixed grid with its estimate: %.2fx\n", a / b}'
 awk -v a="$w2_2" -v b="$w1_2" 'BEGIN {printf "W2 / W1: %.2fx (target 3x)\n", a / b}'

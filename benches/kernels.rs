@@ -128,6 +128,14 @@ fn samples(c: &mut Criterion) {
             })
         });
     }
+    // what a run pays: the next point of a walk (Gray-code step and the scrambles)
+    let mut walker = ridestudy::numeric::sample::Walker::new(Method::Sobol, 1, 1 << 30, 6, 0);
+    g.bench_function("Sobol' walk, next point, 6 coordinates", |b| {
+        b.iter(|| {
+            walker.advance();
+            (0..6).map(|d| walker.coordinate(black_box(d))).sum::<f64>()
+        })
+    });
     g.finish();
 }
 

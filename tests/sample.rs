@@ -262,6 +262,18 @@ fn sampled_studies_are_checked() {
             "output.plots",
             "has no [sensitivity]",
         ),
+        (
+            format!(
+                "{base}[axes]\nk = {{ uniform = [2e4, 4e4] }}\nc = 1000.0\n{sample}[output]\nplots = [{{ scatter = [\"f_u\"] }}]\n"
+            ),
+            "output.plots",
+            "did you mean `f_u1`?",
+        ),
+        (
+            format!("{base}[axes]\nk = [2e4, 4e4]\nc = 1000.0\n[output]\nplots = [\"scatter\"]\n"),
+            "output.plots",
+            "samples nothing",
+        ),
     ];
     for (text, key, why) in cases {
         let path = write_study(dir, "s.toml", &text);

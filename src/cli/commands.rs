@@ -175,6 +175,7 @@ fn print_summary(study: &Study, s: &RunSummary) {
     let dir = s.dir.root().display();
     if s.up_to_date {
         println!("{}: up to date, {} points in {dir}/ (use --force to recompute)", study.name, s.points_done);
+        print_indices(study, &s.indices);
         return;
     }
     let rate = s.computed as f64 / s.elapsed.as_secs_f64().max(1e-9);

@@ -20,7 +20,7 @@ acceleration (ISO 2631-1 weighted), tyre load and travel on ISO 8608 random road
 writes Parquet tables (one row per design) and plots. With an [optimize] table it finds \
 instead, for each point of the axes, the design that minimises an output under \
 constraints (`vary`, `minimize`, `subject_to`), or the exact trade-off curve against a \
-second output (`pareto = { against, points }`).";
+second output (`pareto = { against, points }`). Axes may be distributions (`k = { uniform = [lo, hi] }`, `{ log_uniform = [lo, hi] }`) drawn by [sample] (scrambled Sobol', Latin hypercube or random, seeded), and [sensitivity] adds Sobol' first-order and total indices with bootstrap confidence to sensitivity/indices.parquet.";
 
 /// The long help: the text above and every registered model with its one-line doc.
 fn long_about() -> String {
@@ -35,11 +35,12 @@ Examples:
   ridestudy check studies/damper-map.toml  validate a study and show its first points
   ridestudy model half_car                the keys a half-car study takes, and its columns
   ridestudy run studies/optimum-comfort.toml   the best k and c per m_n/m_s and speed, constrained
+  ridestudy run studies/sensitivity-inerter.toml   which of six inputs drives comfort (Sobol' indices)
   ridestudy run studies/overnight.toml --threads 2 --resume
   ridestudy run my-study.toml --shard 0/4 --out /scratch/runs
   ridestudy status outputs/damper-map     is the dataset complete?
   ridestudy plot outputs/damper-map       redraw the plots from the Parquet files
-  ridestudy analyze outputs/damper-map    after the last shard: the `pareto` column
+  ridestudy analyze outputs/damper-map    after the last shard: the `pareto` column (and Sobol' indices)
 
 Results: outputs/<name>/results/*.parquet, read with
   pl.read_parquet(\"outputs/<name>/results/*.parquet\")   or   pd.read_parquet(\"outputs/<name>/results\")
@@ -85,8 +86,8 @@ enum Command {
         dir: PathBuf,
     },
     /// Fill in what needs every row of a complete folder (the `pareto` column of
-    /// `[output] pareto`), after a sharded or Slurm run; a run that completes the folder
-    /// does it itself.
+    /// `[output] pareto`, the Sobol' indices of [sensitivity]), after a sharded or Slurm
+    /// run; a run that completes the folder does it itself.
     Analyze {
         /// The study's output folder, e.g. outputs/damper-map.
         dir: PathBuf,

@@ -63,6 +63,78 @@ pub fn unit(method: Method, seed: u64, n: u64, index: u64, dim: usize) -> f64 {
     }
 }
 
+/// The points of a sample in index order, each computed from the last: for Sobol' the next
+/// point's bits are the last's with one direction number XORed in per dimension (Gray-code
+/// order), and the scrambling keys are kept, so that a point costs a scramble per coordinate
+/// instead of a sum over its index's bits. Bit for bit the values of [`unit`].
+#[derive(Clone, Debug)]
+pub struct Walker {
+    method: Method,
+    seed: u64,
+    n: u64,
+    index: u64,
+    /// Unscrambled Sobol' bits of the current point, per dimension.
+    bits: Vec<u64>,
+    /// The scrambling key of each dimension.
+    keys: Vec<u64>,
+}
+
+impl Walker {
+    /// A walk over the first `dims` coordinates of an `n`-point sample, at point `index`.
+    ///
+    /// # Panics
+    /// As [`unit`].
+    pub fn new(method: Method, seed: u64, n: u64, dims: usize, index: u64) -> Self {
+        assert!(dims <= MAX_DIMS, "{dims} dimensions beyond the {MAX_DIMS} a sample has");
+        let keys = (0..dims).map(|d| mix(seed ^ mix(d as u64 + 1))).collect();
+        let bits = match method {
+            Method::Sobol => (0..dims).map(|d| sobol_bits(index, d)).collect(),
+            _ => Vec::new(),
+        };
+        Self { method, seed, n, index, bits, keys }
+    }
+
+    /// The current point's index.
+    pub fn index(&self) -> u64 {
+        self.index
+    }
+
+    /// Moves to the next point.
+    pub fn advance(&mut self) {
+        self.index += 1;
+        if self.method == Method::Sobol {
+            assert!(self.index < 1 << BITS, "Sobol' point {} beyond 2^32", self.index);
+            let bit = self.index.trailing_zeros() as usize;
+            let dirs = directions();
+            for (d, b) in self.bits.iter_mut().enumerate() {
+                *b ^= dirs[d][bit] >> 32;
+            }
+        }
+    }
+
+    /// Moves to point `index`: one step when it is the next, else computed afresh.
+    pub fn seek(&mut self, index: u64) {
+        if index == self.index + 1 {
+            self.advance();
+        } else if index != self.index {
+            *self = Self::new(self.method, self.seed, self.n, self.keys.len(), index);
+        }
+    }
+
+    /// Coordinate `dim` of the current point, in [0, 1).
+    pub fn coordinate(&self, dim: usize) -> f64 {
+        match self.method {
+            Method::Sobol => {
+                let key = self.keys[dim];
+                let v = owen(self.bits[dim] as u32, key as u32);
+                let low = mix(key ^ mix(self.index)) >> 32;
+                to_unit((u64::from(v) << 32) | low)
+            }
+            method => unit(method, self.seed, self.n, self.index, dim),
+        }
+    }
+}
+
 /// The unscrambled Sobol' coordinate as the top 32 bits of a u64 (the `sobol` crate's
 /// point `index` at 32-bit resolution).
 pub fn sobol_bits(index: u64, dim: usize) -> u64 {
@@ -179,6 +251,25 @@ mod tests {
 
     /// Every elementary interval of width 1/n in each dimension holds one point of a
     /// scrambled Sobol' sample of n = 2^m, and exactly one point of an LHS of any n.
+    /// The walker gives the values of `unit` bit for bit, stepping and seeking.
+    #[test]
+    fn the_walker_is_unit() {
+        for method in [Method::Sobol, Method::Lhs, Method::Random] {
+            let n = 300;
+            let mut w = Walker::new(method, 5, n, 7, 3);
+            for i in 3..n {
+                for d in 0..7 {
+                    assert_eq!(w.coordinate(d).to_bits(), unit(method, 5, n, i, d).to_bits(), "{method:?} {i} {d}");
+                }
+                w.advance();
+            }
+            w.seek(17);
+            assert_eq!(w.coordinate(2).to_bits(), unit(method, 5, n, 17, 2).to_bits());
+            w.seek(18);
+            assert_eq!(w.coordinate(6).to_bits(), unit(method, 5, n, 18, 6).to_bits());
+        }
+    }
+
     #[test]
     fn samples_are_stratified() {
         for (method, n) in [(Method::Sobol, 1024), (Method::Lhs, 1000), (Method::Lhs, 7)] {

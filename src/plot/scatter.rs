@@ -1,6 +1,7 @@
 //! A scatter matrix of a sampled study: one column of panels per sampled input (on a log
-//! axis when it is drawn log-uniformly), one row per output (the `[sensitivity]` outputs, or
-//! else the model's headline columns the study computes), each ok sample a dot. A trend
+//! axis when it is drawn log-uniformly), one row per output (those of
+//! `{ scatter = [...] }`, or the `[sensitivity]` outputs, or else the model's headline
+//! columns the study computes), each ok sample a dot. A trend
 //! across a panel is what the input does to the output; a band of even height, an input
 //! that does not matter. Coloured by the first list axis of several values, when there is
 //! one. At most [`MAX_DOTS`] dots per panel, evenly chosen; of a Saltelli design only the
@@ -33,6 +34,9 @@ struct ScatterPlot {
 /// The outputs a scatter matrix draws for `p`'s study.
 fn outputs(p: &Plots) -> Vec<&'static str> {
     let study = p.study;
+    if !study.output.scatter.is_empty() {
+        return study.output.scatter.iter().map(|&c| study.model.outputs()[c].name).collect();
+    }
     if let Some(s) = study.sample.as_ref().and_then(|s| s.sensitivity.as_ref()) {
         return s.outputs.iter().map(|&c| study.model.outputs()[c].name).take(MAX_OUTPUTS).collect();
     }

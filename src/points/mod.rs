@@ -1,11 +1,12 @@
 //! Where a study's points come from. A [`PointSource`] maps a point index to the point's
 //! given inputs and walks runs of consecutive points; everything downstream (parts, shards,
-//! resume, Slurm, the executor) sees only the index, so a new source (space-filling samples,
-//! the outer points of an optimisation) needs nothing else. [`Grid`] is today's source: its
-//! points are generated from their index and never materialised, so a 10⁹-point study starts
-//! at once and memory stays flat; the index enumerates the grid as nested loops over the
-//! dimensions in file order, the last fastest, a zip group being one dimension. [`Parts`]
-//! cuts the index range into the units that are written, resumed and sharded.
+//! resume, Slurm, the executor) sees only the index, so a new source (the outer points of an
+//! optimisation) needs nothing else. [`Grid`] is the study's source: the product of its
+//! factors (a list axis, a zip group, or the sample group of the distribution axes), its
+//! points generated from their index and never materialised, so a 10⁹-point study starts at
+//! once and memory stays flat; the index enumerates the grid as nested loops over the
+//! factors in file order, the last fastest. [`Parts`] cuts the index range into the units
+//! that are written, resumed and sharded.
 
 mod parts;
 mod spread;
@@ -235,6 +236,38 @@ pub struct Cursor<'a> {
     index: Vec<u64>,
     values: Values,
     point: u64,
+    /// The sample group's walk, when the grid has one.
+    sampled: Option<SampleWalk>,
+}
+
+/// A cursor's memory of the sample group: the walk at the current sample and that sample's
+/// values in A and B, so that the next row of its Saltelli design costs a copy and the next
+/// sample a step of the walk ([`crate::numeric::sample::Walker`]).
+#[derive(Clone, Debug)]
+struct SampleWalk {
+    walker: crate::numeric::sample::Walker,
+    design: Vec<f64>,
+}
+
+impl SampleWalk {
+    fn new(sample: &Sample, row: u64) -> Self {
+        let walker = sample.walker(sample.row(row).0);
+        let mut design = vec![0.0; 2 * sample.inputs.len()];
+        sample.design(&walker, &mut design);
+        Self { walker, design }
+    }
+
+    /// Writes the sampled inputs of row `row` of the group.
+    fn write(&mut self, sample: &Sample, row: u64, values: &mut Values) {
+        let (i, block) = sample.row(row);
+        if i != self.walker.index() {
+            self.walker.seek(i);
+            sample.design(&self.walker, &mut self.design);
+        }
+        for (j, s) in sample.inputs.iter().enumerate() {
+            values[s.input] = sample.design_value(&self.design, block, j);
+        }
+    }
 }
 
 impl<'a> Cursor<'a> {
@@ -247,11 +280,15 @@ impl<'a> Cursor<'a> {
         grid.fill(point, &mut values);
         let mut index = vec![0; grid.dims.len()];
         let mut rest = point;
+        let mut sampled = None;
         for (d, dim) in grid.dims.iter().enumerate().rev() {
             index[d] = rest % dim.len();
             rest /= dim.len();
+            if let Factor::Sample(s) = dim {
+                sampled = Some(SampleWalk::new(s, index[d]));
+            }
         }
-        Self { grid, index, values, point }
+        Self { grid, index, values, point, sampled }
     }
 
     /// The current point's index.
@@ -274,7 +311,10 @@ impl<'a> Cursor<'a> {
             if wrapped {
                 self.index[d] = 0;
             }
-            dim.write(self.index[d], &mut self.values);
+            match (dim, self.sampled.as_mut()) {
+                (Factor::Sample(s), Some(walk)) => walk.write(s, self.index[d], &mut self.values),
+                _ => dim.write(self.index[d], &mut self.values),
+            }
             if !wrapped {
                 return;
             }
@@ -289,7 +329,8 @@ mod tests {
 
     fn study(axes: &str) -> Study {
         let text = format!(
-            "name = \"g\"\nmodel = \"quarter_car\"\n[fixed]\nm_s = 1000.0\np_k = 8\nc_copt = 1\n[axes]\n{axes}"
+            "name = \"g\"\nmodel = \"quarter_car\"\n[fixed]\n{}p_k = 8\nc_copt = 1\n[axes]\n{axes}",
+            if axes.contains("m_s =") { "" } else { "m_s = 1000.0\n" }
         );
         crate::study::from_text(Path::new("g.toml"), &text).unwrap()
     }
@@ -345,6 +386,32 @@ mod tests {
                 assert_eq!(cursor.point(), p);
                 assert!(v.iter().zip(cursor.values()).all(|(a, b)| a.to_bits() == b.to_bits()), "point {p}");
                 cursor.advance();
+            }
+        }
+    }
+
+    /// With a sample group (plain, and a Saltelli design, between two list axes), the
+    /// cursor's walk gives exactly what `fill` computes afresh, wherever it starts.
+    #[test]
+    fn cursor_agrees_with_fill_over_samples() {
+        for (method, sensitivity) in [("sobol", ""), ("sobol", "[sensitivity]\noutputs = [\"f_u1\"]\n"), ("lhs", "")] {
+            let s = study(&format!(
+                "b = [0.0, 3.0]\nk = {{ log_uniform = [1e4, 5e4] }}\nm_s = {{ uniform = [300.0, 500.0] }}\nmn_ms = [0.1, 0.2, 0.3]\n[sample]\nmethod = \"{method}\"\nn = 16\nseed = 7\n{sensitivity}"
+            ));
+            let g = Grid::new(&s);
+            let rows = if sensitivity.is_empty() { 16 } else { 64 };
+            assert_eq!(g.len(), 2 * rows * 3);
+            for start in [0, 5, 3 * rows - 1] {
+                let mut cursor = Cursor::new(&g, start);
+                let mut v = [f64::NAN; crate::table::MAX_INPUTS];
+                for p in start..g.len() {
+                    g.fill(p, &mut v);
+                    assert!(
+                        v.iter().zip(cursor.values()).all(|(a, b)| a.to_bits() == b.to_bits()),
+                        "{method} point {p}"
+                    );
+                    cursor.advance();
+                }
             }
         }
     }

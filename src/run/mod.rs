@@ -222,7 +222,12 @@ pub fn run_study(study: &Study, opts: &RunOptions, observer: &mut dyn RunObserve
     let started = Instant::now();
     if todo.is_empty() && !shard_parts.is_empty() && !opts.resume && !opts.force && kept > 0 {
         let m = Manifest::read(&dir)?.unwrap_or_default();
-        return Ok(summary(&dir, opts, study, 0, kept, &m, started.elapsed(), 0, true));
+        // the indices depend on [sensitivity]'s outputs and bootstrap, which the rows do not:
+        // recomputed, so that they always answer the study as written
+        let indices =
+            if m.points_done == study.points() { analyze::sensitivity::compute(study, &dir)? } else { Vec::new() };
+        let summary = summary(&dir, opts, study, 0, kept, &m, started.elapsed(), 0, true);
+        return Ok(RunSummary { indices, ..summary });
     }
     if !todo.is_empty() && kept > 0 && !opts.resume {
         return Err(RunFailure::Refused(format!(

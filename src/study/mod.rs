@@ -146,6 +146,9 @@ pub struct Output {
     pub plots: Vec<PlotKind>,
     /// Heatmaps of chosen columns (the table entries of `plots`).
     pub heatmaps: Vec<HeatmapSpec>,
+    /// The outputs of the scatter matrix (`{ scatter = [...] }`; empty: the default ones),
+    /// as positions in the model's output list.
+    pub scatter: Vec<usize>,
     /// The column the terminal summary sorts by (ascending: the best rows first), if any.
     pub summary_sort: Option<String>,
     /// The bounds of the `feasible` column (`[output] feasible`).

@@ -145,7 +145,36 @@ impl Sample {
     /// The value of sampled input j in row `row` of the group.
     pub fn value(&self, row: u64, j: usize) -> f64 {
         let (i, block) = self.row(row);
-        let from_b = block == 1 || block == j + 2;
-        self.inputs[j].distribution.at(self.unit(i, j, from_b))
+        self.inputs[j].distribution.at(self.unit(i, j, Self::from_b(block, j)))
+    }
+
+    /// Whether input j of a row of `block` is B's (the B row, and the AB row of input j).
+    fn from_b(block: usize, j: usize) -> bool {
+        block == 1 || block == j + 2
+    }
+
+    /// A walk over the samples from sample `i` (the coordinates of A, and of B for the
+    /// Saltelli design).
+    pub fn walker(&self, i: u64) -> sample::Walker {
+        let dims = if self.sensitivity.is_some() { 2 } else { 1 } * self.inputs.len();
+        sample::Walker::new(self.method, self.seed, self.n, dims, i)
+    }
+
+    /// The values of the walker's sample in matrices A and B (B only for the Saltelli
+    /// design): `design[j]` and `design[d + j]` for input j. The same as [`Self::value`]
+    /// bit for bit.
+    pub fn design(&self, walker: &sample::Walker, design: &mut [f64]) {
+        let d = self.inputs.len();
+        let matrices = if self.sensitivity.is_some() { 2 } else { 1 };
+        for m in 0..matrices {
+            for (j, s) in self.inputs.iter().enumerate() {
+                design[m * d + j] = s.distribution.at(walker.coordinate(m * d + j));
+            }
+        }
+    }
+
+    /// The value of input j in a row of `block`, from its sample's [`Self::design`].
+    pub fn design_value(&self, design: &[f64], block: usize, j: usize) -> f64 {
+        design[if Self::from_b(block, j) { self.inputs.len() + j } else { j }]
     }
 }

@@ -171,7 +171,11 @@ impl Validator<'_> {
             .output
             .as_ref()
             .and_then(|o| o.get_ref().plots.as_ref())
-            .map(|l| l.get_ref().iter().map(|p| (p.get_ref().is_table(), p.span())).collect())
+            .map(|l| {
+                // the heatmap tables (a scatter table is checked where it is read)
+                let heatmap = |p: &toml::Value| p.as_table().is_some_and(|t| !t.contains_key("scatter"));
+                l.get_ref().iter().map(|p| (heatmap(p.get_ref()), p.span())).collect()
+            })
             .unwrap_or_default();
         let mut study = Study {
             path: self.path.to_path_buf(),

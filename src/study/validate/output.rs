@@ -5,6 +5,10 @@ use super::*;
 use crate::study::expr::Constraint;
 use crate::study::{Best, HeatmapSpec};
 
+/// The entries of `[output] plots`: the plots, the chosen heatmaps, the scatter matrix's
+/// outputs.
+type Plots = (Vec<PlotKind>, Vec<HeatmapSpec>, Vec<usize>);
+
 /// What `[output]` is checked against: the rest of the study.
 pub(super) struct OutputContext<'a> {
     /// The study has a road.
@@ -48,6 +52,7 @@ impl Validator<'_> {
                 columns: with_required(default_columns()),
                 plots: Vec::new(),
                 heatmaps: Vec::new(),
+                scatter: Vec::new(),
                 summary_sort: None,
                 feasible: Vec::new(),
                 pareto: None,
@@ -97,7 +102,7 @@ impl Validator<'_> {
             }
         };
         let columns = with_required(columns);
-        let (plots, heatmaps) = self.plots(r.plots.as_ref())?;
+        let (plots, heatmaps, scatter) = self.plots(model, r.plots.as_ref(), &columns)?;
         let frf = match r.frf.as_ref().map(|f| *f.get_ref()) {
             Some(true) => {
                 let band = self.pair(r.frf_band.as_ref(), "output.frf_band", DEFAULT_PEAK_BAND)?;
@@ -248,6 +253,7 @@ impl Validator<'_> {
             columns,
             plots,
             heatmaps,
+            scatter,
             summary_sort,
             feasible,
             pareto,
@@ -372,9 +378,11 @@ impl Validator<'_> {
     /// The entries of `[output] plots`: names of plots, and tables of chosen heatmaps.
     fn plots(
         &self,
+        model: ModelKind,
         raw: Option<&Spanned<Vec<Spanned<toml::Value>>>>,
-    ) -> Result<(Vec<PlotKind>, Vec<HeatmapSpec>), StudyError> {
-        let (mut plots, mut heatmaps) = (Vec::new(), Vec::new());
+        columns: &[usize],
+    ) -> Result<Plots, StudyError> {
+        let (mut plots, mut heatmaps, mut scatter) = (Vec::new(), Vec::new(), Vec::new());
         for entry in raw.map(|l| l.get_ref().as_slice()).unwrap_or_default() {
             let span = entry.span();
             match entry.get_ref() {
@@ -395,6 +403,10 @@ impl Validator<'_> {
                     };
                     plots.push(kind);
                 }
+                toml::Value::Table(table) if table.contains_key("scatter") => {
+                    scatter = self.scatter(model, span, table, columns)?;
+                    plots.push(PlotKind::Scatter);
+                }
                 toml::Value::Table(table) => heatmaps.push(self.heatmap(span, table)?),
                 other => {
                     return self.err(
@@ -406,7 +418,50 @@ impl Validator<'_> {
                 }
             }
         }
-        Ok((plots, heatmaps))
+        Ok((plots, heatmaps, scatter))
+    }
+
+    /// `{ scatter = ["output", ...] }`: the outputs of the scatter matrix (at most four,
+    /// numeric, computed by the study).
+    fn scatter(
+        &self,
+        model: ModelKind,
+        span: std::ops::Range<usize>,
+        table: &toml::Table,
+        columns: &[usize],
+    ) -> Result<Vec<usize>, StudyError> {
+        let key = "output.plots";
+        let hint = "{ scatter = [\"rms_body_acc_wk\", \"dlc\"] }: one to four computed numeric outputs";
+        if table.len() != 1 {
+            return self.err(span, key, "a scatter table has one key, `scatter`", hint);
+        }
+        let Some(names) = table["scatter"].as_array().filter(|a| (1..=4).contains(&a.len())) else {
+            return self.err(span, key, "`scatter` is not a list of one to four outputs", hint);
+        };
+        let mut chosen = Vec::new();
+        for name in names {
+            let Some(name) = name.as_str() else {
+                return self.err(span, key, "`scatter` holds a non-string", hint);
+            };
+            let Some(c) = model.output_index(name) else {
+                let valid: Vec<&str> = model.outputs().iter().map(|o| o.name).collect();
+                let close = did_you_mean(name, &valid).map(|c| format!("did you mean `{c}`? ")).unwrap_or_default();
+                return self.err(span, key, format!("`{name}` is not an output of {model}"), format!("{close}{hint}"));
+            };
+            if model.outputs()[c].kind != Kind::F64 {
+                return self.err(span, key, format!("`{name}` is not a number"), hint);
+            }
+            if !columns.contains(&c) {
+                return self.err(
+                    span,
+                    key,
+                    format!("the study does not compute `{name}`"),
+                    format!("add \"{name}\" to [output] columns"),
+                );
+            }
+            chosen.push(c);
+        }
+        Ok(chosen)
     }
 
     /// `{ heatmap = "column", x = "axis", y = "axis", levels = [...], feasible = [...], best = "min" }`.
