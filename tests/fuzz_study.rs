@@ -208,8 +208,55 @@ fn layout_study() -> impl Strategy<Value = String> {
     })
 }
 
+/// Sampled studies with hostile distributions (bounds reversed, equal, negative for a log,
+/// not finite, of the wrong shape), `[sample]` and `[sensitivity]` values, on any key.
+fn sampled_study() -> impl Strategy<Value = String> {
+    let bound = prop_oneof![
+        Just("0.0".to_string()),
+        Just("-1.0".to_string()),
+        Just("1e300".to_string()),
+        Just("nan".to_string()),
+        Just("inf".to_string()),
+        Just("\"a\"".to_string()),
+        (1.0f64..1e5).prop_map(|x| format!("{x:?}")),
+    ];
+    let distribution = (prop::sample::select(vec!["uniform", "log_uniform", "normal", ""]), bound.clone(), bound)
+        .prop_map(|(kind, lo, hi)| format!("{{ {} = [{lo}, {hi}] }}", if kind.is_empty() { "\"\"" } else { kind }));
+    let axes = prop::collection::vec((prop::sample::select(keys()), distribution), 0..5);
+    let sample = prop::option::of((
+        prop::sample::select(vec!["sobol", "lhs", "random", "sobel", ""]),
+        prop::sample::select(vec![0i64, 1, 2, 3, 64, 100, 1 << 32, (1 << 32) + 1, -5, i64::MAX]),
+        prop::sample::select(vec![0i64, 1, -1, i64::MAX]),
+    ));
+    let sensitivity = prop::option::of((
+        prop::sample::select(vec!["\"f_u1\"", "\"dlc\"", "\"comfort\"", "\"nope\"", ""]),
+        prop::sample::select(vec![0i64, 1, 1000, -3, 1 << 40]),
+    ));
+    let list = prop::option::of(prop::sample::select(vec!["mn_ms = [0.1, 0.2]\n", "u = [10.0, 20.0]\n"]));
+    (axes, sample, sensitivity, list).prop_map(|(axes, sample, sensitivity, list)| {
+        let mut text = "name = \"s\"\nmodel = \"quarter_car\"\n[fixed]\nm_s = 400.0\n[axes]\n".to_string();
+        text.push_str(list.unwrap_or_default());
+        for (k, d) in axes {
+            let k = if k.is_empty() || k.contains(' ') || !k.is_ascii() { format!("\"{k}\"") } else { k.to_string() };
+            text.push_str(&format!("{k} = {d}\n"));
+        }
+        if let Some((method, n, seed)) = sample {
+            text.push_str(&format!("[sample]\nmethod = \"{method}\"\nn = {n}\nseed = {seed}\n"));
+        }
+        if let Some((output, bootstrap)) = sensitivity {
+            text.push_str(&format!("[sensitivity]\noutputs = [{output}]\nbootstrap = {bootstrap}\n"));
+        }
+        text + "[road]\nclass = \"B\"\n"
+    })
+}
+
 proptest! {
     #![proptest_config(config())]
+
+    #[test]
+    fn sampled_studies_never_panic(text in sampled_study()) {
+        check(&text);
+    }
 
     #[test]
     fn layout_studies_never_panic(text in layout_study()) {

@@ -107,6 +107,41 @@ fn the_saltelli_design_and_common_samples() {
     assert_eq!(floats(&table, "mn_ms"), [0.1, 0.1, 0.1, 0.15, 0.15, 0.15]);
 }
 
+/// An output that one sampled input does not enter has a total index of exactly 0 for it,
+/// and one that depends on one input alone a first-order index of 1: c_opt (10.43) of k and
+/// c, with a list axis after the sample group (so that the group's rows are strided).
+#[test]
+fn indices_of_a_known_dependence_through_the_engine() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let text = format!(
+        "{CAR}p_k = 8.0\n[axes]\nk = {{ uniform = [15000.0, 40000.0] }}\nc = {{ log_uniform = [500.0, 4000.0] }}\nmn_ms = [0.1, 0.15]\n[sample]\nn = 512\nseed = 2\n[sensitivity]\noutputs = [\"c_opt\"]\nbootstrap = 200\n"
+    );
+    let df = run(dir, "qs", &text, &[]);
+    assert_eq!(df.height(), 512 * 4 * 2);
+    // the sample group comes first: its row advances every second point
+    let (blocks, sample, mn) = (texts(&df, "block"), floats(&df, "sample"), floats(&df, "mn_ms"));
+    for p in 0..16 {
+        assert_eq!(mn[p], [0.1, 0.15][p % 2]);
+        assert_eq!(blocks[p], ["A", "B", "k", "c"][(p / 2) % 4], "point {p}");
+        assert_eq!(sample[p], (p / 8) as f64);
+    }
+    let t = indices(&dir.join("out/qs/sensitivity/indices.parquet"));
+    let (inputs, mn, s1, st) = (texts(&t, "input"), floats(&t, "mn_ms"), floats(&t, "S1"), floats(&t, "ST"));
+    assert_eq!(inputs, ["k", "c", "k", "c"]);
+    assert_eq!(mn, [0.1, 0.1, 0.15, 0.15]);
+    let (conf1, conft) = (floats(&t, "S1_conf"), floats(&t, "ST_conf"));
+    for g in 0..2 {
+        let (k, c) = (2 * g, 2 * g + 1);
+        // exact: the AB_c rows repeat the A rows' c_opt
+        assert_eq!(st[c], 0.0, "c does not enter c_opt");
+        assert!(s1[c].abs() < 1e-12, "{}", s1[c]);
+        // estimates: within their half-widths of 1, which are small
+        assert!((s1[k] - 1.0).abs() < 3.0 * conf1[k] && conf1[k] < 0.2, "S1_k = {} ± {}", s1[k], conf1[k]);
+        assert!((st[k] - 1.0).abs() < 3.0 * conft[k] && conft[k] < 0.2, "ST_k = {} ± {}", st[k], conft[k]);
+    }
+}
+
 /// The rows and the indices are the same whatever the thread count, and from two shards
 /// completed by `analyze`.
 #[test]
@@ -268,6 +303,41 @@ fn sampled_studies_are_checked() {
             ),
             "output.plots",
             "did you mean `f_u1`?",
+        ),
+        (
+            format!(
+                "{base}[axes]\nk = {{ uniform = [2e4, 4e4] }}\nc = 1000.0\n[sample]\nmethod = \"lhs\"\nn = 4294967296\n"
+            ),
+            "sample.n",
+            "1 to 4294967295",
+        ),
+        (
+            format!(
+                "{base}k = 2e4\nc = 1000.0\n[axes]\nB = {{ log_uniform = [1e-6, 1e-5] }}\n{sample}[sensitivity]\noutputs = [\"dlc\"]\n[road]\nu = 20.0\n"
+            ),
+            "axes.B",
+            "share the label",
+        ),
+        (
+            format!(
+                "{base}k = 2e4\nlayout = \"k | (c_s - b_s)\"\nb_s = 5.0\n[axes]\nc_s = {{ uniform = [500.0, 3000.0] }}\n{sample}[sensitivity]\noutputs = [\"f_u1\"]\n"
+            ),
+            "sensitivity.outputs",
+            "exists only for the layout",
+        ),
+        (
+            format!(
+                "{base}[axes]\nk = {{ uniform = [2e4, 4e4] }}\nc = 1000.0\n[sample]\nn = 4\n[sensitivity]\noutputs = [\"f_u1\"]\n"
+            ),
+            "sensitivity",
+            "too few",
+        ),
+        (
+            format!(
+                "{base}[axes]\nk = {{ uniform = [2e4, 4e4] }}\nc = 1000.0\n{sample}[sensitivity]\noutputs = [\"f_u1\"]\nbootstrap = 1\n"
+            ),
+            "sensitivity.bootstrap",
+            "a spread needs two",
         ),
         (
             format!("{base}[axes]\nk = [2e4, 4e4]\nc = 1000.0\n[output]\nplots = [\"scatter\"]\n"),

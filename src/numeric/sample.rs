@@ -57,7 +57,8 @@ pub fn unit(method: Method, seed: u64, n: u64, index: u64, dim: usize) -> f64 {
         Method::Lhs => {
             assert!(index < n, "sample {index} of {n}");
             let stratum = permute(index, n, key as u32);
-            (stratum as f64 + to_unit(mix(key ^ mix(index ^ 0x5bd1_e995)))) / n as f64
+            // below 1 even where the division rounds up
+            ((stratum as f64 + to_unit(mix(key ^ mix(index ^ 0x5bd1_e995)))) / n as f64).min(1.0 - f64::EPSILON / 2.0)
         }
         Method::Random => to_unit(mix(key ^ mix(index))),
     }
@@ -199,7 +200,7 @@ fn owen(x: u32, seed: u32) -> u32 {
 /// Kensler's hash permutation of [0, n): element i's image, seeded (cycle walking keeps it a
 /// bijection for any n).
 fn permute(i: u64, n: u64, seed: u32) -> u64 {
-    assert!(n <= 1 << 32, "a Latin hypercube of {n} points");
+    assert!(n < 1 << 32, "a Latin hypercube of {n} points");
     let (l, p) = (n as u32, seed);
     let mut w = l.wrapping_sub(1);
     for shift in [1, 2, 4, 8, 16] {

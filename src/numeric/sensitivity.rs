@@ -61,9 +61,12 @@ pub fn indices(rows: &[f64], d: usize, bootstrap: u64, seed: u64) -> Indices {
             *p = rng.below(n as u64) as usize;
         }
         estimate(picks.iter().map(|&p| samples[p]), &mut b1, &mut bt);
+        // a resample of one repeated sample has no variance: it tells nothing of the spread
         for j in 0..d {
-            stats[j].push(b1[j]);
-            stats[d + j].push(bt[j]);
+            if b1[j].is_finite() && bt[j].is_finite() {
+                stats[j].push(b1[j]);
+                stats[d + j].push(bt[j]);
+            }
         }
     }
     let inputs = (0..d)
@@ -117,8 +120,8 @@ impl Welford {
         self.m2 += delta * (x - self.mean);
     }
 
-    /// The sample standard deviation (n − 1), 0 below two values.
+    /// The sample standard deviation (n − 1), NaN below two values (never a false 0).
     fn std(&self) -> f64 {
-        if self.n < 2.0 { 0.0 } else { (self.m2 / (self.n - 1.0)).sqrt() }
+        if self.n < 2.0 { f64::NAN } else { (self.m2 / (self.n - 1.0)).sqrt() }
     }
 }

@@ -27,11 +27,12 @@ pub enum Distribution {
 }
 
 impl Distribution {
-    /// The value at the fraction `u` ∈ [0, 1) of the distribution (its quantile).
+    /// The value at the fraction `u` ∈ [0, 1) of the distribution (its quantile), never
+    /// outside [lo, hi] by rounding.
     pub fn at(&self, u: f64) -> f64 {
         match *self {
-            Distribution::Uniform { lo, hi } => lo + (hi - lo) * u,
-            Distribution::LogUniform { lo, hi } => (lo.ln() + (hi.ln() - lo.ln()) * u).exp(),
+            Distribution::Uniform { lo, hi } => (lo + (hi - lo) * u).clamp(lo, hi),
+            Distribution::LogUniform { lo, hi } => (lo.ln() + (hi.ln() - lo.ln()) * u).exp().clamp(lo, hi),
         }
     }
 

@@ -67,31 +67,30 @@ pub fn compute(study: &Study, dir: &OutputDir) -> Result<Vec<IndexRow>, SinkErro
     let Some(sample) = &study.sample else { return Ok(Vec::new()) };
     let Some(spec) = &sample.sensitivity else { return Ok(Vec::new()) };
     let groups = Groups::of(study, sample);
-    let names: Vec<&str> = spec.outputs.iter().map(|&c| study.model.outputs()[c].name).collect();
-    // per output, the design's values group after group (NaN where a row failed)
-    let mut values: Vec<Vec<f64>> = vec![vec![f64::NAN; study.grid_points() as usize]; names.len()];
-    let mut wanted: Vec<String> = vec!["point".into(), "status".into()];
-    wanted.extend(names.iter().map(|n| n.to_string()));
-    for j in OutputDir::parts_present(&dir.results()) {
-        let path = OutputDir::part_file(&dir.results(), j);
-        let df = read(&path, Some(&wanted))?;
-        let col = |n: &str| df.column(n).map_err(|e| bad(&path, e));
-        let points: Vec<u64> = col("point")?.u64().map_err(|e| bad(&path, e))?.into_no_null_iter().collect();
-        let ok: Vec<bool> =
-            col("status")?.str().map_err(|e| bad(&path, e))?.iter().map(|s| s == Some(crate::table::OK)).collect();
-        for (o, name) in names.iter().enumerate() {
+    let d = sample.inputs.len();
+    let parts = OutputDir::parts_present(&dir.results());
+    let mut rows = Vec::new();
+    // one output at a time, so that memory holds one column of the study (8 bytes a row)
+    let mut values = vec![f64::NAN; study.grid_points() as usize];
+    for &output in &spec.outputs {
+        let name = study.model.outputs()[output].name;
+        values.fill(f64::NAN);
+        let wanted: Vec<String> = vec!["point".into(), "status".into(), name.into()];
+        for &j in &parts {
+            let path = OutputDir::part_file(&dir.results(), j);
+            let df = read(&path, Some(&wanted))?;
+            let col = |n: &str| df.column(n).map_err(|e| bad(&path, e));
+            let points: Vec<u64> = col("point")?.u64().map_err(|e| bad(&path, e))?.into_no_null_iter().collect();
+            let ok = col("status")?.str().map_err(|e| bad(&path, e))?.iter().map(|s| s == Some(crate::table::OK));
             let c = col(name)?.cast(&DataType::Float64).map_err(|e| bad(&path, e))?;
             let c = c.f64().map_err(|e| bad(&path, e))?;
-            for ((&p, &ok), v) in points.iter().zip(&ok).zip(c.iter()) {
+            // a failed row is NaN: its sample is left out
+            for ((&p, ok), v) in points.iter().zip(ok).zip(c.iter()) {
                 let (g, row) = groups.place(p);
-                values[o][(g * groups.rows + row) as usize] = if ok { v.unwrap_or(f64::NAN) } else { f64::NAN };
+                values[(g * groups.rows + row) as usize] = if ok { v.unwrap_or(f64::NAN) } else { f64::NAN };
             }
         }
-    }
-    let d = sample.inputs.len();
-    let mut rows = Vec::new();
-    for (o, &output) in spec.outputs.iter().enumerate() {
-        for (g, design) in values[o].chunks_exact(groups.rows as usize).enumerate() {
+        for (g, design) in values.chunks_exact(groups.rows as usize).enumerate() {
             let found = indices(design, d, spec.bootstrap, sample.seed);
             for (input, index) in found.inputs.into_iter().enumerate() {
                 rows.push(IndexRow { output, input, group: g as u64, index, samples: found.samples });
@@ -144,7 +143,8 @@ fn write(study: &Study, sample: &Sample, groups: &Groups, rows: &[IndexRow], dir
     ]);
     cols.push(UInt32Chunked::from_vec("samples".into(), rows.iter().map(|r| r.samples as u32).collect()).into_column());
     let mut df = DataFrame::new(n, cols).map_err(|e| bad(&path, e))?;
-    let tmp = folder.join(format!(".{INDICES}.tmp"));
+    // a name of this process's own: two shards completing the folder at once each write whole
+    let tmp = folder.join(format!(".{INDICES}.{}.tmp", std::process::id()));
     let file = std::fs::File::create(&tmp).map_err(SinkError::io("cannot create", &tmp))?;
     ParquetWriter::new(file).finish(&mut df).map_err(|e| bad(&tmp, e))?;
     std::fs::rename(&tmp, &path).map_err(SinkError::io("cannot rename into place", &path))?;

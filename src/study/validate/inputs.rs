@@ -41,7 +41,7 @@ impl Validator<'_> {
             Ok(()) => {
                 if let Err(crate::models::ModelError::InvalidParameter { name, value, requirement }) =
                     study.model.check_car(&values, study.layouts)
-                    && (is_fixed(name) || study.axes.is_empty())
+                    && (is_fixed(name) || (study.axes.is_empty() && study.sample.is_none()))
                 {
                     return self.err(
                         span_of(name),

@@ -132,6 +132,20 @@ impl Validator<'_> {
         let points = self.count_points(&axes, &dims, &raw, sample.as_ref())?;
         let layouts: Vec<String> = self.layouts.borrow().clone();
         let general = layouts.iter().any(|l| !Network::parse(l).is_ok_and(|n| n.is_default()));
+        if let (Some(spec), Some(table)) = (sample.as_ref().and_then(|s| s.sensitivity.as_ref()), &raw.sensitivity)
+            && general
+            && let Some(&c) = spec.outputs.iter().find(|&&c| model.spec().plain_only.contains(&model.outputs()[c].name))
+        {
+            return self.err(
+                table.get_ref().outputs.span(),
+                "sensitivity.outputs",
+                format!(
+                    "`{}` exists only for the layout k | c | b and the study uses another",
+                    model.outputs()[c].name
+                ),
+                "name outputs every layout has (the RMS columns, dlc, the modes)",
+            );
+        }
         // a key given nowhere belongs in [road] (a road input of a study with a road) or in
         // [fixed]: errors about it point there
         let table_span = |t: &Option<Spanned<raw::RawTable>>| t.as_ref().map(|t| t.span());

@@ -213,24 +213,32 @@ impl Validator<'_> {
     pub(super) fn check_vary_bounds(&self, study: &Study, spans: &[std::ops::Range<usize>]) -> Result<(), StudyError> {
         let Some(opt) = &study.optimize else { return Ok(()) };
         for v in &opt.vary {
-            self.check_bounds(study, spans, v.input, v.name, [v.lo, v.hi], &format!("optimize.vary.{}", v.name))?;
+            let base = study.first_point();
+            self.check_bounds(
+                study,
+                spans,
+                &base,
+                (v.input, v.name),
+                [v.lo, v.hi],
+                &format!("optimize.vary.{}", v.name),
+            )?;
         }
         Ok(())
     }
 
-    /// Each of `bounds` of input `input` makes a valid car, with the study's other inputs at
-    /// their first point.
+    /// Each of `bounds` of input `input` (its position and name) makes a valid car, with the
+    /// study's other inputs at `base`.
     pub(super) fn check_bounds(
         &self,
         study: &Study,
         spans: &[std::ops::Range<usize>],
-        input: usize,
-        name: &str,
+        base: &crate::table::Values,
+        (input, name): (usize, &str),
         bounds: [f64; 2],
         key: &str,
     ) -> Result<(), StudyError> {
         for bound in bounds {
-            let mut values = study.first_point();
+            let mut values = *base;
             values[input] = bound;
             if study.model.resolve(&mut values).is_err() {
                 continue; // a conflict of the given keys is reported elsewhere

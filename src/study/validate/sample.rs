@@ -8,8 +8,11 @@ use crate::study::sample::{BLOCKS, DEFAULT_BOOTSTRAP, Distribution, Sample, Samp
 
 /// The methods of `[sample] method`.
 const METHODS: [&str; 3] = ["sobol", "lhs", "random"];
-/// Most samples a group may have (the Sobol' construction's 2³²).
+/// Most samples a group may have: the Sobol' construction's 2³², and one fewer for the
+/// others (a Latin hypercube permutes strata numbered in 32 bits).
 const MAX_SAMPLES: i64 = 1 << 32;
+/// Fewest samples of a Saltelli design.
+const MIN_SENSITIVITY_SAMPLES: i64 = 8;
 /// Most bootstrap resamples.
 const MAX_BOOTSTRAP: i64 = 100_000;
 
@@ -151,8 +154,9 @@ impl Validator<'_> {
             }
         };
         let n = *s.n.get_ref();
-        if !(1..=MAX_SAMPLES).contains(&n) {
-            return self.err(s.n.span(), "sample.n", format!("n = {n} samples"), format!("1 to {MAX_SAMPLES}"));
+        let most = if method == SampleMethod::Sobol { MAX_SAMPLES } else { MAX_SAMPLES - 1 };
+        if !(1..=most).contains(&n) {
+            return self.err(s.n.span(), "sample.n", format!("n = {n} samples"), format!("1 to {most}"));
         }
         if method == SampleMethod::Sobol && !(n as u64).is_power_of_two() {
             let below = 1u64 << (63 - (n as u64).leading_zeros());
@@ -183,6 +187,16 @@ impl Validator<'_> {
             }
             Some(table) => Some(self.sensitivity(model, table, road, n)?),
         };
+        if sensitivity.is_some()
+            && let Some(k) = inputs.iter().position(|s| BLOCKS.contains(&s.name))
+        {
+            return self.err(
+                spans[k].clone(),
+                &format!("axes.{}", inputs[k].name),
+                format!("`{}` cannot be an input of the Saltelli design: its rows would share the label of the {} matrix in the `block` column", inputs[k].name, inputs[k].name),
+                "sample the road's roughness through `class` as a list axis, or drop [sensitivity]",
+            );
+        }
         let place = dims.iter().filter(|d| d[0] < after_axes).count();
         let blocks: Vec<&'static str> = BLOCKS.iter().copied().chain(inputs.iter().map(|s| s.name)).collect();
         Ok(Some(Sample {
@@ -212,8 +226,13 @@ impl Validator<'_> {
                 "name the outputs whose indices to estimate, e.g. outputs = [\"rms_body_acc_wk\", \"dlc\"]",
             );
         }
-        if n < 2 {
-            return self.err(table.span(), "sensitivity", format!("{n} sample"), "at least n = 2 (better 1024)");
+        if n < MIN_SENSITIVITY_SAMPLES {
+            return self.err(
+                table.span(),
+                "sensitivity",
+                format!("n = {n} samples are too few for indices and their bootstrap"),
+                format!("at least n = {MIN_SENSITIVITY_SAMPLES} in [sample] (better 1024 or more)"),
+            );
         }
         let mut outputs = Vec::new();
         for name in t.outputs.get_ref() {
@@ -257,30 +276,35 @@ impl Validator<'_> {
         }
         let bootstrap = match &t.bootstrap {
             None => DEFAULT_BOOTSTRAP,
-            Some(b) if (1..=MAX_BOOTSTRAP).contains(b.get_ref()) => *b.get_ref() as u64,
+            Some(b) if (2..=MAX_BOOTSTRAP).contains(b.get_ref()) => *b.get_ref() as u64,
             Some(b) => {
                 return self.err(
                     b.span(),
                     "sensitivity.bootstrap",
                     format!("bootstrap = {}", b.get_ref()),
-                    format!("1 to {MAX_BOOTSTRAP} resamples (default {DEFAULT_BOOTSTRAP})"),
+                    format!("2 to {MAX_BOOTSTRAP} resamples (default {DEFAULT_BOOTSTRAP}): a spread needs two"),
                 );
             }
         };
         Ok(Sensitivity { outputs, bootstrap })
     }
 
-    /// Both ends of every sampled input make a valid car, with the study's other inputs at
-    /// their first point.
+    /// Both ends of every sampled input make a valid car, with the study's list axes at their
+    /// first value and the other sampled inputs at the middle of their distributions (not
+    /// at a sample, so that the answer does not depend on the seed).
     pub(super) fn check_sample_bounds(
         &self,
         study: &Study,
         spans: &[std::ops::Range<usize>],
     ) -> Result<(), StudyError> {
         let Some(sample) = &study.sample else { return Ok(()) };
+        let mut base = study.first_point();
+        for s in &sample.inputs {
+            base[s.input] = s.distribution.at(0.5);
+        }
         for s in &sample.inputs {
             let (lo, hi) = s.distribution.bounds();
-            self.check_bounds(study, spans, s.input, s.name, [lo, hi], &format!("axes.{}", s.name))?;
+            self.check_bounds(study, spans, &base, (s.input, s.name), [lo, hi], &format!("axes.{}", s.name))?;
         }
         Ok(())
     }
