@@ -152,6 +152,61 @@ impl DenseModel {
     }
 }
 
+impl DenseModel {
+    /// The complex gains g_rj of every output r per unit input j (the input's delay
+    /// applied, its road term included) at Ω [rad/s]: one dense solve per input.
+    pub fn input_gains(&self, omega: f64) -> Vec<Vec<C>> {
+        let mut per_input = Vec::new();
+        for j in 0..self.inputs.len() {
+            let mut one = self.clone();
+            one.inputs = vec![self.inputs[j].clone()];
+            for out in &mut one.outputs {
+                out.road = vec![out.road[j]];
+            }
+            per_input.push(one.gains(omega));
+        }
+        (0..self.outputs.len()).map(|r| per_input.iter().map(|g| g[r]).collect()).collect()
+    }
+
+    /// The variance of every output over [lo, hi] Hz when input j runs on track
+    /// `tracks[j]`: the literal PSD h S hᴴ with S_jk = S_h γ_jk e^(−iΩ(τ_j − τ_k)), γ_jk = 1 on
+    /// one track and `gamma(f)` across (the delays are in the gains).
+    pub fn variances_on_tracks(
+        &self,
+        road: RoadPoint,
+        lo: f64,
+        hi: f64,
+        tracks: &[usize],
+        gamma: &dyn Fn(f64) -> f64,
+    ) -> Vec<f64> {
+        let zeta = self.modes().iter().map(|mu| -mu.re / mu.norm()).fold(1.0, f64::min);
+        let delay = self.inputs.iter().map(|i| i.delay.abs()).fold(0.0, f64::max);
+        let width = (zeta.min(if delay > 0.0 { 0.5 / (hi * delay) } else { 1.0 }) / 4.0).min(0.05);
+        (0..self.outputs.len())
+            .map(|r| {
+                quadrature::reference_log(
+                    |f| {
+                        let g = &self.input_gains(TAU * f)[r];
+                        let c = gamma(f);
+                        let mut psd = 0.0;
+                        for (j, gj) in g.iter().enumerate() {
+                            for (k, gk) in g.iter().enumerate() {
+                                let coherence = if tracks[j] == tracks[k] { 1.0 } else { c };
+                                psd += (gj * gk.conj()).re * coherence;
+                            }
+                        }
+                        let wk = if self.outputs[r].weighted { iso2631::wk_squared(f) } else { 1.0 };
+                        psd * wk * road_psd(road.b, road.w, road.u, f)
+                    },
+                    lo,
+                    hi,
+                    width,
+                )
+            })
+            .collect()
+    }
+}
+
 /// Every output a model computes unasked (its on-request optimisers aside).
 pub fn default_columns(spec: &super::ModelSpec) -> Vec<usize> {
     (0..spec.outputs.len()).filter(|&c| !spec.outputs[c].on_request).collect()

@@ -1,13 +1,15 @@
 //! The chapter's ride models, one folder each with its equations and units:
 //! [`quarter_car`] (sections 10.2–10.3, with inerter and the suspension layouts of 10.4),
-//! [`pitch_plane`] (bounce and pitch on rigid tyres, sections 10.6–10.9) and [`half_car`]
-//! (the 4-DOF model of eqs. 10.5–10.8). Each folder holds the model's physics, its
+//! [`pitch_plane`] (bounce and pitch on rigid tyres, sections 10.6–10.9), [`half_car`]
+//! (the 4-DOF model of eqs. 10.5–10.8) and [`full_car`] (7 DOF: roll, anti-roll bars and a
+//! two-track road). Each folder holds the model's physics, its
 //! specification (`spec.rs`: the inputs, outputs and frequency-response fields of its table,
 //! with named slots), its resolution of ratios (`resolve.rs`), its road spectra and its
 //! adapter to the engine (`point.rs`); this file registers them ([`ModelKind`]). Models map
 //! parameters to outputs; they know nothing of grids, threads or files.
 
 pub mod dense;
+pub mod full_car;
 pub mod half_car;
 pub mod network;
 pub mod pitch_plane;
@@ -30,11 +32,14 @@ pub enum ModelKind {
     PitchPlane,
     /// `half_car`: the 4-DOF model of eqs. 10.5–10.8.
     HalfCar,
+    /// `full_car`: the 7-DOF car with roll, anti-roll bars and a two-track road.
+    FullCar,
 }
 
 impl ModelKind {
     /// Every model, in the order the documentation lists them.
-    pub const ALL: [ModelKind; 3] = [ModelKind::QuarterCar, ModelKind::PitchPlane, ModelKind::HalfCar];
+    pub const ALL: [ModelKind; 4] =
+        [ModelKind::QuarterCar, ModelKind::PitchPlane, ModelKind::HalfCar, ModelKind::FullCar];
 
     /// The model's specification.
     pub fn spec(self) -> &'static ModelSpec {
@@ -42,6 +47,7 @@ impl ModelKind {
             ModelKind::QuarterCar => &quarter_car::SPEC,
             ModelKind::PitchPlane => &pitch_plane::SPEC,
             ModelKind::HalfCar => &half_car::SPEC,
+            ModelKind::FullCar => &full_car::SPEC,
         }
     }
 
@@ -51,6 +57,7 @@ impl ModelKind {
             ModelKind::QuarterCar => f.visit(&quarter_car::QuarterCarPoints::new(config)),
             ModelKind::PitchPlane => f.visit(&pitch_plane::PitchPlanePoints::new(config)),
             ModelKind::HalfCar => f.visit(&half_car::HalfCarPoints::new(config)),
+            ModelKind::FullCar => f.visit(&full_car::FullCarPoints::new(config)),
         }
     }
 
@@ -65,6 +72,7 @@ impl ModelKind {
                 f.visit(&pitch_plane::PitchPlanePoints::new(first), &pitch_plane::PitchPlanePoints::new(second))
             }
             ModelKind::HalfCar => f.visit(&half_car::HalfCarPoints::new(first), &half_car::HalfCarPoints::new(second)),
+            ModelKind::FullCar => f.visit(&full_car::FullCarPoints::new(first), &full_car::FullCarPoints::new(second)),
         }
     }
 

@@ -19,6 +19,14 @@ pub const CLASS: InputSpec = InputSpec::road("", "ISO 8608 road class (w = 2, ge
     .kind(Kind::Label(ROAD_CLASSES))
     .written(Written::WithRoadWhenGiven);
 
+/// The coherence of a two-track road's wheel paths (the full car), a label of
+/// [`super::coherence::COHERENCE_LABELS`].
+pub const COHERENCE: InputSpec = InputSpec::road(
+    "",
+    "coherence of the left and right wheel tracks: identical, independent or isotropic (Dodds & Robson 1973)",
+)
+.kind(Kind::Label(super::coherence::COHERENCE_LABELS));
+
 /// ISO 8608 reference spatial frequency n0 [cycles/m].
 pub const ISO_N0: f64 = 0.1;
 

@@ -12,6 +12,7 @@
 //! (`[road]`) in [`Road`].
 
 pub mod certified;
+pub mod coherence;
 mod config;
 pub mod inputs;
 pub mod iso2631;

@@ -183,22 +183,6 @@ fn cell(df: &DataFrame, name: &str, row: usize) -> String {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn numbers_keep_six_digits() {
-        assert_eq!(format_number(3.0597234), "3.05972");
-        assert_eq!(format_number(-0.5247214), "-0.524721");
-        assert_eq!(format_number(6614.378), "6614.38");
-        assert_eq!(format_number(0.5), "0.5");
-        assert_eq!(format_number(40.0), "40");
-        assert_eq!(format_number(1.2e-7), "1.2e-7");
-        assert_eq!(format_number(f64::INFINITY), "inf");
-    }
-}
-
 /// Rows of the indices table shown on the terminal.
 const INDEX_ROWS: usize = 24;
 
@@ -231,4 +215,20 @@ pub fn indices_table(study: &Study, rows: &[super::analyze::sensitivity::IndexRo
 /// An index to three decimals (they are fractions of a variance).
 fn format_fixed(v: f64) -> String {
     if v.is_nan() { "NaN".into() } else { format!("{v:.3}") }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_keep_six_digits() {
+        assert_eq!(format_number(3.0597234), "3.05972");
+        assert_eq!(format_number(-0.5247214), "-0.524721");
+        assert_eq!(format_number(6614.378), "6614.38");
+        assert_eq!(format_number(0.5), "0.5");
+        assert_eq!(format_number(40.0), "40");
+        assert_eq!(format_number(1.2e-7), "1.2e-7");
+        assert_eq!(format_number(f64::INFINITY), "inf");
+    }
 }

@@ -5,7 +5,7 @@
 use std::borrow::Cow;
 
 /// Capacity of a point's input vector (the largest model's inputs, with room).
-pub const MAX_INPUTS: usize = 32;
+pub const MAX_INPUTS: usize = 48;
 
 /// Capacity of a point's output vector.
 pub const MAX_OUTPUTS: usize = 48;
