@@ -2,6 +2,7 @@
 //! `cargo bench --bench kernels`. The whole-run workloads W1–W4 are in `benches/README.md`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use ridestudy::models::full_car::FullCar;
 use ridestudy::models::half_car::{Axle, HalfCar};
 use ridestudy::models::pitch_plane::PitchPlane;
 use ridestudy::models::quarter_car::{
@@ -9,6 +10,7 @@ use ridestudy::models::quarter_car::{
 };
 use ridestudy::numeric::roots::quartic;
 use ridestudy::numeric::state_space::CovarianceWorkspace;
+use ridestudy::road::coherence::Coherence;
 use ridestudy::road::quadrature::FrequencyGrid;
 use ridestudy::road::{Band, DEFAULT_RTOL, Method, Road, RoadPoint, RoadSetup, RoadWorkspace};
 use std::f64::consts::TAU;
@@ -112,6 +114,46 @@ fn half_car(c: &mut Criterion) {
     g.finish();
 }
 
+/// The full car of `studies/full-car-arb.toml` (1400 kg, tracks 1.55/1.53 m, front bar
+/// 20 kN/m) on the class C road at 25 m/s, the seat off the centre line: one certified RMS
+/// point (12 responses, the 14 poles placing the panels) per coherence.
+fn full_car(c: &mut Criterion) {
+    let mut g = c.benchmark_group("full_car");
+    let axle = |m_n: f64, k: f64| Axle { m_n, k, c: 0.08 * k, b: 0.0, p: 9.0 * k };
+    let car = FullCar {
+        m_s: 1400.0,
+        j_x: 504.0,
+        j_y: 2526.0,
+        a1: 1.215,
+        a2: 1.485,
+        t1: 1.55,
+        t2: 1.53,
+        front: axle(42.35, 24000.0),
+        rear: axle(34.65, 19636.0),
+        k_arb: [20000.0, 0.0],
+        x_seat: 0.1,
+        y_seat: 0.37,
+    }
+    .validated()
+    .unwrap();
+    let mut eig = FullCar::eigen_workspace();
+    let mut ws = RoadWorkspace::default();
+    let setup = road_setup(Band::Hz(0.5, 80.0), Method::Auto, 2.0);
+    let road = RoadPoint { b: 2.56e-6, w: 2.0, u: 25.0 };
+    for (label, coherence) in [
+        ("certified RMS, isotropic tracks (adaptive)", Coherence::Isotropic),
+        ("certified RMS, independent tracks (adaptive)", Coherence::Independent),
+    ] {
+        g.bench_function(label, |b| {
+            b.iter(|| setup.full_car(black_box(&car), road, coherence, &mut eig, &mut ws).unwrap())
+        });
+    }
+    g.bench_function("damped modes (faer, 14x14 state space)", |b| {
+        b.iter(|| black_box(&car).damped_modes(&mut eig).unwrap())
+    });
+    g.finish();
+}
+
 fn samples(c: &mut Criterion) {
     use ridestudy::numeric::sample::{Method, unit};
     let mut g = c.benchmark_group("samples");
@@ -131,5 +173,5 @@ fn samples(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, quarter_car, road, pitch_plane, half_car, samples);
+criterion_group!(benches, quarter_car, road, pitch_plane, half_car, full_car, samples);
 criterion_main!(benches);

@@ -140,6 +140,9 @@ pub struct RawRoad {
     /// Speed [m/s].
     #[serde(default)]
     pub u: Option<Spanned<toml::Value>>,
+    /// The full car's two-track coherence: a label, or a table `{ model = "…" }`.
+    #[serde(default)]
+    pub coherence: Option<Spanned<toml::Value>>,
     /// `[f_lo, f_hi]` Hz or "full".
     #[serde(default)]
     pub band: Option<Spanned<toml::Value>>,

@@ -22,6 +22,9 @@ impl Validator<'_> {
                 inputs[i] = Some(Source::Fixed(self.scalar(model, i, value, &format!("road.{name}"))?));
             }
         }
+        if let Some(value) = &r.coherence {
+            self.coherence(model, value, inputs, spans)?;
+        }
         self.check_road_values(model, inputs, spans)?;
         let band = match &r.band {
             None => Band::Hz(DEFAULT_BAND.0, DEFAULT_BAND.1),
@@ -71,6 +74,45 @@ impl Validator<'_> {
         let road = Road { band, points, method, rtol };
         self.check_method(model, road, inputs, road_span(r))?;
         Ok(road)
+    }
+
+    /// `[road] coherence`: a label of the two-track models, or a table `{ model = "…" }`
+    /// naming one (the published model has no parameters of its own); only for a model on
+    /// two tracks.
+    fn coherence(
+        &self,
+        model: ModelKind,
+        value: &Spanned<toml::Value>,
+        inputs: &mut [Option<Source>],
+        spans: &mut [std::ops::Range<usize>],
+    ) -> Result<(), StudyError> {
+        let Some(i) = model.input_index("coherence") else {
+            return self.err(
+                value.span(),
+                "road.coherence",
+                format!("{model} runs on one track: a coherence between two tracks applies to full_car only"),
+                "remove `coherence` from [road], or use model = \"full_car\"",
+            );
+        };
+        let hint = "\"identical\", \"independent\", \"isotropic\" or { model = \"isotropic\" } (Dodds & Robson 1973)";
+        let label = match value.get_ref() {
+            toml::Value::Table(t) => {
+                if let Some(other) = t.keys().find(|k| k.as_str() != "model") {
+                    let problem =
+                        format!("unknown key `{other}`: the isotropic model has no parameters but the road's w");
+                    return self.err(value.span(), &format!("road.coherence.{other}"), problem, hint);
+                }
+                match t.get("model") {
+                    Some(name @ toml::Value::String(_)) => Spanned::new(value.span(), name.clone()),
+                    _ => return self.err(value.span(), "road.coherence.model", "give the model's name", hint),
+                }
+            }
+            _ => value.clone(),
+        };
+        let key = Spanned::new(value.span(), "coherence".to_string());
+        self.claim(inputs, spans, i, &key, "road")?;
+        inputs[i] = Some(Source::Fixed(self.scalar(model, i, &label, "road.coherence")?));
+        Ok(())
     }
 
     pub(super) fn check_road_values(
