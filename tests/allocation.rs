@@ -96,3 +96,13 @@ fn optimisations_allocate_per_start_not_per_evaluation() {
     assert!(allocations <= 20 * (4 * 25 + 20), "{allocations} allocations for {evaluations} evaluations");
     assert!((allocations as f64) < 0.5 * evaluations, "{allocations} allocations for {evaluations} evaluations");
 }
+
+/// The full car's point (its 14×14 modes, the two-track road's twelve certified RMS on each
+/// coherence) allocates nothing either.
+#[test]
+fn the_full_car_does_not_allocate() {
+    let text = "name = \"f\"\nmodel = \"full_car\"\n[fixed]\nm_s = 1400.0\nr_x = 0.6\nrho = 1.0\nl = 2.7\nchi = 0.55\nt1 = 1.55\nt2 = 1.53\nk1 = 24000.0\nk2 = 22000.0\nbeta = 0.08\nmn_ms = 0.11\np_k = 9.0\nx_seat = 0.1\ny_seat = 0.37\n[axes]\ncoherence = [\"identical\", \"isotropic\", \"independent\"]\nk_arb1 = [0.0, 20000.0]\n[road]\nclass = \"C\"\nu = 25.0\n";
+    let s = study(text);
+    let (allocations, _) = with_model(&s, Count { study: &s, n: 60 });
+    assert_eq!(allocations, 0, "allocations in 60 full-car evaluations");
+}

@@ -344,3 +344,33 @@ fn overnight_subset() {
     }
     assert_eq!(checked, 27);
 }
+
+/// `full-car-arb`: on identical tracks the front bar changes nothing but the roll mode and
+/// there is no roll; on isotropic and independent tracks roll acceleration and Wk seat
+/// acceleration grow with the bar, more on independent tracks; left and right wheels agree.
+#[test]
+fn full_car_arb_shows_what_the_bar_costs() {
+    let df = table("full-car-arb");
+    let coherence = strings(&df, "coherence");
+    let (bar, roll, wk) = (floats(&df, "k_arb1"), floats(&df, "rms_roll_acc"), floats(&df, "rms_seat_acc_wk"));
+    let (fl, fr) = (floats(&df, "dlc_fl"), floats(&df, "dlc_fr"));
+    let rows = |c: &str| (0..df.height()).filter(|&i| coherence[i] == c).collect::<Vec<_>>();
+    let identical = rows("identical");
+    assert_eq!(identical.len(), 9);
+    for &i in &identical {
+        assert!(roll[i].abs() < f64::MIN_POSITIVE, "row {i}: roll {}", roll[i]);
+        close("Wk comfort without the bar", wk[i], wk[identical[0]], 1e-8);
+    }
+    let growth = |c: &str| {
+        let r = rows(c);
+        assert!(r.windows(2).all(|w| bar[w[1]] > bar[w[0]] && roll[w[1]] > roll[w[0]]), "{c}: roll {roll:?}");
+        let (first, last) = (r[0], r[r.len() - 1]);
+        (roll[last] / roll[first], wk[last] / wk[first])
+    };
+    let (isotropic, independent) = (growth("isotropic"), growth("independent"));
+    assert!(independent.0 > isotropic.0 && isotropic.0 > 1.1, "{isotropic:?} {independent:?}");
+    assert!(independent.1 > isotropic.1 && isotropic.1 > 1.0, "{isotropic:?} {independent:?}");
+    for i in 0..df.height() {
+        close("dlc_fl = dlc_fr", fl[i], fr[i], 1e-12);
+    }
+}

@@ -187,3 +187,41 @@ fn missing_and_unphysical_parameters_are_named() {
     v[In::t1.index()] = 1.5;
     assert!(model.check_car(&v, &[]).is_ok());
 }
+
+/// Each of the seven damped modes is a root of det(μ²M + μC + K) = 0: the determinant,
+/// relative to Hadamard's bound (the product of the column norms), vanishes to rounding,
+/// where it is of order one a little off the root.
+#[test]
+fn modes_are_roots_of_the_characteristic_determinant() {
+    use nalgebra::{Complex, SMatrix};
+    let axle = |m_n: f64, k: f64, b: f64| crate::models::half_car::Axle { m_n, k, c: 0.08 * k, b, p: 9.0 * k };
+    let car = super::FullCar {
+        m_s: 1400.0,
+        j_x: 504.0,
+        j_y: 2526.0,
+        a1: 1.215,
+        a2: 1.485,
+        t1: 1.55,
+        t2: 1.53,
+        front: axle(42.0, 24000.0, 5.0),
+        rear: axle(35.0, 20000.0, 0.0),
+        k_arb: [20000.0, 8000.0],
+        x_seat: 0.1,
+        y_seat: 0.37,
+    }
+    .validated()
+    .unwrap();
+    let (m, c, k) = (car.mass_matrix(), car.damping_matrix(), car.stiffness_matrix());
+    let relative_det = |mu: Complex<f64>| {
+        let d: SMatrix<Complex<f64>, 7, 7> =
+            SMatrix::from_fn(|i, j| mu * mu * m[(i, j)] + mu * c[(i, j)] + Complex::new(k[(i, j)], 0.0));
+        let bound: f64 = d.column_iter().map(|col| col.norm()).product();
+        d.determinant().norm() / bound
+    };
+    let modes = car.damped_modes(&mut super::FullCar::eigen_workspace()).unwrap();
+    for (j, mode) in modes.iter().enumerate() {
+        assert!(relative_det(mode.mu) < 1e-10, "mode {}: {}", j + 1, relative_det(mode.mu));
+        assert!(relative_det(mode.mu * 1.01) > 1e-6, "mode {}: off the root {}", j + 1, relative_det(mode.mu * 1.01));
+        assert!(j == 0 || mode.omega >= modes[j - 1].omega);
+    }
+}
