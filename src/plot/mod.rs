@@ -21,8 +21,8 @@
 //!   (O at the left end of the log axis, where the curves start from 0).
 //! - heatmaps: x and y are the two longest swept dimensions (x the later in file order); one
 //!   image per headline column (quarter car: `rms_body_acc_wk`, `dlc`, `peak_tyre_load`;
-//!   pitch plane: `d_front`, `d_rear`; half car: `rms_seat_acc_wk`, `f_d1`, `f_d2`: the first
-//!   two present that vary) and per value of the other swept dimensions (at most 4, evenly
+//!   pitch plane: `d_front`, `d_rear`; half car: `rms_seat_acc_wk`, `f_d1`, `f_d2`; full car:
+//!   `rms_seat_acc_wk`, `rms_roll_acc`, `dlc_fl`, `dlc_rl`: the first two present that vary) and per value of the other swept dimensions (at most 4, evenly
 //!   chosen); viridis, logarithmic when the values are positive and span more than ×10; node
 //!   positions coloured within ±5 m and their 2–98 % quantiles; Wk accelerations with the
 //!   ISO 2631-1 Annex C limits (0.315, 0.63, 1, 1.6, 2.5 m/s²) as labelled contours; the road

@@ -70,18 +70,21 @@ pub fn isotropic(x: f64, nu: f64) -> f64 {
     if x > 700.0 {
         return 0.0;
     }
-    // x^ν K_ν(x) = Σ h e^(ν ln x − x cosh t) cosh(νt), with the terms past the integrand's
-    // peak (x sinh t ≈ ν) summed until negligible
-    let ln_x = x.ln();
-    let term = |t: f64| 0.5 * ((nu * (ln_x + t) - x * t.cosh()).exp() + (nu * (ln_x - t) - x * t.cosh()).exp());
+    // x^ν K_ν(x) = Σ h e^(−x cosh t) x^ν cosh(νt), with the terms past the integrand's
+    // peak (x sinh t ≈ ν) summed until negligible; e^t and x^ν e^(±νt) by recurrence, so
+    // that each node costs one exponential
     let peak = (nu / x).asinh();
-    let mut sum = 0.5 * term(0.0);
+    let (step_t, step_nu) = (STEP.exp(), (nu * STEP).exp());
+    let (mut e_t, mut up, mut down) = (1.0f64, x.powf(nu), x.powf(nu));
+    let mut sum = 0.5 * (-x).exp() * up;
     let mut k = 1.0;
     loop {
-        let t = k * STEP;
-        let g = term(t);
+        e_t *= step_t;
+        up *= step_nu;
+        down /= step_nu;
+        let g = (-x * 0.5 * (e_t + 1.0 / e_t)).exp() * 0.5 * (up + down);
         sum += g;
-        if t > peak && g <= 1e-18 * sum {
+        if k * STEP > peak && g <= 1e-18 * sum {
             break;
         }
         k += 1.0;
