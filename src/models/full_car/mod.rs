@@ -15,7 +15,7 @@
 //! symmetric part (bounce, pitch and the axles' mean wheel hop: the half car of 10.5 with
 //! every per-axle element doubled, [`FullCar::symmetric`]) and an antisymmetric one (roll and
 //! the axles' half-difference wheel hop, where the bars act: [`RollPlane`]). The road's
-//! common track part drives the first, its difference the second (see [`road`]).
+//! common track part drives the first, its difference the second (see `road.rs`).
 //!
 //! Units: kg, kg m², m, N/m, N s/m, kg (inertance). Frequency responses are per metre of
 //! road input; the seven damped modes come from the 14×14 state space of the assembled

@@ -8,7 +8,7 @@
 //! a = (h_l − h_r)/2 the PSD S_h(1 − γ)/2, and the two are uncorrelated; each is one profile
 //! under both axles, the rear l/u later. So a response's PSD is
 //! (|H_s|²(1 + γ)/2 + |H_a|²(1 − γ)/2) S_h with H_s from the symmetric motion and H_a from
-//! the roll motion ([`super::response`]); on identical tracks roll is exactly zero. The left
+//! the roll motion (`response.rs`); on identical tracks roll is exactly zero. The left
 //! and right wheels of an axle have the same squared gains (±H_a). As for the half car the
 //! delay makes the responses irrational: the certified service integrates them adaptively
 //! around the seven damped modes. `dense_tests.rs` checks all this against the literal
