@@ -195,3 +195,65 @@ fn full_car_against_the_dense_reference() {
     let rear = (60.0, 48000.0, 3300.0, 12.0, 320e3, 25000.0);
     check(heavy, front, rear, (-0.6, -0.4), RoadPoint { b: 2.56e-6, w: 2.4, u: 30.0 }, Coherence::Isotropic);
 }
+
+/// The frequency-response evaluator (the `_s` and `_a` gains of the table) against the
+/// dense model driven by the left track alone (h_l = 1, h_r = 0, so s = a = ½): every
+/// output of every wheel, magnitude and phase, which the RMS values (sums of |H_s|² and
+/// |H_a|²) cannot see.
+#[test]
+fn frequency_responses_against_the_dense_reference() {
+    use super::FullCar;
+    use crate::models::half_car::Axle as Wheel;
+    use nalgebra::Complex;
+    let body = (1400.0, 520.0, 2100.0, 1.2, 1.5, 1.55, 1.53);
+    let front = (38.0, 24000.0, 1900.0, 6.0, 220e3, 15000.0);
+    let rear = (34.0, 21000.0, 1700.0, 0.0, 220e3, 6000.0);
+    let (seat, u) = ((0.1, 0.37), 20.0);
+    let wheel = |a: Axle| Wheel { m_n: a.0, k: a.1, c: a.2, b: a.3, p: a.4 };
+    let car = FullCar {
+        m_s: body.0,
+        j_x: body.1,
+        j_y: body.2,
+        a1: body.3,
+        a2: body.4,
+        t1: body.5,
+        t2: body.6,
+        front: wheel(front),
+        rear: wheel(rear),
+        k_arb: [front.5, rear.5],
+        x_seat: seat.0,
+        y_seat: seat.1,
+    }
+    .validated()
+    .unwrap();
+    let d = dense_full_car(body, front, rear, seat, u);
+    let frf = car.frf();
+    for omega in [2.0, 7.5, 9.0, 30.0, 70.0, 400.0] {
+        let reference = d.input_gains(omega);
+        let g = frf.delayed(omega, car.l() / u);
+        let x = Complex::new(-omega * omega, 0.0);
+        let (seat_s, seat_a) = g.seat(seat.1);
+        // tyre loads: the engine's p(h − y), the reference's p y − p h
+        let half = 0.5;
+        let engine = [
+            (seat_s + seat_a) * x * half,
+            (seat_s + seat_a) * x * half,
+            g.s.theta * x * half,
+            g.a.phi * x * half,
+            -(g.s.tyre_load[0] * 0.5 + g.a.tyre_load[0]) * half,
+            -(g.s.tyre_load[0] * 0.5 - g.a.tyre_load[0]) * half,
+            -(g.s.tyre_load[1] * 0.5 + g.a.tyre_load[1]) * half,
+            -(g.s.tyre_load[1] * 0.5 - g.a.tyre_load[1]) * half,
+            (g.s.travel[0] + g.a.travel[0]) * half,
+            (g.s.travel[0] - g.a.travel[0]) * half,
+            (g.s.travel[1] + g.a.travel[1]) * half,
+            (g.s.travel[1] - g.a.travel[1]) * half,
+        ];
+        for (r, got) in engine.iter().enumerate() {
+            // the left wheels' inputs, fl and rl
+            let want = reference[r][0] + reference[r][2];
+            let scale = reference[r].iter().map(|z| z.norm()).fold(0.0, f64::max);
+            assert!((got - want).norm() <= 1e-10 * scale, "output {r} at {omega} rad/s: {got} against {want}");
+        }
+    }
+}
