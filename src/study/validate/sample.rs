@@ -187,6 +187,20 @@ impl Validator<'_> {
             }
             Some(table) => Some(self.sensitivity(model, table, road, n)?),
         };
+        // the Saltelli design draws A and B from one sequence of 2d dimensions
+        let needed = inputs.len() * if sensitivity.is_some() { 2 } else { 1 };
+        if needed > crate::numeric::sample::MAX_DIMS {
+            return self.err(
+                spans[0].clone(),
+                &format!("axes.{}", inputs[0].name),
+                format!("{} sampled inputs need {needed} dimensions of the sequence", inputs.len()),
+                format!(
+                    "sample at most {} inputs ({} with [sensitivity])",
+                    crate::numeric::sample::MAX_DIMS,
+                    crate::numeric::sample::MAX_DIMS / 2
+                ),
+            );
+        }
         if sensitivity.is_some()
             && let Some(k) = inputs.iter().position(|s| BLOCKS.contains(&s.name))
         {
