@@ -4,7 +4,7 @@
 # W1 runs with the certified default (every RMS within 1e-8), beside the fixed 512-point grid
 # it replaced (w1-grid) and a lightly damped variant (w1-light, c/c_opt from 0.01). Also W2
 # (exact full band), W3 (pitch plane), W4 (half car), W5 (constrained optimisations), W6 (W1's
-# box as a 2^20-point Sobol' sample), one
+# box as a 2^20-point Sobol' sample), W7 (the full car on two tracks), one
 # thread against two, and peak RSS at 1/16 and full size.
 #
 # usage: benches/compare.sh [RUNS]     (BASELINE=path/to/numpy_quarter_car_sweep.py to override)
@@ -34,6 +34,8 @@ w1_1=$(for _ in $(seq "$RUNS"); do rate benches/w1.toml 1; done | median)
 w2_2=$(for _ in $(seq "$RUNS"); do rate benches/w2.toml 2; done | median)
 w3_2=$(for _ in $(seq "$RUNS"); do rate benches/w3.toml 2; done | median)
 w4_2=$(for _ in $(seq 3); do rate benches/w4.toml 2; done | median)
+# W7: the full car on isotropic two-track roads
+w7_2=$(for _ in $(seq 3); do rate benches/w7.toml 2; done | median)
 # W6: W1's box as a 2^20-point scrambled Sobol' sample
 w6_2=$(for _ in $(seq "$RUNS"); do rate benches/w6.toml 2; done | median)
 # W5: optimisations ("points") per second, and the mean evaluations per optimum
@@ -56,6 +58,7 @@ printf '%-44s %14s\n' "W1 certified, 1 thread" "$w1_1"
 printf '%-44s %14s\n' "W2 exact (closed form), 2 threads" "$w2_2"
 printf '%-44s %14s\n' "W3 pitch plane, 2 threads" "$w3_2"
 printf '%-44s %14s\n' "W4 half car with delay, 2 threads" "$w4_2"
+printf '%-44s %14s\n' "W7 full car, isotropic tracks, 2 threads" "$w7_2"
 printf '%-44s %14s\n' "W6 Sobol' sample of W1's box, 2 threads" "$w6_2"
 printf '%-44s %14s\n' "W5 constrained optima, 2 threads (optima/s)" "$w5_2"
 printf '%-44s %14s\n' "W5 constrained optima, 1 thread (optima/s)" "$w5_1"
