@@ -12,7 +12,7 @@
 //! | `pareto` | quarter car with a road | `pareto.*` |
 //! | `free_oscillation` | pitch plane | `free_oscillation-<point>.*` |
 //! | `layouts` | quarter car sweeping `layout` | `layouts.*` |
-//! | `modes` | pitch plane | `modes.*` |
+//! | `modes` | pitch plane; full car | `modes.*` |
 //! | `sensitivity` | a `[sensitivity]` study (drawn whatever `plots` says) | `sensitivity[-<axis>-<value>…].*` |
 //! | `scatter` | a sampled study | `scatter.*` |
 //!
@@ -47,6 +47,9 @@
 //! - scatter: the sampled inputs (columns; log axes for log-uniform inputs) against the
 //!   `[sensitivity]` outputs or the headline columns (rows, at most 4), at most 3000 dots a
 //!   panel, coloured by the first list axis; a Saltelli design's A and B rows only.
+//! - modes of the full car: the seven undamped modes of the first ok point, a panel each, the
+//!   body's bounce, front lift and left lift and the four wheel hops as bars, the mode
+//!   named after its dominant motion.
 //! - free oscillations: the first 4 points, 3 s from rest with the body lifted 0.05 m at the
 //!   front axle (the rear at rest), each mode's z_s(t) and θ(t), and its node within ±6 m.
 
@@ -58,6 +61,7 @@ mod figure;
 mod font;
 mod free;
 mod frf;
+mod full_modes;
 mod heatmap;
 mod label;
 mod layouts;
@@ -166,6 +170,7 @@ pub fn draw(study: &Study, dir: &OutputDir) -> Result<Vec<PathBuf>, PlotError> {
             PlotKind::Optimum => optimum::draw(&p)?,
             PlotKind::FreeOscillation => free::draw(&p)?,
             PlotKind::Layouts => layouts::draw(&p)?,
+            PlotKind::Modes if study.model == ModelKind::FullCar => full_modes::draw(&p)?,
             PlotKind::Modes => modes::draw(&p)?,
             PlotKind::Sensitivity => sensitivity::draw(&p)?,
             PlotKind::Scatter => scatter::draw(&p)?,

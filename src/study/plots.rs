@@ -79,7 +79,9 @@ impl PlotKind {
             PlotKind::FrfBodyAcc | PlotKind::FrfTyreLoad | PlotKind::Pareto | PlotKind::Layouts => {
                 Some(ModelKind::QuarterCar)
             }
-            PlotKind::Nodes | PlotKind::FreeOscillation | PlotKind::Modes => Some(ModelKind::PitchPlane),
+            PlotKind::Nodes | PlotKind::FreeOscillation => Some(ModelKind::PitchPlane),
+            // the pitch plane's or the full car's: checked in `suits`
+            PlotKind::Modes => None,
             PlotKind::Heatmap | PlotKind::Optimum | PlotKind::Sensitivity | PlotKind::Scatter => None,
         }
     }
@@ -160,6 +162,14 @@ impl PlotKind {
                 Err(("it needs two swept axes of two or more values each".into(), "sweep two inputs in [axes]".into()))
             }
             PlotKind::Heatmap => missing(study.model.spec().headline),
+            PlotKind::Modes if study.model == ModelKind::FullCar => Ok(()),
+            PlotKind::Modes if study.model != ModelKind::PitchPlane => Err((
+                format!(
+                    "it draws the modes of the pitch plane or the full car and the study's model is {}",
+                    study.model
+                ),
+                "remove `modes` from [output] plots".into(),
+            )),
             PlotKind::Modes => {
                 missing(&["d_1"])?;
                 missing(&["f_1"])

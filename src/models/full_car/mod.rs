@@ -205,6 +205,43 @@ impl FullCar {
         }
     }
 
+    /// The car of a point's resolved inputs (the columns of a results row), validated.
+    pub fn from_values(v: &crate::table::Values) -> Result<Self, ModelError> {
+        point::car(v)
+    }
+
+    /// The undamped modes, K φ = ω² M φ, by increasing frequency: (f [Hz], φ) with φ in
+    /// the coordinates (z_s, θ, φ, y_fl, y_fr, y_rl, y_rr), scaled to a largest corner or
+    /// wheel displacement of 1 (see [`FullCar::mode_displacements`]). `None` when M is not
+    /// positive definite.
+    pub fn undamped_modes(&self) -> Option<Vec<(f64, Vector7)>> {
+        let m = self.mass_matrix();
+        let l = m.cholesky()?.l();
+        let l_inv = l.try_inverse()?;
+        let a = l_inv * self.stiffness_matrix() * l_inv.transpose();
+        let eig = nalgebra::SymmetricEigen::new((a + a.transpose()) * 0.5);
+        let mut modes: Vec<(f64, Vector7)> = (0..7)
+            .map(|i| {
+                let shape = l_inv.transpose() * eig.eigenvectors.column(i);
+                (eig.eigenvalues[i].max(0.0).sqrt() / std::f64::consts::TAU, shape)
+            })
+            .collect();
+        modes.sort_by(|a, b| a.0.total_cmp(&b.0));
+        for (_, shape) in &mut modes {
+            let d = self.mode_displacements(shape);
+            let (big, sign) =
+                d.iter().fold((0.0f64, 1.0), |(m, s), &v| if v.abs() > m { (v.abs(), v.signum()) } else { (m, s) });
+            *shape *= sign / big.max(f64::MIN_POSITIVE);
+        }
+        Some(modes)
+    }
+
+    /// A mode shape as displacements [m]: the body's bounce z_s, its front lift a1·θ and
+    /// left lift (t1/2)·φ, then the four wheel hops.
+    pub fn mode_displacements(&self, shape: &Vector7) -> [f64; 7] {
+        [shape[0], self.a1 * shape[1], 0.5 * self.t1 * shape[2], shape[3], shape[4], shape[5], shape[6]]
+    }
+
     /// The static load of each wheel of axle `i` (0 front), (m_s a_other/(2l) + m_n) g [N].
     pub fn static_load(&self, i: usize) -> f64 {
         let (share, m_n) = if i == 0 { (self.a2, self.front.m_n) } else { (self.a1, self.rear.m_n) };

@@ -225,3 +225,63 @@ fn modes_are_roots_of_the_characteristic_determinant() {
         assert!(j == 0 || mode.omega >= modes[j - 1].omega);
     }
 }
+
+/// The undamped modes drawn by the `modes` plot satisfy K φ = ω² M φ, are M-orthogonal,
+/// rise in frequency, and on a symmetric car without bars include the half car's modes
+/// (the symmetric ones) at the half car's undamped frequencies; the bars raise roll only.
+#[test]
+fn undamped_modes_solve_the_eigenproblem() {
+    let axle = |m_n: f64, k: f64| crate::models::half_car::Axle { m_n, k, c: 0.08 * k, b: 0.0, p: 9.0 * k };
+    let car = |k_arb: [f64; 2]| {
+        super::FullCar {
+            m_s: 1400.0,
+            j_x: 504.0,
+            j_y: 2526.0,
+            a1: 1.215,
+            a2: 1.485,
+            t1: 1.55,
+            t2: 1.53,
+            front: axle(42.0, 24000.0),
+            rear: axle(35.0, 20000.0),
+            k_arb,
+            x_seat: 0.1,
+            y_seat: 0.37,
+        }
+        .validated()
+        .unwrap()
+    };
+    let c = car([20000.0, 8000.0]);
+    let (m, k) = (c.mass_matrix(), c.stiffness_matrix());
+    let modes = c.undamped_modes().unwrap();
+    assert_eq!(modes.len(), 7);
+    for (i, (f, phi)) in modes.iter().enumerate() {
+        let w2 = (std::f64::consts::TAU * f).powi(2);
+        let residual = (k * phi - m * phi * w2).norm() / (k * phi).norm();
+        assert!(residual < 1e-10, "mode {i}: residual {residual}");
+        assert!(i == 0 || *f >= modes[i - 1].0);
+        for (j, (_, psi)) in modes.iter().enumerate().take(i) {
+            let cross = (phi.transpose() * m * psi)[0]
+                / ((phi.transpose() * m * phi)[0] * (psi.transpose() * m * psi)[0]).sqrt();
+            assert!(cross.abs() < 1e-9, "modes {j}, {i}: {cross}");
+        }
+        let d = c.mode_displacements(phi);
+        assert!((d.iter().map(|v| v.abs()).fold(0.0, f64::max) - 1.0).abs() < 1e-12);
+    }
+    // the symmetric modes are the doubled half car's: det(K_h − ω² M_h) = 0 there
+    let half = c.symmetric();
+    let (mh, kh) = (half.mass_matrix(), half.stiffness_matrix());
+    let bare = car([0.0, 0.0]).undamped_modes().unwrap();
+    let symmetric: Vec<f64> =
+        bare.iter().filter(|(_, phi)| phi[2].abs() < 1e-9 && (phi[3] - phi[4]).abs() < 1e-9).map(|m| m.0).collect();
+    assert_eq!(symmetric.len(), 4, "{bare:?}");
+    for f in symmetric {
+        let w2 = (std::f64::consts::TAU * f).powi(2);
+        let d = kh - mh * w2;
+        let bound: f64 = d.column_iter().map(|col| col.norm()).product();
+        assert!(d.determinant().abs() / bound < 1e-9, "{f} Hz is not a half-car mode");
+    }
+    // the bars leave the symmetric modes and raise the lowest antisymmetric one (roll)
+    let roll =
+        |modes: &[(f64, super::Vector7)]| modes.iter().find(|(_, phi)| phi[2].abs() > 1e-9).map(|m| m.0).unwrap();
+    assert!(roll(&modes) > roll(&bare) * 1.05, "{} then {}", roll(&bare), roll(&modes));
+}
