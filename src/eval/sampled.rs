@@ -9,8 +9,9 @@ use crate::table::Values;
 /// A sampled study's model.
 pub struct Sampled<'a, M> {
     model: &'a M,
-    study: &'a Study,
     sample: &'a Sample,
+    /// The points after the sample group: its row advances every `stride` points.
+    stride: u64,
     /// Output slots of `sample` and `block`.
     slots: [usize; 2],
 }
@@ -20,7 +21,7 @@ impl<'a, M: PointModel> Sampled<'a, M> {
     pub fn new(study: &'a Study, model: &'a M) -> Self {
         let sample = study.sample.as_ref().expect("a sampled study");
         let slot = |k| Sample::extra_slot(study.model, k);
-        Self { model, study, sample, slots: [slot(0), slot(1)] }
+        Self { model, sample, stride: study.sample_stride(), slots: [slot(0), slot(1)] }
     }
 }
 
@@ -43,8 +44,7 @@ impl<M: PointModel> PointModel for Sampled<'_, M> {
         out: &mut [f64; MAX_OUTPUTS],
     ) -> Status {
         let status = self.model.evaluate_at(point, values, ws, out);
-        let row = self.study.sample_row(point).expect("a sampled study");
-        let (sample, block) = self.sample.row(row);
+        let (sample, block) = self.sample.row((point / self.stride) % self.sample.rows());
         out[self.slots[0]] = sample as f64;
         out[self.slots[1]] = block as f64;
         status

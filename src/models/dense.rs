@@ -131,6 +131,12 @@ impl DenseModel {
 
     /// The variance of every output over the band [lo, hi] Hz on the road `road`.
     pub fn variances(&self, road: RoadPoint, lo: f64, hi: f64) -> Vec<f64> {
+        self.band_integrals(road, lo, hi, |r, f| self.gains(TAU * f)[r].norm_sqr())
+    }
+
+    /// ∫ gain(r, f)·[Wk²]·S_h(f) df over [lo, hi] Hz for every output r, `gain` the squared
+    /// gain (or the PSD per unit S_h) of output r at f, by the reference quadrature.
+    fn band_integrals(&self, road: RoadPoint, lo: f64, hi: f64, gain: impl Fn(usize, f64) -> f64) -> Vec<f64> {
         let zeta = self.modes().iter().map(|mu| -mu.re / mu.norm()).fold(1.0, f64::min);
         let delay = self.inputs.iter().map(|i| i.delay.abs()).fold(0.0, f64::max);
         // panels resolve the lightest mode and two per period 1/τ of the delays at f_hi
@@ -139,9 +145,8 @@ impl DenseModel {
             .map(|r| {
                 quadrature::reference_log(
                     |f| {
-                        let g = self.gains(TAU * f)[r].norm_sqr();
                         let wk = if self.outputs[r].weighted { iso2631::wk_squared(f) } else { 1.0 };
-                        g * wk * road_psd(road.b, road.w, road.u, f)
+                        gain(r, f) * wk * road_psd(road.b, road.w, road.u, f)
                     },
                     lo,
                     hi,
@@ -179,31 +184,18 @@ impl DenseModel {
         tracks: &[usize],
         gamma: &dyn Fn(f64) -> f64,
     ) -> Vec<f64> {
-        let zeta = self.modes().iter().map(|mu| -mu.re / mu.norm()).fold(1.0, f64::min);
-        let delay = self.inputs.iter().map(|i| i.delay.abs()).fold(0.0, f64::max);
-        let width = (zeta.min(if delay > 0.0 { 0.5 / (hi * delay) } else { 1.0 }) / 4.0).min(0.05);
-        (0..self.outputs.len())
-            .map(|r| {
-                quadrature::reference_log(
-                    |f| {
-                        let g = &self.input_gains(TAU * f)[r];
-                        let c = gamma(f);
-                        let mut psd = 0.0;
-                        for (j, gj) in g.iter().enumerate() {
-                            for (k, gk) in g.iter().enumerate() {
-                                let coherence = if tracks[j] == tracks[k] { 1.0 } else { c };
-                                psd += (gj * gk.conj()).re * coherence;
-                            }
-                        }
-                        let wk = if self.outputs[r].weighted { iso2631::wk_squared(f) } else { 1.0 };
-                        psd * wk * road_psd(road.b, road.w, road.u, f)
-                    },
-                    lo,
-                    hi,
-                    width,
-                )
-            })
-            .collect()
+        self.band_integrals(road, lo, hi, |r, f| {
+            let g = &self.input_gains(TAU * f)[r];
+            let c = gamma(f);
+            let mut psd = 0.0;
+            for (j, gj) in g.iter().enumerate() {
+                for (k, gk) in g.iter().enumerate() {
+                    let coherence = if tracks[j] == tracks[k] { 1.0 } else { c };
+                    psd += (gj * gk.conj()).re * coherence;
+                }
+            }
+            psd
+        })
     }
 }
 

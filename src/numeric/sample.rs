@@ -47,13 +47,9 @@ fn directions() -> &'static [Vec<u64>] {
 /// If `dim >= MAX_DIMS`, or for Sobol' if `index >= 2³²`, or for LHS if `index >= n`.
 pub fn unit(method: Method, seed: u64, n: u64, index: u64, dim: usize) -> f64 {
     assert!(dim < MAX_DIMS, "dimension {dim} beyond the {MAX_DIMS} a sample has");
-    let key = mix(seed ^ mix(dim as u64 + 1));
+    let key = key(seed, dim);
     match method {
-        Method::Sobol => {
-            let v = owen(sobol_bits(index, dim) as u32, key as u32);
-            let low = mix(key ^ mix(index)) >> 32;
-            to_unit((u64::from(v) << 32) | low)
-        }
+        Method::Sobol => scrambled(sobol_bits(index, dim), key, index),
         Method::Lhs => {
             assert!(index < n, "sample {index} of {n}");
             let stratum = permute(index, n, key as u32);
@@ -87,7 +83,7 @@ impl Walker {
     /// As [`unit`].
     pub fn new(method: Method, seed: u64, n: u64, dims: usize, index: u64) -> Self {
         assert!(dims <= MAX_DIMS, "{dims} dimensions beyond the {MAX_DIMS} a sample has");
-        let keys = (0..dims).map(|d| mix(seed ^ mix(d as u64 + 1))).collect();
+        let keys = (0..dims).map(|d| key(seed, d)).collect();
         let bits = match method {
             Method::Sobol => (0..dims).map(|d| sobol_bits(index, d)).collect(),
             _ => Vec::new(),
@@ -125,15 +121,23 @@ impl Walker {
     /// Coordinate `dim` of the current point, in [0, 1).
     pub fn coordinate(&self, dim: usize) -> f64 {
         match self.method {
-            Method::Sobol => {
-                let key = self.keys[dim];
-                let v = owen(self.bits[dim] as u32, key as u32);
-                let low = mix(key ^ mix(self.index)) >> 32;
-                to_unit((u64::from(v) << 32) | low)
-            }
+            Method::Sobol => scrambled(self.bits[dim], self.keys[dim], self.index),
             method => unit(method, self.seed, self.n, self.index, dim),
         }
     }
+}
+
+/// The scrambling key of dimension `dim` of a sample seeded `seed`.
+fn key(seed: u64, dim: usize) -> u64 {
+    mix(seed ^ mix(dim as u64 + 1))
+}
+
+/// A Sobol' coordinate from its unscrambled 32 bits: the top bits Owen-scrambled by `key`,
+/// the bits below random (a hash of the key and the point's index).
+fn scrambled(bits: u64, key: u64, index: u64) -> f64 {
+    let v = owen(bits as u32, key as u32);
+    let low = mix(key ^ mix(index)) >> 32;
+    to_unit((u64::from(v) << 32) | low)
 }
 
 /// The unscrambled Sobol' coordinate as the top 32 bits of a u64 (the `sobol` crate's

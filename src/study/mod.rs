@@ -234,13 +234,11 @@ impl Study {
             * self.sample.as_ref().map_or(1, Sample::rows)
     }
 
-    /// The sample group's row at point `point`, when the study samples: the group is one
-    /// factor of the product, so its row advances every `stride` points, the product of the
-    /// lengths of the dimensions after it.
-    pub fn sample_row(&self, point: u64) -> Option<u64> {
-        let sample = self.sample.as_ref()?;
-        let stride: u64 = self.dims[sample.place..].iter().map(|d| self.axes[d[0]].values.len()).product();
-        Some((point / stride) % sample.rows())
+    /// The points of the list axes after the sample group: the group is one factor of the
+    /// product, so its row at point p is (p / stride) mod its rows (1 without a group).
+    pub fn sample_stride(&self) -> u64 {
+        let place = self.sample.as_ref().map_or(self.dims.len(), |s| s.place);
+        self.dims[place..].iter().map(|d| self.axes[d[0]].values.len()).product()
     }
 
     /// Whether input `i` is a design input of the optimisation.

@@ -185,24 +185,7 @@ impl FullCar {
     /// bars do not act on it.
     pub fn symmetric(&self) -> HalfCar {
         let double = |a: Axle| Axle { m_n: 2.0 * a.m_n, k: 2.0 * a.k, c: 2.0 * a.c, b: 2.0 * a.b, p: 2.0 * a.p };
-        let (front, rear) = (double(self.front), double(self.rear));
-        HalfCar {
-            m_s: self.m_s,
-            j_y: self.j_y,
-            a1: self.a1,
-            a2: self.a2,
-            m_n1: front.m_n,
-            m_n2: rear.m_n,
-            k1: front.k,
-            k2: rear.k,
-            c1: front.c,
-            c2: rear.c,
-            b1: front.b,
-            b2: rear.b,
-            p1: front.p,
-            p2: rear.p,
-            x_seat: self.x_seat,
-        }
+        HalfCar::from_axles(self.m_s, self.j_y, self.a1, self.a2, double(self.front), double(self.rear), self.x_seat)
     }
 
     /// The car of a point's resolved inputs (the columns of a results row), validated.

@@ -188,14 +188,11 @@ fn missing_and_unphysical_parameters_are_named() {
     assert!(model.check_car(&v, &[]).is_ok());
 }
 
-/// Each of the seven damped modes is a root of det(μ²M + μC + K) = 0: the determinant,
-/// relative to Hadamard's bound (the product of the column norms), vanishes to rounding,
-/// where it is of order one a little off the root.
-#[test]
-fn modes_are_roots_of_the_characteristic_determinant() {
-    use nalgebra::{Complex, SMatrix};
+/// A mid-size car (1400 kg, tracks 1.55/1.53 m, β = 0.08 s, tyres nine times the springs)
+/// with an inertance `b_front` at each front wheel and the bars `k_arb`.
+fn mid_size_car(b_front: f64, k_arb: [f64; 2]) -> super::FullCar {
     let axle = |m_n: f64, k: f64, b: f64| crate::models::half_car::Axle { m_n, k, c: 0.08 * k, b, p: 9.0 * k };
-    let car = super::FullCar {
+    super::FullCar {
         m_s: 1400.0,
         j_x: 504.0,
         j_y: 2526.0,
@@ -203,14 +200,23 @@ fn modes_are_roots_of_the_characteristic_determinant() {
         a2: 1.485,
         t1: 1.55,
         t2: 1.53,
-        front: axle(42.0, 24000.0, 5.0),
+        front: axle(42.0, 24000.0, b_front),
         rear: axle(35.0, 20000.0, 0.0),
-        k_arb: [20000.0, 8000.0],
+        k_arb,
         x_seat: 0.1,
         y_seat: 0.37,
     }
     .validated()
-    .unwrap();
+    .unwrap()
+}
+
+/// Each of the seven damped modes is a root of det(μ²M + μC + K) = 0: the determinant,
+/// relative to Hadamard's bound (the product of the column norms), vanishes to rounding,
+/// where it is of order one a little off the root.
+#[test]
+fn modes_are_roots_of_the_characteristic_determinant() {
+    use nalgebra::{Complex, SMatrix};
+    let car = mid_size_car(5.0, [20000.0, 8000.0]);
     let (m, c, k) = (car.mass_matrix(), car.damping_matrix(), car.stiffness_matrix());
     let relative_det = |mu: Complex<f64>| {
         let d: SMatrix<Complex<f64>, 7, 7> =
@@ -231,25 +237,7 @@ fn modes_are_roots_of_the_characteristic_determinant() {
 /// (the symmetric ones) at the half car's undamped frequencies; the bars raise roll only.
 #[test]
 fn undamped_modes_solve_the_eigenproblem() {
-    let axle = |m_n: f64, k: f64| crate::models::half_car::Axle { m_n, k, c: 0.08 * k, b: 0.0, p: 9.0 * k };
-    let car = |k_arb: [f64; 2]| {
-        super::FullCar {
-            m_s: 1400.0,
-            j_x: 504.0,
-            j_y: 2526.0,
-            a1: 1.215,
-            a2: 1.485,
-            t1: 1.55,
-            t2: 1.53,
-            front: axle(42.0, 24000.0),
-            rear: axle(35.0, 20000.0),
-            k_arb,
-            x_seat: 0.1,
-            y_seat: 0.37,
-        }
-        .validated()
-        .unwrap()
-    };
+    let car = |k_arb: [f64; 2]| mid_size_car(0.0, k_arb);
     let c = car([20000.0, 8000.0]);
     let (m, k) = (c.mass_matrix(), c.stiffness_matrix());
     let modes = c.undamped_modes().unwrap();

@@ -108,6 +108,11 @@ impl HalfCar {
     /// Validates and builds a half car: m_s, J_y, a1, a2 and each axle's m_n, k, p finite and
     /// > 0; c finite and ≥ 0; b finite and ≥ 0; x_seat finite.
     pub fn new(m_s: f64, j_y: f64, a1: f64, a2: f64, front: Axle, rear: Axle, x_seat: f64) -> Result<Self, ModelError> {
+        Self::from_axles(m_s, j_y, a1, a2, front, rear, x_seat).validated()
+    }
+
+    /// The half car of a body and its two axles, unchecked (for parameters already valid).
+    pub fn from_axles(m_s: f64, j_y: f64, a1: f64, a2: f64, front: Axle, rear: Axle, x_seat: f64) -> Self {
         Self {
             m_s,
             j_y,
@@ -125,7 +130,6 @@ impl HalfCar {
             p2: rear.p,
             x_seat,
         }
-        .validated()
     }
 
     /// Checks every field (as [`Self::new`]).

@@ -5,7 +5,7 @@
 //! Each row's place is known from its point index alone (the sample group is one factor of
 //! the product), so the parts are read one at a time, in any order, straight into the
 //! per-group arrays the estimators read: point p lies in group (outer, inner) at row
-//! `Study::sample_row(p)` of the Saltelli design.
+//! (p / `Study::sample_stride`) mod its rows of the Saltelli design.
 
 use super::{bad, read};
 use crate::numeric::sensitivity::{Index, indices};
@@ -45,9 +45,8 @@ struct Groups {
 
 impl Groups {
     fn of(study: &Study, sample: &Sample) -> Self {
-        let stride: u64 = study.dims[sample.place..].iter().map(|d| study.axes[d[0]].values.len()).product();
         let rows = sample.rows();
-        Self { stride, rows, count: study.grid_points() / rows }
+        Self { stride: study.sample_stride(), rows, count: study.grid_points() / rows }
     }
 
     /// Point p's group and its row in the group's design.
