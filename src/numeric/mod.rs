@@ -10,6 +10,7 @@ pub mod eig;
 pub mod integrate;
 pub mod lyapunov;
 pub mod minimize;
+pub mod ode;
 pub mod poly;
 pub mod rational;
 pub mod roots;
