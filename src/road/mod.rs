@@ -16,6 +16,7 @@ pub mod coherence;
 mod config;
 pub mod inputs;
 pub mod iso2631;
+pub mod profile;
 pub mod quadrature;
 
 pub use certified::{Poles, Request, RoadWorkspace, Spectrum, Variances};
