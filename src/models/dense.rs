@@ -214,6 +214,7 @@ pub fn road_config<'a>(columns: &'a [usize], road: &'a crate::road::Road, w: f64
         peak_band: (0.1, 100.0),
         frf: None,
         layouts: &[],
+        time: None,
     }
 }
 

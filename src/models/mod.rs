@@ -14,6 +14,7 @@ pub mod half_car;
 pub mod network;
 pub mod pitch_plane;
 pub mod quarter_car;
+pub mod time;
 pub(crate) mod two_axle;
 
 use crate::road::Road;
@@ -34,12 +35,23 @@ pub enum ModelKind {
     HalfCar,
     /// `full_car`: the 7-DOF car with roll, anti-roll bars and a two-track road.
     FullCar,
+    /// `quarter_car` with `[time]`: integrated in time.
+    QuarterCarTime,
+    /// `half_car` with `[time]`.
+    HalfCarTime,
+    /// `full_car` with `[time]`.
+    FullCarTime,
 }
 
 impl ModelKind {
-    /// Every model, in the order the documentation lists them.
+    /// Every frequency-domain model, in the order the documentation lists them (each of
+    /// the three cars also has a time-domain model, [`Self::TIME`]).
     pub const ALL: [ModelKind; 4] =
         [ModelKind::QuarterCar, ModelKind::PitchPlane, ModelKind::HalfCar, ModelKind::FullCar];
+
+    /// The time-domain models, named like their frequency-domain ones: a study selects them
+    /// with a `[time]` table.
+    pub const TIME: [ModelKind; 3] = [ModelKind::QuarterCarTime, ModelKind::HalfCarTime, ModelKind::FullCarTime];
 
     /// The model's specification.
     pub fn spec(self) -> &'static ModelSpec {
@@ -48,6 +60,34 @@ impl ModelKind {
             ModelKind::PitchPlane => &pitch_plane::SPEC,
             ModelKind::HalfCar => &half_car::SPEC,
             ModelKind::FullCar => &full_car::SPEC,
+            ModelKind::QuarterCarTime => &time::cars::QUARTER,
+            ModelKind::HalfCarTime => &time::cars::HALF,
+            ModelKind::FullCarTime => &time::cars::FULL,
+        }
+    }
+
+    /// The model in the time domain (a study with `[time]`), `None` for the pitch plane,
+    /// which has no tyres.
+    pub fn in_time(self) -> Option<ModelKind> {
+        match self {
+            ModelKind::QuarterCar | ModelKind::QuarterCarTime => Some(ModelKind::QuarterCarTime),
+            ModelKind::HalfCar | ModelKind::HalfCarTime => Some(ModelKind::HalfCarTime),
+            ModelKind::FullCar | ModelKind::FullCarTime => Some(ModelKind::FullCarTime),
+            ModelKind::PitchPlane => None,
+        }
+    }
+
+    /// Whether the model is integrated in time.
+    pub fn is_time(self) -> bool {
+        Self::TIME.contains(&self)
+    }
+
+    /// The time-domain car of a time-domain model.
+    fn body(self) -> time::Body {
+        match self {
+            ModelKind::HalfCarTime => time::Body::Half,
+            ModelKind::FullCarTime => time::Body::Full,
+            _ => time::Body::Quarter,
         }
     }
 
@@ -58,6 +98,9 @@ impl ModelKind {
             ModelKind::PitchPlane => f.visit(&pitch_plane::PitchPlanePoints::new(config)),
             ModelKind::HalfCar => f.visit(&half_car::HalfCarPoints::new(config)),
             ModelKind::FullCar => f.visit(&full_car::FullCarPoints::new(config)),
+            ModelKind::QuarterCarTime | ModelKind::HalfCarTime | ModelKind::FullCarTime => {
+                f.visit(&time::TimePoints::new(self.body(), config))
+            }
         }
     }
 
@@ -73,6 +116,9 @@ impl ModelKind {
             }
             ModelKind::HalfCar => f.visit(&half_car::HalfCarPoints::new(first), &half_car::HalfCarPoints::new(second)),
             ModelKind::FullCar => f.visit(&full_car::FullCarPoints::new(first), &full_car::FullCarPoints::new(second)),
+            ModelKind::QuarterCarTime | ModelKind::HalfCarTime | ModelKind::FullCarTime => {
+                f.visit(&time::TimePoints::new(self.body(), first), &time::TimePoints::new(self.body(), second))
+            }
         }
     }
 
@@ -116,7 +162,7 @@ impl ModelKind {
             if given[i] {
                 // a label or a layout is an index; any positive number stands for a value
                 values[i] = match input.kind {
-                    Kind::Label(_) | Kind::Layout => 0.0,
+                    Kind::Label(_) | Kind::Layout | Kind::Curve => 0.0,
                     _ => 1.0 + 0.01 * i as f64,
                 };
             }
@@ -194,6 +240,8 @@ pub struct ModelConfig<'a> {
     pub frf: Option<(f64, f64, usize)>,
     /// The suspension layouts the `layout` input indexes.
     pub layouts: &'a [&'a str],
+    /// The time domain's settings, road profile and damper curves (a `[time]` study).
+    pub time: Option<std::sync::Arc<time::TimeConfig>>,
 }
 
 impl ModelConfig<'_> {

@@ -212,6 +212,13 @@ pub struct Study {
     /// `layout` input's values index this list. Empty when the study gives no layout (the
     /// chapter's `k | c | b`).
     pub layouts: &'static [&'static str],
+    /// The time domain's settings, road and damper curves (a study with `[time]`).
+    pub time: Option<std::sync::Arc<crate::models::time::TimeConfig>>,
+    /// The names of the `[dampers]` curves, which the `damper` inputs' values index.
+    pub dampers: &'static [&'static str],
+    /// What `check` and `run` say before they start: values that are allowed but may not be
+    /// what the study means.
+    pub notes: Vec<String>,
 }
 
 impl Study {
@@ -256,6 +263,7 @@ impl Study {
     pub fn input_kind(&self, i: usize) -> Kind {
         match self.model.inputs()[i].kind {
             Kind::Layout => Kind::Label(self.layouts),
+            Kind::Curve => Kind::Label(self.dampers),
             kind => kind,
         }
     }
@@ -338,6 +346,7 @@ impl Study {
             peak_band: self.output.peak_band,
             frf: self.output.frf,
             layouts: self.layouts,
+            time: self.time.clone(),
         }
     }
 
@@ -388,6 +397,17 @@ impl Study {
             self.output.frf,
             self.output.peak_band
         ) + &format!("|{:?}", self.layouts);
+        let canonical = match &self.time {
+            // the histories are written beside the rows and do not change them
+            Some(t) => {
+                canonical
+                    + &format!(
+                        "|time {} {} {} {} {:?} {:?} {:?} {:?}",
+                        t.duration, t.settle, t.rtol, t.lift_off, t.profile, t.band, t.curves, self.dampers
+                    )
+            }
+            None => canonical,
+        };
         // inputs that would be written but no layout uses are left out of the table: a study
         // whose table lost them is not the study whose table had them (its parts differ)
         let dropped: Vec<&str> = self

@@ -50,6 +50,40 @@ pub struct RawStudy {
     /// Sobol' indices from a Saltelli design.
     #[serde(default)]
     pub sensitivity: Option<Spanned<RawSensitivity>>,
+    /// Integration in time.
+    #[serde(default)]
+    pub time: Option<Spanned<RawTime>>,
+    /// Damper force–velocity curves, by name.
+    #[serde(default)]
+    pub dampers: Option<Spanned<IndexMap<Spanned<String>, Spanned<RawCurve>>>>,
+}
+
+/// `[time]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawTime {
+    /// Simulated time [s].
+    #[serde(default)]
+    pub duration: Option<Spanned<toml::Value>>,
+    /// Time left out of the statistics [s].
+    #[serde(default)]
+    pub settle: Option<Spanned<toml::Value>>,
+    /// Relative tolerance of the integration.
+    #[serde(default)]
+    pub rtol: Option<Spanned<f64>>,
+    /// The tyre cannot pull.
+    #[serde(default)]
+    pub tyre_lift_off: Option<Spanned<bool>>,
+}
+
+/// A curve of `[dampers]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawCurve {
+    /// Compression velocities [m/s].
+    pub v: Spanned<Vec<f64>>,
+    /// Forces [N].
+    pub f: Spanned<Vec<f64>>,
 }
 
 /// `[sample]`.
@@ -155,6 +189,12 @@ pub struct RawRoad {
     /// Relative tolerance of every variance.
     #[serde(default)]
     pub rtol: Option<Spanned<f64>>,
+    /// The time domain's road: a CSV file or `{ synth = { seed, length } }`.
+    #[serde(default)]
+    pub profile: Option<Spanned<toml::Value>>,
+    /// Bumps, potholes and steps on the road (time domain).
+    #[serde(default)]
+    pub events: Option<Spanned<Vec<Spanned<toml::Value>>>>,
 }
 
 /// `[output]`.
@@ -198,6 +238,9 @@ pub struct RawOutput {
     /// Published values to print beside the summary: column → one value per point.
     #[serde(default)]
     pub reference: Option<Spanned<RawReference>>,
+    /// Time histories of chosen points (time domain).
+    #[serde(default)]
+    pub history: Option<Spanned<toml::Value>>,
 }
 
 /// `[output] pareto`.

@@ -5,10 +5,10 @@
 use std::borrow::Cow;
 
 /// Capacity of a point's input vector (the largest model's inputs, with room).
-pub const MAX_INPUTS: usize = 48;
+pub const MAX_INPUTS: usize = 64;
 
 /// Capacity of a point's output vector.
-pub const MAX_OUTPUTS: usize = 48;
+pub const MAX_OUTPUTS: usize = 64;
 
 /// The inputs of one point, indexed like the model's input table (by a slot's
 /// `index()`); NaN where not given.

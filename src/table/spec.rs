@@ -17,6 +17,9 @@ pub enum Kind {
     /// A suspension layout expression (section 10.4); the study keeps the list of its
     /// layouts, and the column is written as the expression.
     Layout,
+    /// The name of a damper curve of the study's `[dampers]` (time domain), stored as its
+    /// index and written as its name.
+    Curve,
 }
 
 /// When an input is written as a column of the results.

@@ -140,6 +140,7 @@ impl Validator<'_> {
             ),
             Some(i) => Ok(i),
             None => {
+                self.nonlinear_key(model, key, table)?;
                 let names: Vec<&str> = model.inputs().iter().map(|i| i.name).collect();
                 let hint = match did_you_mean(name, &names) {
                     Some(close) => format!("did you mean `{close}`? ({model} accepts: {})", input_names(model)),
@@ -194,6 +195,16 @@ impl Validator<'_> {
             }
             (Kind::Layout, toml::Value::String(s)) => self.layout(s, value.span(), key),
             (Kind::Layout, _) => self.err(value.span(), key, "expected a layout string", LAYOUT_HINT),
+            (Kind::Curve, toml::Value::String(s)) => match self.curves.borrow().iter().position(|c| c == s) {
+                Some(p) => Ok(p as f64),
+                None => self.err(
+                    value.span(),
+                    key,
+                    format!("no damper curve {s:?} in [dampers]"),
+                    "name a curve of [dampers], e.g. [dampers] soft = { v = [-1.0, 0.0, 1.0], f = [-3000.0, 0.0, 1500.0] }",
+                ),
+            },
+            (Kind::Curve, _) => self.err(value.span(), key, "expected the name of a [dampers] curve", "a string"),
             (_, toml::Value::Float(x)) if x.is_nan() => {
                 self.err(value.span(), key, "nan is not a value", format!("a number in {}", input.unit))
             }

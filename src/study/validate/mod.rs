@@ -9,6 +9,7 @@ mod optimize;
 mod output;
 mod road;
 mod sample;
+mod time;
 
 use super::raw::{self, RawOutput, RawRoad, RawStudy};
 use super::{Axis, AxisValues, Band, Method, Output, PlotKind, Road, Source, Study, StudyError};
@@ -45,7 +46,8 @@ pub fn is_valid_name(name: &str) -> bool {
 pub fn from_text(path: &Path, text: &str) -> Result<Study, StudyError> {
     let raw = raw::parse(text)
         .map_err(|e| StudyError::Syntax { path: path.to_path_buf(), message: with_suggestion(&e.to_string()) })?;
-    Validator { path, text, layouts: Default::default() }.study(raw)
+    Validator { path, text, layouts: Default::default(), curves: Default::default(), notes: Default::default() }
+        .study(raw)
 }
 
 struct Validator<'a> {
@@ -53,6 +55,10 @@ struct Validator<'a> {
     text: &'a str,
     /// The layout expressions met so far (the `layout` input's values index this list).
     layouts: std::cell::RefCell<Vec<String>>,
+    /// The names of the `[dampers]` curves (the `damper` inputs' values index this list).
+    curves: std::cell::RefCell<Vec<String>>,
+    /// Notes for `check` and `run`.
+    notes: std::cell::RefCell<Vec<String>>,
 }
 
 impl Validator<'_> {
@@ -90,6 +96,23 @@ impl Validator<'_> {
             };
             return self.err(raw.model.span(), "model", format!("unknown model {given:?}"), hint);
         };
+        let model = match (&raw.time, model.in_time()) {
+            (None, _) => {
+                self.refuse_time_keys(&raw)?;
+                model
+            }
+            (Some(_), Some(time)) => time,
+            (Some(t), None) => {
+                return self.err(
+                    t.span(),
+                    "time",
+                    format!("{model} has no tyres and cannot be driven over a road in time"),
+                    "use model = \"half_car\" (the pitch plane on tyres) for a [time] study",
+                );
+            }
+        };
+        let curves = self.dampers(&raw)?;
+        *self.curves.borrow_mut() = curves.iter().map(|c| c.name.clone()).collect();
         let mut inputs: Vec<Option<Source>> = vec![None; model.inputs().len()];
         let mut spans: Vec<std::ops::Range<usize>> = vec![0..0; model.inputs().len()];
         let mut axes = Vec::new();
@@ -120,6 +143,13 @@ impl Validator<'_> {
         }
         let road = match &raw.road {
             Some(road) => Some(self.road(model, road, &mut inputs, &mut spans)?),
+            None => None,
+        };
+        let time = match raw.time {
+            Some(_) => {
+                self.refuse_layouts(model, &inputs, &spans)?;
+                Some(std::sync::Arc::new(self.time(model, &raw, &inputs, &axes, curves)?))
+            }
             None => None,
         };
         let optimize = match &raw.optimize {
@@ -191,6 +221,7 @@ impl Validator<'_> {
                 l.get_ref().iter().map(|p| (heatmap(p.get_ref()), p.span())).collect()
             })
             .unwrap_or_default();
+        let history_span = raw.output.as_ref().and_then(|o| o.get_ref().history.as_ref()).map_or(0..0, |h| h.span());
         let mut study = Study {
             path: self.path.to_path_buf(),
             text: self.text.to_string(),
@@ -214,7 +245,18 @@ impl Validator<'_> {
                     .collect::<Vec<&'static str>>()
                     .into_boxed_slice(),
             ),
+            time,
+            dampers: Box::leak(
+                self.curves
+                    .borrow()
+                    .iter()
+                    .map(|l| &*Box::leak(l.clone().into_boxed_str()))
+                    .collect::<Vec<&'static str>>()
+                    .into_boxed_slice(),
+            ),
+            notes: self.notes.borrow().clone(),
         };
+        self.check_history(&study, history_span)?;
         self.check_plots(&study, &plot_spans)?;
         // the indices are drawn whenever they are computed
         let sensitivity = study.sample.as_ref().is_some_and(|s| s.sensitivity.is_some());

@@ -1,0 +1,69 @@
+//! The three time-domain cars as the engine, the validator and the listing see them: each
+//! a [`ModelSpec`] named like its frequency-domain model, whose inputs are that model's
+//! followed by the nonlinear elements, and whose outputs are the time-domain statistics.
+
+use super::point::{Body, resolve};
+use super::spec::{FULLS, HALFS, NONLINEAR, NONLINEAR2, QUARTERS, concat};
+use crate::models::{ModelSpec, full_car, half_car, quarter_car};
+use crate::table::InputSpec;
+
+const Q_INPUTS: [InputSpec; quarter_car::spec::INPUTS.len() + NONLINEAR.len()] =
+    concat(quarter_car::spec::INPUTS, NONLINEAR);
+const H_INPUTS: [InputSpec; half_car::spec::INPUTS.len() + NONLINEAR2.len()] =
+    concat(half_car::spec::INPUTS, NONLINEAR2);
+const F_INPUTS: [InputSpec; full_car::spec::INPUTS.len() + NONLINEAR2.len()] =
+    concat(full_car::spec::INPUTS, NONLINEAR2);
+
+/// Why the exact frequency-domain path does not apply.
+const NOT_EXACT: &str = "[road] method applies to the frequency domain: a [time] study is integrated in time";
+
+/// The quarter car in the time domain.
+pub const QUARTER: ModelSpec = ModelSpec {
+    name: "quarter_car",
+    doc: "the quarter car (k | c | b) in the time domain: nonlinear dampers, stops, tyre lift-off",
+    inputs: &Q_INPUTS,
+    outputs: QUARTERS,
+    frf: &[],
+    road: Ok(()),
+    exact: Err(NOT_EXACT),
+    layouts: false,
+    plain_only: &[],
+    part_points: 256,
+    headline: &["vdv_body_acc_wk", "rms_body_acc_wk", "min_tyre_load"],
+    resolve: |v, mode| resolve(Body::Quarter, v, mode),
+    check_car: |v, _| (quarter_car::SPEC.check_car)(v, &[]),
+};
+
+/// The half car in the time domain.
+pub const HALF: ModelSpec = ModelSpec {
+    name: "half_car",
+    doc: "the half car in the time domain: nonlinear dampers, stops, tyre lift-off",
+    inputs: &H_INPUTS,
+    outputs: HALFS,
+    frf: &[],
+    road: Ok(()),
+    exact: Err(NOT_EXACT),
+    layouts: false,
+    plain_only: &[],
+    part_points: 128,
+    headline: &["vdv_seat_acc_wk", "rms_seat_acc_wk", "min_tyre_load_1"],
+    resolve: |v, mode| resolve(Body::Half, v, mode),
+    check_car: |v, _| (half_car::SPEC.check_car)(v, &[]),
+};
+
+/// The full car in the time domain.
+pub const FULL: ModelSpec = ModelSpec {
+    name: "full_car",
+    doc: "the full car in the time domain: nonlinear dampers, stops, tyre lift-off, two tracks",
+    inputs: &F_INPUTS,
+    outputs: FULLS,
+    frf: &[],
+    road: Ok(()),
+    exact: Err(NOT_EXACT),
+    layouts: false,
+    plain_only: &[],
+    part_points: 64,
+    headline: &["vdv_seat_acc_wk", "rms_seat_acc_wk", "min_tyre_load_fl"],
+    resolve: |v, mode| resolve(Body::Full, v, mode),
+    check_car: |v, _| (full_car::SPEC.check_car)(v, &[]),
+};

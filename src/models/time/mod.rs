@@ -1,0 +1,31 @@
+//! The time domain: every car driven at constant speed over a road profile and integrated in
+//! time, so that nonlinear elements (bilinear and tabulated dampers, bump and rebound stops,
+//! tyre lift-off) and single obstacles can be studied (CONVENTIONS.md, "Time-domain
+//! simulation").
+//!
+//! One formulation serves the three cars ([`car`]): a rigid body with up to three
+//! coordinates (bounce z_s [m], pitch θ [rad], roll φ [rad]) and one to four wheels, each
+//! wheel under a corner at (x, y) of the body (x forward, y left: z_corner = z_s + xθ + yφ).
+//! The linear elements are assembled as in the frequency domain (springs, anti-roll bars and
+//! inerters, eqs. 10.5–10.8 element by element); the dampers, stops and tyres are forces
+//! evaluated per corner. The equations M q̈ = f(q, q̇, t), with the ISO 2631-1 Wk cascade of
+//! the seat acceleration and the integrals of the statistics appended as states, are
+//! integrated by [`crate::numeric::ode::Dopri5`] with its steps landing on every kink of the
+//! road. Each point is integrated twice, at two tolerances a decade apart, and a column is
+//! `ok` only when the two agree within its tolerance ([`simulate`]).
+
+pub mod car;
+pub mod cars;
+pub mod config;
+pub(crate) mod point;
+#[cfg(test)]
+mod reference_tests;
+pub mod simulate;
+pub(crate) mod spec;
+pub mod stats;
+
+pub use car::{Car, Corner, DamperLaw, Stops};
+pub use config::{Curve, ProfileSource, TimeConfig};
+pub use point::{Body, TimePoints};
+pub use simulate::{Outcome, Simulation};
+pub use stats::Summary;

@@ -1,0 +1,468 @@
+//! The time-domain cars as [`PointModel`]s: the inputs resolved by the car's own
+//! frequency-domain rules (the nonlinear elements first replaced by their linear car), the
+//! car built, its road made (synthesised per point when the profile is), simulated and
+//! certified ([`super::simulate`]), and the statistics written under their columns.
+
+use super::car::{Car, Corner, DamperLaw, Drive, MAX_WHEELS, Stops};
+use super::config::{ProfileSource, TimeConfig};
+use super::simulate::Simulation;
+use super::spec::{Layout, SEAT_COLUMNS, WHEEL_COLUMNS, axle_slots};
+use super::stats::Summary;
+use crate::models::{G, ModelConfig, ModelError, ModelSpec, PointModel, full_car, half_car, quarter_car};
+use crate::numeric::eig::{DampedMode, EigenWorkspace, damped_modes};
+use crate::road::coherence::Coherence;
+use crate::road::inputs::RoadInputs;
+use crate::road::iso2631::comfort_label;
+use crate::road::profile::Profile;
+use crate::table::{MAX_OUTPUTS, Mode, ResolveError, Status, Values, given};
+use nalgebra::Complex;
+use std::borrow::Cow;
+use std::sync::Arc;
+
+/// Which car.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Body {
+    /// The quarter car (one wheel, bounce).
+    Quarter,
+    /// The half car (two axles, bounce and pitch).
+    Half,
+    /// The full car (four wheels, bounce, pitch and roll).
+    Full,
+}
+
+impl Body {
+    /// The frequency-domain model whose inputs and resolution the car shares.
+    pub fn base(self) -> &'static ModelSpec {
+        match self {
+            Body::Quarter => &quarter_car::SPEC,
+            Body::Half => &half_car::SPEC,
+            Body::Full => &full_car::SPEC,
+        }
+    }
+
+    /// Where its output table holds each block.
+    pub(crate) fn layout(self) -> Layout {
+        match self {
+            Body::Quarter => Layout { angular: 0, wheels: 1, modes: 2 },
+            Body::Half => Layout { angular: 1, wheels: 2, modes: 4 },
+            Body::Full => Layout { angular: 2, wheels: 4, modes: 7 },
+        }
+    }
+
+    /// Axles with their own nonlinear elements.
+    fn axles(self) -> usize {
+        if self == Body::Quarter { 1 } else { 2 }
+    }
+
+    /// The damping inputs per axle, and the ratio that also gives them.
+    fn damping(self) -> ([usize; 2], usize, &'static [&'static str]) {
+        match self {
+            Body::Quarter => {
+                use quarter_car::spec::In;
+                ([In::c.index(), In::c.index()], In::c_copt.index(), &["c", "c_copt"])
+            }
+            Body::Half => {
+                use half_car::spec::In;
+                ([In::c1.index(), In::c2.index()], In::beta.index(), &["c1", "c2", "beta"])
+            }
+            Body::Full => {
+                use full_car::spec::In;
+                ([In::c1.index(), In::c2.index()], In::beta.index(), &["c1", "c2", "beta"])
+            }
+        }
+    }
+
+    fn road(self) -> RoadInputs {
+        match self {
+            Body::Quarter => quarter_car::spec::ROAD,
+            Body::Half => half_car::spec::ROAD,
+            Body::Full => full_car::spec::ROAD,
+        }
+    }
+
+    /// The `coherence` input, which only the full car has.
+    fn coherence(self) -> Option<usize> {
+        (self == Body::Full).then_some(full_car::spec::In::coherence.index())
+    }
+
+    /// Position of the nonlinear element `k` (in the order of [`super::spec::Nl`]) of `axle`.
+    fn nl(self, axle: usize, k: usize) -> usize {
+        self.base().inputs.len() + axle_slots(axle)[k]
+    }
+}
+
+/// The names of the nonlinear inputs of one axle, for errors.
+const NL_NAMES: [[&str; 8]; 3] = [
+    [
+        "c_bump",
+        "c_rebound",
+        "damper",
+        "damper_scale",
+        "bump_stop_gap",
+        "k_bump_stop",
+        "rebound_stop_gap",
+        "k_rebound_stop",
+    ],
+    [
+        "c_bump1",
+        "c_rebound1",
+        "damper1",
+        "damper_scale1",
+        "bump_stop_gap1",
+        "k_bump_stop1",
+        "rebound_stop_gap1",
+        "k_rebound_stop1",
+    ],
+    [
+        "c_bump2",
+        "c_rebound2",
+        "damper2",
+        "damper_scale2",
+        "bump_stop_gap2",
+        "k_bump_stop2",
+        "rebound_stop_gap2",
+        "k_rebound_stop2",
+    ],
+];
+
+fn names(body: Body, axle: usize) -> &'static [&'static str; 8] {
+    &NL_NAMES[if body == Body::Quarter { 0 } else { 1 + axle }]
+}
+
+/// The resolution of a time-domain car: each nonlinear damper gives its axle's linear-car
+/// damping (the mean of c_bump and c_rebound; a curve's is set by the adapter, which knows
+/// the curves), the stops come in pairs, then the car's own rules run. The road's PSD and
+/// the full car's coherence are needed only by a synthesised profile, which the study's
+/// validator checks: placeholders stand in for them while the car's rules run.
+pub(crate) fn resolve(body: Body, v: &mut Values, mode: Mode) -> Result<(), ResolveError> {
+    let (c_slots, ratio, c_names) = body.damping();
+    let mut nonlinear = false;
+    for axle in 0..body.axles() {
+        let n = names(body, axle);
+        let nl: [f64; 8] = std::array::from_fn(|k| v[body.nl(axle, k)]);
+        let at = |k: usize| nl[k];
+        let (bump, rebound, curve) = (given(at(0)), given(at(1)), given(at(2)));
+        if bump.is_some() != rebound.is_some() {
+            let missing = if bump.is_none() { n[0] } else { n[1] };
+            return Err(ResolveError::new(
+                &[n[0], n[1]],
+                format!("under-determined: a bilinear damper needs both `{}` and `{}`: give `{missing}`", n[0], n[1]),
+            ));
+        }
+        if bump.is_some() && curve.is_some() {
+            return Err(ResolveError::new(
+                &[n[0], n[1], n[2]],
+                format!("over-determined: give `{}` and `{}`, or `{}`, not both", n[0], n[1], n[2]),
+            ));
+        }
+        if curve.is_none() && given(at(3)).is_some() {
+            return Err(ResolveError::new(&[n[3]], format!("`{}` scales a damper curve: give `{}` too", n[3], n[2])));
+        }
+        for (gap, k) in [(4, 5), (6, 7)] {
+            if given(at(gap)).is_some() != given(at(k)).is_some() {
+                return Err(ResolveError::new(
+                    &[n[gap], n[k]],
+                    format!("under-determined: a stop needs its gap `{}` and its stiffness `{}`", n[gap], n[k]),
+                ));
+            }
+        }
+        if bump.is_none() && curve.is_none() {
+            continue;
+        }
+        nonlinear = true;
+        let c = c_slots[axle];
+        if given(v[c]).is_some() {
+            return Err(ResolveError::new(
+                &[c_names[axle], n[0]],
+                format!("over-determined: a nonlinear damper replaces `{}`: remove it", c_names[axle]),
+            ));
+        }
+        v[c] = match (bump, rebound) {
+            (Some(b), Some(r)) => 0.5 * (b + r),
+            _ => 1.0,
+        };
+        if curve.is_some() {
+            v[body.nl(axle, 3)] = given(at(3)).unwrap_or(1.0);
+        }
+    }
+    if nonlinear && given(v[ratio]).is_some() {
+        let ratio_name = c_names[c_names.len() - 1];
+        return Err(ResolveError::new(
+            &[ratio_name],
+            format!("over-determined: `{ratio_name}` gives the damping that a nonlinear damper replaces: remove it"),
+        ));
+    }
+    let road = body.road();
+    let no_psd = v[road.b].is_nan() && v[road.class].is_nan();
+    if no_psd {
+        v[road.b] = 1.0;
+    }
+    let no_coherence = body.coherence().filter(|&i| v[i].is_nan());
+    if let Some(i) = no_coherence {
+        v[i] = 0.0;
+    }
+    (body.base().resolve)(v, mode)?;
+    if no_psd {
+        v[road.b] = f64::NAN;
+        v[road.w] = f64::NAN;
+    }
+    if let Some(i) = no_coherence {
+        v[i] = f64::NAN;
+    }
+    Ok(())
+}
+
+/// The stops of an axle from its resolved inputs.
+fn stops(body: Body, v: &Values, axle: usize) -> Stops {
+    let at = |k: usize| v[body.nl(axle, k)];
+    let (bg, kb, rg, kr) = (at(4), at(5), at(6), at(7));
+    Stops {
+        bump_gap: given(bg).unwrap_or(f64::INFINITY),
+        k_bump: given(kb).unwrap_or(0.0),
+        rebound_gap: given(rg).unwrap_or(f64::INFINITY),
+        k_rebound: given(kr).unwrap_or(0.0),
+    }
+}
+
+/// The damper of an axle from its resolved inputs.
+fn damper(body: Body, v: &Values, axle: usize) -> DamperLaw {
+    let at = |k: usize| v[body.nl(axle, k)];
+    if let (Some(bump), Some(rebound)) = (given(at(0)), given(at(1))) {
+        DamperLaw::Bilinear { bump, rebound }
+    } else if let Some(curve) = given(at(2)) {
+        DamperLaw::Curve { curve: curve as usize, scale: at(3) }
+    } else {
+        DamperLaw::Linear(v[body.damping().0[axle]])
+    }
+}
+
+/// Checks the nonlinear elements' values.
+fn check_nonlinear(body: Body, v: &Values) -> Result<(), ModelError> {
+    for axle in 0..body.axles() {
+        let n = names(body, axle);
+        let c = v[body.damping().0[axle]];
+        if !c.is_finite() {
+            let name = body.damping().2[axle];
+            return Err(ModelError::InvalidParameter {
+                name,
+                value: c,
+                requirement: "must be finite in the time domain",
+            });
+        }
+        for k in [0, 1, 3, 4, 5, 6, 7] {
+            let x = v[body.nl(axle, k)];
+            if given(x).is_some() && !(x.is_finite() && x >= 0.0) {
+                return Err(ModelError::InvalidParameter {
+                    name: n[k],
+                    value: x,
+                    requirement: "must be finite and >= 0",
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// A corner of a frequency-domain axle.
+fn corner(a: half_car::Axle, x: f64, y: f64, track: usize, n0: f64, damper: DamperLaw, stops: Stops) -> Corner {
+    Corner { x, y, track, m_n: a.m_n, k: a.k, b: a.b, p: a.p, damper, stops, n0 }
+}
+
+/// Builds the time-domain car of a resolved point.
+pub(crate) fn build<'a>(body: Body, v: &Values, config: &'a TimeConfig) -> Result<Car<'a>, ModelError> {
+    check_nonlinear(body, v)?;
+    let laws = [damper(body, v, 0), damper(body, v, body.axles() - 1)];
+    let st = [stops(body, v, 0), stops(body, v, body.axles() - 1)];
+    let blank = corner(half_car::Axle { m_n: 1.0, k: 0.0, c: 0.0, b: 0.0, p: 0.0 }, 0.0, 0.0, 0, 0.0, laws[0], st[0]);
+    let mut car = Car {
+        nb: 1,
+        body: [0.0; 3],
+        corners: [blank; MAX_WHEELS],
+        nw: 1,
+        bars: [(0, 0, 0.0); 2],
+        seat: [1.0, 0.0, 0.0],
+        a1: 0.0,
+        lift_off: config.lift_off,
+        curves: &config.curves,
+    };
+    match body {
+        Body::Quarter => {
+            use quarter_car::spec::In;
+            let q = quarter_car::QuarterCar::new(v[In::m_s], v[In::m_n], v[In::k], v[In::c], v[In::b], v[In::p])?;
+            let a = half_car::Axle { m_n: q.m_n, k: q.k, c: q.c, b: q.b, p: q.p };
+            car.body[0] = q.m_s;
+            car.corners[0] = corner(a, 0.0, 0.0, 0, (q.m_s + q.m_n) * G, laws[0], st[0]);
+        }
+        Body::Half => {
+            use half_car::spec::In;
+            let axle = |m_n, k, c, b, p| half_car::Axle { m_n: v[m_n], k: v[k], c: v[c], b: v[b], p: v[p] };
+            let front = axle(In::m_n1, In::k1, In::c1, In::b1, In::p1);
+            let rear = axle(In::m_n2, In::k2, In::c2, In::b2, In::p2);
+            let h = half_car::HalfCar::new(v[In::m_s], v[In::J_y], v[In::a1], v[In::a2], front, rear, v[In::x_seat])?;
+            let l = h.a1 + h.a2;
+            let n0 = [(h.m_s * h.a2 / l + h.m_n1) * G, (h.m_s * h.a1 / l + h.m_n2) * G];
+            (car.nb, car.nw, car.body, car.seat, car.a1) = (2, 2, [h.m_s, h.j_y, 0.0], [1.0, -h.x_seat, 0.0], h.a1);
+            car.corners[0] = corner(front, h.a1, 0.0, 0, n0[0], laws[0], st[0]);
+            car.corners[1] = corner(rear, -h.a2, 0.0, 0, n0[1], laws[1], st[1]);
+        }
+        Body::Full => {
+            let f = full_car::FullCar::from_values(v)?;
+            (car.nb, car.nw, car.body) = (3, 4, [f.m_s, f.j_y, f.j_x]);
+            (car.seat, car.a1) = ([1.0, -f.x_seat, f.y_seat], f.a1);
+            for j in 0..4 {
+                let (a, x, y) = f.wheel(j);
+                let axle = j / 2;
+                car.corners[j] = corner(a, x, y, j % 2, f.static_load(axle), laws[axle], st[axle]);
+            }
+            car.bars = [(0, 1, f.k_arb[0]), (2, 3, f.k_arb[1])];
+        }
+    }
+    Ok(car)
+}
+
+/// A time-domain car of one study.
+pub struct TimePoints {
+    body: Body,
+    want: u64,
+    config: Arc<TimeConfig>,
+}
+
+/// Per-thread storage: the integrator's, and a synthesised profile with what it was made for.
+pub struct Workspace {
+    sim: Simulation,
+    synth: Option<(Profile, [u64; 4])>,
+    eig: EigenWorkspace,
+}
+
+impl TimePoints {
+    /// The adapter for a time-domain study of `body`.
+    pub fn new(body: Body, config: &ModelConfig) -> Self {
+        let time = config.time.clone().expect("a time-domain study has [time]");
+        Self { body, want: config.wanted(), config: time }
+    }
+
+    fn wants(&self, lo: usize, hi: usize) -> bool {
+        (lo..hi).any(|c| self.want & (1u64 << c) != 0)
+    }
+
+    /// The profile of a resolved point: the study's, or one synthesised from the point's PSD
+    /// (kept while the next point has the same road).
+    fn profile<'w>(&'w self, v: &Values, cache: &'w mut Option<(Profile, [u64; 4])>) -> &'w Profile {
+        match &self.config.profile {
+            ProfileSource::Given { profile, .. } => profile,
+            ProfileSource::Synth { synth, events, .. } => {
+                let road = self.body.road();
+                let coherence = self.body.coherence().map_or(0.0, |i| v[i]);
+                let key = [v[road.b].to_bits(), v[road.w].to_bits(), v[road.u].to_bits(), coherence.to_bits()];
+                let tracks = if self.body == Body::Full && coherence != 0.0 { 2 } else { 1 };
+                if cache.as_ref().is_none_or(|(_, k)| *k != key) {
+                    let mut profile = cache.take().map(|(p, _)| p).unwrap_or_else(|| (**events).clone());
+                    let (b, w, u) = (v[road.b], v[road.w], v[road.u]);
+                    let model = Coherence::from_index(coherence).unwrap_or(Coherence::Identical);
+                    let t1 = if self.body == Body::Full { v[full_car::spec::In::t1] } else { 0.0 };
+                    let gamma = move |s: f64| model.gamma(s, t1, w);
+                    profile.synthesize(synth, tracks, b, w, self.config.band, u, &gamma);
+                    *cache = Some((profile, key));
+                }
+                &cache.as_ref().expect("synthesised above").0
+            }
+        }
+    }
+
+    /// Writes the statistics under their columns.
+    fn write(&self, s: &Summary, car: &Car, out: &mut [f64; MAX_OUTPUTS]) {
+        let layout = self.body.layout();
+        let seat = [s.rms_acc, s.rms_acc_wk, s.vdv_wk, s.mtvv_wk, s.crest_wk, s.max_acc, 0.0];
+        out[..SEAT_COLUMNS].copy_from_slice(&seat);
+        out[SEAT_COLUMNS - 1] = comfort_label(s.rms_acc_wk) as f64;
+        let angular = [s.rms_pitch_acc, s.rms_roll_acc];
+        out[SEAT_COLUMNS..SEAT_COLUMNS + layout.angular].copy_from_slice(&angular[..layout.angular]);
+        for (w, ws) in s.wheels.iter().enumerate().take(layout.wheels) {
+            let n0 = car.corners[w].n0;
+            let values = [
+                ws.rms_tyre_load,
+                ws.min_tyre_load,
+                ws.rms_tyre_load / n0,
+                ws.lift_off_time,
+                ws.rms_travel,
+                ws.max_travel,
+                ws.min_travel,
+                ws.stop_time,
+                ws.max_damper_force,
+            ];
+            out[layout.wheel(w)..layout.wheel(w) + WHEEL_COLUMNS].copy_from_slice(&values);
+        }
+    }
+
+    /// The linear car's damped modes (each damper at its linear equivalent).
+    fn modes(&self, car: &Car, ws: &mut Workspace, out: &mut [f64; MAX_OUTPUTS]) -> Status {
+        let layout = self.body.layout();
+        let n = car.dof();
+        let Some(minv) = car.mass_matrix().try_inverse() else {
+            return Err(Cow::Borrowed("numerical: singular mass matrix"));
+        };
+        let mut k = car.spring_matrix();
+        for i in 0..car.nw {
+            k[(car.nb + i, car.nb + i)] += car.corners[i].p;
+        }
+        let (minv_k, minv_c) = (minv * k, minv * car.damping_matrix());
+        ws.eig.set_state_space(|i, j| minv_k[(i, j)], |i, j| minv_c[(i, j)]);
+        if ws.eig.solve().is_err() {
+            return Err(Cow::Borrowed("numerical: eigensolver did not converge"));
+        }
+        let blank = DampedMode { mu: Complex::new(0.0, 0.0), omega: 0.0, zeta: 0.0, omega_d: 0.0, index: 0 };
+        let mut modes = [blank; 7];
+        if damped_modes(&ws.eig, &mut modes[..n]) != n {
+            return Err(Cow::Borrowed("numerical: unexpected spectrum: an odd number of real roots"));
+        }
+        for (j, m) in modes.iter().take(n).enumerate() {
+            out[layout.modes() + j] = m.f_d();
+            out[layout.modes() + layout.modes + j] = m.zeta;
+        }
+        Ok(())
+    }
+}
+
+impl PointModel for TimePoints {
+    type Workspace = Workspace;
+
+    fn workspace(&self) -> Workspace {
+        let dof = self.body.layout().wheels + self.body.layout().angular + 1;
+        Workspace { sim: Simulation::new(), synth: None, eig: EigenWorkspace::new(2 * dof) }
+    }
+
+    fn evaluate(&self, v: &mut Values, ws: &mut Workspace, out: &mut [f64; MAX_OUTPUTS]) -> Status {
+        resolve(self.body, v, Mode::Point).map_err(|e| Cow::Owned(e.status))?;
+        let (c_slots, ratio, _) = self.body.damping();
+        for axle in 0..self.body.axles() {
+            if let DamperLaw::Curve { curve, scale } = damper(self.body, v, axle) {
+                v[c_slots[axle]] = scale * self.config.curves[curve].equivalent_c();
+                v[ratio] = f64::NAN;
+                (self.body.base().resolve)(v, Mode::Point).map_err(|e| Cow::Owned(e.status))?;
+            }
+        }
+        let car = build(self.body, v, &self.config).map_err(|e| Cow::Owned(e.status()))?;
+        let layout = self.body.layout();
+        let mut status: Status = Ok(());
+        if self.wants(layout.modes(), layout.error()) {
+            status = self.modes(&car, ws, out);
+        }
+        if self.wants(0, layout.modes()) || self.wants(layout.error(), layout.len()) {
+            let road = self.body.road();
+            let u = v[road.u];
+            if !(u.is_finite() && u > 0.0) {
+                return Err(Cow::Borrowed("invalid u: must be finite and > 0"));
+            }
+            let (settle, duration, rtol) = (self.config.settle, self.config.duration, self.config.rtol);
+            let profile = self.profile(v, &mut ws.synth);
+            let outcome = Drive::new(&car, profile, u, profile.x0(), settle).map(|d| ws.sim.run(&d, duration, rtol));
+            let Some(outcome) = outcome else { return Err(Cow::Borrowed("numerical: singular mass matrix")) };
+            self.write(&outcome.summary, &car, out);
+            out[layout.error()] = outcome.error;
+            if status.is_ok() {
+                status = outcome.status;
+            }
+        }
+        status
+    }
+}

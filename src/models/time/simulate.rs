@@ -1,0 +1,191 @@
+//! One point in the time domain, certified: the car is integrated twice, with local
+//! tolerances a decade apart, and the finer run is reported. A column is `ok` only when the
+//! two runs agree within its tolerance (`[time] rtol` for the RMS and VDV columns, 10⁻³ for
+//! the extremes, MTVV and crest factors, 1 ms for the times): if tightening the tolerance
+//! tenfold at least halves the error, as it does for a method of order five away from
+//! round-off, the finer run's error is below the difference of the two.
+
+use super::car::{Drive, Integral};
+use super::stats::{Stats, Summary};
+use crate::numeric::ode::{Dopri5, MAX_STATES, OdeError, Settings};
+use crate::road::iso2631::SECTIONS;
+use crate::table::Status;
+use std::borrow::Cow;
+use std::ops::ControlFlow;
+
+/// The coarse run's local tolerance, as a fraction of `rtol`.
+pub const COARSE: f64 = 1.0 / 3.0;
+/// The fine run's local tolerance, a decade below the coarse one's.
+pub const FINE: f64 = COARSE / 10.0;
+/// Tolerance of the extremes, MTVV and crest factors (relative).
+pub const EXTREME_RTOL: f64 = 1e-3;
+/// Tolerance of the times on a stop or off the ground [s].
+pub const TIME_ATOL: f64 = 1e-3;
+
+/// A simulation's storage, reused from point to point by a worker.
+pub struct Simulation {
+    ode: Dopri5,
+    stats: Stats,
+    floor: [f64; MAX_STATES],
+    y0: [f64; MAX_STATES],
+}
+
+/// A certified simulation.
+#[derive(Clone, Debug)]
+pub struct Outcome {
+    /// The finer run's statistics.
+    pub summary: Summary,
+    /// The coarse run's.
+    pub coarse: Summary,
+    /// `ok`, or why not.
+    pub status: Status,
+    /// The largest difference of the two runs' RMS and VDV columns, relative.
+    pub error: f64,
+}
+
+impl Default for Simulation {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Simulation {
+    /// Storage for any car.
+    pub fn new() -> Self {
+        Self { ode: Dopri5::new(), stats: Stats::new(), floor: [0.0; MAX_STATES], y0: [0.0; MAX_STATES] }
+    }
+
+    /// Simulates `drive` over [0, duration] at `rtol`, twice, and certifies the result.
+    pub fn run(&mut self, drive: &Drive, duration: f64, rtol: f64) -> Outcome {
+        let fail = |e: OdeError| Outcome {
+            summary: Summary::default(),
+            coarse: Summary::default(),
+            status: Err(Cow::Owned(format!("the integration failed: {e}"))),
+            error: f64::NAN,
+        };
+        if !drive.initial(&mut self.y0[..drive.states()]) {
+            return fail(OdeError::NotFinite { t: 0.0 });
+        }
+        self.floors(drive);
+        let coarse = match self.once(drive, duration, rtol * COARSE) {
+            Ok(s) => s,
+            Err(e) => return fail(e),
+        };
+        let fine = match self.once(drive, duration, rtol * FINE) {
+            Ok(s) => s,
+            Err(e) => return fail(e),
+        };
+        let (status, error) = certify(&fine, &coarse, drive.car.nw, rtol);
+        Outcome { summary: fine, coarse, status, error }
+    }
+
+    /// The states' absolute scales, below which their error is measured against the scale
+    /// rather than their own running maximum: a thousandth of the road's largest height h
+    /// for the displacements (per metre for the angles), h·10/s for the rates, h·100/s² for
+    /// the accelerations that drive the Wk cascade (each section's states scaled by its
+    /// poles), and the squares and fourth powers of these for the statistics' integrals.
+    fn floors(&mut self, drive: &Drive) {
+        let (n, nb, nw) = (drive.car.dof(), drive.car.nb, drive.car.nw);
+        let h = 1e-3 * drive.profile.max_abs().max(1e-3);
+        let (v, a) = (10.0 * h, 100.0 * h);
+        let p = drive.car.corners[..nw].iter().fold(f64::INFINITY, |m, c| m.min(c.p));
+        let f = &mut self.floor[..drive.states()];
+        f[..n].fill(h);
+        f[n..2 * n].fill(v);
+        let wk = drive.wk_start();
+        for (k, sec) in SECTIONS.iter().enumerate() {
+            f[wk + 2 * k] = a / sec.a[0];
+            f[wk + 2 * k + 1] = a / sec.a[0].sqrt();
+        }
+        let i = drive.integral_start();
+        let b = Integral::body(nb);
+        f[i..i + 2].fill(a * a);
+        f[i + 2] = a.powi(4);
+        f[i + 3..i + b].fill(a * a);
+        f[i + b..i + b + nw].fill((p * h) * (p * h));
+        f[i + b + nw..i + b + 2 * nw].fill(h * h);
+    }
+
+    fn once(&mut self, drive: &Drive, duration: f64, tol: f64) -> Result<Summary, OdeError> {
+        let n = drive.states();
+        let settings = Settings { rtol: tol, h_max: 0.01, h_min: 1e-12 * duration.max(1.0), max_steps: 50_000_000 };
+        self.stats.reset();
+        let settle = drive.settle;
+        let mut y = self.y0;
+        // before settle the statistics do not run; after it they do, from a fresh start of
+        // the integrator at the state reached
+        for (from, to, collect) in [(0.0, settle, false), (settle, duration, true)] {
+            if to <= from {
+                continue;
+            }
+            drive.collect.set(collect);
+            let stats = &mut self.stats;
+            self.ode.integrate(
+                drive,
+                from,
+                &y[..n],
+                to,
+                &self.floor[..n],
+                &settings,
+                |t| drive.next_break(t),
+                |step| {
+                    stats.observe(drive, step);
+                    ControlFlow::Continue(())
+                },
+            )?;
+            y[..n].copy_from_slice(self.ode.y());
+        }
+        Ok(self.stats.finish(drive, &y[..n], duration))
+    }
+}
+
+/// Whether the two runs agree within every column's tolerance, and the largest relative
+/// difference of the RMS and VDV columns. A column near zero is compared on the scale of
+/// its family (the seat's accelerations, the tyre loads, the travels), so that a roll
+/// acceleration of 10⁻¹⁷ on a symmetric car is not uncertified by its rounding.
+fn certify(fine: &Summary, coarse: &Summary, nw: usize, rtol: f64) -> (Status, f64) {
+    let wheels = &fine.wheels[..nw];
+    let load = wheels.iter().fold(1e-300f64, |m, w| m.max(w.rms_tyre_load).max(w.min_tyre_load.abs()));
+    let travel = wheels.iter().fold(1e-300f64, |m, w| m.max(w.rms_travel).max(w.max_travel.abs()));
+    let acc = fine.rms_acc.max(fine.max_acc).max(1e-300);
+    let mut error = 0.0f64;
+    let mut worst: Option<&'static str> = None;
+    let mut check = |name: &'static str, f: f64, c: f64, tol: f64, scale: f64, rms: bool| {
+        if f.is_nan() && c.is_nan() {
+            return;
+        }
+        let d = (f - c).abs() / f.abs().max(scale);
+        if rms {
+            error = error.max(d);
+        }
+        if (d.is_nan() || d > tol) && worst.is_none() {
+            worst = Some(name);
+        }
+    };
+    let (f, c) = (fine, coarse);
+    check("rms_acc", f.rms_acc, c.rms_acc, rtol, acc, true);
+    check("rms_acc_wk", f.rms_acc_wk, c.rms_acc_wk, rtol, acc, true);
+    check("vdv_wk", f.vdv_wk, c.vdv_wk, rtol, 1e-300, true);
+    check("rms_pitch_acc", f.rms_pitch_acc, c.rms_pitch_acc, rtol, acc, true);
+    check("rms_roll_acc", f.rms_roll_acc, c.rms_roll_acc, rtol, acc, true);
+    check("mtvv_wk", f.mtvv_wk, c.mtvv_wk, EXTREME_RTOL, acc, false);
+    check("max_acc", f.max_acc, c.max_acc, EXTREME_RTOL, acc, false);
+    check("crest_wk", f.crest_wk, c.crest_wk, EXTREME_RTOL, 1e-300, false);
+    for (fw, cw) in f.wheels.iter().zip(&c.wheels).take(nw) {
+        check("rms_tyre_load", fw.rms_tyre_load, cw.rms_tyre_load, rtol, load, true);
+        check("rms_travel", fw.rms_travel, cw.rms_travel, rtol, travel, true);
+        check("min_tyre_load", fw.min_tyre_load, cw.min_tyre_load, EXTREME_RTOL, load, false);
+        check("max_travel", fw.max_travel, cw.max_travel, EXTREME_RTOL, travel, false);
+        check("min_travel", fw.min_travel, cw.min_travel, EXTREME_RTOL, travel, false);
+        check("max_damper_force", fw.max_damper_force, cw.max_damper_force, EXTREME_RTOL, 1e-300, false);
+        check("lift_off_time", fw.lift_off_time, cw.lift_off_time, TIME_ATOL, 1.0, false);
+        check("bump_stop_time", fw.stop_time, cw.stop_time, TIME_ATOL, 1.0, false);
+    }
+    let status = match worst {
+        None => Ok(()),
+        Some(name) => Err(Cow::Owned(format!(
+            "uncertified: two integrations a decade of tolerance apart disagree on {name}; tighten [time] rtol"
+        ))),
+    };
+    (status, error)
+}
