@@ -111,6 +111,9 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
             invalid.push(refusal);
             continue;
         }
+        for note in &study.notes {
+            eprintln!("{}: note: {note}", study.name);
+        }
         let mut display = Display::new(args.quiet);
         ran += 1;
         match run::run_study(study, &opts, &mut display) {
@@ -264,8 +267,13 @@ pub fn check(path: &Path) -> Result<ExitCode> {
     }
     let parts = Parts::new(study.points(), run::max_part_points(&study));
     println!("parts: {} of up to {} points (the unit of writing, resuming and sharding)", parts.count(), parts.size());
-    if study.road.is_some() {
+    if study.time.is_some() {
+        println!("time domain: {}", run::time_description(&study));
+    } else if study.road.is_some() {
         println!("road statistics: {}", run::method_description(&study));
+    }
+    for note in &study.notes {
+        println!("note: {note}");
     }
     let schema = study.table();
     println!("outputs: {}", schema.output_names().join(", "));
@@ -416,6 +424,19 @@ pub fn model(name: Option<&str>) -> Result<ExitCode> {
         if !spec.frf.is_empty() {
             let names: Vec<&str> = spec.frf.iter().map(|f| f.name).collect();
             println!("\nfrequency-response columns ([output] frf = true): f, {}", names.join(", "));
+        }
+        if let Some(time) = m.in_time() {
+            let extra = &time.spec().inputs[spec.inputs.len()..];
+            println!("\nin the time domain (a study with [time]), also the nonlinear elements:");
+            for i in extra {
+                let unit = if i.unit.is_empty() { String::new() } else { format!("[{}]", i.unit) };
+                println!("  {:<18} {:<12} {}", i.name, unit, i.doc);
+            }
+            println!("and instead of the outputs above (* on request):");
+            for c in time.spec().outputs {
+                let unit = if c.unit.is_empty() { String::new() } else { format!("[{}]", c.unit) };
+                println!("  {:<22} {:<2} {:<10} {}", c.name, if c.on_request { "*" } else { "" }, unit, c.doc);
+            }
         }
     }
     Ok(ExitCode::SUCCESS)

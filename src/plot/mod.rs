@@ -65,6 +65,7 @@ mod full_modes;
 mod heatmap;
 mod label;
 mod layouts;
+mod lines;
 mod modes;
 mod nodes;
 mod optimum;
@@ -174,6 +175,7 @@ pub fn draw(study: &Study, dir: &OutputDir) -> Result<Vec<PathBuf>, PlotError> {
             PlotKind::Modes => modes::draw(&p)?,
             PlotKind::Sensitivity => sensitivity::draw(&p)?,
             PlotKind::Scatter => scatter::draw(&p)?,
+            PlotKind::Lines => lines::draw(&p)?,
         });
     }
     for spec in &study.output.heatmaps {

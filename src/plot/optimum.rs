@@ -17,23 +17,24 @@ use plotters::prelude::*;
 use std::path::PathBuf;
 
 /// One panel: a column against the swept axis, a line per group, and an optional bound.
-struct Panel {
-    name: String,
-    unit: String,
-    lines: Vec<Vec<(f64, f64)>>,
+pub(crate) struct Panel {
+    pub name: String,
+    pub unit: String,
+    pub lines: Vec<Vec<(f64, f64)>>,
     /// Rows that are not ok (infeasible, not converged), drawn as hollow red markers.
-    failed: Vec<(f64, f64)>,
-    bound: Option<(f64, &'static str)>,
+    pub failed: Vec<(f64, f64)>,
+    pub bound: Option<(f64, &'static str)>,
     /// A design input's box (its panel spans it, in log where the search does).
-    span: Option<AxisCoord>,
+    pub span: Option<AxisCoord>,
 }
 
-struct OptimumPlot {
-    title: String,
-    subtitle: String,
-    sweep: Sweep,
-    groups: Vec<String>,
-    panels: Vec<Panel>,
+/// Columns against a swept axis, a panel each (the `optimum` and `lines` plots).
+pub(crate) struct OptimumPlot {
+    pub title: String,
+    pub subtitle: String,
+    pub sweep: Sweep,
+    pub groups: Vec<String>,
+    pub panels: Vec<Panel>,
 }
 
 /// Draws `optimum`.

@@ -206,6 +206,34 @@ pub fn method_description(study: &Study) -> String {
     }
 }
 
+/// How a time-domain study is integrated and certified, for `check`.
+pub fn time_description(study: &Study) -> String {
+    use crate::models::time::ProfileSource;
+    let Some(t) = &study.time else { return "none".into() };
+    let road = match &t.profile {
+        ProfileSource::Given { profile, .. } if profile.x_end().is_some() => {
+            format!("the profile file ({} track(s), x from {} m)", profile.tracks(), profile.x0())
+        }
+        ProfileSource::Given { .. } => "a flat road".to_string(),
+        ProfileSource::Synth { synth, .. } => format!(
+            "a profile synthesised from each point's PSD (seed {}, period {} m, lines over {}-{} Hz)",
+            synth.seed, synth.length, t.band.0, t.band.1
+        ),
+    };
+    let events = match &t.profile {
+        ProfileSource::Given { profile, .. } => profile.events().len(),
+        ProfileSource::Synth { events, .. } => events.events().len(),
+    };
+    format!(
+        "{} s on {road} with {events} event(s), statistics over [{}, {}] s; Dormand-Prince 5(4) landing on every road kink and force switch, each point integrated twice a decade of tolerance apart and ok when the two agree to rtol {:e} (RMS, VDV), 1e-3 (extremes, MTVV, crest factors) and 1 ms (times); tyre lift-off {}",
+        t.duration,
+        t.settle,
+        t.duration,
+        t.rtol,
+        if t.lift_off { "on" } else { "off (a linear tyre)" }
+    )
+}
+
 /// Runs a study (or a shard of it).
 pub fn run_study(study: &Study, opts: &RunOptions, observer: &mut dyn RunObserver) -> Result<RunSummary, RunFailure> {
     let dir = OutputDir::new(&opts.out_base, &study.name);

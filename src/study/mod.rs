@@ -149,6 +149,9 @@ pub struct Output {
     /// The outputs of the scatter matrix (`{ scatter = [...] }`; empty: the default ones),
     /// as positions in the model's output list.
     pub scatter: Vec<usize>,
+    /// The columns of the `lines` plot (`{ lines = [...] }`; empty: the model's headline
+    /// columns), as positions in the model's output list.
+    pub lines: Vec<usize>,
     /// The column the terminal summary sorts by (ascending: the best rows first), if any.
     pub summary_sort: Option<String>,
     /// The bounds of the `feasible` column (`[output] feasible`).

@@ -33,11 +33,14 @@ pub enum PlotKind {
     Sensitivity,
     /// `scatter`: a scatter matrix of the sampled inputs against chosen outputs.
     Scatter,
+    /// `lines`: chosen columns (`{ lines = [...] }`, or the headline columns) against the
+    /// first swept axis, a line per value of the second.
+    Lines,
 }
 
 impl PlotKind {
     /// Every plot, in the order the documentation lists them.
-    pub const ALL: [PlotKind; 11] = [
+    pub const ALL: [PlotKind; 12] = [
         PlotKind::FrfBodyAcc,
         PlotKind::FrfTyreLoad,
         PlotKind::Heatmap,
@@ -49,6 +52,7 @@ impl PlotKind {
         PlotKind::Optimum,
         PlotKind::Sensitivity,
         PlotKind::Scatter,
+        PlotKind::Lines,
     ];
 
     /// The name in `[output] plots`.
@@ -65,6 +69,7 @@ impl PlotKind {
             PlotKind::Optimum => "optimum",
             PlotKind::Sensitivity => "sensitivity",
             PlotKind::Scatter => "scatter",
+            PlotKind::Lines => "lines",
         }
     }
 
@@ -82,7 +87,7 @@ impl PlotKind {
             PlotKind::Nodes | PlotKind::FreeOscillation => Some(ModelKind::PitchPlane),
             // the pitch plane's or the full car's: checked in `suits`
             PlotKind::Modes => None,
-            PlotKind::Heatmap | PlotKind::Optimum | PlotKind::Sensitivity | PlotKind::Scatter => None,
+            PlotKind::Heatmap | PlotKind::Optimum | PlotKind::Sensitivity | PlotKind::Scatter | PlotKind::Lines => None,
         }
     }
 
@@ -108,7 +113,7 @@ impl PlotKind {
             }
         };
         match (self, &study.sample) {
-            (PlotKind::Heatmap, Some(_)) => return Err(not_a_grid()),
+            (PlotKind::Heatmap | PlotKind::Lines, Some(_)) => return Err(not_a_grid()),
             (PlotKind::Nodes | PlotKind::Layouts, Some(_)) => {
                 return Err((
                     format!("it draws curves along list axes and the study's {} are sampled", sampled_names(study)),
@@ -162,6 +167,11 @@ impl PlotKind {
                 Err(("it needs two swept axes of two or more values each".into(), "sweep two inputs in [axes]".into()))
             }
             PlotKind::Heatmap => missing(study.model.spec().headline),
+            PlotKind::Lines if swept == 0 => Err((
+                "it draws columns against a swept axis and the study sweeps none".into(),
+                "sweep an input in [axes]".into(),
+            )),
+            PlotKind::Lines if study.output.lines.is_empty() => missing(study.model.spec().headline),
             PlotKind::Modes if study.model == ModelKind::FullCar => Ok(()),
             PlotKind::Modes if study.model != ModelKind::PitchPlane => Err((
                 format!(

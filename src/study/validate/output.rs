@@ -5,9 +5,9 @@ use super::*;
 use crate::study::expr::Constraint;
 use crate::study::{Best, HeatmapSpec};
 
-/// The entries of `[output] plots`: the plots, the chosen heatmaps, the scatter matrix's
-/// outputs.
-type Plots = (Vec<PlotKind>, Vec<HeatmapSpec>, Vec<usize>);
+/// The entries of `[output] plots`: the plots, the chosen heatmaps, the outputs of the
+/// scatter matrix and of the lines plot.
+type Plots = (Vec<PlotKind>, Vec<HeatmapSpec>, (Vec<usize>, Vec<usize>));
 
 /// What `[output]` is checked against: the rest of the study.
 pub(super) struct OutputContext<'a> {
@@ -53,6 +53,7 @@ impl Validator<'_> {
                 plots: Vec::new(),
                 heatmaps: Vec::new(),
                 scatter: Vec::new(),
+                lines: Vec::new(),
                 summary_sort: None,
                 feasible: Vec::new(),
                 pareto: None,
@@ -102,7 +103,7 @@ impl Validator<'_> {
             }
         };
         let columns = with_required(columns);
-        let (plots, heatmaps, scatter) = self.plots(model, r.plots.as_ref(), &columns)?;
+        let (plots, heatmaps, (scatter, lines)) = self.plots(model, r.plots.as_ref(), &columns)?;
         let frf = match r.frf.as_ref().map(|f| *f.get_ref()) {
             Some(true) => {
                 let band = self.pair(r.frf_band.as_ref(), "output.frf_band", DEFAULT_PEAK_BAND)?;
@@ -254,6 +255,7 @@ impl Validator<'_> {
             plots,
             heatmaps,
             scatter,
+            lines,
             summary_sort,
             feasible,
             pareto,
@@ -382,7 +384,7 @@ impl Validator<'_> {
         raw: Option<&Spanned<Vec<Spanned<toml::Value>>>>,
         columns: &[usize],
     ) -> Result<Plots, StudyError> {
-        let (mut plots, mut heatmaps, mut scatter) = (Vec::new(), Vec::new(), Vec::new());
+        let (mut plots, mut heatmaps, mut scatter, mut lines) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
         for entry in raw.map(|l| l.get_ref().as_slice()).unwrap_or_default() {
             let span = entry.span();
             match entry.get_ref() {
@@ -404,8 +406,12 @@ impl Validator<'_> {
                     plots.push(kind);
                 }
                 toml::Value::Table(table) if table.contains_key("scatter") => {
-                    scatter = self.scatter(model, span, table, columns)?;
+                    scatter = self.chosen_outputs(model, span, table, columns, "scatter", 4)?;
                     plots.push(PlotKind::Scatter);
+                }
+                toml::Value::Table(table) if table.contains_key("lines") => {
+                    lines = self.chosen_outputs(model, span, table, columns, "lines", 6)?;
+                    plots.push(PlotKind::Lines);
                 }
                 toml::Value::Table(table) => heatmaps.push(self.heatmap(span, table)?),
                 other => {
@@ -418,30 +424,32 @@ impl Validator<'_> {
                 }
             }
         }
-        Ok((plots, heatmaps, scatter))
+        Ok((plots, heatmaps, (scatter, lines)))
     }
 
-    /// `{ scatter = ["output", ...] }`: the outputs of the scatter matrix (at most four,
-    /// numeric, computed by the study).
-    fn scatter(
+    /// `{ scatter = ["output", ...] }` or `{ lines = [...] }`: the outputs a scatter matrix or
+    /// the lines plot draws (one to `most`, numeric, computed by the study).
+    fn chosen_outputs(
         &self,
         model: ModelKind,
         span: std::ops::Range<usize>,
         table: &toml::Table,
         columns: &[usize],
+        plot: &str,
+        most: usize,
     ) -> Result<Vec<usize>, StudyError> {
         let key = "output.plots";
-        let hint = "{ scatter = [\"rms_body_acc_wk\", \"dlc\"] }: one to four computed numeric outputs";
+        let hint = format!("{{ {plot} = [\"rms_body_acc_wk\", \"dlc\"] }}: one to {most} computed numeric outputs");
         if table.len() != 1 {
-            return self.err(span, key, "a scatter table has one key, `scatter`", hint);
+            return self.err(span, key, format!("a {plot} table has one key, `{plot}`"), hint);
         }
-        let Some(names) = table["scatter"].as_array().filter(|a| (1..=4).contains(&a.len())) else {
-            return self.err(span, key, "`scatter` is not a list of one to four outputs", hint);
+        let Some(names) = table[plot].as_array().filter(|a| (1..=most).contains(&a.len())) else {
+            return self.err(span, key, format!("`{plot}` is not a list of one to {most} outputs"), hint);
         };
         let mut chosen = Vec::new();
         for name in names {
             let Some(name) = name.as_str() else {
-                return self.err(span, key, "`scatter` holds a non-string", hint);
+                return self.err(span, key, format!("`{plot}` holds a non-string"), hint);
             };
             let Some(c) = model.output_index(name) else {
                 let valid: Vec<&str> = model.outputs().iter().map(|o| o.name).collect();
