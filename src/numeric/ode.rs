@@ -99,6 +99,9 @@ pub struct Settings {
     pub h_min: f64,
     /// Accepted plus rejected steps allowed ([`OdeError::TooManySteps`]).
     pub max_steps: u64,
+    /// The first step's size; 0 for Hairer's estimate (a continuation passes the step size
+    /// it had, [`Dopri5::step_size`]).
+    pub h_start: f64,
 }
 
 /// One accepted step, borrowed from the integrator, with its dense output.
@@ -240,6 +243,8 @@ pub struct Dopri5 {
     y: [f64; MAX_STATES],
     y_new: [f64; MAX_STATES],
     y_stage: [f64; MAX_STATES],
+    /// The step size the last accepted step proposed for the next.
+    h_last: f64,
     /// The 7 stage derivatives; k[6] = f(t1, y1) becomes the next step's k[0].
     k: [[f64; MAX_STATES]; 7],
     /// Coefficients of the continuous extension beyond y0 (`dopri5.f` RCONT2..RCONT5).
@@ -264,13 +269,30 @@ impl Dopri5 {
     pub fn new() -> Self {
         let z = [0.0; MAX_STATES];
         let g = [0.0; MAX_SWITCHES];
-        Self { n: 0, y: z, y_new: z, y_stage: z, k: [z; 7], dense: [z; 4], y_max: z, g, g_new: g, switches: 0 }
+        Self {
+            n: 0,
+            y: z,
+            y_new: z,
+            y_stage: z,
+            h_last: 0.0,
+            k: [z; 7],
+            dense: [z; 4],
+            y_max: z,
+            g,
+            g_new: g,
+            switches: 0,
+        }
     }
 
     /// The state reached: the end of the integration, of the step where the observer stopped it,
     /// or of the last accepted step before an error.
     pub fn y(&self) -> &[f64] {
         &self.y[..self.n]
+    }
+
+    /// The step size the integration would have taken next (for a continuation).
+    pub fn step_size(&self) -> f64 {
+        self.h_last
     }
 
     /// Integrates `sys` from (t0, y0) to t_end (≥ t0; equal does nothing).
@@ -309,7 +331,11 @@ impl Dopri5 {
         }
         let mut t = t0;
         let mut brk = next_stop(&mut next_break, t, t_end);
-        let mut h = self.initial_step(sys, t, floor, settings, brk - t);
+        let mut h = if settings.h_start > 0.0 {
+            settings.h_start.min(settings.h_max)
+        } else {
+            self.initial_step(sys, t, floor, settings, brk - t)
+        };
         let mut stats = Stats { evaluations: 2, ..Stats::default() };
         let mut ctl = Control::new();
         loop {
@@ -340,7 +366,9 @@ impl Dopri5 {
                 h = if landed && hs < h { next.max(h) } else { next };
                 let flow = self.commit(t, t1, hs, &mut observe);
                 t = t1;
-                if landed {
+                self.h_last = h;
+                // a step may reach the stop by rounding without having been cut to it
+                if landed || t >= brk {
                     if t >= t_end {
                         return Ok(stats);
                     }
@@ -588,7 +616,7 @@ mod tests {
     const SCALE: [f64; 2] = [1.0, W];
 
     fn settings(rtol: f64) -> Settings {
-        Settings { rtol, h_max: f64::INFINITY, h_min: 0.0, max_steps: 1_000_000 }
+        Settings { rtol, h_max: f64::INFINITY, h_min: 0.0, max_steps: 1_000_000, h_start: 0.0 }
     }
     fn breaks(points: &[f64]) -> impl FnMut(f64) -> f64 + '_ {
         |t| points.iter().copied().find(|&b| b > t).unwrap_or(f64::INFINITY)
@@ -641,7 +669,7 @@ mod tests {
     /// Errors of y' = y with n fixed steps: at t = 1, and at the middle of the first step.
     fn fixed_step_errors(n: u32) -> (f64, f64) {
         let h = 1.0 / f64::from(n);
-        let s = Settings { rtol: 1e6, h_max: h, h_min: 0.0, max_steps: 10_000 };
+        let s = Settings { rtol: 1e6, h_max: h, h_min: 0.0, max_steps: 10_000, h_start: 0.0 };
         let (mut ode, mut mid) = (Dopri5::new(), f64::NAN);
         let observe = |st: &Step| {
             mid = if mid.is_nan() { (st.component(0, 0.5) - (0.5 * h).exp()).abs() } else { mid };

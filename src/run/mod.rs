@@ -34,10 +34,18 @@ const MAX_FRF_ROWS: u64 = 1 << 20;
 /// a part's chunks keep every worker busy.
 const OPTIMA_PER_CHUNK: u64 = 32;
 
+/// Points per chunk of a time-domain study.
+const TIME_POINTS_PER_CHUNK: u64 = 8;
+
 /// Points per chunk of a study: [`CHUNK_POINTS`], fewer when each point brings many
 /// frequency-response rows, so that memory stays bounded whatever `frf_points` is, or is
 /// an optimisation.
 pub fn chunk_points(study: &Study) -> u64 {
+    if study.time.is_some() {
+        // a point integrates seconds of driving (milliseconds of work), an optimum hundreds
+        // of them: small chunks keep both workers busy
+        return if study.optimize.is_some() { 1 } else { TIME_POINTS_PER_CHUNK };
+    }
     if study.optimize.is_some() {
         return OPTIMA_PER_CHUNK;
     }

@@ -2,7 +2,7 @@
 //! a [`ModelSpec`] named like its frequency-domain model, whose inputs are that model's
 //! followed by the nonlinear elements, and whose outputs are the time-domain statistics.
 
-use super::point::{Body, resolve};
+use super::point::{Body, check_car, resolve};
 use super::spec::{FULLS, HALFS, NONLINEAR, NONLINEAR2, QUARTERS, concat};
 use crate::models::{ModelSpec, full_car, half_car, quarter_car};
 use crate::table::InputSpec;
@@ -31,7 +31,7 @@ pub const QUARTER: ModelSpec = ModelSpec {
     part_points: 256,
     headline: &["vdv_body_acc_wk", "rms_body_acc_wk", "min_tyre_load"],
     resolve: |v, mode| resolve(Body::Quarter, v, mode),
-    check_car: |v, _| (quarter_car::SPEC.check_car)(v, &[]),
+    check_car: |v, _| check_car(Body::Quarter, v),
 };
 
 /// The half car in the time domain.
@@ -48,7 +48,7 @@ pub const HALF: ModelSpec = ModelSpec {
     part_points: 128,
     headline: &["vdv_seat_acc_wk", "rms_seat_acc_wk", "min_tyre_load_1"],
     resolve: |v, mode| resolve(Body::Half, v, mode),
-    check_car: |v, _| (half_car::SPEC.check_car)(v, &[]),
+    check_car: |v, _| check_car(Body::Half, v),
 };
 
 /// The full car in the time domain.
@@ -65,5 +65,5 @@ pub const FULL: ModelSpec = ModelSpec {
     part_points: 64,
     headline: &["vdv_seat_acc_wk", "rms_seat_acc_wk", "min_tyre_load_fl"],
     resolve: |v, mode| resolve(Body::Full, v, mode),
-    check_car: |v, _| (full_car::SPEC.check_car)(v, &[]),
+    check_car: |v, _| check_car(Body::Full, v),
 };

@@ -143,9 +143,10 @@ pub(crate) fn resolve(body: Body, v: &mut Values, mode: Mode) -> Result<(), Reso
         let at = |k: usize| nl[k];
         let (bump, rebound, curve) = (given(at(0)), given(at(1)), given(at(2)));
         if bump.is_some() != rebound.is_some() {
-            let missing = if bump.is_none() { n[0] } else { n[1] };
+            // the key given first, so that the error points at it
+            let (given_key, missing) = if bump.is_none() { (n[1], n[0]) } else { (n[0], n[1]) };
             return Err(ResolveError::new(
-                &[n[0], n[1]],
+                &[given_key, missing],
                 format!("under-determined: a bilinear damper needs both `{}` and `{}`: give `{missing}`", n[0], n[1]),
             ));
         }
@@ -160,9 +161,13 @@ pub(crate) fn resolve(body: Body, v: &mut Values, mode: Mode) -> Result<(), Reso
         }
         for (gap, k) in [(4, 5), (6, 7)] {
             if given(at(gap)).is_some() != given(at(k)).is_some() {
+                let (given_key, missing) = if given(at(gap)).is_some() { (n[gap], n[k]) } else { (n[k], n[gap]) };
                 return Err(ResolveError::new(
-                    &[n[gap], n[k]],
-                    format!("under-determined: a stop needs its gap `{}` and its stiffness `{}`", n[gap], n[k]),
+                    &[given_key, missing],
+                    format!(
+                        "under-determined: a stop needs its gap `{}` and its stiffness `{}`: give `{missing}`",
+                        n[gap], n[k]
+                    ),
                 ));
             }
         }
@@ -202,6 +207,13 @@ pub(crate) fn resolve(body: Body, v: &mut Values, mode: Mode) -> Result<(), Reso
         v[i] = 0.0;
     }
     (body.base().resolve)(v, mode)?;
+    // a curve's linear damping is the adapter's to set: until then it is unknown
+    for axle in 0..body.axles() {
+        if mode == Mode::Point && given(v[body.nl(axle, 2)]).is_some() {
+            v[c_slots[axle]] = f64::NAN;
+            v[ratio] = f64::NAN;
+        }
+    }
     if no_psd {
         v[road.b] = f64::NAN;
         v[road.w] = f64::NAN;
@@ -234,6 +246,21 @@ fn damper(body: Body, v: &Values, axle: usize) -> DamperLaw {
     } else {
         DamperLaw::Linear(v[body.damping().0[axle]])
     }
+}
+
+/// Checks the car of a resolved point: the frequency-domain model's checks (an axle whose
+/// damper is a curve, whose linear damping only the adapter knows, with a stand-in), then
+/// the nonlinear elements'.
+pub(crate) fn check_car(body: Body, v: &Values) -> Result<(), ModelError> {
+    let mut w = *v;
+    for axle in 0..body.axles() {
+        let c = body.damping().0[axle];
+        if given(w[body.nl(axle, 2)]).is_some() && w[c].is_nan() {
+            w[c] = 0.0;
+        }
+    }
+    (body.base().check_car)(&w, &[])?;
+    check_nonlinear(body, &w)
 }
 
 /// Checks the nonlinear elements' values.
@@ -369,6 +396,36 @@ impl TimePoints {
         }
     }
 
+    /// The linear-car damping of the axles whose damper is a curve (the resolution, which
+    /// does not know the curves, leaves it NaN), and the ratio that reports it.
+    fn curve_damping(&self, v: &mut Values) {
+        let (c_slots, ratio, _) = self.body.damping();
+        let mut any = false;
+        for axle in 0..self.body.axles() {
+            if let DamperLaw::Curve { curve, scale } = damper(self.body, v, axle) {
+                v[c_slots[axle]] = scale * self.config.curves[curve].equivalent_c();
+                any = true;
+            }
+        }
+        if !any {
+            return;
+        }
+        v[ratio] = match self.body {
+            Body::Quarter => {
+                use quarter_car::spec::In;
+                v[In::c] / quarter_car::c_opt(v[In::m_s], v[In::k], v[In::p])
+            }
+            Body::Half => {
+                use half_car::spec::In;
+                crate::models::two_axle::beta_of(v[In::c1], v[In::c2], v[In::k1], v[In::k2])
+            }
+            Body::Full => {
+                use full_car::spec::In;
+                crate::models::two_axle::beta_of(v[In::c1], v[In::c2], v[In::k1], v[In::k2])
+            }
+        };
+    }
+
     /// Writes the statistics under their columns.
     fn write(&self, s: &Summary, car: &Car, out: &mut [f64; MAX_OUTPUTS]) {
         let layout = self.body.layout();
@@ -433,14 +490,7 @@ impl PointModel for TimePoints {
 
     fn evaluate(&self, v: &mut Values, ws: &mut Workspace, out: &mut [f64; MAX_OUTPUTS]) -> Status {
         resolve(self.body, v, Mode::Point).map_err(|e| Cow::Owned(e.status))?;
-        let (c_slots, ratio, _) = self.body.damping();
-        for axle in 0..self.body.axles() {
-            if let DamperLaw::Curve { curve, scale } = damper(self.body, v, axle) {
-                v[c_slots[axle]] = scale * self.config.curves[curve].equivalent_c();
-                v[ratio] = f64::NAN;
-                (self.body.base().resolve)(v, Mode::Point).map_err(|e| Cow::Owned(e.status))?;
-            }
-        }
+        self.curve_damping(v);
         let car = build(self.body, v, &self.config).map_err(|e| Cow::Owned(e.status()))?;
         let layout = self.body.layout();
         let mut status: Status = Ok(());

@@ -566,3 +566,26 @@ fn tightening_rtol_moves_no_certified_output_beyond_its_tolerance() {
         }
     }
 }
+
+/// The statistics' start on a kink of the road (settle = 0.5 s, the front wheel on a knot of
+/// the profile at 10 m/s) is reached and continued from, with the step size carried on.
+#[test]
+fn settle_on_a_profile_knot() {
+    let mut text = String::from("x,z\n");
+    for i in 0..=160 {
+        let x = 0.25 * f64::from(i);
+        text.push_str(&format!("{x},{:.6}\n", 0.005 * (TAU * x / 4.0).sin() + 0.002 * (TAU * x / 1.3).sin()));
+    }
+    let road = Profile::parse_csv(&text, vec![]).expect("a valid profile");
+    let curve =
+        [Curve { name: "d".into(), v: vec![-1.0, -0.1, 0.0, 0.1, 1.0], f: vec![-3000.0, -600.0, 0.0, 300.0, 1500.0] }];
+    let mut h = half([0.0, 0.0]);
+    h.curves = &curve;
+    for c in &mut h.corners[..2] {
+        c.damper = DamperLaw::Curve { curve: 0, scale: 1.0 };
+    }
+    for settle in [0.5, 0.51, 0.0] {
+        let (s, ok) = simulate(&h, &road, 10.0, settle, 3.0, 1e-6);
+        assert!(ok && s.rms_acc > 0.0, "settle {settle}");
+    }
+}

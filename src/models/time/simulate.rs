@@ -108,7 +108,8 @@ impl Simulation {
 
     fn once(&mut self, drive: &Drive, duration: f64, tol: f64) -> Result<Summary, OdeError> {
         let n = drive.states();
-        let settings = Settings { rtol: tol, h_max: 0.01, h_min: 1e-12 * duration.max(1.0), max_steps: 50_000_000 };
+        let mut settings =
+            Settings { rtol: tol, h_max: 0.01, h_min: 1e-12 * duration.max(1.0), max_steps: 50_000_000, h_start: 0.0 };
         self.stats.reset();
         let settle = drive.settle;
         let mut y = self.y0;
@@ -134,6 +135,8 @@ impl Simulation {
                 },
             )?;
             y[..n].copy_from_slice(self.ode.y());
+            // the statistics' start is no kink of the car's motion: its step size carries on
+            settings.h_start = self.ode.step_size();
         }
         Ok(self.stats.finish(drive, &y[..n], duration))
     }

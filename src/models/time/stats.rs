@@ -14,8 +14,14 @@
 use super::car::{Drive, Integral, MAX_WHEELS, Signals};
 use crate::numeric::ode::Step;
 
-/// Longest interval between two samples of the dense output [s].
-pub const SAMPLE_DT: f64 = 5e-4;
+/// Longest interval between two samples of the dense output [s]: a step longer than
+/// [`SHORT_STEP`] is sampled at least at its middle too, and refined there.
+pub const SAMPLE_DT: f64 = 2e-3;
+/// A step this short is sampled at its end only: the raw maximum of samples this close is
+/// within 10⁻³ of the true one for content up to 28 Hz (faster content takes shorter steps:
+/// 50 Hz takes about 0.1 ms at the default tolerance), and the two runs' comparison flags
+/// it otherwise.
+pub const SHORT_STEP: f64 = 5e-4;
 /// Spacing of the running RMS's grid [s].
 pub const MTVV_DT: f64 = 1e-3;
 /// The running RMS's window (ISO 2631-1) [s].
@@ -89,8 +95,9 @@ impl Peaks {
         self.in_step = self.in_step.min(1);
     }
 
-    fn push(&mut self, t: f64, g: &[f64; PEAKS]) {
-        for (k, (&gk, best)) in g.iter().zip(self.best.iter_mut()).enumerate() {
+    /// The samples of the first `used` extremes at t.
+    fn push(&mut self, t: f64, g: &[f64; PEAKS], used: usize) {
+        for (k, (&gk, best)) in g.iter().zip(self.best.iter_mut()).enumerate().take(used) {
             *best = best.max(gk);
             if self.in_step >= 2 {
                 let vertex = parabola_max([self.times[0], self.times[1], t], [self.prev[0][k], self.prev[1][k], gk]);
@@ -179,7 +186,7 @@ impl Stats {
             self.sample(drive, t0, &s);
         }
         self.peaks.new_step();
-        let parts = ((t1 - t0) / SAMPLE_DT).ceil().max(1.0) as usize;
+        let parts = if t1 - t0 <= SHORT_STEP { 1 } else { ((t1 - t0) / SAMPLE_DT).ceil().max(2.0) as usize };
         for k in 1..=parts {
             let theta = k as f64 / parts as f64;
             let t = if k == parts { t1 } else { t0 + theta * (t1 - t0) };
@@ -201,7 +208,7 @@ impl Stats {
             let w = &mut g[4 + 5 * i..9 + 5 * i];
             w.copy_from_slice(&[-s.tyre_load[i], s.travel[i], -s.travel[i], s.damper[i], -s.damper[i]]);
         }
-        self.peaks.push(t, &g);
+        self.peaks.push(t, &g, 4 + 5 * drive.car.nw);
         if let Some((ta, lift, stop)) = self.last {
             for i in 0..drive.car.nw {
                 self.lift_time[i] += positive_time(ta, t, lift[i], s.lift[i]);
@@ -227,7 +234,7 @@ impl Stats {
                 let old = self.ring[(self.grid - MTVV_WINDOW) % (MTVV_WINDOW + 1)];
                 let mut g = [f64::NEG_INFINITY; PEAKS];
                 g[0] = (value - old) / (MTVV_WINDOW as f64 * MTVV_DT);
-                self.mtvv.push(tg, &g);
+                self.mtvv.push(tg, &g, 1);
             }
             self.grid += 1;
         }

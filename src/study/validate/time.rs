@@ -111,7 +111,7 @@ impl Validator<'_> {
     }
 
     /// `[road] events`.
-    fn events(&self, model: ModelKind, road: &RawRoad) -> Result<Vec<Event>, StudyError> {
+    fn events(&self, road: &RawRoad) -> Result<Vec<(Event, std::ops::Range<usize>)>, StudyError> {
         let Some(list) = &road.events else { return Ok(Vec::new()) };
         let mut events = Vec::new();
         for item in list.get_ref() {
@@ -149,8 +149,7 @@ impl Validator<'_> {
                 Some(Some("right")) => Side::Right,
                 _ => return bad("`track` is \"left\", \"right\" or \"both\" (default)".into()),
             };
-            let _ = model;
-            events.push(Event { kind, height, length, at, side });
+            events.push((Event { kind, height, length, at, side }, span.clone()));
         }
         Ok(events)
     }
@@ -201,7 +200,8 @@ impl Validator<'_> {
             }
         };
         let lift_off = t.tyre_lift_off.as_ref().is_none_or(|l| *l.get_ref());
-        let events = self.events(model, r)?;
+        let spanned = self.events(r)?;
+        let events: Vec<Event> = spanned.iter().map(|(e, _)| *e).collect();
         let two_tracks = model.input_index("coherence").is_some();
         let u_range = self.u_range(model, inputs, axes);
         let span_of = |v: &Option<Spanned<toml::Value>>| v.as_ref().map_or(road.span(), |p| p.span());
@@ -256,28 +256,36 @@ impl Validator<'_> {
                     );
                 }
                 let tracks = if two_tracks { 2.0 } else { 1.0 };
+                // one period of the road over [settle, duration] when only one of the two is given
                 let (duration, length) = match (duration, synth.1) {
                     (Some(d), Some(l)) => (d, l),
-                    (Some(d), None) if d > settle && u_range.2 => (d, u_range.0 * (d - settle) / tracks),
-                    (Some(_), None) => (0.0, 0.0),
-                    (None, Some(l)) if u_range.2 => (settle + tracks * l / u_range.0, l),
-                    (None, _) => {
+                    (Some(d), None) if u_range.2 => (d, (u_range.0 * (d - settle) / tracks).max(0.0)),
+                    (Some(_), None) => {
                         return self.err(
                             span,
+                            "road.profile",
+                            "with the speed `u` varying, a synthesised profile needs its `length` [m] (one period over [settle, duration] exists at one speed only)",
+                            "give synth = { seed = 1, length = 1000.0 }",
+                        );
+                    }
+                    (None, Some(l)) if u_range.2 => (settle + tracks * l / u_range.0, l),
+                    (None, Some(_)) => {
+                        return self.err(
+                            time.span(),
                             "time.duration",
-                            "the duration of a synthesised road comes from its length and a single speed",
-                            "give `duration` [s] in [time], or `length` [m] in synth with a fixed `u`",
+                            "with the speed `u` varying, the duration cannot be one period of the road",
+                            "give `duration` [s] in [time]",
+                        );
+                    }
+                    (None, None) => {
+                        return self.err(
+                            time.span(),
+                            "time.duration",
+                            "a synthesised road needs its duration or its length",
+                            "give `duration` [s] in [time] (the road is then one period over [settle, duration]), or `length` [m] in synth",
                         );
                     }
                 };
-                if length <= 0.0 && duration > settle {
-                    return self.err(
-                        span,
-                        "road.profile",
-                        "with `u` varying, a synthesised profile needs its `length` [m]",
-                        "give synth = { seed = 1, length = 1000.0 }",
-                    );
-                }
                 let synth = Synth { seed: synth.0, length };
                 let digest = format!("{:?}", events_digest(&events));
                 (
@@ -307,10 +315,9 @@ impl Validator<'_> {
             ProfileSource::Synth { .. } => 0.0,
         };
         let reach = x0 + u_range.1 * duration;
-        if let Some(e) = events.iter().find(|e| e.at >= reach || e.at + e.length < x0 - 10.0) {
-            let span = r.events.as_ref().map_or(road.span(), |e| e.span());
+        if let Some((e, span)) = spanned.iter().find(|(e, _)| e.at >= reach || e.at + e.length < x0 - 10.0) {
             return self.err(
-                span,
+                span.clone(),
                 "road.events",
                 format!("the event at {} m is outside the road the car drives ({x0} to {reach} m)", e.at),
                 "move `at` inside the stretch driven in `duration` at the speed `u`",
@@ -487,7 +494,11 @@ impl Validator<'_> {
             return self.err(
                 span,
                 "output.history",
-                format!("point {p} does not exist: the study has {} points", study.points()),
+                format!(
+                    "point {p} does not exist: the study has {} point{}",
+                    study.points(),
+                    if study.points() == 1 { "" } else { "s" }
+                ),
                 format!("indices from 0 to {}", study.points().saturating_sub(1)),
             );
         }
