@@ -590,3 +590,32 @@ fn a_profile_path_is_relative_to_the_study_file() {
     let out = ridestudy(tmp.path()).args(["check", "studies/t.toml"]).output().unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
 }
+
+/// `[output] history` writes `history/` with the chosen points only, one row per sample from
+/// 0 to the duration (`point`, `t`, the signals), and draws a `history` plot per point.
+#[test]
+fn histories_are_written_for_the_chosen_points() {
+    use polars::prelude::{ParquetReader, SerReader};
+    let text =
+        [QUARTER, "[axes]\nc = [1000.0, 2000.0]\n", BUMP_ROAD, "[output]\nhistory = { points = [1], dt = 0.01 }\n"]
+            .concat();
+    let (tmp, _) = run_complete(&text, &[], "qt");
+    let root = tmp.path().join("out").join("qt");
+    let files: Vec<PathBuf> = std::fs::read_dir(root.join("history")).unwrap().flatten().map(|e| e.path()).collect();
+    assert_eq!(files.len(), 1, "{files:?}");
+    let df = ParquetReader::new(std::fs::File::open(&files[0]).unwrap()).finish().unwrap();
+    // 2 s every 10 ms, both ends included, point 1 only
+    assert_eq!(df.height(), 201);
+    let points = df.column("point").unwrap().u64().unwrap().clone();
+    assert!(points.into_no_null_iter().all(|p| p == 1));
+    for name in ["t", "road", "body_acc", "body_acc_wk", "travel", "tyre_load", "damper_force"] {
+        assert!(df.column(name).is_ok(), "no column {name}");
+    }
+    let plots: Vec<String> = std::fs::read_dir(root.join("plots"))
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .collect();
+    assert!(plots.iter().any(|p| p == "history-1.png") && plots.iter().any(|p| p == "history-1.svg"), "{plots:?}");
+    assert!(!plots.iter().any(|p| p == "history-0.png"), "{plots:?}");
+}

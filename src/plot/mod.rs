@@ -63,6 +63,7 @@ mod free;
 mod frf;
 mod full_modes;
 mod heatmap;
+mod history;
 mod label;
 mod layouts;
 mod lines;
@@ -176,6 +177,7 @@ pub fn draw(study: &Study, dir: &OutputDir) -> Result<Vec<PathBuf>, PlotError> {
             PlotKind::Sensitivity => sensitivity::draw(&p)?,
             PlotKind::Scatter => scatter::draw(&p)?,
             PlotKind::Lines => lines::draw(&p)?,
+            PlotKind::History => history::draw(&p)?,
         });
     }
     for spec in &study.output.heatmaps {

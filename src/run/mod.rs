@@ -413,6 +413,7 @@ impl DirIsEmpty {
 /// Parts complete at their final names (results, and the frequency responses when asked for).
 fn present_parts(study: &Study, dir: &OutputDir, parts: &Parts) -> Vec<u64> {
     let results = OutputDir::parts_present(&dir.results());
+    // a history exists for the chosen points only, and is finished before its part's results
     let frf = study.output.frf.is_some().then(|| OutputDir::parts_present(&dir.frf()));
     results
         .into_iter()

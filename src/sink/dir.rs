@@ -50,6 +50,16 @@ impl OutputDir {
         self.root.join("frf")
     }
 
+    /// `history/`.
+    pub fn history(&self) -> PathBuf {
+        self.root.join("history")
+    }
+
+    /// The folder of a second table (`frf/` or `history/`).
+    pub fn second(&self, table: crate::table::SecondTable) -> PathBuf {
+        self.root.join(table.dir)
+    }
+
     /// `plots/`.
     pub fn plots(&self) -> PathBuf {
         self.root.join("plots")
@@ -86,7 +96,7 @@ impl OutputDir {
     /// Removes everything a previous run wrote (parts, frequency responses, plots, the
     /// manifest) and nothing else, for `--force`.
     pub fn clear(&self) -> Result<(), SinkError> {
-        for table in [self.results(), self.frf(), self.plots(), self.sensitivity()] {
+        for table in [self.results(), self.frf(), self.history(), self.plots(), self.sensitivity()] {
             let Ok(entries) = std::fs::read_dir(&table) else { continue };
             for entry in entries.flatten() {
                 let name = entry.file_name();

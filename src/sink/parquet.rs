@@ -159,7 +159,7 @@ impl TableEncoder {
     pub fn new(schema: &TableSchema) -> Result<Self, SinkError> {
         let results = TableFormat::new(&[("point", ""), ("status", "")], &schema.fields, schema.inputs.len())?;
         let frf = match &schema.frf {
-            Some(fields) => Some(TableFormat::new(&[("point", ""), ("f", "Hz")], fields, 0)?),
+            Some(fields) => Some(TableFormat::new(&[("point", ""), schema.second.key], fields, 0)?),
             None => None,
         };
         Ok(Self { schema: Arc::new(schema.clone()), results, frf })
@@ -185,7 +185,7 @@ impl ChunkEncoder for TableEncoder {
         let frf = match (&self.frf, &self.schema.frf, chunk.frf) {
             (Some(format), Some(fields), Some(rows)) => {
                 let n = rows.points.len() as u64;
-                let df = frf_frame(fields, rows).map_err(err)?;
+                let df = frf_frame(fields, self.schema.second.key, rows).map_err(err)?;
                 Some((n, format.encode(&df).map_err(err)?))
             }
             _ => None,
@@ -223,7 +223,8 @@ impl ParquetSink {
     ) -> Result<Self, SinkError> {
         dir.create()?;
         if schema.frf.is_some() {
-            std::fs::create_dir_all(dir.frf()).map_err(SinkError::io("cannot create", dir.frf()))?;
+            let second = dir.second(schema.second);
+            std::fs::create_dir_all(&second).map_err(SinkError::io("cannot create", &second))?;
         }
         let encoder = TableEncoder::new(&schema)?;
         Ok(Self { dir, encoder, meta, results: None, frf: None, counts: PartRecord::default(), on_part })
@@ -316,9 +317,12 @@ impl Sink for ParquetSink {
             self.results = Some(self.open(&self.dir.results(), chunk.part, &self.encoder.results)?);
         }
         Self::append(self.results.as_mut().expect("opened"), chunk.rows, &chunk.results)?;
-        if let (Some((rows, pages)), Some(format)) = (chunk.frf, &self.encoder.frf) {
+        // a part without history rows has no history file
+        if let (Some((rows, pages)), Some(format)) = (chunk.frf, &self.encoder.frf)
+            && (rows > 0 || self.encoder.schema.second.every_point)
+        {
             if self.frf.is_none() {
-                self.frf = Some(self.open(&self.dir.frf(), chunk.part, format)?);
+                self.frf = Some(self.open(&self.dir.second(self.encoder.schema.second), chunk.part, format)?);
             }
             Self::append(self.frf.as_mut().expect("opened"), rows, &pages)?;
         }
@@ -402,8 +406,8 @@ fn frame(
     DataFrame::new(n, cols)
 }
 
-fn frf_frame(fields: &[Field], rows: FrfRows) -> PolarsResult<DataFrame> {
-    frame(&[("point", ""), ("f", "Hz")], fields, rows.points, &[], rows.columns, Some(rows.f))
+fn frf_frame(fields: &[Field], key: (&'static str, &'static str), rows: FrfRows) -> PolarsResult<DataFrame> {
+    frame(&[("point", ""), key], fields, rows.points, &[], rows.columns, Some(rows.f))
 }
 
 /// Reads the `point` column of a part file.

@@ -12,7 +12,7 @@ pub mod sample;
 mod validate;
 
 use crate::models::{ModelConfig, ModelKind};
-use crate::table::{Bounded, Field, Kind, MAX_INPUTS, TableSchema, Values, Written};
+use crate::table::{Bounded, Field, Kind, MAX_INPUTS, SecondTable, TableSchema, Values, Written};
 use std::path::{Path, PathBuf};
 
 pub use crate::road::{Band, Method, Road};
@@ -322,7 +322,12 @@ impl Study {
             fields.push(Field { name: "pareto", unit: "", kind: Kind::Bool });
         }
         let frf = self.output.frf.map(|_| self.model.spec().frf.to_vec());
-        TableSchema { inputs, outputs, fields, frf, feasible, pareto }
+        let history = self.time.as_ref().filter(|t| !t.history.is_empty());
+        let (frf, second) = match history {
+            Some(_) => (Some(crate::models::time::history_fields(self.model).to_vec()), SecondTable::HISTORY),
+            None => (frf, SecondTable::FRF),
+        };
+        TableSchema { inputs, outputs, fields, frf, second, feasible, pareto }
     }
 
     /// The suspension elements (and their ratios: `c_copt` for `c`) that none of the study's

@@ -36,11 +36,14 @@ pub enum PlotKind {
     /// `lines`: chosen columns (`{ lines = [...] }`, or the headline columns) against the
     /// first swept axis, a line per value of the second.
     Lines,
+    /// `history`: the time history of each point of `[output] history` (drawn whenever the
+    /// study writes histories).
+    History,
 }
 
 impl PlotKind {
     /// Every plot, in the order the documentation lists them.
-    pub const ALL: [PlotKind; 12] = [
+    pub const ALL: [PlotKind; 13] = [
         PlotKind::FrfBodyAcc,
         PlotKind::FrfTyreLoad,
         PlotKind::Heatmap,
@@ -53,6 +56,7 @@ impl PlotKind {
         PlotKind::Sensitivity,
         PlotKind::Scatter,
         PlotKind::Lines,
+        PlotKind::History,
     ];
 
     /// The name in `[output] plots`.
@@ -70,6 +74,7 @@ impl PlotKind {
             PlotKind::Sensitivity => "sensitivity",
             PlotKind::Scatter => "scatter",
             PlotKind::Lines => "lines",
+            PlotKind::History => "history",
         }
     }
 
@@ -87,7 +92,12 @@ impl PlotKind {
             PlotKind::Nodes | PlotKind::FreeOscillation => Some(ModelKind::PitchPlane),
             // the pitch plane's or the full car's: checked in `suits`
             PlotKind::Modes => None,
-            PlotKind::Heatmap | PlotKind::Optimum | PlotKind::Sensitivity | PlotKind::Scatter | PlotKind::Lines => None,
+            PlotKind::Heatmap
+            | PlotKind::Optimum
+            | PlotKind::Sensitivity
+            | PlotKind::Scatter
+            | PlotKind::Lines
+            | PlotKind::History => None,
         }
     }
 
@@ -172,6 +182,10 @@ impl PlotKind {
                 "sweep an input in [axes]".into(),
             )),
             PlotKind::Lines if study.output.lines.is_empty() => missing(study.model.spec().headline),
+            PlotKind::History if study.time.as_ref().is_none_or(|t| t.history.is_empty()) => Err((
+                "it draws the histories of a time-domain study, which this study does not write".into(),
+                "add [output] history = { points = [0] } to a [time] study".into(),
+            )),
             PlotKind::Modes if study.model == ModelKind::FullCar => Ok(()),
             PlotKind::Modes if study.model != ModelKind::PitchPlane => Err((
                 format!(

@@ -15,14 +15,37 @@ pub struct TableSchema {
     pub outputs: Vec<usize>,
     /// Result columns, inputs then outputs (then `feasible`, when `feasible` is not empty).
     pub fields: Vec<Field>,
-    /// Frequency-response columns, when asked for.
+    /// Frequency-response columns, when asked for (or a time-domain study's history
+    /// columns: the second table is described by `second`).
     pub frf: Option<Vec<Field>>,
+    /// Which second table `frf` describes: its folder and its second key column.
+    pub second: SecondTable,
     /// The bounds of the `feasible` column (`[output] feasible`): a row is feasible when its
     /// status is ok and every bound holds.
     pub feasible: Vec<Bounded>,
     /// Whether the table ends with the `pareto` column, which is written null and filled in
     /// once every row is present (`run::analyze`).
     pub pareto: bool,
+}
+
+/// The table of rows per point beside the results: the frequency responses (`frf/`, one row
+/// per frequency) or a time-domain study's histories (`history/`, one row per sample, for
+/// the chosen points only, so that a part may have none).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SecondTable {
+    /// The folder.
+    pub dir: &'static str,
+    /// The column after `point`, with its unit.
+    pub key: (&'static str, &'static str),
+    /// Whether every point has rows (a part's file then exists whenever its results do).
+    pub every_point: bool,
+}
+
+impl SecondTable {
+    /// `frf/`: `point`, `f` [Hz], the gains.
+    pub const FRF: SecondTable = SecondTable { dir: "frf", key: ("f", "Hz"), every_point: true };
+    /// `history/`: `point`, `t` [s], the signals.
+    pub const HISTORY: SecondTable = SecondTable { dir: "history", key: ("t", "s"), every_point: false };
 }
 
 /// The column a bound applies to.

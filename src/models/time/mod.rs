@@ -29,3 +29,14 @@ pub use config::{Curve, ProfileSource, TimeConfig};
 pub use point::{Body, TimePoints};
 pub use simulate::{Outcome, Simulation};
 pub use stats::Summary;
+
+/// The history columns of a time-domain model (after `point` and `t`): the road under each
+/// wheel, the seat's acceleration plain and Wk-weighted, the angular accelerations, then per
+/// wheel the travel, the total tyre load and the damper force.
+pub fn history_fields(model: super::ModelKind) -> &'static [crate::table::Field] {
+    match model {
+        super::ModelKind::HalfCarTime => spec::HALF_HISTORY,
+        super::ModelKind::FullCarTime => spec::FULL_HISTORY,
+        _ => spec::QUARTER_HISTORY,
+    }
+}

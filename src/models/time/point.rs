@@ -3,7 +3,7 @@
 //! car built, its road made (synthesised per point when the profile is), simulated and
 //! certified ([`super::simulate`]), and the statistics written under their columns.
 
-use super::car::{Car, Corner, DamperLaw, Drive, MAX_WHEELS, Stops};
+use super::car::{Car, Corner, DamperLaw, Drive, MAX_WHEELS, Signals, Stops};
 use super::config::{ProfileSource, TimeConfig};
 use super::simulate::Simulation;
 use super::spec::{Layout, SEAT_COLUMNS, WHEEL_COLUMNS, axle_slots};
@@ -14,7 +14,7 @@ use crate::road::coherence::Coherence;
 use crate::road::inputs::RoadInputs;
 use crate::road::iso2631::comfort_label;
 use crate::road::profile::Profile;
-use crate::table::{MAX_OUTPUTS, Mode, ResolveError, Status, Values, given};
+use crate::table::{FrfRows, MAX_OUTPUTS, Mode, ResolveError, Status, Values, given};
 use nalgebra::Complex;
 use std::borrow::Cow;
 use std::sync::Arc;
@@ -514,5 +514,33 @@ impl PointModel for TimePoints {
             }
         }
         status
+    }
+
+    /// The history of a chosen point: the car's signals every `[output] history` dt.
+    fn frf(&self, point: u64, v: &Values, ws: &mut Workspace, rows: &mut FrfRows) {
+        if self.config.history.binary_search(&point).is_err() {
+            return;
+        }
+        let Ok(car) = build(self.body, v, &self.config) else { return };
+        let u = v[self.body.road().u];
+        let (nb, nw) = (car.nb, car.nw);
+        let profile = self.profile(v, &mut ws.synth);
+        let Some(drive) = Drive::new(&car, profile, u, profile.x0(), self.config.settle) else { return };
+        let mut emit = |t: f64, s: &Signals| {
+            rows.points.push(point);
+            rows.f.push(t);
+            let values = s.road[..nw]
+                .iter()
+                .chain([&s.seat_acc, &s.seat_acc_wk])
+                .chain(&s.qdd[1..nb])
+                .chain(&s.travel[..nw])
+                .chain(&s.tyre_load[..nw])
+                .chain(&s.damper[..nw]);
+            for (column, &x) in rows.columns.iter_mut().zip(values) {
+                column.push(x);
+            }
+        };
+        // a point whose simulation fails has its status in the results; its history stops
+        let _ = ws.sim.history(&drive, self.config.duration, self.config.rtol, self.config.history_dt, &mut emit);
     }
 }

@@ -5,7 +5,7 @@
 //! tenfold at least halves the error, as it does for a method of order five away from
 //! round-off, the finer run's error is below the difference of the two.
 
-use super::car::{Drive, Integral};
+use super::car::{Drive, Integral, Signals};
 use super::stats::{Stats, Summary};
 use crate::numeric::ode::{Dopri5, MAX_STATES, OdeError, Settings};
 use crate::road::iso2631::SECTIONS;
@@ -77,6 +77,57 @@ impl Simulation {
         };
         let (status, error) = certify(&fine, &coarse, drive.car.nw, rtol);
         Outcome { summary: fine, coarse, status, error }
+    }
+
+    /// Integrates `drive` once more at the finer run's tolerance and hands `emit` the car's
+    /// signals every `dt` from 0 to `duration` (a history), from the dense output.
+    pub fn history(
+        &mut self,
+        drive: &Drive,
+        duration: f64,
+        rtol: f64,
+        dt: f64,
+        mut emit: impl FnMut(f64, &Signals),
+    ) -> Result<(), OdeError> {
+        let n = drive.states();
+        if !drive.initial(&mut self.y0[..n]) {
+            return Err(OdeError::NotFinite { t: 0.0 });
+        }
+        self.floors(drive);
+        drive.collect.set(false);
+        let settings = Settings {
+            rtol: rtol * FINE,
+            h_max: 0.01,
+            h_min: 1e-12 * duration.max(1.0),
+            max_steps: 50_000_000,
+            h_start: 0.0,
+        };
+        let mut s = Signals::default();
+        drive.signals(0.0, &self.y0[..n], &mut s);
+        emit(0.0, &s);
+        let mut k = 1u64;
+        let mut y = [0.0; MAX_STATES];
+        self.ode.integrate(
+            drive,
+            0.0,
+            &self.y0[..n],
+            duration,
+            &self.floor[..n],
+            &settings,
+            |t| drive.next_break(t),
+            |step| {
+                let (t0, t1) = (step.t0(), step.t1());
+                while (k as f64) * dt <= t1 * (1.0 + 1e-15) && (k as f64) * dt <= duration * (1.0 + 1e-15) {
+                    let t = k as f64 * dt;
+                    step.at(((t - t0) / (t1 - t0)).clamp(0.0, 1.0), &mut y[..n]);
+                    drive.signals(t, &y[..n], &mut s);
+                    emit(t, &s);
+                    k += 1;
+                }
+                ControlFlow::Continue(())
+            },
+        )?;
+        Ok(())
     }
 
     /// The states' absolute scales, below which their error is measured against the scale

@@ -4,7 +4,7 @@
 //! time-domain outputs.
 
 use crate::road::iso2631::COMFORT_LABELS;
-use crate::table::{Column, InputSpec, Kind, Written};
+use crate::table::{Column, Field, InputSpec, Kind, Written};
 
 /// `a` then `b`, for a table built from two.
 pub(crate) const fn concat<const N: usize>(a: &[InputSpec], b: &[InputSpec]) -> [InputSpec; N] {
@@ -267,5 +267,60 @@ mod tests {
             assert_eq!(table[layout.error()].name, "time_error");
             assert!(table[..layout.wheel(0)].iter().take(6).all(|c| c.name.contains("_acc")));
         }
+    }
+}
+
+crate::slots! {
+    /// The history columns of the quarter car (after `point` and `t`).
+    pub enum QuarterHistory: Field = QUARTER_HISTORY {
+        road = Field::new("m"),
+        body_acc = Field::new("m/s^2"),
+        body_acc_wk = Field::new("m/s^2"),
+        travel = Field::new("m"),
+        tyre_load = Field::new("N"),
+        damper_force = Field::new("N"),
+    }
+}
+
+crate::slots! {
+    /// The history columns of the half car (after `point` and `t`).
+    pub enum HalfHistory: Field = HALF_HISTORY {
+        road_1 = Field::new("m"),
+        road_2 = Field::new("m"),
+        seat_acc = Field::new("m/s^2"),
+        seat_acc_wk = Field::new("m/s^2"),
+        pitch_acc = Field::new("rad/s^2"),
+        travel_1 = Field::new("m"),
+        travel_2 = Field::new("m"),
+        tyre_load_1 = Field::new("N"),
+        tyre_load_2 = Field::new("N"),
+        damper_force_1 = Field::new("N"),
+        damper_force_2 = Field::new("N"),
+    }
+}
+
+crate::slots! {
+    /// The history columns of the full car (after `point` and `t`).
+    pub enum FullHistory: Field = FULL_HISTORY {
+        road_fl = Field::new("m"),
+        road_fr = Field::new("m"),
+        road_rl = Field::new("m"),
+        road_rr = Field::new("m"),
+        seat_acc = Field::new("m/s^2"),
+        seat_acc_wk = Field::new("m/s^2"),
+        pitch_acc = Field::new("rad/s^2"),
+        roll_acc = Field::new("rad/s^2"),
+        travel_fl = Field::new("m"),
+        travel_fr = Field::new("m"),
+        travel_rl = Field::new("m"),
+        travel_rr = Field::new("m"),
+        tyre_load_fl = Field::new("N"),
+        tyre_load_fr = Field::new("N"),
+        tyre_load_rl = Field::new("N"),
+        tyre_load_rr = Field::new("N"),
+        damper_force_fl = Field::new("N"),
+        damper_force_fr = Field::new("N"),
+        damper_force_rl = Field::new("N"),
+        damper_force_rr = Field::new("N"),
     }
 }

@@ -263,6 +263,11 @@ impl Validator<'_> {
         if sensitivity && !study.output.plots.contains(&PlotKind::Sensitivity) {
             study.output.plots.push(PlotKind::Sensitivity);
         }
+        // and the histories whenever they are written
+        let history = study.time.as_ref().is_some_and(|t| !t.history.is_empty());
+        if history && !study.output.plots.contains(&PlotKind::History) {
+            study.output.plots.push(PlotKind::History);
+        }
         self.check_vary_bounds(&study, &spans)?;
         self.check_sample_bounds(&study, &spans)?;
         self.check_fixed_resolution(&study, &spans)?;
