@@ -619,3 +619,35 @@ fn histories_are_written_for_the_chosen_points() {
     assert!(plots.iter().any(|p| p == "history-1.png") && plots.iter().any(|p| p == "history-1.svg"), "{plots:?}");
     assert!(!plots.iter().any(|p| p == "history-0.png"), "{plots:?}");
 }
+
+/// A time-domain study sampled by Sobol' (the damper's two coefficients), with a
+/// `[sensitivity]` of the VDV, gives the same rows on one thread, on two, and from two
+/// shards: the engine takes the time domain as it takes the frequency domain.
+#[test]
+fn time_rows_are_the_same_on_any_thread_count_or_shard() {
+    let text = [
+        QUARTER,
+        "bump_stop_gap = 0.04\nk_bump_stop = 250000.0\n",
+        "[axes]\nc_bump = { log_uniform = [500.0, 3000.0] }\nc_rebound = { log_uniform = [800.0, 6000.0] }\n",
+        "[sample]\nmethod = \"sobol\"\nn = 8\n[sensitivity]\noutputs = [\"vdv_body_acc_wk\"]\nbootstrap = 50\n",
+        BUMP_ROAD,
+    ]
+    .concat();
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let path = write_study(dir, STUDY, &text);
+    for (out, threads) in [("one", "1"), ("two", "2")] {
+        let o = ridestudy(dir).arg("run").arg(&path).args(["--out", out, "--threads", threads]).output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    for shard in ["0/2", "1/2"] {
+        let o = ridestudy(dir).arg("run").arg(&path).args(["--out", "sharded", "--shard", shard]).output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let one = read_table(&dir.join("one/qt/results"));
+    assert_eq!(one.height(), 8 * 4, "the Saltelli rows A, B and one per input");
+    assert!(one.column("status").unwrap().str().unwrap().iter().all(|s| s == Some("ok")));
+    assert_tables_identical(&one, &read_table(&dir.join("two/qt/results")));
+    assert_tables_identical(&one, &read_table(&dir.join("sharded/qt/results")));
+    assert!(dir.join("one/qt/sensitivity/indices.parquet").is_file());
+}

@@ -45,7 +45,7 @@ pub(crate) fn draw(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
     };
     let fields = crate::models::time::history_fields(study.model);
     let names: Vec<&str> = fields.iter().map(|f| f.name).collect();
-    let t = Table::read(&p.dir.history(), &[&["t"][..], &names].concat())?;
+    let wanted = [&["t"][..], &names].concat();
     let wheels = names.iter().filter(|n| n.starts_with("road")).count();
     let body = if study.model == crate::models::ModelKind::QuarterCarTime { "body" } else { "seat" };
     let gaps: Vec<&str> = match wheels {
@@ -54,74 +54,84 @@ pub(crate) fn draw(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
     };
     let axes: Vec<&str> = study.axes.iter().map(|a| a.name).collect();
     let inputs = p.results(&[&["status"][..], &gaps, &axes].concat())?;
-    let (points, time_of) = (t.points(), t.num("t").unwrap_or(&[]));
     let mut written = Vec::new();
-    for &point in &time.history {
-        let rows: Vec<usize> = (0..t.rows).filter(|&i| points[i] == point).collect();
-        if rows.is_empty() {
-            continue;
-        }
-        let full = |name: &str| -> Vec<(f64, f64)> {
-            t.num(name).map(|v| rows.iter().map(|&i| (time_of[i], v[i])).collect()).unwrap_or_default()
-        };
-        let series = |name: &str| envelope(&full(name));
-        let row = inputs.points().iter().position(|&q| q == point);
-        let gap = |name: &str| row.and_then(|r| inputs.num(name).map(|v| v[r])).filter(|g| g.is_finite());
-        let sfx = suffixes(wheels);
-        let per_wheel = |what: &str| -> Vec<(String, Vec<(f64, f64)>)> {
-            sfx.iter().map(|s| (format!("{what}{s}"), series(&format!("{what}{s}")))).collect()
-        };
-        let mut levels = Vec::new();
-        for (axle, pair) in gaps.chunks(2).enumerate() {
-            let which = if wheels == 1 { String::new() } else { format!(" (axle {})", axle + 1) };
-            if let Some(g) = gap(pair[0]) {
-                levels.push((format!("bump stop{which}"), -g));
-            }
-            if let Some(g) = gap(pair[1]) {
-                levels.push((format!("rebound stop{which}"), g));
+    // one part file at a time: histories are long, and a study may write many
+    for file in super::read::part_files(&p.dir.history()) {
+        // the points' stretches of rows first, then each point's rows alone
+        let all = Table::read_rows(&file, &[], (0, usize::MAX))?.points();
+        let mut stretches: Vec<(u64, usize, usize)> = Vec::new();
+        for (i, &q) in all.iter().enumerate() {
+            match stretches.last_mut() {
+                Some((last, _, len)) if *last == q => *len += 1,
+                _ => stretches.push((q, i, 1)),
             }
         }
-        let mut marks = Vec::new();
-        for s in sfx {
-            let load = full(&format!("tyre_load{s}"));
-            let mut start = None;
-            for &(ti, n) in &load {
-                match (n <= 0.0, start) {
-                    (true, None) => start = Some(ti),
-                    (false, Some(t0)) => {
-                        marks.push((t0, ti));
-                        start = None;
-                    }
-                    _ => {}
+        for (point, offset, len) in stretches.into_iter().filter(|s| time.history.binary_search(&s.0).is_ok()) {
+            let t = Table::read_rows(&file, &wanted, (offset, len))?;
+            let time_of = t.num("t").unwrap_or(&[]);
+            let rows: Vec<usize> = (0..t.rows).collect();
+            let full = |name: &str| -> Vec<(f64, f64)> {
+                t.num(name).map(|v| rows.iter().map(|&i| (time_of[i], v[i])).collect()).unwrap_or_default()
+            };
+            let series = |name: &str| envelope(&full(name));
+            let row = inputs.points().iter().position(|&q| q == point);
+            let gap = |name: &str| row.and_then(|r| inputs.num(name).map(|v| v[r])).filter(|g| g.is_finite());
+            let sfx = suffixes(wheels);
+            let per_wheel = |what: &str| -> Vec<(String, Vec<(f64, f64)>)> {
+                sfx.iter().map(|s| (format!("{what}{s}"), series(&format!("{what}{s}")))).collect()
+            };
+            let mut levels = Vec::new();
+            for (axle, pair) in gaps.chunks(2).enumerate() {
+                let which = if wheels == 1 { String::new() } else { format!(" (axle {})", axle + 1) };
+                if let Some(g) = gap(pair[0]) {
+                    levels.push((format!("bump stop{which}"), -g));
+                }
+                if let Some(g) = gap(pair[1]) {
+                    levels.push((format!("rebound stop{which}"), g));
                 }
             }
-            if let (Some(t0), Some(&(t1, _))) = (start, load.last()) {
-                marks.push((t0, t1));
+            let mut marks = Vec::new();
+            for s in sfx {
+                let load = full(&format!("tyre_load{s}"));
+                let mut start = None;
+                for &(ti, n) in &load {
+                    match (n <= 0.0, start) {
+                        (true, None) => start = Some(ti),
+                        (false, Some(t0)) => {
+                            marks.push((t0, ti));
+                            start = None;
+                        }
+                        _ => {}
+                    }
+                }
+                if let (Some(t0), Some(&(t1, _))) = (start, load.last()) {
+                    marks.push((t0, t1));
+                }
             }
+            let acc = vec![
+                (format!("{body}_acc"), series(&format!("{body}_acc"))),
+                (format!("{body}_acc_wk (ISO 2631-1 Wk)"), series(&format!("{body}_acc_wk"))),
+            ];
+            let panels = vec![
+                Panel { title: "road [m]".into(), curves: per_wheel("road"), levels: vec![], marks: vec![] },
+                Panel { title: format!("{body} acc. [m/s²]"), curves: acc, levels: vec![], marks: vec![] },
+                Panel { title: "travel z - y [m]".into(), curves: per_wheel("travel"), levels, marks: vec![] },
+                Panel { title: "tyre load [N]".into(), curves: per_wheel("tyre_load"), levels: vec![], marks },
+            ];
+            let span = (time_of[rows[0]], time_of[*rows.last().expect("rows")]);
+            let names = label::varying(study, &inputs, &(0..inputs.rows).collect::<Vec<_>>());
+            let what = row.map(|r| label::point_label(&inputs, &names, r)).unwrap_or_default();
+            let fig = HistoryPlot {
+                title: format!("{}: history of point {point}", study.name),
+                subtitle: format!(
+                    "{what}{}Dashed: the stops' gaps; red on the tyre-load axis: the wheel off the ground.",
+                    if what.is_empty() { "" } else { ". " }
+                ),
+                span,
+                panels,
+            };
+            written.extend(save(&fig, &p.plots_dir()?, &format!("history-{point}"))?);
         }
-        let acc = vec![
-            (format!("{body}_acc"), series(&format!("{body}_acc"))),
-            (format!("{body}_acc_wk (ISO 2631-1 Wk)"), series(&format!("{body}_acc_wk"))),
-        ];
-        let panels = vec![
-            Panel { title: "road [m]".into(), curves: per_wheel("road"), levels: vec![], marks: vec![] },
-            Panel { title: format!("{body} acc. [m/s²]"), curves: acc, levels: vec![], marks: vec![] },
-            Panel { title: "travel z - y [m]".into(), curves: per_wheel("travel"), levels, marks: vec![] },
-            Panel { title: "tyre load [N]".into(), curves: per_wheel("tyre_load"), levels: vec![], marks },
-        ];
-        let span = (time_of[rows[0]], time_of[*rows.last().expect("rows")]);
-        let names = label::varying(study, &inputs, &(0..inputs.rows).collect::<Vec<_>>());
-        let what = row.map(|r| label::point_label(&inputs, &names, r)).unwrap_or_default();
-        let fig = HistoryPlot {
-            title: format!("{}: history of point {point}", study.name),
-            subtitle: format!(
-                "{what}{}Dashed: the stops' gaps; red on the tyre-load axis: the wheel off the ground.",
-                if what.is_empty() { "" } else { ". " }
-            ),
-            span,
-            panels,
-        };
-        written.extend(save(&fig, &p.plots_dir()?, &format!("history-{point}"))?);
     }
     Ok(written)
 }

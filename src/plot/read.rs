@@ -63,9 +63,21 @@ impl Table {
         Ok(table)
     }
 
+    /// Reads the columns named in `wanted` of the rows `slice` (offset, length) of one part
+    /// file: a table too long to hold whole, read a stretch at a time.
+    pub fn read_rows(path: &Path, wanted: &[&str], slice: (usize, usize)) -> Result<Table, PlotError> {
+        let mut table = Table { dir: path.parent().unwrap_or(Path::new(".")).to_path_buf(), ..Table::default() };
+        table.append_slice(path, wanted, Some(slice))?;
+        Ok(table)
+    }
+
     fn append(&mut self, path: &Path, wanted: &[&str]) -> Result<(), PlotError> {
+        self.append_slice(path, wanted, None)
+    }
+
+    fn append_slice(&mut self, path: &Path, wanted: &[&str], slice: Option<(usize, usize)>) -> Result<(), PlotError> {
         let file = File::open(path).map_err(|e| PlotError::Read { path: path.into(), message: e.to_string() })?;
-        let mut reader = ParquetReader::new(file);
+        let mut reader = ParquetReader::new(file).with_slice(slice);
         let schema = reader.schema().map_err(read_error(path))?;
         let mut names: Vec<String> = vec!["point".into()];
         for field in schema.iter_values() {

@@ -34,6 +34,9 @@ const MAX_FRF_ROWS: u64 = 1 << 20;
 /// a part's chunks keep every worker busy.
 const OPTIMA_PER_CHUNK: u64 = 32;
 
+/// Points per part of a time-domain study that writes histories.
+const HISTORY_PART_POINTS: u64 = 16;
+
 /// Points per chunk of a time-domain study.
 const TIME_POINTS_PER_CHUNK: u64 = 8;
 
@@ -41,10 +44,13 @@ const TIME_POINTS_PER_CHUNK: u64 = 8;
 /// frequency-response rows, so that memory stays bounded whatever `frf_points` is, or is
 /// an optimisation.
 pub fn chunk_points(study: &Study) -> u64 {
-    if study.time.is_some() {
+    if let Some(time) = &study.time {
         // a point integrates seconds of driving (milliseconds of work), an optimum hundreds
-        // of them: small chunks keep both workers busy
-        return if study.optimize.is_some() { 1 } else { TIME_POINTS_PER_CHUNK };
+        // of them: small chunks keep both workers busy; a history (thousands of rows) is held
+        // until its chunk is written, so with histories a chunk is one point and the
+        // executor's window holds a dozen histories at most, however many are asked for
+        let single = study.optimize.is_some() || !time.history.is_empty();
+        return if single { 1 } else { TIME_POINTS_PER_CHUNK };
     }
     if study.optimize.is_some() {
         return OPTIMA_PER_CHUNK;
@@ -178,7 +184,11 @@ pub fn max_part_points(study: &Study) -> u64 {
     let outputs = study.model.outputs();
     let optimisers = study.output.columns.iter().any(|&c| outputs[c].on_request);
     let base = study.model.spec().part_points;
-    if study.optimize.is_some() {
+    let histories = study.time.as_ref().is_some_and(|t| !t.history.is_empty());
+    if histories {
+        // a part's history pages are held until the part is finished: a few histories a part
+        base.min(HISTORY_PART_POINTS)
+    } else if study.optimize.is_some() {
         // a row is an optimisation, hundreds of evaluations: the smallest parts
         1
     } else if optimisers {
