@@ -1,5 +1,5 @@
 //! Criterion benchmarks, one group per model kernel, so that regressions show up per kernel:
-//! `cargo bench --bench kernels`. The whole-run workloads W1–W4 are in `benches/README.md`.
+//! `cargo bench --bench kernels`. The whole-run workloads W1–W8 are in `benches/README.md`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use ridestudy::models::full_car::FullCar;
@@ -181,5 +181,45 @@ fn samples(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, quarter_car, road, pitch_plane, half_car, full_car, samples);
+fn time_domain(c: &mut Criterion) {
+    use ridestudy::models::G;
+    use ridestudy::models::time::car::{Drive, MAX_WHEELS};
+    use ridestudy::models::time::{Car, Corner, DamperLaw, Simulation, Stops};
+    use ridestudy::road::profile::{Profile, Synth};
+    let mut g = c.benchmark_group("time domain");
+    g.sample_size(10);
+    // W8's quarter car (bilinear damper, bump stop, lift-off) on 10 s of a synthesised class C
+    // road at 20 m/s, certified (both integrations)
+    let stops = Stops { bump_gap: 0.045, k_bump: 260e3, rebound_gap: f64::INFINITY, k_rebound: 0.0 };
+    let damper = DamperLaw::Bilinear { bump: 1200.0, rebound: 3000.0 };
+    let corner =
+        Corner { x: 0.0, y: 0.0, track: 0, m_n: 42.0, k: 24e3, b: 0.0, p: 210e3, damper, stops, n0: 362.0 * G };
+    let car = Car {
+        nb: 1,
+        body: [320.0, 0.0, 0.0],
+        corners: [corner; MAX_WHEELS],
+        nw: 1,
+        bars: [(0, 0, 0.0); 2],
+        seat: [1.0, 0.0, 0.0],
+        a1: 0.0,
+        lift_off: true,
+        curves: &[],
+    };
+    let road = Profile::new_synthesized(
+        &Synth { seed: 1, length: 200.0 },
+        1,
+        256e-8,
+        2.0,
+        (0.5, 80.0),
+        20.0,
+        &|_| 0.0,
+        vec![],
+    );
+    let drive = Drive::new(&car, &road, 20.0, 0.0, 0.0).expect("a regular car");
+    let mut sim = Simulation::new();
+    g.bench_function("quarter car, 10 s on class C, certified", |b| b.iter(|| sim.run(black_box(&drive), 10.0, 1e-6)));
+    g.finish();
+}
+
+criterion_group!(benches, quarter_car, road, pitch_plane, half_car, full_car, samples, time_domain);
 criterion_main!(benches);
