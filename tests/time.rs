@@ -651,3 +651,22 @@ fn time_rows_are_the_same_on_any_thread_count_or_shard() {
     assert_tables_identical(&one, &read_table(&dir.join("sharded/qt/results")));
     assert!(dir.join("one/qt/sensitivity/indices.parquet").is_file());
 }
+
+/// The linear car's modes on request: a time-domain quarter car with a linear damper has the
+/// frequency domain's damped frequencies and ratios, and a bilinear damper those of its mean.
+#[test]
+fn the_linear_cars_modes_are_the_frequency_domains() {
+    let modes = "[output]\ncolumns = [\"f_d1\", \"f_d2\", \"zeta_1\", \"zeta_2\"]\nsummary = [\"f_d1\", \"f_d2\", \"zeta_1\", \"zeta_2\"]\n";
+    let freq = [QUARTER, "c = 1500.0\n", modes].concat();
+    let time = [QUARTER, "c = 1500.0\n", BUMP_ROAD, modes].concat();
+    let bilinear = [QUARTER, "c_bump = 1000.0\nc_rebound = 2000.0\n", BUMP_ROAD, modes].concat();
+    let (_t1, a) = run_complete(&freq, &[], "qt");
+    let (_t2, b) = run_complete(&time, &[], "qt");
+    let (_t3, c) = run_complete(&bilinear, &[], "qt");
+    for column in ["f_d1", "f_d2", "zeta_1", "zeta_2"] {
+        let want = summary_column(&a, column);
+        assert!(!want.is_empty() && want[0] != "NaN", "{a}");
+        assert_eq!(summary_column(&b, column), want, "{column}: {b}");
+        assert_eq!(summary_column(&c, column), want, "{column}: {c}");
+    }
+}

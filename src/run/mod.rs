@@ -34,9 +34,6 @@ const MAX_FRF_ROWS: u64 = 1 << 20;
 /// a part's chunks keep every worker busy.
 const OPTIMA_PER_CHUNK: u64 = 32;
 
-/// Points per part of a time-domain study that writes histories.
-const HISTORY_PART_POINTS: u64 = 16;
-
 /// Points per chunk of a time-domain study.
 const TIME_POINTS_PER_CHUNK: u64 = 8;
 
@@ -184,11 +181,7 @@ pub fn max_part_points(study: &Study) -> u64 {
     let outputs = study.model.outputs();
     let optimisers = study.output.columns.iter().any(|&c| outputs[c].on_request);
     let base = study.model.spec().part_points;
-    let histories = study.time.as_ref().is_some_and(|t| !t.history.is_empty());
-    if histories {
-        // a part's history pages are held until the part is finished: a few histories a part
-        base.min(HISTORY_PART_POINTS)
-    } else if study.optimize.is_some() {
+    if study.optimize.is_some() {
         // a row is an optimisation, hundreds of evaluations: the smallest parts
         1
     } else if optimisers {
