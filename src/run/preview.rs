@@ -62,10 +62,17 @@ impl StatusPreview {
 }
 
 /// Points a preview evaluates: about a sixty-fourth of a part's work (a fraction of a second
-/// on one core), at least 256 and at most 16 384.
+/// on one core), at least 256 and at most 16 384; 16 of a time-domain study.
 pub fn preview_points(study: &Study) -> u64 {
+    if study.time.is_some() {
+        // a time-domain point integrates seconds of driving, twice
+        return TIME_PREVIEW.min(study.points());
+    }
     (max_part_points(study) / 64).clamp(256, 16_384).min(study.points())
 }
+
+/// Points a time-domain study's preview evaluates.
+const TIME_PREVIEW: u64 = 16;
 
 /// Evaluates [`preview_points`] points of `study` spread over it (all of a small study) on
 /// `threads` workers (0: one per core), and counts their statuses.
@@ -91,7 +98,8 @@ impl ModelVisitor for Preview<'_> {
         schema.frf = None;
         let n = crate::points::PointSource::len(self.sample);
         let parts = [Part { index: 0, start: 0, end: n }];
-        let executor = Executor::new(self.threads, 1024, false)?;
+        let chunk = if self.study.time.is_some() { 1 } else { 1024 };
+        let executor = Executor::new(self.threads, chunk, false)?;
         let mut counts = Counts(BTreeMap::new());
         let job = Job { points: self.sample, schema: &schema, parts: &parts };
         executor.run(model, job, &mut counts, &Progress::default(), || {})?;
