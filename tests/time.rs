@@ -670,3 +670,26 @@ fn the_linear_cars_modes_are_the_frequency_domains() {
         assert_eq!(summary_column(&c, column), want, "{column}: {c}");
     }
 }
+
+/// An event on one track stays there: a full car over a left-only pothole on a flat road, or
+/// on a synthesised road with identical tracks, rolls; both-track events do not roll it. A
+/// one-track profile file cannot carry a one-sided event under the full car.
+#[test]
+fn a_one_sided_event_rolls_the_full_car() {
+    let roll = |road: &str| -> f64 {
+        let (_tmp, stdout) = run_complete(&[FULL, road].concat(), &[], "ft");
+        assert!(stdout.contains("status  ok: 1"), "{stdout}");
+        summary_column(&stdout, "rms_roll_acc")[0].parse().unwrap()
+    };
+    let flat = |track: &str| {
+        format!(
+            "[road]\nu = 10.0\nevents = [ {{ pothole = {{ depth = 0.04, length = 0.5, at = 5.0, track = \"{track}\" }} }} ]\n[time]\nduration = 2.0\n"
+        )
+    };
+    assert!(roll(&flat("left")) > 1e-3);
+    assert!(roll(&flat("both")) < 1e-9);
+    let synth = "[road]\nclass = \"A\"\nu = 10.0\ncoherence = \"identical\"\nprofile = { synth = { seed = 2 } }\nevents = [ { bump = { height = 0.03, length = 0.5, at = 5.0, track = \"right\" } } ]\n[time]\nduration = 2.0\n";
+    assert!(roll(synth) > 1e-3, "an identical two-track road keeps a right-only bump on the right");
+    let file = [FULL, "[road]\nu = 10.0\nprofile = \"road.csv\"\nevents = [ { bump = { height = 0.03, length = 0.5, at = 5.0, track = \"left\" } } ]\n[time]\nduration = 1.0\n"].concat();
+    assert_refused(&file, &[("road.csv", b"x,z\n0,0\n100,0\n")], "profile =", "road.profile", &["two tracks"]);
+}

@@ -82,7 +82,7 @@ pub trait System {
 }
 
 /// Most switching functions of a system.
-pub const MAX_SWITCHES: usize = 32;
+pub const MAX_SWITCHES: usize = 64;
 
 /// A zero of a switching function closer than this fraction of a step to the step's start is
 /// not landed on (the kink was just landed on, or costs nothing there).
@@ -111,9 +111,16 @@ pub struct Step<'a> {
     y0: &'a [f64],
     y1: &'a [f64],
     dense: &'a [[f64; MAX_STATES]; 4],
+    landed: bool,
 }
 
 impl Step<'_> {
+    /// Whether the step ends on a breakpoint or a switching function's zero (a kink of the
+    /// right-hand side: the solution is smooth up to its end, not across it).
+    pub fn ends_on_kink(&self) -> bool {
+        self.landed
+    }
+
     /// Start time.
     pub fn t0(&self) -> f64 {
         self.t0
@@ -364,7 +371,7 @@ impl Dopri5 {
                 // step size in use carries on (the RHS is continuous there) instead of regrowing
                 // from the possibly tiny landing step.
                 h = if landed && hs < h { next.max(h) } else { next };
-                let flow = self.commit(t, t1, hs, &mut observe);
+                let flow = self.commit(t, t1, hs, landed, &mut observe);
                 t = t1;
                 self.h_last = h;
                 // a step may reach the stop by rounding without having been cut to it
@@ -530,6 +537,7 @@ impl Dopri5 {
         t0: f64,
         t1: f64,
         h: f64,
+        landed: bool,
         observe: &mut impl FnMut(&Step) -> ControlFlow<()>,
     ) -> ControlFlow<()> {
         let n = self.n;
@@ -537,7 +545,7 @@ impl Dopri5 {
         for i in 0..n {
             self.y_max[i] = self.y_max[i].max(self.y_new[i].abs());
         }
-        let step = Step { t0, t1, y0: &self.y[..n], y1: &self.y_new[..n], dense: &self.dense };
+        let step = Step { t0, t1, y0: &self.y[..n], y1: &self.y_new[..n], dense: &self.dense, landed };
         let flow = observe(&step);
         self.y[..n].copy_from_slice(&self.y_new[..n]);
         self.g[..self.switches].copy_from_slice(&self.g_new[..self.switches]);

@@ -17,7 +17,7 @@ use crate::road::iso2631::SECTIONS;
 use crate::road::profile::Profile;
 use nalgebra::{SMatrix, SVector};
 
-/// Most body coordinates and wheels.
+/// Most body coordinates.
 pub const MAX_BODY: usize = 3;
 /// Most wheels.
 pub const MAX_WHEELS: usize = 4;
@@ -438,7 +438,9 @@ impl System for Drive<'_> {
         let car = self.car;
         let (n, nb) = (car.dof(), car.nb);
         let mut m = 0;
+        // the study's curves are short enough for every function to fit (checked at its line)
         let mut push = |g: &mut [f64], value: f64| {
+            debug_assert!(m < g.len(), "more switching functions than the integrator holds");
             if m < g.len() {
                 g[m] = value;
                 m += 1;

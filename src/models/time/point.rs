@@ -178,7 +178,7 @@ pub(crate) fn resolve(body: Body, v: &mut Values, mode: Mode) -> Result<(), Reso
         let c = c_slots[axle];
         if given(v[c]).is_some() {
             return Err(ResolveError::new(
-                &[c_names[axle], n[0]],
+                &[c_names[axle], if bump.is_some() { n[0] } else { n[2] }],
                 format!("over-determined: a nonlinear damper replaces `{}`: remove it", c_names[axle]),
             ));
         }
@@ -357,7 +357,7 @@ pub struct TimePoints {
 /// Per-thread storage: the integrator's, and a synthesised profile with what it was made for.
 pub struct Workspace {
     sim: Simulation,
-    synth: Option<(Profile, [u64; 4])>,
+    synth: Option<(Profile, [u64; 5])>,
     eig: EigenWorkspace,
 }
 
@@ -374,19 +374,21 @@ impl TimePoints {
 
     /// The profile of a resolved point: the study's, or one synthesised from the point's PSD
     /// (kept while the next point has the same road).
-    fn profile<'w>(&'w self, v: &Values, cache: &'w mut Option<(Profile, [u64; 4])>) -> &'w Profile {
+    fn profile<'w>(&'w self, v: &Values, cache: &'w mut Option<(Profile, [u64; 5])>) -> &'w Profile {
         match &self.config.profile {
             ProfileSource::Given { profile, .. } => profile,
             ProfileSource::Synth { synth, events, .. } => {
                 let road = self.body.road();
                 let coherence = self.body.coherence().map_or(0.0, |i| v[i]);
-                let key = [v[road.b].to_bits(), v[road.w].to_bits(), v[road.u].to_bits(), coherence.to_bits()];
-                let tracks = if self.body == Body::Full && coherence != 0.0 { 2 } else { 1 };
+                let t1 = if self.body == Body::Full { v[full_car::spec::In::t1] } else { 0.0 };
+                // the isotropic coherence depends on the track width too
+                let key = [v[road.b], v[road.w], v[road.u], coherence, t1].map(f64::to_bits);
+                // the full car always on two tracks, so that an event on one side stays there
+                let tracks = if self.body == Body::Full { 2 } else { 1 };
                 if cache.as_ref().is_none_or(|(_, k)| *k != key) {
                     let mut profile = cache.take().map(|(p, _)| p).unwrap_or_else(|| (**events).clone());
                     let (b, w, u) = (v[road.b], v[road.w], v[road.u]);
                     let model = Coherence::from_index(coherence).unwrap_or(Coherence::Identical);
-                    let t1 = if self.body == Body::Full { v[full_car::spec::In::t1] } else { 0.0 };
                     let gamma = move |s: f64| model.gamma(s, t1, w);
                     profile.synthesize(synth, tracks, b, w, self.config.band, u, &gamma);
                     *cache = Some((profile, key));

@@ -459,7 +459,7 @@ fn nonlinear_cars_against_the_naive_reference() {
     }
     // the quarter car's wheel leaves the ground over the bump at 10 m/s
     let (got, _) = simulate(&q, &q_road, 10.0, 0.1, 2.5, 1e-7);
-    assert!(got.wheels[0].lift_off_time > 0.0 && got.wheels[0].min_tyre_load.abs() < 1e-9);
+    assert!(got.wheels[0].lift_off_time > 0.0 && got.wheels[0].min_tyre_load.abs() < 1e-9, "{:?}", got.wheels[0]);
 }
 
 /// Reductions: each nonlinear element made inactive, or equal to the linear one, gives the

@@ -75,7 +75,8 @@ impl Simulation {
             Ok(s) => s,
             Err(e) => return fail(e),
         };
-        let (status, error) = certify(&fine, &coarse, drive.car.nw, rtol);
+        let n0 = drive.car.corners[..drive.car.nw].iter().fold(0f64, |m, c| m.max(c.n0));
+        let (status, error) = certify(&fine, &coarse, drive.car.nw, n0, rtol);
         Outcome { summary: fine, coarse, status, error }
     }
 
@@ -194,21 +195,28 @@ impl Simulation {
 }
 
 /// Whether the two runs agree within every column's tolerance, and the largest relative
-/// difference of the RMS and VDV columns. A column near zero is compared on the scale of
-/// its family (the seat's accelerations, the tyre loads, the travels), so that a roll
-/// acceleration of 10⁻¹⁷ on a symmetric car is not uncertified by its rounding.
-fn certify(fine: &Summary, coarse: &Summary, nw: usize, rtol: f64) -> (Status, f64) {
+/// difference of the RMS and VDV columns. Each column is compared relative to itself; one
+/// near zero (below a millionth of its family's scale: the seat's accelerations, the tyre
+/// loads, the travels) against that floor instead, so that a symmetric car's 10⁻¹⁷ of roll is
+/// not uncertified by its rounding. The times are compared absolutely.
+fn certify(fine: &Summary, coarse: &Summary, nw: usize, n0: f64, rtol: f64) -> (Status, f64) {
     let wheels = &fine.wheels[..nw];
-    let load = wheels.iter().fold(1e-300f64, |m, w| m.max(w.rms_tyre_load).max(w.min_tyre_load.abs()));
-    let travel = wheels.iter().fold(1e-300f64, |m, w| m.max(w.rms_travel).max(w.max_travel.abs()));
-    let acc = fine.rms_acc.max(fine.max_acc).max(1e-300);
+    // the RMS columns near zero against a millionth of their family's scale, the extremes
+    // against the family's scale itself (a least tyre load near lift-off against the static
+    // load: 10⁻³ of it is the contract's 10⁻³ for a load)
+    let floor = |scale: f64| 1e-6 * scale.max(1e-300);
+    let acc_scale = fine.rms_acc.max(fine.max_acc).max(1e-300);
+    let load_scale = n0.max(1e-300);
+    let travel_scale = wheels.iter().fold(1e-300f64, |m, w| m.max(w.max_travel.abs()).max(w.min_travel.abs()));
+    let force = wheels.iter().fold(1e-300f64, |m, w| m.max(w.max_damper_force));
+    let (acc, load, travel) = (floor(acc_scale), floor(load_scale), floor(travel_scale));
     let mut error = 0.0f64;
     let mut worst: Option<&'static str> = None;
-    let mut check = |name: &'static str, f: f64, c: f64, tol: f64, scale: f64, rms: bool| {
+    let mut check = |name: &'static str, f: f64, c: f64, tol: f64, floor: f64, rms: bool| {
         if f.is_nan() && c.is_nan() {
             return;
         }
-        let d = (f - c).abs() / f.abs().max(scale);
+        let d = (f - c).abs() / f.abs().max(floor);
         if rms {
             error = error.max(d);
         }
@@ -219,21 +227,29 @@ fn certify(fine: &Summary, coarse: &Summary, nw: usize, rtol: f64) -> (Status, f
     let (f, c) = (fine, coarse);
     check("rms_acc", f.rms_acc, c.rms_acc, rtol, acc, true);
     check("rms_acc_wk", f.rms_acc_wk, c.rms_acc_wk, rtol, acc, true);
-    check("vdv_wk", f.vdv_wk, c.vdv_wk, rtol, 1e-300, true);
+    check("vdv_wk", f.vdv_wk, c.vdv_wk, rtol, acc, true);
     check("rms_pitch_acc", f.rms_pitch_acc, c.rms_pitch_acc, rtol, acc, true);
     check("rms_roll_acc", f.rms_roll_acc, c.rms_roll_acc, rtol, acc, true);
-    check("mtvv_wk", f.mtvv_wk, c.mtvv_wk, EXTREME_RTOL, acc, false);
-    check("max_acc", f.max_acc, c.max_acc, EXTREME_RTOL, acc, false);
+    check("mtvv_wk", f.mtvv_wk, c.mtvv_wk, EXTREME_RTOL, acc_scale, false);
+    check("max_acc", f.max_acc, c.max_acc, EXTREME_RTOL, acc_scale, false);
     check("crest_wk", f.crest_wk, c.crest_wk, EXTREME_RTOL, 1e-300, false);
+    let mut times = Vec::new();
     for (fw, cw) in f.wheels.iter().zip(&c.wheels).take(nw) {
         check("rms_tyre_load", fw.rms_tyre_load, cw.rms_tyre_load, rtol, load, true);
         check("rms_travel", fw.rms_travel, cw.rms_travel, rtol, travel, true);
-        check("min_tyre_load", fw.min_tyre_load, cw.min_tyre_load, EXTREME_RTOL, load, false);
-        check("max_travel", fw.max_travel, cw.max_travel, EXTREME_RTOL, travel, false);
-        check("min_travel", fw.min_travel, cw.min_travel, EXTREME_RTOL, travel, false);
-        check("max_damper_force", fw.max_damper_force, cw.max_damper_force, EXTREME_RTOL, 1e-300, false);
-        check("lift_off_time", fw.lift_off_time, cw.lift_off_time, TIME_ATOL, 1.0, false);
-        check("bump_stop_time", fw.stop_time, cw.stop_time, TIME_ATOL, 1.0, false);
+        check("min_tyre_load", fw.min_tyre_load, cw.min_tyre_load, EXTREME_RTOL, load_scale, false);
+        check("max_travel", fw.max_travel, cw.max_travel, EXTREME_RTOL, travel_scale, false);
+        check("min_travel", fw.min_travel, cw.min_travel, EXTREME_RTOL, travel_scale, false);
+        check("max_damper_force", fw.max_damper_force, cw.max_damper_force, EXTREME_RTOL, force, false);
+        times.extend([
+            ("lift_off_time", fw.lift_off_time, cw.lift_off_time),
+            ("bump_stop_time", fw.stop_time, cw.stop_time),
+        ]);
+    }
+    if let Some((name, ..)) = times.iter().find(|(_, a, b)| (a - b).abs().is_nan() || (a - b).abs() > TIME_ATOL)
+        && worst.is_none()
+    {
+        worst = Some(name);
     }
     let status = match worst {
         None => Ok(()),

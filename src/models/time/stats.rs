@@ -3,10 +3,10 @@
 //! their error), and the extremes, the times on a stop or off the ground and the MTVV from
 //! the dense output sampled inside each step.
 //!
-//! Extremes: every step is sampled at least every [`SAMPLE_DT`], and a sample larger than
-//! its two neighbours in the same step is refined by the parabola through the three (the
-//! step's dense output is smooth; steps end on the road's kinks, where a sample always
-//! lies). Times: the indicator of a positive margin (tyre load below zero, travel past a
+//! Extremes: every step is sampled at least every [`SAMPLE_DT`] (at its end when short), and
+//! a sample larger than its two neighbours is refined by the parabola through the three, when
+//! no kink lies between them (steps end on the road's kinks and the forces' switches, where a
+//! sample always lies; the solution is smooth between them). Times: the indicator of a positive margin (tyre load below zero, travel past a
 //! stop's gap) integrated between samples with the crossings located linearly. MTVV (ISO
 //! 2631-1, 6.3.1): the largest 1 s running RMS of a_w, from ∫a_w² on a grid of
 //! [`MTVV_DT`], refined the same way.
@@ -91,8 +91,12 @@ impl Peaks {
     }
 
     /// A new step starts at the last sample.
-    fn new_step(&mut self) {
-        self.in_step = self.in_step.min(1);
+    /// A new step starts; after a kink only its first sample (the kink) is kept, otherwise
+    /// the last two, so that a peak at a step's end is refined across it.
+    fn new_step(&mut self, after_kink: bool) {
+        if after_kink {
+            self.in_step = self.in_step.min(1);
+        }
     }
 
     /// The samples of the first `used` extremes at t.
@@ -141,6 +145,8 @@ pub struct Stats {
     grid: usize,
     mtvv: Peaks,
     steps: u64,
+    /// Whether the last step ended on a kink.
+    after_kink: bool,
     y: [f64; crate::numeric::ode::MAX_STATES],
 }
 
@@ -156,6 +162,7 @@ impl Stats {
             grid: 0,
             mtvv: Peaks::new(),
             steps: 0,
+            after_kink: true,
             y: [0.0; crate::numeric::ode::MAX_STATES],
         }
     }
@@ -169,6 +176,7 @@ impl Stats {
         self.stop_time = [0.0; MAX_WHEELS];
         self.grid = 0;
         self.steps = 0;
+        self.after_kink = true;
     }
 
     /// Takes one accepted step.
@@ -185,7 +193,8 @@ impl Stats {
             drive.signals(t0, &self.y[..n], &mut s);
             self.sample(drive, t0, &s);
         }
-        self.peaks.new_step();
+        self.peaks.new_step(self.after_kink);
+        self.after_kink = step.ends_on_kink();
         let parts = if t1 - t0 <= SHORT_STEP { 1 } else { ((t1 - t0) / SAMPLE_DT).ceil().max(2.0) as usize };
         for k in 1..=parts {
             let theta = k as f64 / parts as f64;
@@ -265,7 +274,8 @@ impl Stats {
             let q = &p[4 + 5 * w..9 + 5 * w];
             s.wheels[w] = WheelSummary {
                 rms_tyre_load: rms(i[b + w]),
-                min_tyre_load: -q[0],
+                // the clipped load cannot be below 0: a refined sample near lift-off can
+                min_tyre_load: if drive.car.lift_off { (-q[0]).max(0.0) } else { -q[0] },
                 lift_off_time: self.lift_time[w],
                 rms_travel: rms(i[b + nw + w]),
                 max_travel: q[1],

@@ -13,6 +13,10 @@ const NEEDS_TIME: &str = "add a [time] table (duration, settle, rtol) to integra
 /// What an event looks like.
 const EVENT_HINT: &str = "{ bump = { height = 0.08, length = 0.6, at = 40.0 } }, { pothole = { depth = 0.05, length = 0.4, at = 120.0, track = \"left\" } } or { step = { height = 0.05, length = 0.5, at = 10.0 } }";
 
+/// Most points of a `[dampers]` curve: four wheels × (points + the stops and the tyre)
+/// switching functions fit the integrator's [`crate::numeric::ode::MAX_SWITCHES`].
+const MAX_CURVE_POINTS: usize = 12;
+
 /// A number of a TOML value (integers too).
 fn number(v: &toml::Value) -> Option<f64> {
     v.as_float().or(v.as_integer().map(|x| x as f64))
@@ -76,6 +80,14 @@ impl Validator<'_> {
             let c = curve.get_ref();
             let (v, f) = (c.v.get_ref().clone(), c.f.get_ref().clone());
             let hint = "{ v = [-1.0, -0.1, 0.0, 0.1, 1.0], f = [-4000.0, -1500.0, 0.0, 800.0, 2000.0] }: compression velocity v [m/s] increasing, force f [N] increasing with f >= 0 for v >= 0";
+            if v.len() > MAX_CURVE_POINTS {
+                return self.err(
+                    curve.span(),
+                    &key,
+                    format!("{} points: at most {MAX_CURVE_POINTS}", v.len()),
+                    "each point is a kink the integration lands on (four wheels of curves must fit its 64 switching functions): resample the curve",
+                );
+            }
             if v.len() < 2 || v.len() != f.len() {
                 return self.err(curve.span(), &key, format!("{} velocities and {} forces", v.len(), f.len()), hint);
             }
@@ -187,15 +199,14 @@ impl Validator<'_> {
         let settle = seconds(&t.settle, "time.settle")?.unwrap_or(0.0);
         let rtol = match &t.rtol {
             None => DEFAULT_RTOL,
-            Some(x) if (1e-10..=1e-2).contains(x.get_ref()) => *x.get_ref(),
+            // a synthesised road is its line sum to about 1e-9: no tighter
+            Some(x) if (1e-8..=1e-2).contains(x.get_ref()) => *x.get_ref(),
             Some(x) => {
                 return self.err(
                     x.span(),
                     "time.rtol",
                     format!("a relative tolerance of {}", x.get_ref()),
-                    format!(
-                        "a number from 1e-10 to 1e-2 (default {DEFAULT_RTOL:e}): the accuracy of every RMS and VDV"
-                    ),
+                    format!("a number from 1e-8 to 1e-2 (default {DEFAULT_RTOL:e}): the accuracy of every RMS and VDV"),
                 );
             }
         };
@@ -210,10 +221,18 @@ impl Validator<'_> {
                 let file = r.profile.as_ref().and_then(|p| p.get_ref().as_str().map(str::to_string));
                 let (profile, digest) = match &file {
                     Some(path) => self.profile_file(path, span_of(&r.profile), events.clone(), two_tracks)?,
-                    None => (Profile::flat(1, events.clone()), String::new()),
+                    None => (Profile::flat(if two_tracks { 2 } else { 1 }, events.clone()), String::new()),
                 };
                 let duration = match (duration, profile.x_end()) {
                     (Some(d), _) => d,
+                    (None, Some(_)) if !u_range.1.is_finite() => {
+                        return self.err(
+                            time.span(),
+                            "time.duration",
+                            "a sampled or optimised speed gives the profile no single duration",
+                            "give `duration` [s] in [time]",
+                        );
+                    }
                     (None, Some(end)) => (end - profile.x0()) / u_range.1,
                     (None, None) => {
                         return self.err(
@@ -225,6 +244,7 @@ impl Validator<'_> {
                     }
                 };
                 if let Some(end) = profile.x_end()
+                    && u_range.1.is_finite()
                     && profile.x0() + u_range.1 * duration > end * (1.0 + 1e-12)
                 {
                     self.notes.borrow_mut().push(format!(
@@ -326,6 +346,7 @@ impl Validator<'_> {
         let band = match road.get_ref().band.as_ref().map(|b| self.band(b)).transpose()? {
             None => DEFAULT_BAND,
             Some(Band::Hz(lo, hi)) => (lo, hi),
+            Some(Band::Full) if matches!(profile, ProfileSource::Given { .. }) => DEFAULT_BAND,
             Some(Band::Full) => {
                 return self.err(
                     road.span(),
@@ -361,7 +382,8 @@ impl Validator<'_> {
                     .fold((f64::INFINITY, 0.0f64), |(lo, hi), x| (lo.min(x), hi.max(x)));
                 (lo, hi, v.len() == 1)
             }
-            _ => (1.0, 1.0, false),
+            // sampled or optimised: not known here
+            _ => (0.0, f64::INFINITY, false),
         }
     }
 
@@ -388,6 +410,15 @@ impl Validator<'_> {
             problem: format!("{}:{}: {}", full.display(), e.line, e.problem),
             hint: e.hint.clone(),
         })?;
+        let sided = profile.events().iter().any(|e| e.side != Side::Both);
+        if profile.tracks() == 1 && two_tracks && sided {
+            return self.err(
+                span,
+                "road.profile",
+                "an event on one track needs a profile of two tracks, and this file has one (x, z)",
+                "give the columns x, z_left, z_right (the same z twice for the same road under both tracks), or track = \"both\"",
+            );
+        }
         if profile.tracks() == 2 && !two_tracks {
             return self.err(
                 span,
