@@ -7,8 +7,10 @@
 //! of |errᵢ|/wᵢ rather than the RMS, so that every state is controlled, not their average, with
 //! the weight wᵢ = rtol·max(mᵢ, floorᵢ), mᵢ the largest |yᵢ| seen so far in the integration, so
 //! that a state passing through zero is held to the accuracy of its own amplitude; and steps land
-//! exactly on caller-given breakpoints (kinks of the right-hand side, the start of a statistics
-//! window). Every accepted step is handed to an observer with its dense output. All storage is
+//! exactly on caller-given breakpoints (known kinks of the right-hand side) and on the zeros of
+//! the system's switching functions (kinks that depend on the state), located on the dense
+//! output and the step redone to end there. Every accepted step is handed to an observer with
+//! its dense output. All storage is
 //! fixed-size and reused: `integrate` does not allocate, since it runs for each of millions of
 //! designs.
 

@@ -57,14 +57,15 @@ impl Simulation {
 
     /// Simulates `drive` over [0, duration] at `rtol`, twice, and certifies the result.
     pub fn run(&mut self, drive: &Drive, duration: f64, rtol: f64) -> Outcome {
-        let fail = |e: OdeError| Outcome {
+        let failed = |why: String| Outcome {
             summary: Summary::default(),
             coarse: Summary::default(),
-            status: Err(Cow::Owned(format!("the integration failed: {e}"))),
+            status: Err(Cow::Owned(why)),
             error: f64::NAN,
         };
+        let fail = |e: OdeError| failed(format!("the integration failed: {e}"));
         if !drive.initial(&mut self.y0[..drive.states()]) {
-            return fail(OdeError::NotFinite { t: 0.0 });
+            return failed("numerical: the car has no static equilibrium (its stiffness matrix is singular)".into());
         }
         self.floors(drive);
         let coarse = match self.once(drive, duration, rtol * COARSE) {
