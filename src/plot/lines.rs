@@ -3,7 +3,7 @@
 //! eight), the other swept axes at their first value; rows that are not ok ringed red. The
 //! plot of a sweep over speed, or over any one input, whatever the model.
 
-use super::optimum::{OptimumPlot, Panel};
+use super::optimum::{OptimumPlot, Panel, groups};
 use super::sweep::Sweep;
 use super::{PlotError, Plots, label};
 use crate::plot::figure::save;
@@ -26,13 +26,7 @@ pub(crate) fn draw(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
     let points = t.points();
     let sweep = Sweep::new(study, xd);
     let group_dim = swept.get(1).copied();
-    let groups: Vec<String> = match group_dim {
-        Some(g) => {
-            let s = Sweep::new(study, g);
-            (0..s.values.len().min(8)).map(|i| format!("{} = {}", label::symbol(s.name), s.value_text(i))).collect()
-        }
-        None => vec![String::new()],
-    };
+    let groups = groups(study, group_dim);
     let mut panels = Vec::new();
     for name in &names {
         let v = t.require("lines", name, "add it to [output] columns")?;

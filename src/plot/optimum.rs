@@ -59,13 +59,7 @@ pub(crate) fn draw(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
     let points = t.points();
     let sweep = Sweep::new(study, xd);
     let group_dim = swept.get(1).copied();
-    let groups: Vec<String> = match group_dim {
-        Some(g) => {
-            let s = Sweep::new(study, g);
-            (0..s.values.len().min(8)).map(|i| format!("{} = {}", label::symbol(s.name), s.value_text(i))).collect()
-        }
-        None => vec![String::new()],
-    };
+    let groups = groups(study, group_dim);
     let last = opt.pareto.as_ref().map(|c| (c.points - 1) as f64);
     let index = t.num("pareto_index");
     let outer_of = |i: usize| points[i] / opt.rows_per_point();
@@ -123,6 +117,18 @@ pub(crate) fn draw(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
         panels,
     };
     save(&fig, &p.plots_dir()?, "optimum")
+}
+
+/// The legend labels of the lines, one per value of the grouping dimension (at most eight;
+/// one unlabelled line without one).
+pub(crate) fn groups(study: &crate::study::Study, group_dim: Option<usize>) -> Vec<String> {
+    match group_dim {
+        Some(g) => {
+            let s = Sweep::new(study, g);
+            (0..s.values.len().min(8)).map(|i| format!("{} = {}", label::symbol(s.name), s.value_text(i))).collect()
+        }
+        None => vec![String::new()],
+    }
 }
 
 fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
