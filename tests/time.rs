@@ -693,3 +693,15 @@ fn a_one_sided_event_rolls_the_full_car() {
     let file = [FULL, "[road]\nu = 10.0\nprofile = \"road.csv\"\nevents = [ { bump = { height = 0.03, length = 0.5, at = 5.0, track = \"left\" } } ]\n[time]\nduration = 1.0\n"].concat();
     assert_refused(&file, &[("road.csv", b"x,z\n0,0\n100,0\n")], "profile =", "road.profile", &["two tracks"]);
 }
+
+/// A PSD without a synthesised profile would leave the car on a flat road (or the file) where
+/// a random road was meant, and a flat road without events moves nothing: both are refused.
+#[test]
+fn a_psd_needs_a_synthesised_profile_and_a_flat_road_needs_events() {
+    let text = quarter_on(
+        "[road]\nu = 20.0\nclass = \"C\"\nevents = [ { bump = { height = 0.05, length = 1.0, at = 5.0 } } ]\n[time]\nduration = 2.0\n",
+    );
+    assert_refused(&text, &[], "[road]", "road.class", &["only a synthesised profile uses", "synth"]);
+    let text = quarter_on("[road]\nu = 20.0\n[time]\nduration = 2.0\n");
+    assert_refused(&text, &[], "[road]", "road.events", &["nothing moves the car"]);
+}

@@ -219,6 +219,26 @@ impl Validator<'_> {
         let (profile, duration) = match r.profile.as_ref().map(|p| p.get_ref()) {
             None | Some(toml::Value::String(_)) => {
                 let file = r.profile.as_ref().and_then(|p| p.get_ref().as_str().map(str::to_string));
+                // a PSD that drives nothing would leave a flat road where a random one was meant
+                let psd =
+                    ["class", "B", "w"].into_iter().find(|k| model.input_index(k).is_some_and(|i| inputs[i].is_some()));
+                if let Some(key) = psd {
+                    let what = if file.is_some() { "the road is the profile file" } else { "the road is flat" };
+                    return self.err(
+                        r.profile.as_ref().map_or(road.span(), |p| p.span()),
+                        &format!("road.{key}"),
+                        format!("`{key}` sets a PSD that only a synthesised profile uses, and {what}"),
+                        "add profile = { synth = { seed = 1 } } to drive on a road synthesised from the PSD, or remove the PSD",
+                    );
+                }
+                if file.is_none() && events.is_empty() {
+                    return self.err(
+                        road.span(),
+                        "road.events",
+                        "the road is flat and has no events: nothing moves the car",
+                        "give a `profile` (a CSV file or { synth = { seed = 1 } } with a class), or `events` such as [{ bump = { height = 0.08, length = 0.6, at = 10.0 } }]",
+                    );
+                }
                 let (profile, digest) = match &file {
                     Some(path) => self.profile_file(path, span_of(&r.profile), events.clone(), two_tracks)?,
                     None => (Profile::flat(if two_tracks { 2 } else { 1 }, events.clone()), String::new()),
