@@ -186,157 +186,16 @@ impl Validator<'_> {
             );
         };
         let r = road.get_ref();
-        let seconds = |v: &Option<Spanned<toml::Value>>, key: &str| -> Result<Option<f64>, StudyError> {
-            match v {
-                None => Ok(None),
-                Some(v) => match number(v.get_ref()).filter(|x| x.is_finite() && *x >= 0.0) {
-                    Some(x) => Ok(Some(x)),
-                    None => self.err(v.span(), key, "expected a time in seconds >= 0", "a number such as 10.0"),
-                },
-            }
-        };
-        let duration = seconds(&t.duration, "time.duration")?;
-        let settle = seconds(&t.settle, "time.settle")?.unwrap_or(0.0);
-        let rtol = match &t.rtol {
-            None => DEFAULT_RTOL,
-            // a synthesised road is its line sum to about 1e-9: no tighter
-            Some(x) if (1e-8..=1e-2).contains(x.get_ref()) => *x.get_ref(),
-            Some(x) => {
-                return self.err(
-                    x.span(),
-                    "time.rtol",
-                    format!("a relative tolerance of {}", x.get_ref()),
-                    format!("a number from 1e-8 to 1e-2 (default {DEFAULT_RTOL:e}): the accuracy of every RMS and VDV"),
-                );
-            }
-        };
-        let lift_off = t.tyre_lift_off.as_ref().is_none_or(|l| *l.get_ref());
+        let (duration, settle, rtol, lift_off) = self.time_settings(t)?;
         let spanned = self.events(r)?;
         let events: Vec<Event> = spanned.iter().map(|(e, _)| *e).collect();
         let two_tracks = model.input_index("coherence").is_some();
         let u_range = self.u_range(model, inputs, axes);
         let span_of = |v: &Option<Spanned<toml::Value>>| v.as_ref().map_or(road.span(), |p| p.span());
+        let ctx = RoadContext { model, road, time, inputs, events: &events, two_tracks, u_range, settle, duration };
         let (profile, duration) = match r.profile.as_ref().map(|p| p.get_ref()) {
-            None | Some(toml::Value::String(_)) => {
-                let file = r.profile.as_ref().and_then(|p| p.get_ref().as_str().map(str::to_string));
-                // a PSD that drives nothing would leave a flat road where a random one was meant
-                let psd =
-                    ["class", "B", "w"].into_iter().find(|k| model.input_index(k).is_some_and(|i| inputs[i].is_some()));
-                if let Some(key) = psd {
-                    let what = if file.is_some() { "the road is the profile file" } else { "the road is flat" };
-                    return self.err(
-                        r.profile.as_ref().map_or(road.span(), |p| p.span()),
-                        &format!("road.{key}"),
-                        format!("`{key}` sets a PSD that only a synthesised profile uses, and {what}"),
-                        "add profile = { synth = { seed = 1 } } to drive on a road synthesised from the PSD, or remove the PSD",
-                    );
-                }
-                if file.is_none() && events.is_empty() {
-                    return self.err(
-                        road.span(),
-                        "road.events",
-                        "the road is flat and has no events: nothing moves the car",
-                        "give a `profile` (a CSV file or { synth = { seed = 1 } } with a class), or `events` such as [{ bump = { height = 0.08, length = 0.6, at = 10.0 } }]",
-                    );
-                }
-                let (profile, digest) = match &file {
-                    Some(path) => self.profile_file(path, span_of(&r.profile), events.clone(), two_tracks)?,
-                    None => (Profile::flat(if two_tracks { 2 } else { 1 }, events.clone()), String::new()),
-                };
-                let duration = match (duration, profile.x_end()) {
-                    (Some(d), _) => d,
-                    (None, Some(_)) if !u_range.1.is_finite() => {
-                        return self.err(
-                            time.span(),
-                            "time.duration",
-                            "a sampled or optimised speed gives the profile no single duration",
-                            "give `duration` [s] in [time]",
-                        );
-                    }
-                    (None, Some(end)) => (end - profile.x0()) / u_range.1,
-                    (None, None) => {
-                        return self.err(
-                            time.span(),
-                            "time.duration",
-                            "a flat road has no length to take the duration from",
-                            "give `duration` [s] in [time], or a `profile` in [road]",
-                        );
-                    }
-                };
-                if let Some(end) = profile.x_end()
-                    && u_range.1.is_finite()
-                    && profile.x0() + u_range.1 * duration > end * (1.0 + 1e-12)
-                {
-                    self.notes.borrow_mut().push(format!(
-                        "road.profile: at u = {} m/s the front wheels pass the profile's end x = {end} m before {duration} s; the road beyond it is flat at its last height",
-                        u_range.1
-                    ));
-                }
-                let digest = format!("{digest}|{:?}", events_digest(&events));
-                (ProfileSource::Given { profile: Arc::new(profile), digest }, duration)
-            }
-            Some(toml::Value::Table(table)) => {
-                let span = span_of(&r.profile);
-                let synth = self.synth(table, span.clone())?;
-                let psd = ["class", "B"].iter().any(|k| model.input_index(k).is_some_and(|i| inputs[i].is_some()));
-                if !psd {
-                    return self.err(
-                        span,
-                        "road.profile",
-                        "a synthesised profile needs the road's PSD",
-                        "give `class` (ISO 8608) or `B` (and `w`) in [road] or as an axis",
-                    );
-                }
-                if two_tracks && model.input_index("coherence").is_some_and(|i| inputs[i].is_none()) {
-                    return self.err(
-                        span,
-                        "road.profile",
-                        "the full car's two synthesised tracks need their coherence",
-                        "give `coherence` in [road]: \"identical\", \"independent\" or \"isotropic\"",
-                    );
-                }
-                let tracks = if two_tracks { 2.0 } else { 1.0 };
-                // one period of the road over [settle, duration] when only one of the two is given
-                let (duration, length) = match (duration, synth.1) {
-                    (Some(d), Some(l)) => (d, l),
-                    (Some(d), None) if u_range.2 => (d, (u_range.0 * (d - settle) / tracks).max(0.0)),
-                    (Some(_), None) => {
-                        return self.err(
-                            span,
-                            "road.profile",
-                            "with the speed `u` varying, a synthesised profile needs its `length` [m] (one period over [settle, duration] exists at one speed only)",
-                            "give synth = { seed = 1, length = 1000.0 }",
-                        );
-                    }
-                    (None, Some(l)) if u_range.2 => (settle + tracks * l / u_range.0, l),
-                    (None, Some(_)) => {
-                        return self.err(
-                            time.span(),
-                            "time.duration",
-                            "with the speed `u` varying, the duration cannot be one period of the road",
-                            "give `duration` [s] in [time]",
-                        );
-                    }
-                    (None, None) => {
-                        return self.err(
-                            time.span(),
-                            "time.duration",
-                            "a synthesised road needs its duration or its length",
-                            "give `duration` [s] in [time] (the road is then one period over [settle, duration]), or `length` [m] in synth",
-                        );
-                    }
-                };
-                let synth = Synth { seed: synth.0, length };
-                let digest = format!("{:?}", events_digest(&events));
-                (
-                    ProfileSource::Synth {
-                        synth,
-                        events: Arc::new(Profile::flat(if two_tracks { 2 } else { 1 }, events.clone())),
-                        digest,
-                    },
-                    duration,
-                )
-            }
+            None | Some(toml::Value::String(_)) => self.given_road(&ctx)?,
+            Some(toml::Value::Table(table)) => self.synthesised_road(&ctx, table)?,
             Some(_) => {
                 return self.err(span_of(&r.profile), "road.profile", "a profile is a file name or { synth = { seed, length } }", "profile = \"roads/measured.csv\" (relative to the study file) or profile = { synth = { seed = 1, length = 1000.0 } }");
             }
@@ -554,5 +413,185 @@ impl Validator<'_> {
             );
         }
         Ok(())
+    }
+}
+
+/// What the road's two kinds need from `[time]` and `[road]`.
+struct RoadContext<'a> {
+    model: ModelKind,
+    road: &'a Spanned<RawRoad>,
+    time: &'a Spanned<raw::RawTime>,
+    inputs: &'a [Option<Source>],
+    events: &'a [Event],
+    two_tracks: bool,
+    u_range: (f64, f64, bool),
+    settle: f64,
+    duration: Option<f64>,
+}
+
+impl Validator<'_> {
+    /// A flat road or a profile file, with the events; the duration (given, or the file's
+    /// length over the largest speed).
+    fn given_road(&self, ctx: &RoadContext) -> Result<(ProfileSource, f64), StudyError> {
+        let RoadContext { model, road, time, inputs, events, two_tracks, u_range, duration, .. } = *ctx;
+        let r = road.get_ref();
+        let span_of = |v: &Option<Spanned<toml::Value>>| v.as_ref().map_or(road.span(), |p| p.span());
+        let events = events.to_vec();
+        let file = r.profile.as_ref().and_then(|p| p.get_ref().as_str().map(str::to_string));
+        // a PSD that drives nothing would leave a flat road where a random one was meant
+        let psd = ["class", "B", "w"].into_iter().find(|k| model.input_index(k).is_some_and(|i| inputs[i].is_some()));
+        if let Some(key) = psd {
+            let what = if file.is_some() { "the road is the profile file" } else { "the road is flat" };
+            return self.err(
+                r.profile.as_ref().map_or(road.span(), |p| p.span()),
+                &format!("road.{key}"),
+                format!("`{key}` sets a PSD that only a synthesised profile uses, and {what}"),
+                "add profile = { synth = { seed = 1 } } to drive on a road synthesised from the PSD, or remove the PSD",
+            );
+        }
+        if file.is_none() && events.is_empty() {
+            return self.err(
+                road.span(),
+                "road.events",
+                "the road is flat and has no events: nothing moves the car",
+                "give a `profile` (a CSV file or { synth = { seed = 1 } } with a class), or `events` such as [{ bump = { height = 0.08, length = 0.6, at = 10.0 } }]",
+            );
+        }
+        let (profile, digest) = match &file {
+            Some(path) => self.profile_file(path, span_of(&r.profile), events.clone(), two_tracks)?,
+            None => (Profile::flat(if two_tracks { 2 } else { 1 }, events.clone()), String::new()),
+        };
+        let duration = match (duration, profile.x_end()) {
+            (Some(d), _) => d,
+            (None, Some(_)) if !u_range.1.is_finite() => {
+                return self.err(
+                    time.span(),
+                    "time.duration",
+                    "a sampled or optimised speed gives the profile no single duration",
+                    "give `duration` [s] in [time]",
+                );
+            }
+            (None, Some(end)) => (end - profile.x0()) / u_range.1,
+            (None, None) => {
+                return self.err(
+                    time.span(),
+                    "time.duration",
+                    "a flat road has no length to take the duration from",
+                    "give `duration` [s] in [time], or a `profile` in [road]",
+                );
+            }
+        };
+        if let Some(end) = profile.x_end()
+            && u_range.1.is_finite()
+            && profile.x0() + u_range.1 * duration > end * (1.0 + 1e-12)
+        {
+            self.notes.borrow_mut().push(format!(
+                "road.profile: at u = {} m/s the front wheels pass the profile's end x = {end} m before {duration} s; the road beyond it is flat at its last height",
+                u_range.1
+            ));
+        }
+        let digest = format!("{digest}|{:?}", events_digest(&events));
+        Ok((ProfileSource::Given { profile: Arc::new(profile), digest }, duration))
+    }
+
+    /// A profile synthesised from each point's PSD (`synth = { seed, length }`), with the
+    /// events; the duration and the period, one from the other when only one is given.
+    fn synthesised_road(&self, ctx: &RoadContext, table: &toml::Table) -> Result<(ProfileSource, f64), StudyError> {
+        let RoadContext { model, road, time, inputs, events, two_tracks, u_range, settle, duration, .. } = *ctx;
+        let r = road.get_ref();
+        let span_of = |v: &Option<Spanned<toml::Value>>| v.as_ref().map_or(road.span(), |p| p.span());
+        let events = events.to_vec();
+        let span = span_of(&r.profile);
+        let synth = self.synth(table, span.clone())?;
+        let psd = ["class", "B"].iter().any(|k| model.input_index(k).is_some_and(|i| inputs[i].is_some()));
+        if !psd {
+            return self.err(
+                span,
+                "road.profile",
+                "a synthesised profile needs the road's PSD",
+                "give `class` (ISO 8608) or `B` (and `w`) in [road] or as an axis",
+            );
+        }
+        if two_tracks && model.input_index("coherence").is_some_and(|i| inputs[i].is_none()) {
+            return self.err(
+                span,
+                "road.profile",
+                "the full car's two synthesised tracks need their coherence",
+                "give `coherence` in [road]: \"identical\", \"independent\" or \"isotropic\"",
+            );
+        }
+        let tracks = if two_tracks { 2.0 } else { 1.0 };
+        // one period of the road over [settle, duration] when only one of the two is given
+        let (duration, length) = match (duration, synth.1) {
+            (Some(d), Some(l)) => (d, l),
+            (Some(d), None) if u_range.2 => (d, (u_range.0 * (d - settle) / tracks).max(0.0)),
+            (Some(_), None) => {
+                return self.err(
+                    span,
+                    "road.profile",
+                    "with the speed `u` varying, a synthesised profile needs its `length` [m] (one period over [settle, duration] exists at one speed only)",
+                    "give synth = { seed = 1, length = 1000.0 }",
+                );
+            }
+            (None, Some(l)) if u_range.2 => (settle + tracks * l / u_range.0, l),
+            (None, Some(_)) => {
+                return self.err(
+                    time.span(),
+                    "time.duration",
+                    "with the speed `u` varying, the duration cannot be one period of the road",
+                    "give `duration` [s] in [time]",
+                );
+            }
+            (None, None) => {
+                return self.err(
+                    time.span(),
+                    "time.duration",
+                    "a synthesised road needs its duration or its length",
+                    "give `duration` [s] in [time] (the road is then one period over [settle, duration]), or `length` [m] in synth",
+                );
+            }
+        };
+        let synth = Synth { seed: synth.0, length };
+        let digest = format!("{:?}", events_digest(&events));
+        Ok((
+            ProfileSource::Synth {
+                synth,
+                events: Arc::new(Profile::flat(if two_tracks { 2 } else { 1 }, events.clone())),
+                digest,
+            },
+            duration,
+        ))
+    }
+}
+
+impl Validator<'_> {
+    /// `[time]`'s own keys: (duration if given, settle, rtol, tyre_lift_off).
+    fn time_settings(&self, t: &raw::RawTime) -> Result<(Option<f64>, f64, f64, bool), StudyError> {
+        let seconds = |v: &Option<Spanned<toml::Value>>, key: &str| -> Result<Option<f64>, StudyError> {
+            match v {
+                None => Ok(None),
+                Some(v) => match number(v.get_ref()).filter(|x| x.is_finite() && *x >= 0.0) {
+                    Some(x) => Ok(Some(x)),
+                    None => self.err(v.span(), key, "expected a time in seconds >= 0", "a number such as 10.0"),
+                },
+            }
+        };
+        let duration = seconds(&t.duration, "time.duration")?;
+        let settle = seconds(&t.settle, "time.settle")?.unwrap_or(0.0);
+        let rtol = match &t.rtol {
+            None => DEFAULT_RTOL,
+            // a synthesised road is its line sum to about 1e-9: no tighter
+            Some(x) if (1e-8..=1e-2).contains(x.get_ref()) => *x.get_ref(),
+            Some(x) => {
+                return self.err(
+                    x.span(),
+                    "time.rtol",
+                    format!("a relative tolerance of {}", x.get_ref()),
+                    format!("a number from 1e-8 to 1e-2 (default {DEFAULT_RTOL:e}): the accuracy of every RMS and VDV"),
+                );
+            }
+        };
+        let lift_off = t.tyre_lift_off.as_ref().is_none_or(|l| *l.get_ref());
+        Ok((duration, settle, rtol, lift_off))
     }
 }
