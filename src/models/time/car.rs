@@ -260,7 +260,7 @@ impl Car<'_> {
 }
 
 /// A car driven over a road: the system the integrator solves. States: q, q̇, the Wk
-/// cascade, then the integrals over [settle, ∞) of the statistics ([`Integral`]).
+/// cascade, then the integrals over [settle, ∞) of the statistics ([`body_integrals`]).
 pub struct Drive<'a> {
     /// The car.
     pub car: &'a Car<'a>,
@@ -279,16 +279,11 @@ pub struct Drive<'a> {
     k: Mat,
 }
 
-/// The integrals appended to the states, in order: ∫a², ∫a_w², ∫a_w⁴, ∫θ̈², ∫φ̈² (as the car
-/// has pitch and roll), then per wheel ∫ΔN² and per wheel ∫δ².
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Integral;
-
-impl Integral {
-    /// The body's integrals: a², a_w², a_w⁴ and the angular accelerations'.
-    pub fn body(nb: usize) -> usize {
-        3 + (nb - 1)
-    }
+/// The integrals appended to the states are, in order, ∫a², ∫a_w², ∫a_w⁴, ∫θ̈², ∫φ̈² (as the
+/// car has pitch and roll), then per wheel ∫ΔN² and per wheel ∫δ²; this is how many of them
+/// the body's are, for `nb` body coordinates.
+pub fn body_integrals(nb: usize) -> usize {
+    3 + (nb - 1)
 }
 
 impl<'a> Drive<'a> {
@@ -351,6 +346,18 @@ impl<'a> Drive<'a> {
         }
     }
 
+    /// Corner i's travel δ = z_corner − y and its rate, from the coordinates and their rates.
+    fn travel(&self, i: usize, q: &[f64], qd: &[f64]) -> (f64, f64) {
+        let (nb, c) = (self.car.nb, &self.car.corners[i]);
+        let g = [1.0, c.x, c.y];
+        let (mut delta, mut rate) = (-q[nb + i], -qd[nb + i]);
+        for j in 0..nb {
+            delta += g[j] * q[j];
+            rate += g[j] * qd[j];
+        }
+        (delta, rate)
+    }
+
     /// Every signal at (t, y).
     pub fn signals(&self, t: f64, y: &[f64], s: &mut Signals) {
         let car = self.car;
@@ -364,11 +371,7 @@ impl<'a> Drive<'a> {
         for i in 0..car.nw {
             let c = &car.corners[i];
             let g = [1.0, c.x, c.y];
-            let (mut delta, mut rate) = (-q[nb + i], -qd[nb + i]);
-            for j in 0..nb {
-                delta += g[j] * q[j];
-                rate += g[j] * qd[j];
-            }
+            let (delta, rate) = self.travel(i, q, qd);
             let fd = car.damper_force(&c.damper, -rate);
             let (fs, stop) = c.stops.force(delta);
             let force = fd + fs;
@@ -405,7 +408,7 @@ impl<'a> Drive<'a> {
 
     /// Number of states.
     pub fn states(&self) -> usize {
-        self.integral_start() + Integral::body(self.car.nb) + 2 * self.car.nw
+        self.integral_start() + body_integrals(self.car.nb) + 2 * self.car.nw
     }
 
     /// The integrands of the statistics at a state whose signals are `s`.
@@ -418,7 +421,7 @@ impl<'a> Drive<'a> {
         for j in 1..nb {
             out[2 + j] = s.qdd[j] * s.qdd[j];
         }
-        let b = Integral::body(nb);
+        let b = body_integrals(nb);
         for i in 0..nw {
             let dn = s.tyre_load[i] - self.car.corners[i].n0;
             out[b + i] = dn * dn;
@@ -448,12 +451,7 @@ impl System for Drive<'_> {
         };
         for i in 0..car.nw {
             let c = &car.corners[i];
-            let gather = [1.0, c.x, c.y];
-            let (mut delta, mut rate) = (-y[nb + i], -y[n + nb + i]);
-            for j in 0..nb {
-                delta += gather[j] * y[j];
-                rate += gather[j] * y[n + j];
-            }
+            let (delta, rate) = self.travel(i, &y[..n], &y[n..2 * n]);
             match c.damper {
                 DamperLaw::Linear(_) => {}
                 DamperLaw::Bilinear { .. } => push(g, -rate),

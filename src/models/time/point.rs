@@ -4,6 +4,7 @@
 //! certified ([`super::simulate`]), and the statistics written under their columns.
 
 use super::car::{Car, Corner, DamperLaw, Drive, MAX_WHEELS, Signals, Stops};
+use super::cars;
 use super::config::{ProfileSource, TimeConfig};
 use super::simulate::Simulation;
 use super::spec::{Layout, SEAT_COLUMNS, WHEEL_COLUMNS, axle_slots};
@@ -91,42 +92,15 @@ impl Body {
     }
 }
 
-/// The names of the nonlinear inputs of one axle, for errors.
-const NL_NAMES: [[&str; 8]; 3] = [
-    [
-        "c_bump",
-        "c_rebound",
-        "damper",
-        "damper_scale",
-        "bump_stop_gap",
-        "k_bump_stop",
-        "rebound_stop_gap",
-        "k_rebound_stop",
-    ],
-    [
-        "c_bump1",
-        "c_rebound1",
-        "damper1",
-        "damper_scale1",
-        "bump_stop_gap1",
-        "k_bump_stop1",
-        "rebound_stop_gap1",
-        "k_rebound_stop1",
-    ],
-    [
-        "c_bump2",
-        "c_rebound2",
-        "damper2",
-        "damper_scale2",
-        "bump_stop_gap2",
-        "k_bump_stop2",
-        "rebound_stop_gap2",
-        "k_rebound_stop2",
-    ],
-];
-
-fn names(body: Body, axle: usize) -> &'static [&'static str; 8] {
-    &NL_NAMES[if body == Body::Quarter { 0 } else { 1 + axle }]
+/// The names of the nonlinear inputs of one axle, in the order of [`super::spec::Nl`], for
+/// errors: the spec's own.
+fn names(body: Body, axle: usize) -> [&'static str; 8] {
+    let inputs = match body {
+        Body::Quarter => cars::QUARTER.inputs,
+        Body::Half => cars::HALF.inputs,
+        Body::Full => cars::FULL.inputs,
+    };
+    std::array::from_fn(|k| inputs[body.nl(axle, k)].name)
 }
 
 /// The resolution of a time-domain car: each nonlinear damper gives its axle's linear-car

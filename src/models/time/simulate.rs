@@ -5,7 +5,7 @@
 //! tenfold at least halves the error, as it does for a method of order five away from
 //! round-off, the finer run's error is below the difference of the two.
 
-use super::car::{Drive, Integral, Signals};
+use super::car::{Drive, Signals, body_integrals};
 use super::stats::{Stats, Summary};
 use crate::numeric::ode::{Dopri5, MAX_STATES, OdeError, Settings};
 use crate::road::iso2631::SECTIONS;
@@ -35,8 +35,6 @@ pub struct Simulation {
 pub struct Outcome {
     /// The finer run's statistics.
     pub summary: Summary,
-    /// The coarse run's.
-    pub coarse: Summary,
     /// `ok`, or why not.
     pub status: Status,
     /// The largest difference of the two runs' RMS and VDV columns, relative.
@@ -57,12 +55,8 @@ impl Simulation {
 
     /// Simulates `drive` over [0, duration] at `rtol`, twice, and certifies the result.
     pub fn run(&mut self, drive: &Drive, duration: f64, rtol: f64) -> Outcome {
-        let failed = |why: String| Outcome {
-            summary: Summary::default(),
-            coarse: Summary::default(),
-            status: Err(Cow::Owned(why)),
-            error: f64::NAN,
-        };
+        let failed =
+            |why: String| Outcome { summary: Summary::default(), status: Err(Cow::Owned(why)), error: f64::NAN };
         let fail = |e: OdeError| failed(format!("the integration failed: {e}"));
         if !drive.initial(&mut self.y0[..drive.states()]) {
             return failed("numerical: the car has no static equilibrium (its stiffness matrix is singular)".into());
@@ -78,7 +72,7 @@ impl Simulation {
         };
         let n0 = drive.car.corners[..drive.car.nw].iter().fold(0f64, |m, c| m.max(c.n0));
         let (status, error) = certify(&fine, &coarse, drive.car.nw, n0, rtol);
-        Outcome { summary: fine, coarse, status, error }
+        Outcome { summary: fine, status, error }
     }
 
     /// Integrates `drive` once more at the finer run's tolerance and hands `emit` the car's
@@ -97,13 +91,7 @@ impl Simulation {
         }
         self.floors(drive);
         drive.collect.set(false);
-        let settings = Settings {
-            rtol: rtol * FINE,
-            h_max: 0.01,
-            h_min: 1e-12 * duration.max(1.0),
-            max_steps: 50_000_000,
-            h_start: 0.0,
-        };
+        let settings = settings(rtol * FINE, duration);
         let mut s = Signals::default();
         drive.signals(0.0, &self.y0[..n], &mut s);
         emit(0.0, &s);
@@ -151,7 +139,7 @@ impl Simulation {
             f[wk + 2 * k + 1] = a / sec.a[0].sqrt();
         }
         let i = drive.integral_start();
-        let b = Integral::body(nb);
+        let b = body_integrals(nb);
         f[i..i + 2].fill(a * a);
         f[i + 2] = a.powi(4);
         f[i + 3..i + b].fill(a * a);
@@ -161,8 +149,7 @@ impl Simulation {
 
     fn once(&mut self, drive: &Drive, duration: f64, tol: f64) -> Result<Summary, OdeError> {
         let n = drive.states();
-        let mut settings =
-            Settings { rtol: tol, h_max: 0.01, h_min: 1e-12 * duration.max(1.0), max_steps: 50_000_000, h_start: 0.0 };
+        let mut settings = settings(tol, duration);
         self.stats.reset();
         let settle = drive.settle;
         let mut y = self.y0;
@@ -193,6 +180,12 @@ impl Simulation {
         }
         Ok(self.stats.finish(drive, &y[..n], duration))
     }
+}
+
+/// The integrator's settings at local tolerance `tol` for `duration` seconds (steps of at most
+/// 10 ms, so that a quiet stretch is still sampled).
+fn settings(tol: f64, duration: f64) -> Settings {
+    Settings { rtol: tol, h_max: 0.01, h_min: 1e-12 * duration.max(1.0), max_steps: 50_000_000, h_start: 0.0 }
 }
 
 /// Whether the two runs agree within every column's tolerance, and the largest relative

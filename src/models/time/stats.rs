@@ -11,7 +11,7 @@
 //! 2631-1, 6.3.1): the largest 1 s running RMS of a_w, from ∫a_w² on a grid of
 //! [`MTVV_DT`], refined the same way.
 
-use super::car::{Drive, Integral, MAX_WHEELS, Signals};
+use super::car::{Drive, MAX_WHEELS, Signals, body_integrals};
 use crate::numeric::ode::Step;
 
 /// Longest interval between two samples of the dense output [s]: a step longer than
@@ -71,8 +71,6 @@ pub struct Summary {
     pub rms_roll_acc: f64,
     /// Per wheel.
     pub wheels: [WheelSummary; MAX_WHEELS],
-    /// Accepted steps.
-    pub steps: u64,
 }
 
 /// The running extremes, refined inside a step.
@@ -144,7 +142,6 @@ pub struct Stats {
     /// Grid samples taken.
     grid: usize,
     mtvv: Peaks,
-    steps: u64,
     /// Whether the last step ended on a kink.
     after_kink: bool,
     y: [f64; crate::numeric::ode::MAX_STATES],
@@ -161,7 +158,6 @@ impl Stats {
             ring: Box::new([0.0; MTVV_WINDOW + 1]),
             grid: 0,
             mtvv: Peaks::new(),
-            steps: 0,
             after_kink: true,
             y: [0.0; crate::numeric::ode::MAX_STATES],
         }
@@ -175,13 +171,11 @@ impl Stats {
         self.lift_time = [0.0; MAX_WHEELS];
         self.stop_time = [0.0; MAX_WHEELS];
         self.grid = 0;
-        self.steps = 0;
         self.after_kink = true;
     }
 
     /// Takes one accepted step.
     pub fn observe(&mut self, drive: &Drive, step: &Step) {
-        self.steps += 1;
         let (t0, t1) = (step.t0(), step.t1());
         if t0 < drive.settle {
             return;
@@ -255,7 +249,7 @@ impl Stats {
         let i = &y[drive.integral_start()..];
         let rms = |v: f64| (v.max(0.0) / span).sqrt();
         let (nb, nw) = (drive.car.nb, drive.car.nw);
-        let b = Integral::body(nb);
+        let b = body_integrals(nb);
         let p = &self.peaks.best;
         let mut s = Summary {
             rms_acc: rms(i[0]),
@@ -267,7 +261,6 @@ impl Stats {
             rms_pitch_acc: if nb >= 2 { rms(i[3]) } else { f64::NAN },
             rms_roll_acc: if nb >= 3 { rms(i[4]) } else { f64::NAN },
             wheels: [WheelSummary::default(); MAX_WHEELS],
-            steps: self.steps,
         };
         s.crest_wk = p[2].max(p[3]) / s.rms_acc_wk;
         for w in 0..nw {
