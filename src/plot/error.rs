@@ -89,6 +89,27 @@ pub enum PlotError {
         /// The cause.
         source: std::io::Error,
     },
+    /// A plot file could not be written or renamed into place.
+    #[error("{action} {path} (temporary file {tmp}): {source}")]
+    Write {
+        /// What failed (`cannot write`, `cannot rename into place`).
+        action: &'static str,
+        /// The plot file.
+        path: PathBuf,
+        /// Its temporary file.
+        tmp: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// `.ridestudy` or its `tmp` is a symbolic link (or a file), which is never followed.
+    #[error(
+        "{path} is a symbolic link or not a folder: ridestudy writes its temporary files only into a folder of \
+         the output folder's own; remove {path} (it is created again) and draw again"
+    )]
+    NotAFolder {
+        /// The link or file.
+        path: PathBuf,
+    },
     /// The embedded font could not be registered (a broken build).
     #[error("the embedded font assets/fonts/DejaVuSans.ttf does not parse: rebuild ridestudy from a clean checkout")]
     Font,

@@ -4,6 +4,7 @@
 
 use super::PlotError;
 use super::font::FAMILY;
+use super::output::Folder;
 use plotters::chart::SeriesLabelStyle;
 use plotters::coord::{CoordTranslate, Shift};
 use plotters::prelude::*;
@@ -94,13 +95,21 @@ pub(crate) fn sample_line(style: ShapeStyle) -> impl Fn((i32, i32)) -> PathEleme
     move |(x, y)| PathElement::new(vec![(x, y), (x + SAMPLE, y)], style)
 }
 
-/// Writes `fig` as `<stem>.png` and `<stem>.svg` in `dir`; returns both paths.
-pub(crate) fn save(fig: &impl Figure, dir: &Path, stem: &str) -> Result<Vec<PathBuf>, PlotError> {
-    let png = dir.join(format!("{stem}.png"));
-    let svg = dir.join(format!("{stem}.svg"));
-    render(fig, &BitMapBackend::new(&png, SIZE).into_drawing_area()).map_err(|e| failed(&png, e))?;
-    render(fig, &SVGBackend::new(&svg, SIZE).into_drawing_area()).map_err(|e| failed(&svg, e))?;
-    Ok(vec![png, svg])
+/// Writes `fig` as `<stem>.png` and `<stem>.svg` in `folder`, each renamed to its name only
+/// once both are drawn and whole; returns both paths.
+pub(crate) fn save(fig: &impl Figure, folder: &Folder, stem: &str) -> Result<Vec<PathBuf>, PlotError> {
+    let png = folder.target(&format!("{stem}.png"))?;
+    {
+        // on an error, the backend is dropped (writing what it has) before `png` removes it
+        let root = BitMapBackend::new(png.create()?, SIZE).into_drawing_area();
+        render(fig, &root).map_err(|e| failed(png.path(), e))?;
+    }
+    png.check_png()?;
+    let svg = folder.target(&format!("{stem}.svg"))?;
+    let mut text = String::new();
+    render(fig, &SVGBackend::with_string(&mut text, SIZE).into_drawing_area()).map_err(|e| failed(svg.path(), e))?;
+    svg.write(text.as_bytes())?;
+    Ok(vec![png.place()?, svg.place()?])
 }
 
 fn failed(path: &Path, e: Box<dyn std::error::Error>) -> PlotError {
@@ -254,6 +263,31 @@ mod tests {
         let low_right = [(0.9, 0.1), (0.8, 0.2)].into_iter().chain((0..10).map(|i| (0.2, 0.1 * f64::from(i))));
         assert!(matches!(quiet_corner(low_right), SeriesLabelPosition::UpperRight));
         assert!(matches!(quiet_corner(std::iter::empty()), SeriesLabelPosition::UpperRight));
+    }
+
+    /// Draws a little, then fails.
+    struct Failing;
+
+    impl Figure for Failing {
+        fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult
+        where
+            DB::ErrorType: 'static,
+        {
+            root.draw(&Rectangle::new([(10, 10), (200, 100)], RED.filled()))?;
+            Err("the drawing failed half way".into())
+        }
+    }
+
+    #[test]
+    fn a_drawing_that_fails_leaves_no_file() {
+        let root = tempfile::tempdir().unwrap();
+        let dir = crate::sink::OutputDir::existing(root.path());
+        let folder = Folder::of(&dir).unwrap();
+        let e = save(&Failing, &folder, "fig").unwrap_err().to_string();
+        assert!(e.contains("fig.png") && e.contains("failed half way"), "{e}");
+        for sub in [dir.plots(), dir.private().join("tmp")] {
+            assert_eq!(std::fs::read_dir(&sub).unwrap().count(), 0, "{} is not empty", sub.display());
+        }
     }
 
     #[test]

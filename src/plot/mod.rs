@@ -1,7 +1,9 @@
 //! Plots, the last stage of a study: drawn with plotters from the Parquet tables alone (the
 //! inputs of every point are columns of the results; model curves such as free oscillations
 //! and fixed points are recomputed from them), each as a 1200×800 PNG and an SVG in
-//! `plots/`, with the text in the embedded DejaVu Sans.
+//! `plots/`, with the text in the embedded DejaVu Sans. Each file is written under a
+//! temporary name in `.ridestudy/tmp/` and renamed into place once whole (`output`), so a
+//! crash or a full disk never leaves a partial plot under its name.
 //!
 //! | plot | model | files |
 //! | --- | --- | --- |
@@ -70,6 +72,7 @@ mod lines;
 mod modes;
 mod nodes;
 mod optimum;
+mod output;
 mod pareto;
 mod place;
 mod read;
@@ -117,11 +120,9 @@ impl Plots<'_> {
         PlotError::Unsuitable { plot, study: self.study.name.clone(), reason }
     }
 
-    /// `plots/`, created.
-    fn plots_dir(&self) -> Result<PathBuf, PlotError> {
-        let path = self.dir.plots();
-        std::fs::create_dir_all(&path).map_err(|source| PlotError::Io { path: path.clone(), source })?;
-        Ok(path)
+    /// `plots/` and the folder of the plots' temporary files, created.
+    fn plots_dir(&self) -> Result<output::Folder, PlotError> {
+        output::Folder::of(self.dir)
     }
 
     /// The index along each list dimension of a point (the last dimension fastest; a sample
@@ -159,6 +160,7 @@ pub fn draw(study: &Study, dir: &OutputDir) -> Result<Vec<PathBuf>, PlotError> {
         let (rows, points) = (points.len() as u64, study.points());
         return Err(PlotError::Incomplete { dir: dir.root().to_path_buf(), rows, points });
     }
+    output::remove_leftovers(dir)?;
     let p = Plots { study, dir };
     let mut written = Vec::new();
     for plot in &study.output.plots {
