@@ -270,3 +270,90 @@ plots = ["frf_body_acc"]
     assert!(!text.contains("m_n/m_s = 0.1"), "m_n/m_s changes between curves");
     assert_eq!(text.matches("(c/c_opt = ").count(), 5, "one legend entry per damping");
 }
+
+const CUT_SHORT: &str = r#"
+name = "cut-short"
+model = "quarter_car"
+[fixed]
+m_s = 1000.0
+m_n = 100.0
+k = 70000.0
+p = 560000.0
+[axes]
+c_copt = [0.5, 1.0]
+[output]
+frf = true
+plots = ["frf_body_acc"]
+"#;
+
+/// Every file below `root`, relative to it, sorted; the locks in `.ridestudy/` aside.
+fn files_below(root: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    let mut stack = vec![root.to_path_buf()];
+    while let Some(dir) = stack.pop() {
+        for entry in std::fs::read_dir(&dir).unwrap().flatten() {
+            let path = entry.path();
+            let lock = dir.ends_with(".ridestudy") && entry.file_name().to_string_lossy().contains("lock");
+            if entry.file_type().unwrap().is_dir() {
+                stack.push(path);
+            } else if !lock {
+                out.push(path.strip_prefix(root).unwrap().to_path_buf());
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+/// `ridestudy plot DIR` with every file it writes limited to `bytes` (a full disk, as the
+/// process sees it: a write past the limit fails with EFBIG).
+fn plot_limited(dir: &Path, bytes: u64) -> std::process::Output {
+    use std::os::unix::process::CommandExt;
+    let mut command = ridestudy(dir);
+    command.arg("plot").arg(dir);
+    // SAFETY: setrlimit and signal are async-signal-safe; nothing else runs in the child.
+    unsafe {
+        command.pre_exec(move || {
+            let limit = libc::rlimit { rlim_cur: bytes as libc::rlim_t, rlim_max: bytes as libc::rlim_t };
+            if libc::setrlimit(libc::RLIMIT_FSIZE, &limit) != 0
+                || libc::signal(libc::SIGXFSZ, libc::SIG_IGN) == libc::SIG_ERR
+            {
+                return Err(std::io::Error::last_os_error());
+            }
+            Ok(())
+        });
+    }
+    command.output().unwrap()
+}
+
+/// A plot whose writing fails part way (the disk full) leaves nothing under its final name
+/// and no temporary file anywhere in the folder, and the command says why and fails; the
+/// next plot draws every file whole and removes what a crashed draw left.
+#[test]
+fn a_plot_cut_short_leaves_no_partial_file_and_no_temporary() {
+    let tmp = tempfile::tempdir().unwrap();
+    write_study(tmp.path(), "cut-short.toml", CUT_SHORT);
+    let o = ridestudy(tmp.path()).args(["run", "cut-short.toml", "-q", "--out", "."]).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let dir = tmp.path().join("cut-short");
+    check_plots(&dir, &["frf_body_acc"], &["frequency f [Hz]"]);
+    std::fs::remove_dir_all(dir.join("plots")).unwrap();
+    let before = files_below(&dir);
+
+    let o = plot_limited(&dir, 16 * 1024);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success(), "a plot that could not be written is an error: {stderr}");
+    assert!(stderr.contains("frf_body_acc.png"), "the error names the plot: {stderr}");
+    assert_eq!(files_below(&dir), before, "a partial plot or a temporary file was left behind");
+
+    // what a process killed while drawing leaves; the next draw removes it
+    let mut child = std::process::Command::new("true").spawn().unwrap();
+    let dead = child.id();
+    child.wait().unwrap();
+    let leftover = dir.join(format!(".ridestudy/tmp/plot-{dead}-frf_body_acc.png"));
+    std::fs::write(&leftover, b"\x89PNG cut short").unwrap();
+    let o = ridestudy(tmp.path()).arg("plot").arg(&dir).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    check_plots(&dir, &["frf_body_acc"], &["frequency f [Hz]"]);
+    assert!(!leftover.exists(), "a crashed draw's temporary file is left");
+}
