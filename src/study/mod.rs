@@ -4,6 +4,7 @@
 //! checked. Everything downstream takes only [`Study`]. Every error names the key, the line
 //! and what would be valid.
 
+pub(crate) mod echo;
 pub mod expr;
 pub mod optimize;
 mod plots;

@@ -295,7 +295,7 @@ impl HeatmapSpec {
                         .map(|c| format!("did you mean `{c}`? "))
                         .unwrap_or_default();
                     Err((
-                        format!("`{name}` is not a column of the study"),
+                        format!("`{}` is not a column of the study", crate::study::echo::short(name)),
                         format!("{close}name one of {}", names.join(", ")),
                     ))
                 }
@@ -319,6 +319,7 @@ impl HeatmapSpec {
             |name: &str| (0..study.dims.len()).find(|&d| study.dims[d].iter().any(|&a| study.axes[a].name == name));
         for axis in [&self.x, &self.y].into_iter().flatten() {
             if !swept.contains(&axis.as_str()) {
+                let axis = crate::study::echo::short(axis);
                 return Err((format!("`{axis}` is not a swept axis"), format!("name one of {}", swept.join(", "))));
             }
         }

@@ -15,14 +15,14 @@ impl Validator<'_> {
                             return self.err(
                                 name.span(),
                                 "grid.zip",
-                                format!("`{}` is a distribution axis", name.get_ref()),
+                                format!("`{}` is a distribution axis", echo::short(name.get_ref())),
                                 "the distribution axes advance together already (one sample group): zip only list axes",
                             );
                         }
                         return self.err(
                             name.span(),
                             "grid.zip",
-                            format!("`{}` is not an axis", name.get_ref()),
+                            format!("`{}` is not an axis", echo::short(name.get_ref())),
                             "zip groups list names from [axes]",
                         );
                     };
@@ -30,7 +30,7 @@ impl Validator<'_> {
                         return self.err(
                             name.span(),
                             "grid.zip",
-                            format!("`{}` is in two zip groups", name.get_ref()),
+                            format!("`{}` is in two zip groups", echo::short(name.get_ref())),
                             "put each axis in at most one group",
                         );
                     }

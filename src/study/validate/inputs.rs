@@ -65,7 +65,7 @@ impl Validator<'_> {
             return self.err(
                 span,
                 key,
-                format!("layout {text:?} has no main spring `k`"),
+                format!("layout {} has no main spring `k`", echo::quoted(text)),
                 "every layout keeps the main spring k (it sets c_opt and p/k); add `k |`",
             );
         }
@@ -134,7 +134,7 @@ impl Validator<'_> {
         match model.input_index(name) {
             Some(i) if model.inputs()[i].road && !road_ok => self.err(
                 key.span(),
-                &format!("{table}.{name}"),
+                &format!("{table}.{}", echo::short(name)),
                 "road inputs belong in [road] (or [axes] to sweep them)",
                 "move it to [road]",
             ),
@@ -146,6 +146,7 @@ impl Validator<'_> {
                     Some(close) => format!("did you mean `{close}`? ({model} accepts: {})", input_names(model)),
                     None => format!("{model} accepts: {}", input_names(model)),
                 };
+                let name = echo::short(name);
                 self.err(key.span(), &format!("{table}.{name}"), format!("`{name}` is not an input of {model}"), hint)
             }
         }
@@ -162,7 +163,7 @@ impl Validator<'_> {
         if inputs[i].is_some() {
             return self.err(
                 key.span(),
-                &format!("{table}.{}", key.get_ref()),
+                &format!("{table}.{}", echo::short(key.get_ref())),
                 "given twice",
                 "give each parameter once: in [fixed], [axes] or [road]",
             );
@@ -186,7 +187,7 @@ impl Validator<'_> {
                 None => self.err(
                     value.span(),
                     key,
-                    format!("unknown {} {s:?}", input.name),
+                    format!("unknown {} {}", input.name, echo::quoted(s)),
                     format!("one of {}", labels.join(", ")),
                 ),
             },
@@ -200,7 +201,7 @@ impl Validator<'_> {
                 None => self.err(
                     value.span(),
                     key,
-                    format!("no damper curve {s:?} in [dampers]"),
+                    format!("no damper curve {} in [dampers]", echo::quoted(s)),
                     "name a curve of [dampers], e.g. [dampers] soft = { v = [-1.0, 0.0, 1.0], f = [-3000.0, 0.0, 1500.0] }",
                 ),
             },
@@ -277,17 +278,27 @@ impl Validator<'_> {
             .unwrap_or(None);
         let n_ok = spec.as_array().and_then(|a| a.get(2)).and_then(toml::Value::as_integer);
         let (Some(nums), Some(n)) = (nums, n_ok) else {
-            return self.err(span, key, format!("`{kind}` needs [a, b, n] with numbers a, b and an integer n"), hint);
+            return self.err(
+                span,
+                key,
+                format!("`{}` needs [a, b, n] with numbers a, b and an integer n", echo::short(kind)),
+                hint,
+            );
         };
         if nums.len() != 3 || n < 1 || !nums[0].is_finite() || !nums[1].is_finite() {
-            return self.err(span, key, format!("invalid {kind} {nums:?}"), hint);
+            return self.err(
+                span,
+                key,
+                format!("invalid {} {}", echo::short(kind), echo::short(format_args!("{nums:?}"))),
+                hint,
+            );
         }
         let (a, b, n) = (nums[0], nums[1], n as u64);
         match kind.as_str() {
             "linspace" => Ok(AxisValues::Linspace { a, b, n }),
             "logspace" if a > 0.0 && b > 0.0 => Ok(AxisValues::Logspace { a, b, n }),
             "logspace" => self.err(span, key, "logspace endpoints must be > 0 (they are values, not exponents)", hint),
-            other => self.err(span, key, format!("unknown axis form `{other}`"), hint),
+            other => self.err(span, key, format!("unknown axis form `{}`", echo::short(other)), hint),
         }
     }
 }

@@ -11,6 +11,7 @@ mod road;
 mod sample;
 mod time;
 
+use super::echo;
 use super::raw::{self, RawOutput, RawRoad, RawStudy};
 use super::{Axis, AxisValues, Band, Method, Output, PlotKind, Road, Source, Study, StudyError};
 use crate::models::ModelKind;
@@ -44,8 +45,10 @@ pub fn is_valid_name(name: &str) -> bool {
 
 /// Validates the text of a study file read from `path`.
 pub fn from_text(path: &Path, text: &str) -> Result<Study, StudyError> {
-    let raw = raw::parse(text)
-        .map_err(|e| StudyError::Syntax { path: path.to_path_buf(), message: with_suggestion(&e.to_string()) })?;
+    let raw = raw::parse(text).map_err(|e| StudyError::Syntax {
+        path: path.to_path_buf(),
+        message: echo::lines(&with_suggestion(&e.to_string())),
+    })?;
     Validator { path, text, layouts: Default::default(), curves: Default::default(), notes: Default::default() }
         .study(raw)
 }
@@ -76,16 +79,17 @@ impl Validator<'_> {
         Err(StudyError::Invalid {
             path: self.path.to_path_buf(),
             line: self.line(span),
-            key: key.to_string(),
-            problem: problem.into(),
-            hint: hint.into(),
+            key: echo::bounded(key.to_string()),
+            problem: echo::bounded(problem.into()),
+            hint: echo::bounded(hint.into()),
         })
     }
 
-    fn study(&self, raw: RawStudy) -> Result<Study, StudyError> {
+    /// The study's `name` (a folder name) and its `model`.
+    fn name_and_model(&self, raw: &RawStudy) -> Result<(String, ModelKind), StudyError> {
         let name = raw.name.get_ref().clone();
         if !is_valid_name(&name) {
-            return self.err(raw.name.span(), "name", format!("{name:?} is not a valid study name"), "use 1-64 lower-case letters, digits, '-' and '_', starting with a letter or digit (it names the output folder)");
+            return self.err(raw.name.span(), "name", format!("{} is not a valid study name", echo::quoted(&name)), "use 1-64 lower-case letters, digits, '-' and '_', starting with a letter or digit (it names the output folder)");
         }
         let Some(model) = ModelKind::parse(raw.model.get_ref()) else {
             let valid: Vec<&str> = ModelKind::ALL.iter().map(|m| m.name()).collect();
@@ -94,8 +98,13 @@ impl Validator<'_> {
                 Some(close) => format!("did you mean `{close}`? (one of {})", valid.join(", ")),
                 None => format!("one of {}", valid.join(", ")),
             };
-            return self.err(raw.model.span(), "model", format!("unknown model {given:?}"), hint);
+            return self.err(raw.model.span(), "model", format!("unknown model {}", echo::quoted(given)), hint);
         };
+        Ok((name, model))
+    }
+
+    fn study(&self, raw: RawStudy) -> Result<Study, StudyError> {
+        let (name, model) = self.name_and_model(&raw)?;
         let model = match (&raw.time, model.in_time()) {
             (None, _) => {
                 self.refuse_time_keys(&raw)?;
@@ -121,7 +130,8 @@ impl Validator<'_> {
             for (key, value) in fixed.get_ref() {
                 let i = self.input_key(model, key, "fixed", false)?;
                 self.claim(&mut inputs, &mut spans, i, key, "fixed")?;
-                inputs[i] = Some(Source::Fixed(self.scalar(model, i, value, &format!("fixed.{}", key.get_ref()))?));
+                let at = format!("fixed.{}", echo::short(key.get_ref()));
+                inputs[i] = Some(Source::Fixed(self.scalar(model, i, value, &at)?));
             }
         }
         if let Some(table) = &raw.axes {
@@ -311,9 +321,13 @@ pub(crate) fn band_problem(lo: f64, hi: f64) -> Option<String> {
 /// The valid name closest to `word` by edit distance, when it is close enough to be a typo
 /// (at most one edit in four characters, and at least one).
 pub(crate) fn did_you_mean<'a>(word: &str, valid: &[&'a str]) -> Option<&'a str> {
-    let limit = (word.chars().count() / 4).max(1);
+    let chars = word.chars().count();
+    let limit = (chars / 4).max(1);
     valid
         .iter()
+        // a name whose length is farther than the limit is farther in edits too (and a
+        // 10 MB word is compared with nothing)
+        .filter(|v| v.chars().count().abs_diff(chars) <= limit)
         .map(|v| (edit_distance(word, v), *v))
         .filter(|(d, _)| *d <= limit)
         .min_by_key(|(d, _)| *d)
@@ -349,9 +363,14 @@ fn with_suggestion(message: &str) -> String {
     let Some(rest) = message.split("unknown field `").nth(1) else { return message.to_string() };
     let Some((word, rest)) = rest.split_once('`') else { return message.to_string() };
     let valid: Vec<&str> = rest.split('`').skip(1).step_by(2).collect();
-    match did_you_mean(word, &valid) {
+    let suggestion = did_you_mean(word, &valid);
+    // the unknown name shortened where the parser echoes it, so that its list of the valid
+    // names survives the cut of long lines
+    let message =
+        message.replacen(&format!("unknown field `{word}`"), &format!("unknown field `{}`", echo::short(word)), 1);
+    match suggestion {
         Some(close) => format!("{}\ndid you mean `{close}`?", message.trim_end()),
-        None => message.to_string(),
+        None => message,
     }
 }
 

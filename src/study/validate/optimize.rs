@@ -30,7 +30,7 @@ impl Validator<'_> {
         };
         let mut vary = Vec::new();
         for (key, value) in table.get_ref() {
-            let name = format!("optimize.vary.{}", key.get_ref());
+            let name = format!("optimize.vary.{}", echo::short(key.get_ref()));
             let i = self.input_key(model, key, "optimize.vary", true)?;
             let input = &model.inputs()[i];
             if input.kind != Kind::F64 {
@@ -107,7 +107,7 @@ impl Validator<'_> {
                 self.err(
                     span.clone(),
                     "optimize.subject_to",
-                    format!("expression {text:?}: {e}"),
+                    format!("expression {}: {e}", echo::quoted(text)),
                     "write `column <= number` or `column >= number`, e.g. \"rms_travel <= 0.01\"",
                 )
             })?;
@@ -118,7 +118,7 @@ impl Validator<'_> {
                         path,
                         line,
                         key,
-                        problem: format!("expression {text:?}: {problem}"),
+                        problem: format!("expression {}: {problem}", echo::quoted(text)),
                         hint,
                     },
                     other => other,
@@ -135,7 +135,7 @@ impl Validator<'_> {
                     return self.err(
                         p.against.span(),
                         "optimize.pareto.against",
-                        format!("the curve trades `{}` against itself", p.against.get_ref()),
+                        format!("the curve trades `{}` against itself", echo::short(p.against.get_ref())),
                         "name another output (e.g. the objective rms_body_acc_wk against dlc)",
                     );
                 }
@@ -191,7 +191,12 @@ impl Validator<'_> {
                 Some(close) => format!("did you mean `{close}`? (an output of {model})"),
                 None => format!("one of {}", names.join(", ")),
             };
-            return self.err(name.span(), key, format!("`{}` is not an output of {model}", name.get_ref()), hint);
+            return self.err(
+                name.span(),
+                key,
+                format!("`{}` is not an output of {model}", echo::short(name.get_ref())),
+                hint,
+            );
         };
         let column = &model.outputs()[c];
         if column.kind != Kind::F64 {

@@ -75,7 +75,7 @@ impl Validator<'_> {
                         return self.err(
                             name.span(),
                             "output.columns",
-                            format!("`{}` is not an output of {model}", name.get_ref()),
+                            format!("`{}` is not an output of {model}", echo::short(name.get_ref())),
                             format!("one of {}", names.join(", ")),
                         );
                     };
@@ -83,7 +83,7 @@ impl Validator<'_> {
                         return self.err(
                             name.span(),
                             "output.columns",
-                            format!("`{}` needs a random road", name.get_ref()),
+                            format!("`{}` needs a random road", echo::short(name.get_ref())),
                             "add a [road] table (class or B, and u)",
                         );
                     }
@@ -133,7 +133,7 @@ impl Validator<'_> {
                         return self.err(
                             s.span(),
                             "output.summary",
-                            format!("`{}` is not a column of {model}", s.get_ref()),
+                            format!("`{}` is not a column of {model}", echo::short(s.get_ref())),
                             "name inputs or outputs of the model",
                         );
                     }
@@ -149,14 +149,14 @@ impl Validator<'_> {
                     return self.err(
                         key.span(),
                         "output.reference",
-                        format!("`{}` is not in output.summary", key.get_ref()),
+                        format!("`{}` is not in output.summary", echo::short(key.get_ref())),
                         "reference values are printed beside summary columns: list the column in summary",
                     );
                 }
                 if values.get_ref().len() as u64 != points {
                     return self.err(
                         values.span(),
-                        &format!("output.reference.{}", key.get_ref()),
+                        &format!("output.reference.{}", echo::short(key.get_ref())),
                         format!("{} values for {points} points", values.get_ref().len()),
                         "give one published value per grid point",
                     );
@@ -184,7 +184,7 @@ impl Validator<'_> {
                 return self.err(
                     s.span(),
                     "output.summary_sort",
-                    format!("`{}` is not a column of {model}", s.get_ref()),
+                    format!("`{}` is not a column of {model}", echo::short(s.get_ref())),
                     hint,
                 );
             }
@@ -198,7 +198,7 @@ impl Validator<'_> {
                     return self.err(
                         span,
                         "output.feasible",
-                        format!("expression {text:?}: {e}"),
+                        format!("expression {}: {e}", echo::quoted(text)),
                         "write `column <= number` or `column >= number`, e.g. \"rms_travel <= 0.01\"",
                     );
                 }
@@ -210,7 +210,7 @@ impl Validator<'_> {
                     return self.err(
                         span,
                         "output.feasible",
-                        format!("expression {text:?}: the study does not compute `{}`", c.column),
+                        format!("expression {}: the study does not compute `{}`", echo::quoted(text), c.column),
                         format!("add \"{}\" to [output] columns", c.column),
                     );
                 }
@@ -219,7 +219,11 @@ impl Validator<'_> {
                     return self.err(
                         span,
                         "output.feasible",
-                        format!("expression {text:?}: `{}` is not a column of {model}", c.column),
+                        format!(
+                            "expression {}: `{}` is not a column of {model}",
+                            echo::quoted(text),
+                            echo::short(&c.column)
+                        ),
                         hint,
                     );
                 }
@@ -236,7 +240,7 @@ impl Validator<'_> {
                 return self.err(
                     c.span(),
                     "output.cloud",
-                    format!("{:?} is not a study name", c.get_ref()),
+                    format!("{} is not a study name", echo::quoted(c.get_ref())),
                     "name a grid study whose output folder sits beside this one's, e.g. cloud = \"damper-map\"",
                 );
             }
@@ -302,7 +306,7 @@ impl Validator<'_> {
                     return self.err(
                         name.span(),
                         "output.pareto.columns",
-                        format!("`{}` is not a number", name.get_ref()),
+                        format!("`{}` is not a number", echo::short(name.get_ref())),
                         "name numeric outputs",
                     );
                 }
@@ -319,7 +323,7 @@ impl Validator<'_> {
                     return self.err(
                         name.span(),
                         "output.pareto.columns",
-                        format!("`{}` is not an output of {model}", name.get_ref()),
+                        format!("`{}` is not an output of {model}", echo::short(name.get_ref())),
                         hint,
                     );
                 }
@@ -342,7 +346,7 @@ impl Validator<'_> {
                     return self.err(
                         name.span(),
                         "output.pareto.by",
-                        format!("`{}` is not an axis of the study", name.get_ref()),
+                        format!("`{}` is not an axis of the study", echo::short(name.get_ref())),
                         format!("name axes whose values make the groups (axes: {})", names.join(", ")),
                     );
                 }
@@ -401,7 +405,7 @@ impl Validator<'_> {
                                 names.join(", ")
                             ),
                         };
-                        return self.err(span, "output.plots", format!("unknown plot {name:?}"), hint);
+                        return self.err(span, "output.plots", format!("unknown plot {}", echo::quoted(name)), hint);
                     };
                     plots.push(kind);
                 }
@@ -454,7 +458,12 @@ impl Validator<'_> {
             let Some(c) = model.output_index(name) else {
                 let valid: Vec<&str> = model.outputs().iter().map(|o| o.name).collect();
                 let close = did_you_mean(name, &valid).map(|c| format!("did you mean `{c}`? ")).unwrap_or_default();
-                return self.err(span, key, format!("`{name}` is not an output of {model}"), format!("{close}{hint}"));
+                return self.err(
+                    span,
+                    key,
+                    format!("`{}` is not an output of {model}", echo::short(name)),
+                    format!("{close}{hint}"),
+                );
             };
             if model.outputs()[c].kind != Kind::F64 {
                 return self.err(span, key, format!("`{name}` is not a number"), hint);
@@ -483,7 +492,7 @@ impl Validator<'_> {
                     }
                     None => format!("a heatmap takes {}", HeatmapSpec::KEYS.join(", ")),
                 };
-                return self.err(span, key, format!("unknown key `{k}` in a heatmap"), hint);
+                return self.err(span, key, format!("unknown key `{}` in a heatmap", echo::short(k)), hint);
             }
         }
         let text = |name: &str| -> Result<Option<String>, StudyError> {
@@ -541,7 +550,7 @@ impl Validator<'_> {
                             return self.err(
                                 span,
                                 key,
-                                format!("feasible expression {s:?}: {e}"),
+                                format!("feasible expression {}: {e}", echo::quoted(s)),
                                 "write `column <= number` or `column >= number`",
                             );
                         }
@@ -566,7 +575,7 @@ impl Validator<'_> {
                 return self.err(
                     span,
                     key,
-                    format!("heatmap best = {other:?}"),
+                    format!("heatmap best = {}", echo::quoted(other)),
                     "\"min\" (default), \"max\" or \"none\"",
                 );
             }
@@ -592,7 +601,7 @@ impl Validator<'_> {
                 return self.err(
                     span,
                     "output.plots",
-                    format!("the heatmap of `{}` cannot be drawn: {why}", heatmap.column),
+                    format!("the heatmap of `{}` cannot be drawn: {why}", echo::short(&heatmap.column)),
                     fix,
                 );
             }

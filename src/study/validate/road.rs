@@ -50,7 +50,7 @@ impl Validator<'_> {
                 return self.err(
                     span,
                     "road.method",
-                    format!("unknown method {other:?}"),
+                    format!("unknown method {}", echo::quoted(other)),
                     "\"auto\" (certified: exact where it applies, adaptive quadrature elsewhere), \"exact\" or \"quadrature\" (the fixed grid of `points`)",
                 );
             }
@@ -98,6 +98,7 @@ impl Validator<'_> {
         let label = match value.get_ref() {
             toml::Value::Table(t) => {
                 if let Some(other) = t.keys().find(|k| k.as_str() != "model") {
+                    let other = echo::short(other);
                     let problem =
                         format!("unknown key `{other}`: the isotropic model has no parameters but the road's w");
                     return self.err(value.span(), &format!("road.coherence.{other}"), problem, hint);

@@ -148,7 +148,7 @@ impl Validator<'_> {
                 return self.err(
                     span,
                     "sample.method",
-                    format!("unknown sampling method {other:?}"),
+                    format!("unknown sampling method {}", echo::quoted(other)),
                     format!("{close}one of \"sobol\" (scrambled Sobol', n a power of two), \"lhs\" (Latin hypercube), \"random\""),
                 );
             }
@@ -257,7 +257,7 @@ impl Validator<'_> {
                 return self.err(
                     name.span(),
                     "sensitivity.outputs",
-                    format!("`{}` is not an output of {model}", name.get_ref()),
+                    format!("`{}` is not an output of {model}", echo::short(name.get_ref())),
                     format!("{close}name one of {}", names.join(", ")),
                 );
             };

@@ -76,7 +76,7 @@ impl Validator<'_> {
         let Some(table) = &raw.dampers else { return Ok(Vec::new()) };
         let mut curves = Vec::new();
         for (name, curve) in table.get_ref() {
-            let key = format!("dampers.{}", name.get_ref());
+            let key = format!("dampers.{}", echo::short(name.get_ref()));
             let c = curve.get_ref();
             let (v, f) = (c.v.get_ref().clone(), c.f.get_ref().clone());
             let hint = "{ v = [-1.0, -0.1, 0.0, 0.1, 1.0], f = [-4000.0, -1500.0, 0.0, 800.0, 2000.0] }: compression velocity v [m/s] increasing, force f [N] increasing with f >= 0 for v >= 0";
@@ -137,13 +137,13 @@ impl Validator<'_> {
                 "bump" => EventKind::Bump,
                 "pothole" => EventKind::Pothole,
                 "step" => EventKind::Step,
-                other => return bad(format!("unknown event `{other}`")),
+                other => return bad(format!("unknown event `{}`", echo::short(other))),
             };
             let Some(t) = spec.as_table() else { return bad("an event's keys are a table".into()) };
             let size = if kind == EventKind::Pothole { "depth" } else { "height" };
             let allowed = [size, "length", "at", "track"];
             if let Some(k) = t.keys().find(|k| !allowed.contains(&k.as_str())) {
-                return bad(format!("unknown key `{k}` of the event (it takes {})", allowed.join(", ")));
+                return bad(format!("unknown key `{}` of the event (it takes {})", echo::short(k), allowed.join(", ")));
             }
             let get = |k: &str| t.get(k).and_then(number);
             let (Some(height), Some(length), Some(at)) = (get(size), get("length"), get("at")) else {
@@ -279,14 +279,14 @@ impl Validator<'_> {
             path: self.path.to_path_buf(),
             line: self.line(span.clone()),
             key: "road.profile".into(),
-            problem: format!("cannot read the profile {}: {e}", full.display()),
+            problem: format!("cannot read the profile {}: {e}", echo::short(full.display())),
             hint: "give the path of a CSV file (x, z) relative to the study file".into(),
         })?;
         let profile = Profile::parse_csv(&text, events).map_err(|e| StudyError::Invalid {
             path: self.path.to_path_buf(),
             line: self.line(span.clone()),
             key: "road.profile".into(),
-            problem: format!("{}:{}: {}", full.display(), e.line, e.problem),
+            problem: format!("{}:{}: {}", echo::short(full.display()), e.line, e.problem),
             hint: e.hint.clone(),
         })?;
         let sided = profile.events().iter().any(|e| e.side != Side::Both);
@@ -318,7 +318,7 @@ impl Validator<'_> {
             return self.err(span, "road.profile", "a profile table has one key, synth", hint);
         };
         if let Some(k) = inner.keys().find(|k| !["seed", "length"].contains(&k.as_str())) {
-            return self.err(span, "road.profile", format!("unknown key `{k}` of synth"), hint);
+            return self.err(span, "road.profile", format!("unknown key `{}` of synth", echo::short(k)), hint);
         }
         let seed = match inner.get("seed") {
             None => 1,
@@ -347,7 +347,7 @@ impl Validator<'_> {
             return self.err(h.span(), "output.history", "expected a table", hint);
         };
         if let Some(k) = t.keys().find(|k| !["points", "dt"].contains(&k.as_str())) {
-            return self.err(h.span(), "output.history", format!("unknown key `{k}`"), hint);
+            return self.err(h.span(), "output.history", format!("unknown key `{}`", echo::short(k)), hint);
         }
         let points: Option<Vec<u64>> = t
             .get("points")
