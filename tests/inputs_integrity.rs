@@ -15,6 +15,55 @@ fn stderr_of(dir: &Path, args: &[&str]) -> (i32, String) {
     (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stderr).into_owned())
 }
 
+/// Writes `text` as `bad.toml` and asserts that `check` refuses it with exit code 2 and a
+/// message holding every one of `wanted`; returns the message.
+fn refused(dir: &Path, text: &str, wanted: &[&str]) -> String {
+    write_study(dir, "bad.toml", text);
+    let (code, err) = stderr_of(dir, &["check", "bad.toml"]);
+    assert_eq!(code, 2, "check should refuse\n{text}\nbut said:\n{err}");
+    for w in wanted {
+        assert!(err.contains(w), "the error should contain {w:?}:\n{err}\nfor\n{text}");
+    }
+    err
+}
+
+/// Writes `text` as `good.toml` and asserts that `check` accepts it.
+fn accepted(dir: &Path, text: &str) {
+    write_study(dir, "good.toml", text);
+    let (code, err) = stderr_of(dir, &["check", "good.toml"]);
+    assert_eq!(code, 0, "check should accept\n{text}\nbut said:\n{err}");
+}
+
+/// A quarter car whose `[fixed]` and `[axes]` the cases fill in.
+fn quarter(fixed: &str, axes: &str) -> String {
+    format!("name = \"q\"\nmodel = \"quarter_car\"\n[fixed]\nm_s = 400.0\np = 200000.0\n{fixed}\n[axes]\n{axes}\n")
+}
+
+/// The README's promise: a physically invalid fixed value is an error at check time, at its
+/// line, naming the key, the value and the allowed range, whatever the axes (an axis value
+/// invalid in itself, or a derived parameter, used to hide it).
+#[test]
+fn fixed_values_out_of_range_are_refused_at_check_time() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    // k = 0 behind an axis whose first value is invalid too (line 6: k)
+    let text = quarter("k = 0\nc = 1000.0", "mn_ms = [-0.1, 0.1]");
+    refused(dir, &text, &["bad.toml:6:", "`k`", "0 is invalid", "must be finite and > 0"]);
+    // a negative mass ratio, which makes m_n negative at every point (line 6: mn_ms)
+    let text = quarter("mn_ms = -0.1\nc = 1000.0", "k = [10000.0, 20000.0]");
+    refused(dir, &text, &["bad.toml:6:", "`mn_ms`", "-0.1", "m_n = -40", "must be finite and > 0"]);
+    // the same with every value fixed: the ratio's line, not line 1
+    let text = quarter("mn_ms = -0.1\nc = 1000.0\nk = 20000.0", "");
+    refused(dir, &text, &["bad.toml:6:", "`mn_ms`", "-0.1"]);
+    // a pitch plane's negative stiffness ratio
+    let pitch = "name = \"pp\"\nmodel = \"pitch_plane\"\n[fixed]\nm_s = 1000.0\nl = 2.6\nchi = 0.5\nk2 = 28000.0\n\
+                 eta = -1.0\nbeta = 0.0\n[axes]\nrho = [0.8, 1.2]\n";
+    refused(dir, pitch, &["bad.toml:8:", "`eta`", "-1", "k1"]);
+    // the fixed values are fine and only an axis value is not: per-point statuses
+    accepted(dir, &quarter("k = 20000.0\nc = 1000.0", "mn_ms = [-0.1, 0.1]"));
+    accepted(dir, &quarter("mn_ms = 0.1\nc = 1000.0", "k = [0.0, 20000.0]"));
+}
+
 /// Every value a study error echoes is shortened: its first characters and its length, never
 /// 10 MB of it; and the error comes at once.
 #[test]

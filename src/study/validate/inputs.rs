@@ -5,8 +5,8 @@
 use super::*;
 
 impl Validator<'_> {
-    /// A point's inputs that conflict, or make an invalid car, using fixed values only are a
-    /// study-level error (the grid cannot change them).
+    /// A point's inputs that conflict using fixed values only are a study-level error (the
+    /// grid cannot change them), and so is a fixed value out of its range.
     pub(super) fn check_fixed_resolution(
         &self,
         study: &Study,
@@ -16,43 +16,64 @@ impl Validator<'_> {
         let is_fixed =
             |k: &str| study.model.input_index(k).is_some_and(|i| matches!(study.inputs[i], Some(Source::Fixed(_))));
         let span_of = |k: &str| study.model.input_index(k).map(|i| spans[i].clone()).unwrap_or(0..0);
-        match study.model.resolve(&mut values) {
-            Err(e) => {
-                let all_fixed = e
-                    .keys
-                    .iter()
-                    .filter(|k| study.model.input_index(k).is_some_and(|i| study.given(i)))
-                    .all(|k| is_fixed(k));
-                if all_fixed {
-                    let key = e
-                        .keys
-                        .iter()
-                        .copied()
-                        .find(|k| study.model.input_index(k).is_some_and(|i| study.given(i)))
-                        .unwrap_or("");
-                    return self.err(
-                        span_of(key),
-                        key,
-                        e.message,
-                        "every point has these values: correct or remove one of the keys",
-                    );
-                }
-            }
-            Ok(()) => {
-                if let Err(crate::models::ModelError::InvalidParameter { name, value, requirement }) =
-                    study.model.check_car(&values, study.layouts)
-                    && (is_fixed(name) || (study.axes.is_empty() && study.sample.is_none()))
-                {
-                    return self.err(
-                        span_of(name),
-                        name,
-                        format!("{value} is invalid: {requirement}"),
-                        "every point has this value: correct it",
-                    );
-                }
-            }
+        let Err(e) = study.model.resolve(&mut values) else { return self.check_fixed_values(study, spans) };
+        let given = |k: &str| study.model.input_index(k).is_some_and(|i| study.given(i));
+        if e.keys.iter().filter(|k| given(k)).all(|k| is_fixed(k)) {
+            let key = e.keys.iter().copied().find(|k| given(k)).unwrap_or("");
+            return self.err(
+                span_of(key),
+                key,
+                e.message,
+                "every point has these values: correct or remove one of the keys",
+            );
         }
         Ok(())
+    }
+
+    /// A fixed value out of its range (a stiffness of 0, a negative mass ratio) is refused at
+    /// its line, with the range, whatever the axes: the rule that refuses a bound of a
+    /// distribution or a design input ([`Self::check_bounds`]), applied to the fixed values
+    /// on a few points of the axes, so that an axis value invalid in itself does not hide
+    /// them. A fixed value is refused when no such point makes a valid car and one of them
+    /// finds the value itself, or a parameter it alone gives (m_n from `mn_ms`), invalid.
+    fn check_fixed_values(&self, study: &Study, spans: &[std::ops::Range<usize>]) -> Result<(), StudyError> {
+        let uniform = study.axes.is_empty() && study.sample.is_none() && study.optimize.is_none();
+        let mut blamed = None;
+        for base in probe_points(study) {
+            let mut values = base;
+            if study.model.resolve(&mut values).is_err() {
+                continue; // a disagreement of the axes' values: a status of those points
+            }
+            match study.model.check_car(&values, study.layouts) {
+                Ok(()) => return Ok(()),
+                Err(crate::models::ModelError::InvalidParameter { name, value, requirement }) if blamed.is_none() => {
+                    blamed = match fixed_source(study, &base, name, value) {
+                        Some(i) => Some((Some(i), name, value, requirement)),
+                        // every point is this one: the parameter, wherever it comes from
+                        None if uniform => Some((None, name, value, requirement)),
+                        None => None,
+                    };
+                }
+                Err(_) => {}
+            }
+        }
+        let Some((source, name, value, requirement)) = blamed else { return Ok(()) };
+        let Some(i) = source else {
+            return self.err(
+                0..0,
+                name,
+                format!("{value} is invalid: {requirement}"),
+                "every point has this value: correct it",
+            );
+        };
+        let key = study.model.inputs()[i].name;
+        let problem = if key == name {
+            format!("{value} is invalid: {requirement}")
+        } else {
+            let Some(Source::Fixed(given)) = study.inputs[i] else { unreachable!("a fixed source") };
+            format!("{given} makes {name} = {value}, which is invalid: {name} {requirement}")
+        };
+        self.err(spans[i].clone(), key, problem, "every point has this value: correct it")
     }
 
     /// Parses a layout value; returns its index in the study's list of layouts.
@@ -301,4 +322,53 @@ impl Validator<'_> {
             other => self.err(span, key, format!("unknown axis form `{}`", echo::short(other)), hint),
         }
     }
+}
+
+/// The points a study's fixed values are tried at: every axis at its first, middle and last
+/// value (a zip group's axes together, their lengths being equal), the sampled inputs at the
+/// middle of their ranges and the design inputs at the centre of their box.
+fn probe_points(study: &Study) -> Vec<crate::table::Values> {
+    let mut base = study.first_point();
+    for s in study.sample.iter().flat_map(|s| &s.inputs) {
+        base[s.input] = s.distribution.at(0.5);
+    }
+    let at: [fn(u64) -> u64; 3] = [|_| 0, |n| (n - 1) / 2, |n| n - 1];
+    at.iter()
+        .map(|index| {
+            let mut values = base;
+            for axis in &study.axes {
+                values[axis.input] = axis.values.value(index(axis.values.len()));
+            }
+            values
+        })
+        .collect()
+}
+
+/// The fixed input to blame for the invalid parameter `name` (of value `value`) at the point
+/// `base`: the parameter itself when it is fixed; when it is derived (not given), the fixed
+/// key that gives it, one without which it is undetermined (`mn_ms` for m_n), and of those
+/// the one whose replacement by a valid `name` makes a valid car (`eta`, not `k2`, for a
+/// negative k1 = η k2 a2/a1); `None` when it is an axis's or a design input's.
+fn fixed_source(study: &Study, base: &crate::table::Values, name: &str, value: f64) -> Option<usize> {
+    let fixed = |i: usize| matches!(study.inputs[i], Some(Source::Fixed(_)));
+    let slot = study.model.input_index(name);
+    if let Some(i) = slot.filter(|&i| study.given(i)) {
+        return fixed(i).then_some(i);
+    }
+    let sources: Vec<usize> = (0..study.inputs.len())
+        .filter(|&g| fixed(g) && study.model.inputs()[g].kind == Kind::F64)
+        .filter(|&g| {
+            let mut values = *base;
+            values[g] = f64::NAN;
+            study.model.resolve(&mut values).is_err_and(|e| e.keys.contains(&name))
+        })
+        .collect();
+    let repairs = |g: usize| {
+        let Some(slot) = slot else { return false };
+        let mut values = *base;
+        values[g] = f64::NAN;
+        values[slot] = if value.is_finite() && value != 0.0 { value.abs() } else { 1.0 };
+        study.model.resolve(&mut values).is_ok() && study.model.check_car(&values, study.layouts).is_ok()
+    };
+    sources.iter().copied().find(|&g| repairs(g)).or(sources.first().copied())
 }
