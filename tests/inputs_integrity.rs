@@ -64,6 +64,34 @@ fn fixed_values_out_of_range_are_refused_at_check_time() {
     accepted(dir, &quarter("mn_ms = 0.1\nc = 1000.0", "k = [0.0, 20000.0]"));
 }
 
+/// A label (string) column has no order a bound can compare: `comfort <= 2` compared the
+/// label's hidden index. It is refused in `[output] feasible`, a heatmap's `feasible`,
+/// `[optimize] subject_to` and as an objective, naming the label and the number behind it.
+#[test]
+fn label_columns_cannot_be_bounded() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let road = "[road]\nclass = \"B\"\nu = 20.0\n";
+    let grid = format!("{}{road}", quarter("mn_ms = 0.1", "k = [20000.0, 40000.0]\nc = [1000.0, 2000.0]"));
+    let optimum = format!(
+        "name = \"o\"\nmodel = \"quarter_car\"\n[fixed]\nm_s = 400.0\np = 200000.0\nmn_ms = 0.1\n{road}\
+         [optimize]\nvary = {{ k = [10000.0, 100000.0], c = [300.0, 10000.0] }}\nminimize = \"rms_body_acc_wk\"\n"
+    );
+    let columns = "columns = [\"rms_body_acc_wk\", \"comfort\"]\n";
+    let label = ["`comfort`", "label", "rms_body_acc_wk"];
+    refused(dir, &format!("{grid}[output]\n{columns}feasible = [\"comfort <= 2\"]\n"), &label);
+    refused(dir, &format!("{optimum}[output]\n{columns}feasible = [\"comfort <= 2\"]\n"), &label);
+    refused(dir, &format!("{optimum}subject_to = [\"comfort <= 2\"]\n"), &label);
+    refused(dir, &optimum.replace("minimize = \"rms_body_acc_wk\"", "minimize = \"comfort\""), &label);
+    let heatmap = "plots = [{ heatmap = \"rms_body_acc_wk\", x = \"c\", y = \"k\", feasible = [\"comfort <= 2\"] }]\n";
+    refused(dir, &format!("{grid}[output]\n{columns}{heatmap}"), &label);
+    // a label input: the ISO class's roughness is `B`
+    refused(dir, &format!("{optimum}subject_to = [\"class <= 2\"]\n"), &["`class`", "label", "`B`"]);
+    refused(dir, &format!("{grid}[output]\nfeasible = [\"class >= 1\"]\n"), &["`class`", "label", "`B`"]);
+    // the number behind the label is fine
+    accepted(dir, &format!("{grid}[output]\n{columns}feasible = [\"rms_body_acc_wk <= 1.0\"]\n"));
+}
+
 /// Every value a study error echoes is shortened: its first characters and its length, never
 /// 10 MB of it; and the error comes at once.
 #[test]

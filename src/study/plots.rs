@@ -285,7 +285,8 @@ impl HeatmapSpec {
                 {
                     Ok(())
                 }
-                Some(_) => Err((format!("`{name}` is a label column"), "colour a numeric column".into())),
+                Some(_) => Err(crate::study::validate::label_refusal(study.model, name)
+                    .unwrap_or_else(|| (format!("`{name}` is a label column"), "colour a numeric column".into()))),
                 None if study.model.output_index(name).is_some() => {
                     Err((format!("the study does not compute `{name}`"), format!("add \"{name}\" to [output] columns")))
                 }
@@ -408,7 +409,7 @@ mod tests {
             (r#"{ heatmap = "rms_travel", x = "c", y = "k", levels = [0.01], feasible = ["dlc <= 0.3"] }"#, None),
             (r#"{ heatmap = "rms_travel" }"#, None),
             (r#"{ heatmap = "rms_travle" }"#, Some("did you mean `rms_travel`?")),
-            (r#"{ heatmap = "comfort" }"#, Some("`comfort` is a label column")),
+            (r#"{ heatmap = "comfort" }"#, Some("`comfort` is a label, not a number")),
             (r#"{ heatmap = "rms_travel", x = "b" }"#, Some("`b` is not a swept axis")),
             (r#"{ heatmap = "rms_travel", x = "c", y = "c" }"#, Some("advance together")),
             (r#"{ heatmap = "rms_travel", xaxis = "c" }"#, Some("unknown key `xaxis` in a heatmap")),

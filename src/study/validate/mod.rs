@@ -318,6 +318,35 @@ pub(crate) fn band_problem(lo: f64, hi: f64) -> Option<String> {
     }
 }
 
+/// Why column `name` of `model` cannot be bounded, optimised or coloured, when it is a label
+/// (the comfort band, the road class, a layout, a damper curve, the coherence): a label is
+/// stored as its position in its list of texts, and a bound on it would compare that
+/// position. The problem, and what to use instead (the number behind it, when it has one).
+pub(crate) fn label_refusal(model: ModelKind, name: &str) -> Option<(String, String)> {
+    let input = model.input_index(name).map(|i| model.inputs()[i].kind);
+    let output = model.output_index(name).map(|c| model.outputs()[c].kind);
+    let kind = input.or(output)?;
+    if !matches!(kind, Kind::Label(_) | Kind::Layout | Kind::Curve) {
+        return None;
+    }
+    let problem = format!(
+        "`{name}` is a label, not a number: a bound, an objective or a colour scale on it would see only its position in its list of texts"
+    );
+    let wk = model
+        .outputs()
+        .iter()
+        .find(|c| c.kind == Kind::F64 && c.name.starts_with("rms_") && c.name.ends_with("_acc_wk"));
+    let hint = match (name, wk) {
+        ("comfort", Some(wk)) => format!(
+            "use `{}`, the number it labels (ISO 2631-1 Annex C: below 0.315, 0.63, 1.0, 1.6 and 2.5 m/s^2), e.g. \"{} <= 0.63\" for at most a little uncomfortable",
+            wk.name, wk.name
+        ),
+        ("class", _) => "use `B`, the roughness the class sets (B = Gd(n0)·n0^2: 1.6e-7 for class A to 2.6e-3 for H), or sweep `class` as an axis".into(),
+        _ => format!("sweep `{name}` as an axis and compare its values, or filter the rows by it after the run"),
+    };
+    Some((problem, hint))
+}
+
 /// The valid name closest to `word` by edit distance, when it is close enough to be a typo
 /// (at most one edit in four characters, and at least one).
 pub(crate) fn did_you_mean<'a>(word: &str, valid: &[&'a str]) -> Option<&'a str> {

@@ -100,32 +100,7 @@ impl Validator<'_> {
         };
         let key = if maximize { "optimize.maximize" } else { "optimize.minimize" };
         let objective = self.optimized_output(model, objective_key, key, road)?;
-        let mut subject_to = Vec::new();
-        for entry in r.subject_to.as_ref().map(|l| l.get_ref().as_slice()).unwrap_or_default() {
-            let (text, span) = (entry.get_ref(), entry.span());
-            let c = Constraint::parse(text).or_else(|e| {
-                self.err(
-                    span.clone(),
-                    "optimize.subject_to",
-                    format!("expression {}: {e}", echo::quoted(text)),
-                    "write `column <= number` or `column >= number`, e.g. \"rms_travel <= 0.01\"",
-                )
-            })?;
-            if model.input_index(&c.column).is_none() {
-                let named = Spanned::new(span.clone(), c.column.clone());
-                self.optimized_output(model, &named, "optimize.subject_to", road).map_err(|e| match e {
-                    StudyError::Invalid { path, line, key, problem, hint } => StudyError::Invalid {
-                        path,
-                        line,
-                        key,
-                        problem: format!("expression {}: {problem}", echo::quoted(text)),
-                        hint,
-                    },
-                    other => other,
-                })?;
-            }
-            subject_to.push(c);
-        }
+        let subject_to = self.subject_to(model, r.subject_to.as_ref(), road)?;
         let pareto = match &r.pareto {
             None => None,
             Some(p) => {
@@ -177,6 +152,51 @@ impl Validator<'_> {
         })
     }
 
+    /// `[optimize] subject_to`: bounds `column <= number` or `column >= number` on inputs or
+    /// on outputs an optimisation can use, never on a label.
+    fn subject_to(
+        &self,
+        model: ModelKind,
+        list: Option<&Spanned<Vec<Spanned<String>>>>,
+        road: bool,
+    ) -> Result<Vec<Constraint>, StudyError> {
+        let mut subject_to = Vec::new();
+        for entry in list.map(|l| l.get_ref().as_slice()).unwrap_or_default() {
+            let (text, span) = (entry.get_ref(), entry.span());
+            let c = Constraint::parse(text).or_else(|e| {
+                self.err(
+                    span.clone(),
+                    "optimize.subject_to",
+                    format!("expression {}: {e}", echo::quoted(text)),
+                    "write `column <= number` or `column >= number`, e.g. \"rms_travel <= 0.01\"",
+                )
+            })?;
+            if let Some((problem, hint)) = label_refusal(model, &c.column) {
+                return self.err(
+                    span,
+                    "optimize.subject_to",
+                    format!("expression {}: {problem}", echo::quoted(text)),
+                    hint,
+                );
+            }
+            if model.input_index(&c.column).is_none() {
+                let named = Spanned::new(span.clone(), c.column.clone());
+                self.optimized_output(model, &named, "optimize.subject_to", road).map_err(|e| match e {
+                    StudyError::Invalid { path, line, key, problem, hint } => StudyError::Invalid {
+                        path,
+                        line,
+                        key,
+                        problem: format!("expression {}: {problem}", echo::quoted(text)),
+                        hint,
+                    },
+                    other => other,
+                })?;
+            }
+            subject_to.push(c);
+        }
+        Ok(subject_to)
+    }
+
     /// An output an optimisation can use: a number the study can compute.
     fn optimized_output(
         &self,
@@ -199,6 +219,9 @@ impl Validator<'_> {
             );
         };
         let column = &model.outputs()[c];
+        if let Some((problem, hint)) = label_refusal(model, column.name) {
+            return self.err(name.span(), key, problem, hint);
+        }
         if column.kind != Kind::F64 {
             return self.err(name.span(), key, format!("`{}` is not a number", column.name), "name a numeric output");
         }

@@ -189,47 +189,7 @@ impl Validator<'_> {
                 );
             }
         };
-        let mut feasible = Vec::new();
-        for entry in r.feasible.as_ref().map(|l| l.get_ref().as_slice()).unwrap_or_default() {
-            let (text, span) = (entry.get_ref(), entry.span());
-            let c = match Constraint::parse(text) {
-                Ok(c) => c,
-                Err(e) => {
-                    return self.err(
-                        span,
-                        "output.feasible",
-                        format!("expression {}: {e}", echo::quoted(text)),
-                        "write `column <= number` or `column >= number`, e.g. \"rms_travel <= 0.01\"",
-                    );
-                }
-            };
-            match (model.input_index(&c.column), model.output_index(&c.column)) {
-                (Some(_), _) => {}
-                (None, Some(o)) if columns.contains(&o) => {}
-                (None, Some(_)) => {
-                    return self.err(
-                        span,
-                        "output.feasible",
-                        format!("expression {}: the study does not compute `{}`", echo::quoted(text), c.column),
-                        format!("add \"{}\" to [output] columns", c.column),
-                    );
-                }
-                (None, None) => {
-                    let hint = column_hint(model, &c.column);
-                    return self.err(
-                        span,
-                        "output.feasible",
-                        format!(
-                            "expression {}: `{}` is not a column of {model}",
-                            echo::quoted(text),
-                            echo::short(&c.column)
-                        ),
-                        hint,
-                    );
-                }
-            }
-            feasible.push(c);
-        }
+        let feasible = self.feasible(model, r.feasible.as_ref(), &columns)?;
         let pareto = match &r.pareto {
             None => None,
             Some(p) => Some(self.pareto_column(model, p, &columns, axes, optimizing)?),
@@ -269,6 +229,66 @@ impl Validator<'_> {
             summary,
             reference,
         })
+    }
+
+    /// `[output] feasible`: bounds `column <= number` or `column >= number` on inputs or on
+    /// outputs the study computes (`columns`), never on a label.
+    fn feasible(
+        &self,
+        model: ModelKind,
+        list: Option<&Spanned<Vec<Spanned<String>>>>,
+        columns: &[usize],
+    ) -> Result<Vec<Constraint>, StudyError> {
+        let mut feasible = Vec::new();
+        for entry in list.map(|l| l.get_ref().as_slice()).unwrap_or_default() {
+            let (text, span) = (entry.get_ref(), entry.span());
+            let c = match Constraint::parse(text) {
+                Ok(c) => c,
+                Err(e) => {
+                    return self.err(
+                        span,
+                        "output.feasible",
+                        format!("expression {}: {e}", echo::quoted(text)),
+                        "write `column <= number` or `column >= number`, e.g. \"rms_travel <= 0.01\"",
+                    );
+                }
+            };
+            if let Some((problem, hint)) = label_refusal(model, &c.column) {
+                return self.err(
+                    span,
+                    "output.feasible",
+                    format!("expression {}: {problem}", echo::quoted(text)),
+                    hint,
+                );
+            }
+            match (model.input_index(&c.column), model.output_index(&c.column)) {
+                (Some(_), _) => {}
+                (None, Some(o)) if columns.contains(&o) => {}
+                (None, Some(_)) => {
+                    return self.err(
+                        span,
+                        "output.feasible",
+                        format!("expression {}: the study does not compute `{}`", echo::quoted(text), c.column),
+                        format!("add \"{}\" to [output] columns", c.column),
+                    );
+                }
+                (None, None) => {
+                    let hint = column_hint(model, &c.column);
+                    return self.err(
+                        span,
+                        "output.feasible",
+                        format!(
+                            "expression {}: `{}` is not a column of {model}",
+                            echo::quoted(text),
+                            echo::short(&c.column)
+                        ),
+                        hint,
+                    );
+                }
+            }
+            feasible.push(c);
+        }
+        Ok(feasible)
     }
 
     /// `[output] pareto = { columns = [two outputs], by = [axes] }`.
