@@ -128,3 +128,27 @@ fn huge_values_are_shortened_in_errors() {
         assert!(seconds < 5.0, "{start}…: {seconds} s to refuse");
     }
 }
+
+/// A road value no road has (B = 1e308 overflowed into an "undamped resonance"; so did w =
+/// 200 and a speed of 1e300 m/s with a large w) is refused at check time with its range,
+/// fixed or on an axis.
+#[test]
+fn absurd_road_values_are_refused_at_check_time() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let car = quarter("mn_ms = 0.1\nk = 20000.0\nc = 1500.0", "");
+    let road = |r: &str| format!("{car}[road]\n{r}\n");
+    let axis = |a: &str, r: &str| format!("{}[road]\n{r}\n", car.replace("[axes]\n", &format!("[axes]\n{a}\n")));
+    refused(dir, &road("B = 1e308\nu = 20.0"), &["`road.B`", "1e308", "(0, 1]"]);
+    refused(dir, &road("B = 1e-6\nw = 200.0\nu = 20.0"), &["`road.w`", "200", "[0, 10]"]);
+    refused(dir, &road("B = 1e-6\nw = -2.0\nu = 20.0"), &["`road.w`", "-2", "[0, 10]"]);
+    refused(dir, &road("class = \"C\"\nu = 1e300"), &["`road.u`", "1e300", "(0, 1000]"]);
+    refused(dir, &axis("B = [1e-6, 1e308]", "u = 20.0"), &["`axes.B`", "1e308", "(0, 1]"]);
+    refused(dir, &axis("u = { linspace = [10.0, 2000.0, 3] }", "class = \"C\""), &["`axes.u`", "2000", "(0, 1000]"]);
+    let sampled = format!("{}[sample]\nn = 8\n", axis("u = { uniform = [10.0, 2000.0] }", "class = \"C\""));
+    refused(dir, &sampled, &["`axes.u`", "2000", "(0, 1000]"]);
+    // the ISO classes and generous values are fine
+    accepted(dir, &road("B = 1.0\nw = 10.0\nu = 1000.0"));
+    accepted(dir, &road("class = \"H\"\nu = 0.5"));
+    accepted(dir, &axis("B = [1e-9, 1e-3]", "w = 0.0\nu = 20.0"));
+}

@@ -2,6 +2,7 @@
 //! checked (scalars, lists, linspace/logspace, layouts), the layout's elements against the
 //! given keys, and the values every point shares against the model.
 
+use super::road::road_range;
 use super::*;
 
 impl Validator<'_> {
@@ -193,8 +194,37 @@ impl Validator<'_> {
         Ok(())
     }
 
-    /// A single number (or, for a label input such as `class`, one of its labels).
+    /// A single number (or, for a label input such as `class`, one of its labels), within
+    /// its input's range where it has one ([`road_range`]).
     pub(super) fn scalar(
+        &self,
+        model: ModelKind,
+        i: usize,
+        value: &Spanned<toml::Value>,
+        key: &str,
+    ) -> Result<f64, StudyError> {
+        let x = self.scalar_value(model, i, value, key)?;
+        self.in_range(model, i, x, value.span(), key)?;
+        Ok(x)
+    }
+
+    /// Refuses `x` for input `i` when it is out of the input's range ([`road_range`]).
+    pub(super) fn in_range(
+        &self,
+        model: ModelKind,
+        i: usize,
+        x: f64,
+        span: std::ops::Range<usize>,
+        key: &str,
+    ) -> Result<(), StudyError> {
+        let input = &model.inputs()[i];
+        match road_range(input.name).filter(|_| input.road) {
+            Some((within, range)) if !within(x) => self.err(span, key, format!("{x:?} is out of range"), range),
+            _ => Ok(()),
+        }
+    }
+
+    fn scalar_value(
         &self,
         model: ModelKind,
         i: usize,
@@ -315,6 +345,9 @@ impl Validator<'_> {
             );
         }
         let (a, b, n) = (nums[0], nums[1], n as u64);
+        for end in [a, b] {
+            self.in_range(model, i, end, span.clone(), key)?;
+        }
         match kind.as_str() {
             "linspace" => Ok(AxisValues::Linspace { a, b, n }),
             "logspace" if a > 0.0 && b > 0.0 => Ok(AxisValues::Logspace { a, b, n }),

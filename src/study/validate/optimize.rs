@@ -75,6 +75,9 @@ impl Validator<'_> {
                     "write [lo, hi] with lo < hi",
                 );
             }
+            for end in [lo, hi] {
+                self.in_range(model, i, end, value.span(), &name)?;
+            }
             spans[i] = key.span();
             vary.push(Vary { input: i, name: input.name, lo, hi });
         }

@@ -2,6 +2,29 @@
 
 use super::*;
 
+/// Whether a value is in a range, and the range with what the input is.
+pub(super) type Range = (fn(f64) -> bool, &'static str);
+
+/// The range of a road input's values, where it has one: whether a value is in it, and the
+/// range with what the input is. Beyond it the road's statistics overflow double precision
+/// (B = 1e308, or w = 200, made an infinite variance that read as an undamped resonance),
+/// and no road is there: ISO 8608's classes at w = 2 run from B = 1.6e-7 (A) to 2.6e-3 (H),
+/// and measured roads have w from about 1.5 to 3.5.
+pub(super) fn road_range(name: &str) -> Option<Range> {
+    match name {
+        "B" => Some((
+            |v| v > 0.0 && v <= 1.0,
+            "a roughness B in (0, 1] m^(3-w): ISO 8608's classes at w = 2 run from 1.6e-7 (A) to 2.6e-3 (H)",
+        )),
+        "w" => Some((
+            |v| (0.0..=10.0).contains(&v),
+            "a waviness exponent w in [0, 10], typically 2 (ISO 8608); 1 < w < 5 for a full band",
+        )),
+        "u" => Some((|v| v > 0.0 && v <= 1000.0, "a speed > 0 in m/s, at most 1000: u in (0, 1000]")),
+        _ => None,
+    }
+}
+
 impl Validator<'_> {
     pub(super) fn road(
         &self,
@@ -25,7 +48,6 @@ impl Validator<'_> {
         if let Some(value) = &r.coherence {
             self.coherence(model, value, inputs, spans)?;
         }
-        self.check_road_values(model, inputs, spans)?;
         let band = match &r.band {
             None => Band::Hz(DEFAULT_BAND.0, DEFAULT_BAND.1),
             Some(b) => self.band(b)?,
@@ -113,28 +135,6 @@ impl Validator<'_> {
         let key = Spanned::new(value.span(), "coherence".to_string());
         self.claim(inputs, spans, i, &key, "road")?;
         inputs[i] = Some(Source::Fixed(self.scalar(model, i, &label, "road.coherence")?));
-        Ok(())
-    }
-
-    pub(super) fn check_road_values(
-        &self,
-        model: ModelKind,
-        inputs: &[Option<Source>],
-        spans: &[std::ops::Range<usize>],
-    ) -> Result<(), StudyError> {
-        for (name, ok, hint) in [
-            ("u", 0.0, "a speed > 0 in m/s"),
-            ("B", 0.0, "a roughness > 0"),
-            ("w", f64::NAN, "a waviness exponent, typically 2 (ISO 8608); 1 < w < 5 for a full band"),
-        ] {
-            let i = model.input_index(name).expect("road input");
-            if let Some(Source::Fixed(v)) = inputs[i] {
-                let bad = !v.is_finite() || (!ok.is_nan() && v <= ok);
-                if bad {
-                    return self.err(spans[i].clone(), &format!("road.{name}"), format!("{v} is not valid"), hint);
-                }
-            }
-        }
         Ok(())
     }
 
