@@ -152,3 +152,34 @@ fn absurd_road_values_are_refused_at_check_time() {
     accepted(dir, &road("class = \"H\"\nu = 0.5"));
     accepted(dir, &axis("B = [1e-9, 1e-3]", "w = 0.0\nu = 20.0"));
 }
+
+/// The point count of an optimisation with a trade-off curve is the grid's times the curve's
+/// points; it wrapped past 2^64 to 0 ("points: 0", and `run` wrote an empty "complete"
+/// folder). Every product is checked, and a study of more than 2^64 - 1 points is refused.
+#[test]
+fn point_counts_that_overflow_are_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let optimum = |points: u64| {
+        format!(
+            "name = \"o\"\nmodel = \"quarter_car\"\n[fixed]\nm_s = 400.0\np = 200000.0\n[axes]\n\
+             mn_ms = {{ linspace = [0.05, 0.2, 1073741824] }}\nu = {{ linspace = [10.0, 40.0, 1073741824] }}\n\
+             [road]\nclass = \"B\"\n[optimize]\nvary = {{ k = [10000.0, 100000.0], c = [300.0, 10000.0] }}\n\
+             minimize = \"rms_body_acc_wk\"\npareto = {{ against = \"dlc\", points = {points} }}\n"
+        )
+    };
+    // 2^60 outer points times 16 is exactly 2^64, which wrapped to 0; times 20 wrapped to 2^62
+    for points in [16, 20] {
+        let err = refused(dir, &optimum(points), &["`optimize.pareto.points`", "points", "2^64"]);
+        assert!(err.contains(&points.to_string()), "{err}");
+        let (code, err) = stderr_of(dir, &["run", "bad.toml", "--yes", "-q"]);
+        assert_eq!(code, 2, "{err}");
+        assert!(!dir.join("outputs/o").exists(), "a refused study writes nothing");
+    }
+    // the grid's own product, as before
+    let grid = quarter(
+        "c = 1000.0",
+        "k = { linspace = [1e4, 2e4, 4294967296] }\nm_n = { linspace = [10.0, 50.0, 4294967296] }",
+    );
+    refused(dir, &grid, &["`axes`", "2^64"]);
+}

@@ -70,7 +70,8 @@ impl Parts {
     /// Part j.
     pub fn part(&self, j: u64) -> Part {
         let start = j * self.size;
-        Part { index: j, start, end: (start + self.size).min(self.total) }
+        // saturating: the last part of a study of nearly 2^64 points ends at the total
+        Part { index: j, start, end: start.saturating_add(self.size).min(self.total) }
     }
 
     /// The parts of a shard, in order.

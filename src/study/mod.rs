@@ -233,16 +233,20 @@ impl Study {
     }
 
     /// Number of points: of the grid, times the rows of each optimisation's trade-off
-    /// curve in an optimisation study.
+    /// curve in an optimisation study. The validator refuses a study whose count does not
+    /// fit in a u64, so the products here never saturate.
     pub fn points(&self) -> u64 {
-        self.grid_points() * self.optimize.as_ref().map_or(1, Optimize::rows_per_point)
+        self.grid_points().saturating_mul(self.optimize.as_ref().map_or(1, Optimize::rows_per_point))
     }
 
     /// Number of points of the axes and the sample group (the outer points of an
     /// optimisation).
     pub fn grid_points(&self) -> u64 {
-        self.dims.iter().map(|d| self.axes[d[0]].values.len()).product::<u64>()
-            * self.sample.as_ref().map_or(1, Sample::rows)
+        self.dims
+            .iter()
+            .map(|d| self.axes[d[0]].values.len())
+            .fold(1u64, u64::saturating_mul)
+            .saturating_mul(self.sample.as_ref().map_or(1, Sample::rows))
     }
 
     /// The points of the list axes after the sample group: the group is one factor of the

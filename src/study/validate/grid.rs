@@ -69,29 +69,50 @@ impl Validator<'_> {
         Ok(dims)
     }
 
+    /// The study's points, every product checked: the dimensions' lengths, the sample
+    /// group's rows (n, or n·(d + 2) for the Saltelli design) and an optimisation's rows per
+    /// point of the axes (its curve's points). A count that does not fit in 64 bits is refused
+    /// (it wrapped: 2^60 optima of 16 curve points each were "points: 0").
     pub(super) fn count_points(
         &self,
         axes: &[Axis],
         dims: &[Vec<usize>],
         raw: &RawStudy,
         sample: Option<&crate::study::Sample>,
+        optimize: Option<&crate::study::Optimize>,
     ) -> Result<u64, StudyError> {
         let mut total: u64 = 1;
-        let lens = dims.iter().map(|d| axes[d[0]].values.len()).chain(sample.map(|s| s.rows()));
+        let rows = sample.map(|s| s.n.checked_mul(s.rows_per_sample()));
+        let lens = dims.iter().map(|d| Some(axes[d[0]].values.len())).chain(rows);
         for len in lens {
-            total = match total.checked_mul(len) {
-                Some(t) => t,
+            match len.and_then(|len| total.checked_mul(len)) {
+                Some(t) => total = t,
                 None => {
                     let span = raw.axes.as_ref().map(|a| a.span()).unwrap_or(0..0);
                     return self.err(
                         span,
                         "axes",
-                        "the grid has more than 2^64 points",
+                        "the grid has more points than 64 bits can count (at most 2^64 - 1)",
                         "use fewer or shorter axes, or zip some of them",
                     );
                 }
-            };
+            }
         }
-        Ok(total)
+        let Some(curve) = optimize.and_then(|o| o.pareto.as_ref()) else { return Ok(total) };
+        match total.checked_mul(curve.points) {
+            Some(t) => Ok(t),
+            None => {
+                let span = raw.optimize.as_ref().and_then(|o| o.get_ref().pareto.as_ref()).map_or(0..0, |p| p.span());
+                self.err(
+                    span,
+                    "optimize.pareto.points",
+                    format!(
+                        "{total} points of the axes times {} points of each curve are more points than 64 bits can count (at most 2^64 - 1)",
+                        curve.points
+                    ),
+                    "use fewer or shorter axes, or fewer points of the curve",
+                )
+            }
+        }
     }
 }

@@ -169,7 +169,7 @@ impl Validator<'_> {
         let sampled_names: Vec<&str> = sampled.inputs.iter().map(|s| s.name).collect();
         let dims = self.dims(&raw, &axes, &sampled_names)?;
         let sample = self.sample(model, &raw, sampled, &dims, road.is_some())?;
-        let points = self.count_points(&axes, &dims, &raw, sample.as_ref())?;
+        let points = self.count_points(&axes, &dims, &raw, sample.as_ref(), optimize.as_ref())?;
         let layouts: Vec<String> = self.layouts.borrow().clone();
         let general = layouts.iter().any(|l| !Network::parse(l).is_ok_and(|n| n.is_default()));
         if let (Some(spec), Some(table)) = (sample.as_ref().and_then(|s| s.sensitivity.as_ref()), &raw.sensitivity)
@@ -202,7 +202,6 @@ impl Validator<'_> {
         // the optimisation's objective and constrained outputs are computed whatever [output] asks
         let mut required = optimize.as_ref().map(|o| o.searched_outputs(model)).unwrap_or_default();
         required.extend(sample.iter().flat_map(|s| s.sensitivity.iter()).flat_map(|s| s.outputs.iter().copied()));
-        let points = points.saturating_mul(optimize.as_ref().map_or(1, |o| o.rows_per_point()));
         let context = output::OutputContext {
             road: road.is_some(),
             points,
