@@ -129,6 +129,56 @@ fn huge_values_are_shortened_in_errors() {
     }
 }
 
+/// Environment variables and their values.
+type Vars<'a> = &'a [(&'a str, &'a str)];
+
+/// On a Slurm array task `run` takes its shard from the environment; a variable that does not
+/// parse, or one without the other, used to run the whole study silently.
+#[test]
+fn slurm_variables_that_do_not_parse_are_usage_errors() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    write_study(dir, "s.toml", &quarter("k = 20000.0\nc = 1000.0", "mn_ms = [0.1, 0.2]"));
+    let cases: [(Vars, &[&str]); 6] = [
+        (&[("SLURM_ARRAY_TASK_ID", "abc"), ("SLURM_ARRAY_TASK_COUNT", "4")], &["SLURM_ARRAY_TASK_ID", "\"abc\""]),
+        (&[("SLURM_ARRAY_TASK_ID", "1"), ("SLURM_ARRAY_TASK_COUNT", "four")], &["SLURM_ARRAY_TASK_COUNT", "\"four\""]),
+        (&[("SLURM_ARRAY_TASK_ID", "1")], &["SLURM_ARRAY_TASK_ID", "SLURM_ARRAY_TASK_COUNT", "not set"]),
+        (&[("SLURM_ARRAY_TASK_COUNT", "4")], &["SLURM_ARRAY_TASK_COUNT", "SLURM_ARRAY_TASK_ID", "not set"]),
+        (
+            &[("SLURM_ARRAY_TASK_ID", "1"), ("SLURM_ARRAY_TASK_COUNT", "4"), ("SLURM_ARRAY_TASK_MIN", "x")],
+            &["SLURM_ARRAY_TASK_MIN", "\"x\""],
+        ),
+        (&[("SLURM_ARRAY_TASK_ID", "-1"), ("SLURM_ARRAY_TASK_COUNT", "4")], &["SLURM_ARRAY_TASK_ID", "\"-1\""]),
+    ];
+    for (vars, wanted) in cases {
+        let mut cmd = ridestudy(dir);
+        cmd.args(["run", "s.toml", "-q"]).env_remove("SLURM_ARRAY_TASK_MIN");
+        for (k, v) in vars {
+            cmd.env(k, v);
+        }
+        let out = cmd.output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{vars:?}: {err}");
+        for w in wanted.iter().chain(&["--shard I/N", "unset"]) {
+            assert!(err.contains(w), "{vars:?}: the error should contain {w:?}:\n{err}");
+        }
+        assert!(!dir.join("outputs/q").exists(), "{vars:?}: nothing may run");
+    }
+    // neither set: the whole study; both set: that shard
+    let out = ridestudy(dir).args(["run", "s.toml", "-q"]).env_remove("SLURM_ARRAY_TASK_MIN").output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let (code, err) = stderr_of(dir, &["status", "outputs/q"]);
+    assert_eq!(code, 0, "{err}");
+    let out = ridestudy(dir)
+        .args(["run", "s.toml", "-q", "--out", "sharded"])
+        .env("SLURM_ARRAY_TASK_ID", "0")
+        .env("SLURM_ARRAY_TASK_COUNT", "1")
+        .env_remove("SLURM_ARRAY_TASK_MIN")
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+}
+
 /// A road value no road has (B = 1e308 overflowed into an "undamped resonance"; so did w =
 /// 200 and a speed of 1e300 m/s with a large w) is refused at check time with its range,
 /// fixed or on an axis.

@@ -41,20 +41,51 @@ fn study_files(path: &Path) -> Result<Vec<PathBuf>> {
     }
 }
 
-/// The shard from `--shard`, or from a Slurm array task's environment.
+/// The shard from `--shard`, or from a Slurm array task's environment: SLURM_ARRAY_TASK_ID
+/// (minus SLURM_ARRAY_TASK_MIN, when set) of SLURM_ARRAY_TASK_COUNT. Neither set (or both
+/// empty) is the whole study. One without the other, or a value that is not a whole number,
+/// is a usage error naming the variable and its value: every task of an array running the
+/// whole study into one folder is never what was meant.
 fn shard_of(args: &RunArgs) -> Result<Shard> {
     if let Some(s) = args.shard {
         return Ok(s);
     }
-    let var = |name: &str| std::env::var(name).ok().and_then(|v| v.trim().parse::<u64>().ok());
-    match (var("SLURM_ARRAY_TASK_ID"), var("SLURM_ARRAY_TASK_COUNT")) {
-        (Some(id), Some(count)) => {
-            let index = id - var("SLURM_ARRAY_TASK_MIN").unwrap_or(0).min(id);
-            format!("{index}/{count}")
-                .parse::<Shard>()
-                .map_err(|e| UsageError(format!("from SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT: {e}")).into())
+    let fix = "give --shard I/N, or unset SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT to run the whole study";
+    let var = |name: &str| -> Result<Option<u64>> {
+        let Some(value) = std::env::var_os(name) else { return Ok(None) };
+        let text = value.to_string_lossy();
+        if text.trim().is_empty() {
+            return Ok(None);
         }
-        _ => Ok(Shard::ALL),
+        text.trim().parse::<u64>().map(Some).map_err(|_| {
+            let start: String = text.chars().take(60).collect();
+            let shown = match text.chars().count() {
+                n if n > 60 => format!("{start:?}… ({n} characters)"),
+                _ => format!("{text:?}"),
+            };
+            UsageError(format!("{name}={shown} is not a whole number >= 0: {fix}")).into()
+        })
+    };
+    match (var("SLURM_ARRAY_TASK_ID")?, var("SLURM_ARRAY_TASK_COUNT")?) {
+        (None, None) => Ok(Shard::ALL),
+        (Some(id), Some(count)) => {
+            let min = var("SLURM_ARRAY_TASK_MIN")?.unwrap_or(0);
+            let from = format!("SLURM_ARRAY_TASK_ID={id}, SLURM_ARRAY_TASK_MIN={min}, SLURM_ARRAY_TASK_COUNT={count}");
+            if id < min {
+                return Err(UsageError(format!("{from}: the task id is below the array's first: {fix}")).into());
+            }
+            format!("{}/{count}", id - min)
+                .parse::<Shard>()
+                .map_err(|e| UsageError(format!("{from}: {e}; {fix}")).into())
+        }
+        (Some(id), None) => {
+            Err(UsageError(format!("SLURM_ARRAY_TASK_ID={id} is set but SLURM_ARRAY_TASK_COUNT is not set: {fix}"))
+                .into())
+        }
+        (None, Some(count)) => {
+            Err(UsageError(format!("SLURM_ARRAY_TASK_COUNT={count} is set but SLURM_ARRAY_TASK_ID is not set: {fix}"))
+                .into())
+        }
     }
 }
 
