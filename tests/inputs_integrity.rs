@@ -233,3 +233,25 @@ fn point_counts_that_overflow_are_refused() {
     );
     refused(dir, &grid, &["`axes`", "2^64"]);
 }
+
+/// `--threads` is bounded (100 000 panicked then hung; 5 000 ignored SIGTERM for minutes):
+/// above the bound, a usage error naming the option and the bound.
+#[test]
+fn threads_above_the_bound_are_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    write_study(dir, "s.toml", &quarter("k = 20000.0\nc = 1000.0", "mn_ms = [0.1, 0.2]"));
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let bound = (4 * cores).max(64);
+    for threads in [bound + 1, 5000, 100_000] {
+        let (code, err) = stderr_of(dir, &["run", "s.toml", "-q", "--threads", &threads.to_string()]);
+        assert_eq!(code, 2, "--threads {threads}: {err}");
+        assert!(err.contains("--threads") && err.contains(&format!("at most {bound}")), "--threads {threads}: {err}");
+        assert!(!dir.join("outputs/q").exists());
+    }
+    let (code, err) = stderr_of(dir, &["run", "s.toml", "-q", "--threads", &bound.to_string()]);
+    assert_eq!(code, 0, "--threads {bound}: {err}");
+    let help = ridestudy(dir).args(["run", "--help"]).output().unwrap();
+    let help = String::from_utf8_lossy(&help.stdout);
+    assert!(help.contains("at most 64 or 4 per core"), "{help}");
+}

@@ -109,8 +109,8 @@ pub struct RunArgs {
     /// Write under DIR/<name>/ instead of outputs/<name>/.
     #[arg(long, value_name = "DIR", default_value = "outputs")]
     pub out: PathBuf,
-    /// Worker threads (default: one per core).
-    #[arg(long, value_name = "N", default_value_t = 0)]
+    /// Worker threads (default 0: one per core; at most 64 or 4 per core, whichever is more).
+    #[arg(long, value_name = "N", default_value_t = 0, value_parser = threads)]
     pub threads: usize,
     /// Continue an interrupted run: compute only the parts that are missing.
     #[arg(long)]
@@ -131,6 +131,27 @@ pub struct RunArgs {
     /// No progress display.
     #[arg(long, short)]
     pub quiet: bool,
+}
+
+/// The most worker threads `--threads` takes: 64, or 4 per core where that is more. More only
+/// share the same cores, and cost the process its threads (100 000 failed to start and hung)
+/// and a stop request its promptness (thousands of threads took minutes to stop).
+fn max_threads() -> usize {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    (4 * cores).max(64)
+}
+
+/// `--threads N`: a whole number from 0 (one per core) to [`max_threads`].
+fn threads(text: &str) -> Result<usize, String> {
+    let most = max_threads();
+    let n: usize =
+        text.trim().parse().map_err(|_| format!("not a whole number of threads: give 0 (one per core) to {most}"))?;
+    if n > most {
+        return Err(format!(
+            "{n} threads are more than this machine can use: at most {most} (64, or 4 per core where that is more; 0 is one per core)"
+        ));
+    }
+    Ok(n)
 }
 
 /// `ridestudy slurm`.
