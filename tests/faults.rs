@@ -142,7 +142,7 @@ fn second_run_into_the_same_folder_is_refused() {
     write_study(tmp.path(), "small.toml", SMALL);
     let dir = ridestudy::sink::OutputDir::new(&tmp.path().join("outputs"), "small");
     dir.create().unwrap();
-    let held = ridestudy::sink::RunLock::acquire(&dir, ridestudy::points::Shard::ALL).unwrap();
+    let held = ridestudy::sink::RunLock::acquire(&dir, ridestudy::points::Shard::ALL, false).unwrap();
     let second = ridestudy(tmp.path()).args(["run", "small.toml", "-q"]).output().unwrap();
     assert_eq!(second.status.code(), Some(1));
     let err = String::from_utf8_lossy(&second.stderr);

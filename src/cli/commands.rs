@@ -474,43 +474,44 @@ pub fn model(name: Option<&str>) -> Result<ExitCode> {
 }
 
 /// `ridestudy status`.
-pub fn status(dir: &Path) -> Result<ExitCode> {
-    let report = run::dataset_status(dir)?;
+pub fn status(dir: &Path, verify: bool) -> Result<ExitCode> {
+    let depth = if verify { ridestudy::sink::verify::Depth::Full } else { ridestudy::sink::verify::Depth::Quick };
+    let report = run::dataset_status(dir, depth)?;
     print!("{}", report.render());
     Ok(if report.complete() { ExitCode::SUCCESS } else { ExitCode::from(1) })
 }
 
-/// `ridestudy analyze`: what needs every row (the `pareto` column), once the folder is
-/// complete; then the plots again.
-pub fn analyze(dir: &Path) -> Result<ExitCode> {
-    let report = run::dataset_status(dir)?;
-    if !report.complete() {
-        print!("{}", report.render());
-        anyhow::bail!(
-            "{} is not complete: analyze needs every point (run the missing shards, or `ridestudy run ... --resume`)",
-            dir.display()
-        );
-    }
-    let study = ridestudy::plot::study_of(dir)?;
-    let sensitivity = study.sample.as_ref().is_some_and(|s| s.sensitivity.is_some());
-    if study.output.pareto.is_none() && !sensitivity {
+/// `ridestudy analyze`: the steps that need every row (the `pareto` column, the Sobol'
+/// indices) of a complete folder, with the manifest's study or the one given; then the plots
+/// again. A signal stops it between parts (exit 130 or 143), the step left due.
+pub fn analyze(dir: &Path, study_file: Option<&Path>) -> Result<ExitCode> {
+    let out = ridestudy::sink::OutputDir::existing(dir);
+    let study = run::folder_study(&out, study_file)?;
+    if run::analyze::steps_of(&study).is_empty() {
         println!(
             "{}: nothing to analyze (the study asks for no `[output] pareto` column and no [sensitivity])",
             dir.display()
         );
         return Ok(ExitCode::SUCCESS);
     }
-    let out = ridestudy::sink::OutputDir::existing(dir);
-    if study.output.pareto.is_some() {
-        let on = run::analyze::pareto_column(&study, &out)?;
+    super::signals::install();
+    let done = match run::analyze_folder(&study, &out) {
+        Ok(done) => done,
+        Err(e @ RunFailure::Interrupted { signal, .. }) => {
+            eprintln!("{e}");
+            eprintln!("finish it with: {}", super::signals::command_line());
+            return Ok(ExitCode::from(super::signals::exit_code(signal)));
+        }
+        Err(e) => return Err(e.into()),
+    };
+    if let Some(on) = done.pareto {
         println!("pareto: {on} of {} rows are on their group's front", study.points());
     }
-    if sensitivity {
-        let rows = run::analyze::sensitivity::compute(&study, &out)?;
-        print_indices(&study, &rows);
+    if let Some(rows) = &done.indices {
+        print_indices(&study, rows);
         println!("{}", out.sensitivity().join(run::analyze::sensitivity::INDICES).display());
     }
-    for file in ridestudy::plot::draw(&study, &ridestudy::sink::OutputDir::existing(dir))? {
+    for file in ridestudy::plot::draw(&study, &out)? {
         println!("{}", file.display());
     }
     Ok(ExitCode::SUCCESS)

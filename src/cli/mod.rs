@@ -80,17 +80,32 @@ enum Command {
         /// A model name (quarter_car, pitch_plane, half_car, ...).
         name: Option<String>,
     },
-    /// Report whether an output folder holds every point exactly once (exit 0 only then).
+    /// Report whether an output folder holds its complete dataset and nothing else (exit 0
+    /// only then): every part its manifest records, each file the one written, no other file
+    /// in its tables, every step that needs all rows done.
+    ///
+    /// By default each part's size and Parquet footer are checked (about a millisecond a
+    /// part); --verify also hashes every byte (it reads the whole dataset once).
     Status {
         /// The study's output folder, e.g. outputs/damper-map.
         dir: PathBuf,
+        /// Hash every file and compare with the manifest (catches a flipped bit).
+        #[arg(long)]
+        verify: bool,
     },
     /// Fill in what needs every row of a complete folder (the `pareto` column of
     /// `[output] pareto`, the Sobol' indices of [sensitivity]), after a sharded or Slurm
     /// run; a run that completes the folder does it itself.
+    ///
+    /// The study is the one the manifest records (as the last run read it), or --study FILE
+    /// when given (it must be the same study: only settings outside its hash may differ,
+    /// such as `[sensitivity] outputs`).
     Analyze {
         /// The study's output folder, e.g. outputs/damper-map.
         dir: PathBuf,
+        /// The study file to analyze with, instead of the manifest's copy.
+        #[arg(long, value_name = "FILE")]
+        study: Option<PathBuf>,
     },
     /// Redraw a study's plots from its Parquet files alone.
     Plot {
@@ -194,9 +209,9 @@ pub fn run() -> anyhow::Result<ExitCode> {
         Command::Check { study } => commands::check(&study),
         Command::List { dir } => commands::list(&dir),
         Command::Model { name } => commands::model(name.as_deref()),
-        Command::Status { dir } => commands::status(&dir),
+        Command::Status { dir, verify } => commands::status(&dir, verify),
         Command::Plot { dir } => commands::plot(&dir),
-        Command::Analyze { dir } => commands::analyze(&dir),
+        Command::Analyze { dir, study } => commands::analyze(&dir, study.as_deref()),
         Command::Slurm(args) => commands::slurm(&args),
     }
 }

@@ -82,7 +82,7 @@ impl RunObserver for Display {
     fn note(&mut self, message: &str) {
         match self {
             Display::Bar(Some(bar)) => bar.println(format!("note: {message}")),
-            Display::Quiet => {}
+            // a note is not progress: what a run repaired or cleared is said even with -q
             _ => eprintln!("note: {message}"),
         }
     }

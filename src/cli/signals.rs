@@ -40,6 +40,11 @@ pub fn resume_command() -> String {
     args.iter().map(|a| shell_quote(a)).collect::<Vec<_>>().join(" ")
 }
 
+/// This process's command line, quoted for a POSIX shell.
+pub fn command_line() -> String {
+    std::env::args().map(|a| shell_quote(&a)).collect::<Vec<_>>().join(" ")
+}
+
 fn shell_quote(s: &str) -> String {
     let plain = !s.is_empty() && s.bytes().all(|b| b.is_ascii_alphanumeric() || b"-_./=:,@%+".contains(&b));
     if plain { s.to_string() } else { format!("'{}'", s.replace('\'', r"'\''")) }

@@ -40,13 +40,19 @@ pub struct Indices {
 /// # Panics
 /// If `rows.len()` is not a multiple of d + 2.
 pub fn indices(rows: &[f64], d: usize, bootstrap: u64, seed: u64) -> Indices {
+    indices_until(rows, d, bootstrap, seed, &|| false).expect("never stopped")
+}
+
+/// [`indices`], giving up (`None`) as soon as `stop` says so, which it is asked every 32
+/// bootstrap resamples (a few milliseconds of a large design).
+pub fn indices_until(rows: &[f64], d: usize, bootstrap: u64, seed: u64, stop: &dyn Fn() -> bool) -> Option<Indices> {
     let per = d + 2;
     assert!(rows.len().is_multiple_of(per), "{} values are not whole samples of {per}", rows.len());
     let samples: Vec<&[f64]> = rows.chunks_exact(per).filter(|s| s.iter().all(|v| v.is_finite())).collect();
     let n = samples.len();
     let nan = Index { s1: f64::NAN, s1_conf: f64::NAN, st: f64::NAN, st_conf: f64::NAN };
     if n < 2 {
-        return Indices { inputs: vec![nan; d], samples: n };
+        return Some(Indices { inputs: vec![nan; d], samples: n });
     }
     let mut s1 = vec![0.0; d];
     let mut st = vec![0.0; d];
@@ -56,6 +62,9 @@ pub fn indices(rows: &[f64], d: usize, bootstrap: u64, seed: u64) -> Indices {
     let (mut b1, mut bt) = (vec![0.0; d], vec![0.0; d]);
     let mut picks = vec![0usize; n];
     for r in 0..bootstrap {
+        if r % 32 == 0 && stop() {
+            return None;
+        }
         let mut rng = super::sample::SplitMix::new(seed ^ super::sample::mix(r.wrapping_add(0x5eed)));
         for p in picks.iter_mut() {
             *p = rng.below(n as u64) as usize;
@@ -72,7 +81,7 @@ pub fn indices(rows: &[f64], d: usize, bootstrap: u64, seed: u64) -> Indices {
     let inputs = (0..d)
         .map(|j| Index { s1: s1[j], s1_conf: 1.96 * stats[j].std(), st: st[j], st_conf: 1.96 * stats[d + j].std() })
         .collect();
-    Indices { inputs, samples: n }
+    Some(Indices { inputs, samples: n })
 }
 
 /// S1 and ST of `samples` (each A, B, AB⁽¹⁾ … AB⁽ᵈ⁾), in two passes: the mean over A ∪ B,

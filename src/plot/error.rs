@@ -73,6 +73,9 @@ pub enum PlotError {
         /// Why, and what would do.
         reason: String,
     },
+    /// The folder is not a complete, sound dataset (its manifest does not vouch for it).
+    #[error("{0}")]
+    Dataset(crate::sink::SinkError),
     /// A Parquet file could not be read.
     #[error("reading {path}: {message}")]
     Read {

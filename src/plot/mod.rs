@@ -150,16 +150,11 @@ impl Plots<'_> {
 /// (results/ and frf/) into `dir.plots()`; returns the files written.
 pub fn draw(study: &Study, dir: &OutputDir) -> Result<Vec<PathBuf>, PlotError> {
     font::register()?;
-    if read::part_files(&dir.results()).is_empty() {
+    if !dir.manifest().exists() {
         return Err(PlotError::NoResults { dir: dir.root().to_path_buf() });
     }
-    let mut points = Table::read(&dir.results(), &[])?.points();
-    points.sort_unstable();
-    points.dedup();
-    if (points.len() as u64) < study.points() {
-        let (rows, points) = (points.len() as u64, study.points());
-        return Err(PlotError::Incomplete { dir: dir.root().to_path_buf(), rows, points });
-    }
+    // every part recorded, each the file written, nothing else in the tables
+    crate::sink::verify::complete_dataset(dir).map_err(PlotError::Dataset)?;
     output::remove_leftovers(dir)?;
     let p = Plots { study, dir };
     let mut written = Vec::new();
@@ -188,18 +183,26 @@ pub fn draw(study: &Study, dir: &OutputDir) -> Result<Vec<PathBuf>, PlotError> {
     Ok(written)
 }
 
-/// Redraws the plots of an output folder (`ridestudy plot DIR`): reads the study text from
-/// the metadata of a results file (key `ridestudy.study`), validates it, and [`draw`]s.
+/// Redraws the plots of an output folder (`ridestudy plot DIR`): reads the study text the
+/// manifest records (as the last run read it), validates it, and [`draw`]s.
 pub fn redraw(root: &Path) -> Result<Vec<PathBuf>, PlotError> {
     draw(&study_of(root)?, &OutputDir::existing(root))
 }
 
-/// The study an output folder holds, from the metadata of its first results file (key
-/// `ridestudy.study`), validated.
+/// The study an output folder holds: the text its manifest records, validated where its
+/// file was (so that its relative paths resolve), or, for a folder written before the
+/// manifest kept it, the text in the metadata of its first results file.
 pub fn study_of(root: &Path) -> Result<Study, PlotError> {
     let dir = OutputDir::existing(root);
-    let first = read::part_files(&dir.results()).into_iter().next();
-    let path = first.ok_or_else(|| PlotError::NoResults { dir: root.to_path_buf() })?;
-    let text = read::study_text(&path)?;
+    let manifest = crate::sink::Manifest::read(&dir).map_err(PlotError::Dataset)?;
+    let manifest = manifest.ok_or_else(|| PlotError::NoResults { dir: root.to_path_buf() })?;
+    let (path, text) = if manifest.study_text.is_empty() {
+        let first = read::part_files(&dir.results()).into_iter().next();
+        let path = first.ok_or_else(|| PlotError::NoResults { dir: root.to_path_buf() })?;
+        let text = read::study_text(&path)?;
+        (path, text)
+    } else {
+        (PathBuf::from(&manifest.study_file), manifest.study_text)
+    };
     crate::study::from_text(&path, &text).map_err(|source| PlotError::Study { path, source: Box::new(source) })
 }

@@ -30,9 +30,17 @@ pub(crate) struct Table {
     units: HashMap<String, String>,
 }
 
-/// The part files of a table folder, in part order.
+/// The part files of a table folder that the folder's manifest records, in part order: a
+/// file the manifest does not vouch for is never drawn.
 pub(crate) fn part_files(table: &Path) -> Vec<PathBuf> {
-    OutputDir::parts_present(table).into_iter().map(|j| OutputDir::part_file(table, j)).collect()
+    let Some(root) = table.parent() else { return Vec::new() };
+    let Ok(Some(m)) = crate::sink::Manifest::read(&OutputDir::existing(root)) else { return Vec::new() };
+    let second = table.file_name().is_some_and(|n| n.to_string_lossy() == m.second);
+    m.parts_done
+        .iter()
+        .filter(|(_, r)| if second { r.second.is_some() } else { r.file.is_some() })
+        .map(|(&j, _)| OutputDir::part_file(table, j))
+        .collect()
 }
 
 fn read_error(path: &Path) -> impl Fn(PolarsError) -> PlotError + '_ {

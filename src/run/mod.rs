@@ -17,8 +17,9 @@ pub use summary::{SUMMARY_ROWS, SummaryTable, format_number, indices_table, summ
 use crate::eval::{self, Executor, Job, ModelVisitor, PointModel, Progress, RunError};
 use crate::points::{Part, Parts, Shard, StudyPoints};
 use crate::sink::now_unix;
-use crate::sink::{Manifest, OutputDir, ParquetSink, PartRecord, RunLock, ShardRecord, SinkError, TableMeta};
+use crate::sink::{Manifest, OutputDir, ParquetSink, PartRecord, RunLock, ShardRecord, SinkError, TableMeta, verify};
 use crate::study::{Band, Method, Study};
+use analyze::sensitivity::IndexRow;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -113,17 +114,32 @@ pub enum RunFailure {
     Sink(SinkError),
     /// A signal stopped the run (Ctrl-C, SIGTERM); its completed parts are kept.
     #[error(
-        "interrupted by {}: {points_done} of {points} points are in {} (the parts in flight were dropped)",
+        "interrupted by {}{}: {points_done} of {points} points are in {}{}",
         signal_name(*signal),
-        dir.display()
+        step.map(|s| format!(" during the {s} step")).unwrap_or_default(),
+        dir.display(),
+        if step.is_some() { " (the step is not done: a plain rerun finishes it)" } else { " (the parts in flight were dropped)" }
     )]
     Interrupted {
+        /// The step it stopped, when the parts were all done.
+        step: Option<&'static str>,
         /// The signal number.
         signal: i32,
         /// Points in the folder.
         points_done: u64,
         /// Points in the study.
         points: u64,
+        /// The output folder.
+        dir: PathBuf,
+    },
+    /// A step that needs every row failed; the parts are whole.
+    #[error(
+        "{error}\n  (every part is whole; fix the cause, then run the study again or `ridestudy analyze {}` to finish the step)",
+        dir.display()
+    )]
+    Step {
+        /// What failed.
+        error: analyze::StepError,
         /// The output folder.
         dir: PathBuf,
     },
@@ -249,22 +265,20 @@ pub fn time_description(study: &Study) -> String {
 pub fn run_study(study: &Study, opts: &RunOptions, observer: &mut dyn RunObserver) -> Result<RunSummary, RunFailure> {
     let dir = OutputDir::new(&opts.out_base, &study.name);
     dir.create()?;
-    let lock = RunLock::acquire(&dir, opts.shard)?;
+    let lock = RunLock::acquire(&dir, opts.shard, opts.force)?;
     if let Some(holder) = &lock.stale {
         observer.note(&format!("cleared a stale lock left by a run that ended without releasing it ({holder})"));
     }
     let parts = Parts::new(study.points(), max_part_points(study));
-    let existing = reconcile(study, &dir, &parts, opts)?;
+    let existing = reconcile(study, &dir, &parts, opts, observer)?;
     let shard_parts: Vec<Part> = parts.of_shard(opts.shard).collect();
     let todo: Vec<Part> = shard_parts.iter().copied().filter(|p| !existing.contains_key(&p.index)).collect();
     let kept: u64 = shard_parts.iter().filter(|p| existing.contains_key(&p.index)).map(Part::len).sum();
     let started = Instant::now();
     if todo.is_empty() && !shard_parts.is_empty() && !opts.resume && !opts.force && kept > 0 {
+        // up to date; the steps a run cut short (or a changed [sensitivity]) are finished
+        let indices = finish_steps(study, &dir, observer)?;
         let m = Manifest::read(&dir)?.unwrap_or_default();
-        // the indices depend on [sensitivity]'s outputs and bootstrap, which the rows do not:
-        // recomputed, so that they always answer the study as written
-        let indices =
-            if m.points_done == study.points() { analyze::sensitivity::compute(study, &dir)? } else { Vec::new() };
         let summary = summary(&dir, opts, study, 0, kept, &m, started.elapsed(), 0, true);
         return Ok(RunSummary { indices, ..summary });
     }
@@ -275,7 +289,7 @@ pub fn run_study(study: &Study, opts: &RunOptions, observer: &mut dyn RunObserve
             kept + todo.iter().map(Part::len).sum::<u64>()
         )));
     }
-    remove_stale_temporaries(&dir, &todo);
+    dir.remove_leftovers(|j| todo.iter().any(|p| p.index == j));
     mark_shard(&dir, opts.shard, "running")?;
     let todo_points: u64 = todo.iter().map(Part::len).sum();
     observer.start(study, todo_points);
@@ -292,30 +306,109 @@ pub fn run_study(study: &Study, opts: &RunOptions, observer: &mut dyn RunObserve
         (_, Some(_)) => "interrupted",
         _ => "failed",
     };
-    let manifest = Manifest::update(&dir, |m| {
+    let marked = Manifest::update(&dir, |m| {
         if let Some(s) = m.shards.get_mut(&opts.shard.to_string()) {
             s.state = state.into();
             s.finished_unix = now_unix();
         }
         Ok(())
-    })?;
+    });
+    // the first error is the one reported: a full disk that stopped a part also stops the
+    // manifest's update, which would otherwise hide it
+    let manifest = match (outcome, marked) {
+        (Err(e), _) if interrupted.is_none() => return Err(e),
+        (_, Err(e)) => return Err(e.into()),
+        (_, Ok(m)) => m,
+    };
     if let Some(signal) = interrupted {
         let (points_done, points) = (manifest.points_done, study.points());
-        return Err(RunFailure::Interrupted { signal, points_done, points, dir: dir.root().to_path_buf() });
+        let dir = dir.root().to_path_buf();
+        return Err(RunFailure::Interrupted { signal, points_done, points, dir, step: None });
     }
-    outcome?;
-    // the run that completes the dataset fills in what needs every row
-    let complete = manifest.points_done == study.points();
-    let manifest = if study.output.pareto.is_some() && complete {
-        analyze::pareto_column(study, &dir)?;
-        Manifest::read(&dir)?.unwrap_or(manifest)
-    } else {
-        manifest
-    };
-    let indices = if complete { analyze::sensitivity::compute(study, &dir)? } else { Vec::new() };
+    // the run that completes the dataset does the steps that need every row
+    let indices = finish_steps(study, &dir, observer)?;
+    let manifest = Manifest::read(&dir)?.unwrap_or(manifest);
     drop(lock);
     let summary = summary(&dir, opts, study, computed, kept, &manifest, started.elapsed(), executor.threads(), false);
     Ok(RunSummary { indices, ..summary })
+}
+
+/// The study a complete output folder holds: the manifest's copy (as the last run read it,
+/// validated again where its file was), or `file` when given, which must be the same study
+/// (the same hash; settings outside it, such as `[sensitivity] outputs`, may differ).
+pub fn folder_study(dir: &OutputDir, file: Option<&std::path::Path>) -> Result<Study, RunFailure> {
+    let m = verify::complete_dataset(dir)?;
+    let study = match file {
+        Some(path) => Study::load(path).map_err(|e| RunFailure::Refused(e.to_string()))?,
+        None => {
+            let path = PathBuf::from(&m.study_file);
+            crate::study::from_text(&path, &m.study_text).map_err(|e| {
+                RunFailure::Refused(format!(
+                    "the study recorded in {} no longer validates ({e}); give the study file with --study FILE",
+                    dir.manifest().display()
+                ))
+            })?
+        }
+    };
+    if study.hash() != m.study_hash {
+        return Err(RunFailure::Refused(format!(
+            "{} holds results of another study (manifest hash {}, {} has {}): analyze it with the study that wrote it",
+            dir.root().display(),
+            m.study_hash,
+            study.path.display(),
+            study.hash()
+        )));
+    }
+    if file.is_some() {
+        Manifest::update(dir, |m| {
+            m.study_text = study.text.clone();
+            analyze::plan_steps(&study, m);
+            Ok(())
+        })?;
+    }
+    Ok(study)
+}
+
+/// Does the steps of a complete folder (`analyze`): all of them, or those due.
+pub fn analyze_folder(study: &Study, dir: &OutputDir) -> Result<analyze::StepsDone, RunFailure> {
+    analyze::run_steps(study, dir, true).map_err(|e| step_failure(e, dir))
+}
+
+fn step_failure(e: analyze::StepError, dir: &OutputDir) -> RunFailure {
+    let m = Manifest::read(dir).ok().flatten().unwrap_or_default();
+    match e {
+        analyze::StepError::Interrupted { step, signal } => RunFailure::Interrupted {
+            signal,
+            points_done: m.points_done,
+            points: m.points,
+            dir: dir.root().to_path_buf(),
+            step: Some(step),
+        },
+        e => RunFailure::Step { error: e, dir: dir.root().to_path_buf() },
+    }
+}
+
+/// Does the steps due once the dataset is complete (nothing before); returns the Sobol'
+/// indices of a `[sensitivity]` study, computed now or read back.
+fn finish_steps(study: &Study, dir: &OutputDir, observer: &mut dyn RunObserver) -> Result<Vec<IndexRow>, RunFailure> {
+    let m = Manifest::read(dir)?.unwrap_or_default();
+    if !m.complete() {
+        return Ok(Vec::new());
+    }
+    let due = m.steps_due();
+    if !due.is_empty() {
+        observer.note(&format!(
+            "completing the dataset: the {} step{}",
+            due.join(" and "),
+            if due.len() > 1 { "s" } else { "" }
+        ));
+    }
+    let done = analyze::run_steps(study, dir, false).map_err(|e| step_failure(e, dir))?;
+    match done.indices {
+        Some(rows) => Ok(rows),
+        None if m.steps.contains_key(analyze::SENSITIVITY) => Ok(analyze::sensitivity::read_indices(study, dir)?),
+        None => Ok(Vec::new()),
+    }
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -345,13 +438,18 @@ fn summary(
     }
 }
 
-/// Brings the manifest in line with the part files and checks that the folder belongs to
-/// this study; returns the parts present at their final names.
+/// Checks that the folder belongs to this study and holds what its manifest records
+/// ([`crate::sink::verify`]: quick, or full with `--resume`), brings the manifest up to date
+/// with the study (its text, its steps) and returns the parts recorded as complete. A
+/// resuming run repairs what the check found: a part killed between its rename and its
+/// record is adopted when it is whole and this study's, anything else that does not belong is
+/// moved to `rejected/` and its part computed again; any other run refuses, naming the files.
 fn reconcile(
     study: &Study,
     dir: &OutputDir,
     parts: &Parts,
     opts: &RunOptions,
+    observer: &mut dyn RunObserver,
 ) -> Result<BTreeMap<u64, PartRecord>, RunFailure> {
     let hash = study.hash();
     if let Some(m) = Manifest::read(dir)? {
@@ -371,7 +469,7 @@ fn reconcile(
         if !same {
             dir.clear()?;
         }
-    } else if !DirIsEmpty::check(dir) && !opts.force {
+    } else if !OutputDir::parts_present(&dir.results()).is_empty() && !opts.force {
         return Err(RunFailure::Refused(format!(
             "{} holds part files but no manifest; use --force to replace them, or --out to write elsewhere",
             dir.root().display()
@@ -380,73 +478,129 @@ fn reconcile(
     if opts.force && !opts.resume {
         dir.clear()?;
     }
-    let present = present_parts(study, dir, parts);
-    let mut records = BTreeMap::new();
     let m = Manifest::update(dir, |m| {
         m.ridestudy = env!("CARGO_PKG_VERSION").into();
         m.study = study.name.clone();
         m.model = study.model.name().into();
         m.study_hash = hash.clone();
+        m.study_text = study.text.clone();
+        m.study_file = std::path::absolute(&study.path).unwrap_or_else(|_| study.path.clone()).display().to_string();
         m.points = study.points();
         m.part_size = parts.size();
         m.parts = parts.count();
         m.frf = study.output.frf.is_some();
-        m.parts_done.retain(|j, _| present.contains(j));
-        for &j in &present {
-            if let std::collections::btree_map::Entry::Vacant(e) = m.parts_done.entry(j) {
-                e.insert(count_statuses(dir, j)?);
-            }
+        m.second = if study.output.frf.is_some() { study.table().second.dir.to_string() } else { String::new() };
+        analyze::plan_steps(study, m);
+        Ok(())
+    })?;
+    let depth = if opts.resume { verify::Depth::Full } else { verify::Depth::Quick };
+    let report = verify::check(dir, &m, depth)?;
+    let problems: Vec<&verify::Problem> = report.problems.iter().filter(|p| !in_flight(dir, &m, parts, p)).collect();
+    if !problems.is_empty() {
+        if !opts.resume {
+            let shown: String = problems.iter().take(verify::SHOWN).map(|p| format!("\n  {p}")).collect();
+            return Err(RunFailure::Refused(format!(
+                "{} holds files its manifest does not vouch for:{shown}\n  run again with --resume to move them to {}/ and compute their parts again (or --force to start over)",
+                dir.root().display(),
+                dir.rejected().display()
+            )));
+        }
+        repair(study, dir, parts, &m, &problems, observer)?;
+    }
+    let m = Manifest::read(dir)?.unwrap_or_default();
+    Ok(m.parts_done)
+}
+
+/// Whether a problem is a part another live run has just renamed and not yet recorded.
+fn in_flight(dir: &OutputDir, m: &Manifest, parts: &Parts, problem: &verify::Problem) -> bool {
+    let verify::Problem::Unlisted { part: Some(j), .. } = problem else { return false };
+    m.shards.iter().any(|(name, record)| {
+        record.state == "running"
+            && name
+                .parse::<Shard>()
+                .is_ok_and(|shard| *j < parts.count() && *j % shard.count == shard.index && RunLock::held(dir, shard))
+    })
+}
+
+/// Repairs the folder: adopts the whole parts of this study the manifest missed, moves every
+/// other problem file to `rejected/` and drops its record, so that its part is computed again.
+fn repair(
+    study: &Study,
+    dir: &OutputDir,
+    parts: &Parts,
+    m: &Manifest,
+    problems: &[&verify::Problem],
+    observer: &mut dyn RunObserver,
+) -> Result<(), RunFailure> {
+    let mut adopted = BTreeMap::new();
+    let mut dropped = Vec::new();
+    for problem in problems {
+        let path = problem.path();
+        if let verify::Problem::Unlisted { part: Some(j), .. } = problem
+            && path.parent() == Some(dir.results().as_path())
+            && let Some(record) = adoptable(study, dir, parts, m, *j)
+        {
+            observer
+                .note(&format!("{}: adopted (a whole part of this study, written but not recorded)", path.display()));
+            adopted.insert(*j, record);
+            continue;
+        }
+        if path.exists() {
+            let to = dir.reject(path)?;
+            observer.note(&format!("{problem}: moved to {}", to.display()));
+        } else {
+            observer.note(&format!("{problem}: computed again"));
+        }
+        dropped.extend(problem.recorded_part());
+    }
+    Manifest::update(dir, |m| {
+        for j in &dropped {
+            m.parts_done.remove(j);
+        }
+        if !dropped.is_empty() {
+            m.steps_undone();
+        }
+        for (j, record) in std::mem::take(&mut adopted) {
+            m.parts_done.insert(j, record);
+            m.steps_undone();
         }
         Ok(())
     })?;
-    for (j, r) in m.parts_done {
-        records.insert(j, r);
-    }
-    Ok(records)
+    Ok(())
 }
 
-struct DirIsEmpty;
-
-impl DirIsEmpty {
-    fn check(dir: &OutputDir) -> bool {
-        OutputDir::parts_present(&dir.results()).is_empty()
-    }
-}
-
-/// Parts complete at their final names (results, and the frequency responses when asked for).
-fn present_parts(study: &Study, dir: &OutputDir, parts: &Parts) -> Vec<u64> {
-    let results = OutputDir::parts_present(&dir.results());
-    // a history exists for the chosen points only, and is finished before its part's results
-    let frf = study.output.frf.is_some().then(|| OutputDir::parts_present(&dir.frf()));
-    results
-        .into_iter()
-        .filter(|j| *j < parts.count() && frf.as_ref().is_none_or(|f| f.binary_search(j).is_ok()))
-        .collect()
-}
-
-/// Status counts of a part file that is not in the manifest (its run died between the
-/// rename and the manifest update).
-fn count_statuses(dir: &OutputDir, j: u64) -> Result<PartRecord, SinkError> {
+/// The record of an unrecorded results part, when it is a whole part of this study: its
+/// footer names this study and this part, it has the part's rows, its points are the part's,
+/// its status column reads, and its second-table file (when the study writes one for every
+/// point) is there and whole too.
+fn adoptable(study: &Study, dir: &OutputDir, parts: &Parts, m: &Manifest, j: u64) -> Option<PartRecord> {
+    let part = (j < parts.count()).then(|| parts.part(j))?;
     let path = OutputDir::part_file(&dir.results(), j);
-    let statuses = crate::sink::read_statuses(&path)?;
+    let footer = verify::Footer::read(&path).ok()?;
+    if footer.study_hash != m.study_hash || footer.part != Some(j) || footer.rows != part.len() {
+        return None;
+    }
+    let points = crate::sink::read_points(&path).ok()?;
+    if !points.iter().copied().eq(part.start..part.end) {
+        return None;
+    }
     let mut record = PartRecord::default();
-    for s in statuses {
+    for s in crate::sink::read_statuses(&path).ok()? {
         record.rows += 1;
         *record.status.entry(s).or_default() += 1;
     }
-    Ok(record)
-}
-
-fn remove_stale_temporaries(dir: &OutputDir, todo: &[Part]) {
-    let tmp = dir.private().join("tmp");
-    let Ok(entries) = std::fs::read_dir(&tmp) else { return };
-    for entry in entries.flatten() {
-        let name = entry.file_name().to_string_lossy().into_owned();
-        let part = name.split("-part-").nth(1).and_then(|r| r.split('.').next()).and_then(|n| n.parse::<u64>().ok());
-        if part.is_some_and(|j| todo.iter().any(|p| p.index == j)) {
-            let _ = std::fs::remove_file(entry.path());
+    record.file = Some(verify::record_of(&path, part.len()).ok()?);
+    if !m.second.is_empty() {
+        let second = OutputDir::part_file(&dir.root().join(&m.second), j);
+        match verify::Footer::read(&second) {
+            Ok(f) if f.study_hash == m.study_hash && f.part == Some(j) => {
+                record.second = Some(verify::record_of(&second, f.rows).ok()?);
+            }
+            _ if study.table().second.every_point => return None,
+            _ => {}
         }
     }
+    Some(record)
 }
 
 fn mark_shard(dir: &OutputDir, shard: Shard, state: &str) -> Result<(), SinkError> {
@@ -502,6 +656,7 @@ impl ModelVisitor for Evaluate<'_> {
         let on_part = Box::new(move |j: u64, record: PartRecord| {
             Manifest::update(&dir, |m| {
                 m.parts_done.insert(j, record);
+                m.steps_undone();
                 Ok(())
             })
             .map(|_| ())

@@ -1,9 +1,13 @@
-//! `ridestudy status`: is a dataset complete? The part files are read back (their `point`
-//! columns) and every point is accounted for: present once, missing, or duplicated; the
-//! manifest's shard records say which shards are done, running or died.
+//! `ridestudy status`: is a dataset complete, and is it what its manifest says? The manifest
+//! is the authority: a dataset is complete when every part is recorded, every recorded file
+//! passes the check ([`crate::sink::verify`]: quick by default, the content hash of every
+//! byte with `--verify`), no other file is in its tables, and every step that needs all rows
+//! is done. Memory and time do not depend on the number of points: a second per thousand
+//! parts for the quick check.
 
-use crate::points::{Parts, Shard};
-use crate::sink::{Manifest, OutputDir, RunLock, SinkError, read_points};
+use crate::points::Shard;
+use crate::sink::verify::{self, Depth, Report};
+use crate::sink::{Manifest, OutputDir, RunLock, SinkError};
 use std::fmt::Write;
 use std::path::Path;
 
@@ -14,42 +18,56 @@ pub struct DatasetStatus {
     pub study: String,
     /// Points in the study.
     pub points: u64,
-    /// Distinct points present.
+    /// Points in the recorded parts.
     pub present: u64,
-    /// Points present more than once.
-    pub duplicated: u64,
-    /// Points outside the study's range.
-    pub stray: u64,
-    /// Parts not at their final name.
-    pub missing_parts: Vec<u64>,
+    /// Parts in the study.
+    pub parts: u64,
+    /// What the check of the files found.
+    pub report: Report,
+    /// The steps not done yet.
+    pub steps_due: Vec<String>,
     /// Shards by state: (shard, state) where state is done, running, failed, interrupted or died.
     pub shards: Vec<(String, String)>,
     /// Rows per status.
     pub status_counts: Vec<(String, u64)>,
+    /// How deep the files were checked.
+    pub verified: bool,
 }
 
 impl DatasetStatus {
-    /// Every point present exactly once.
+    /// Every part present, sound, and every step done.
     pub fn complete(&self) -> bool {
-        self.present == self.points && self.duplicated == 0 && self.stray == 0
+        self.report.missing_parts == 0 && self.report.sound() && self.steps_due.is_empty()
     }
 
     /// A report for the terminal.
     pub fn render(&self) -> String {
         let mut out = String::new();
         let state = if self.complete() { "complete" } else { "INCOMPLETE" };
-        let _ = writeln!(out, "{}: {state}: {} of {} points present", self.study, self.present, self.points);
-        if self.duplicated > 0 || self.stray > 0 {
-            let _ = writeln!(out, "  {} duplicated points, {} points outside the grid", self.duplicated, self.stray);
+        let how = if self.verified { "every byte verified" } else { "sizes and footers checked" };
+        let _ = writeln!(out, "{}: {state}: {} of {} points present ({how})", self.study, self.present, self.points);
+        if !self.report.sound() {
+            let _ = writeln!(out, "  files the manifest does not vouch for (never read into a result):");
+            out.push_str(&self.report.render_problems("    "));
+            let _ = writeln!(
+                out,
+                "  repair: `ridestudy run STUDY --resume` moves them to rejected/ and computes their parts again"
+            );
         }
-        if !self.missing_parts.is_empty() {
-            let shown: Vec<String> = self.missing_parts.iter().take(20).map(|j| j.to_string()).collect();
-            let more = if self.missing_parts.len() > 20 {
-                format!(" … ({} in all)", self.missing_parts.len())
+        if self.report.missing_parts > 0 {
+            let shown: Vec<String> = self.report.first_missing.iter().map(u64::to_string).collect();
+            let more = if self.report.missing_parts > shown.len() as u64 {
+                format!(" … ({} of {} parts)", self.report.missing_parts, self.parts)
             } else {
                 String::new()
             };
             let _ = writeln!(out, "  missing parts: {}{more}", shown.join(", "));
+        }
+        for step in &self.steps_due {
+            let _ = writeln!(
+                out,
+                "  step {step}: not done (a run cut short before it finished): run the study again, or `ridestudy analyze DIR`"
+            );
         }
         for (shard, state) in &self.shards {
             let _ = writeln!(out, "  shard {shard}: {state}");
@@ -62,8 +80,9 @@ impl DatasetStatus {
     }
 }
 
-/// Reads the state of the dataset in `root` (a study's output folder).
-pub fn dataset_status(root: &Path) -> Result<DatasetStatus, SinkError> {
+/// Reads the state of the dataset in `root` (a study's output folder); `depth` says how
+/// deep its files are checked.
+pub fn dataset_status(root: &Path, depth: Depth) -> Result<DatasetStatus, SinkError> {
     let dir = OutputDir::existing(root);
     let manifest = Manifest::read(&dir)?.ok_or_else(|| {
         SinkError::Manifest(format!(
@@ -71,27 +90,17 @@ pub fn dataset_status(root: &Path) -> Result<DatasetStatus, SinkError> {
             root.display()
         ))
     })?;
-    let parts = Parts::with_size(manifest.points, manifest.part_size);
-    let mut seen = vec![0u64; manifest.points.div_ceil(64) as usize];
-    let mut status =
-        DatasetStatus { study: manifest.study.clone(), points: manifest.points, ..DatasetStatus::default() };
-    let present = OutputDir::parts_present(&dir.results());
-    for &j in &present {
-        for p in read_points(&OutputDir::part_file(&dir.results(), j))? {
-            if p >= manifest.points {
-                status.stray += 1;
-                continue;
-            }
-            let (word, bit) = ((p / 64) as usize, p % 64);
-            if seen[word] & (1 << bit) != 0 {
-                status.duplicated += 1;
-            } else {
-                seen[word] |= 1 << bit;
-                status.present += 1;
-            }
-        }
-    }
-    status.missing_parts = (0..parts.count()).filter(|j| present.binary_search(j).is_err()).collect();
+    let report = verify::check(&dir, &manifest, depth)?;
+    let mut status = DatasetStatus {
+        study: manifest.study.clone(),
+        points: manifest.points,
+        present: report.rows,
+        parts: manifest.parts,
+        steps_due: manifest.steps_due().into_iter().map(String::from).collect(),
+        verified: depth == Depth::Full,
+        report,
+        ..DatasetStatus::default()
+    };
     for (name, record) in &manifest.shards {
         let mut state = record.state.clone();
         if state == "running"

@@ -91,11 +91,11 @@ fn trim_zeros(s: &str) -> &str {
 
 /// The first `rows` rows of a study's results, read back from the Parquet files.
 pub fn summary_table(study: &Study, dir: &OutputDir, rows: usize) -> Result<SummaryTable, SinkError> {
-    let Some(&first) = OutputDir::parts_present(&dir.results()).first() else {
+    let Some(&first) = recorded_parts(dir)?.first() else {
         return Ok(SummaryTable::default());
     };
     let path = OutputDir::part_file(&dir.results(), first);
-    let err = |e: PolarsError| SinkError::Parquet { path: path.clone(), message: e.to_string() };
+    let err = |e: PolarsError| SinkError::Parquet { action: "reading", path: path.clone(), message: e.to_string() };
     let cols = columns(study);
     let df = match &study.output.summary_sort {
         Some(by) => best_rows(study, dir, &cols, by, rows)?,
@@ -128,6 +128,11 @@ pub fn summary_table(study: &Study, dir: &OutputDir, rows: usize) -> Result<Summ
     Ok(table)
 }
 
+/// The parts the manifest records (the only ones a result is read from).
+fn recorded_parts(dir: &OutputDir) -> Result<Vec<u64>, SinkError> {
+    Ok(crate::sink::Manifest::read(dir)?.map(|m| m.parts_done.into_keys().collect()).unwrap_or_default())
+}
+
 /// The `rows` rows with status `ok` and the least finite `by`, over every part (one part in
 /// memory at a time), least first; ties in point order.
 fn best_rows(study: &Study, dir: &OutputDir, cols: &[String], by: &str, rows: usize) -> Result<DataFrame, SinkError> {
@@ -140,9 +145,9 @@ fn best_rows(study: &Study, dir: &OutputDir, cols: &[String], by: &str, rows: us
         }
     }
     let mut best: Option<DataFrame> = None;
-    for j in OutputDir::parts_present(&dir.results()) {
+    for j in recorded_parts(dir)? {
         let path = OutputDir::part_file(&dir.results(), j);
-        let err = |e: PolarsError| SinkError::Parquet { path: path.clone(), message: e.to_string() };
+        let err = |e: PolarsError| SinkError::Parquet { action: "reading", path: path.clone(), message: e.to_string() };
         let file = File::open(&path).map_err(SinkError::io("cannot open", &path))?;
         let part = ParquetReader::new(file).with_columns(Some(wanted.clone())).finish().map_err(err)?;
         let part = match best.take() {

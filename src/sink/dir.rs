@@ -6,8 +6,12 @@
 //!   frf/            the frequency-response table, same rule
 //!   plots/          PNG and SVG
 //!   manifest.json   study hash, version, point count, parts and shards done, status counts
+//!   rejected/       files `run --resume` moved out of the tables (foreign, stray, damaged)
 //!   .ridestudy/     locks and files being written (hidden from every reader)
 //! ```
+//!
+//! The internal folders are never followed through a symbolic link: a link in place of one
+//! is refused, so that no cleanup can reach outside the output folder.
 
 use super::SinkError;
 use std::path::{Path, PathBuf};
@@ -80,17 +84,90 @@ impl OutputDir {
         self.root.join(".ridestudy")
     }
 
+    /// `rejected/`, where a repairing run moves the files that do not belong to the dataset.
+    pub fn rejected(&self) -> PathBuf {
+        self.root.join("rejected")
+    }
+
+    /// A temporary file of this process for `stem`, in `.ridestudy/tmp/`: the name carries
+    /// the host and the process id, so that a later run can tell a dead run's leftovers from
+    /// the files of a live one.
+    pub fn temporary(&self, stem: &str) -> PathBuf {
+        self.private().join("tmp").join(format!("{stem}.{}.{}.tmp", host_tag(), std::process::id()))
+    }
+
     /// Final name of part j in a table folder.
     pub fn part_file(table: &Path, j: u64) -> PathBuf {
         table.join(format!("part-{j:05}.parquet"))
     }
 
-    /// Creates the folders.
+    /// Creates the folders, refusing any internal one that is a symbolic link.
     pub fn create(&self) -> Result<(), SinkError> {
+        self.refuse_links()?;
         for dir in [self.results(), self.private().join("tmp")] {
             std::fs::create_dir_all(&dir).map_err(SinkError::io("cannot create", &dir))?;
         }
+        self.refuse_links()
+    }
+
+    /// An error when one of the folders ridestudy writes into or cleans is a symbolic link.
+    pub fn refuse_links(&self) -> Result<(), SinkError> {
+        let internal = [
+            self.private(),
+            self.private().join("tmp"),
+            self.results(),
+            self.frf(),
+            self.history(),
+            self.plots(),
+            self.sensitivity(),
+            self.rejected(),
+        ];
+        for dir in internal {
+            if std::fs::symlink_metadata(&dir).is_ok_and(|m| m.file_type().is_symlink()) {
+                return Err(SinkError::Damaged(format!(
+                    "{} is a symbolic link: ridestudy writes and cleans up its own folders only, and never follows a link there; remove the link (move what it points to elsewhere) and run again",
+                    dir.display()
+                )));
+            }
+        }
         Ok(())
+    }
+
+    /// Removes the temporary files left by runs that died: those of this host whose process
+    /// is gone, and those of any host for the parts in `mine` (which no other live run
+    /// writes, the shard lock being held).
+    pub fn remove_leftovers(&self, mine: impl Fn(u64) -> bool) {
+        let tmp = self.private().join("tmp");
+        let Ok(entries) = std::fs::read_dir(&tmp) else { return };
+        for entry in entries.flatten() {
+            let name = entry.file_name().to_string_lossy().into_owned();
+            let Some(stem) = name.strip_suffix(".tmp") else { continue };
+            let mut fields = stem.rsplitn(3, '.');
+            let (pid, host, what) = (fields.next(), fields.next(), fields.next().unwrap_or(""));
+            let dead = host == Some(host_tag().as_str())
+                && pid.and_then(|p| p.parse::<i32>().ok()).is_some_and(|p| !process_alive(p));
+            let part = what.split("-part-").nth(1).and_then(|n| n.parse::<u64>().ok());
+            if dead || part.is_some_and(&mine) {
+                let _ = std::fs::remove_file(entry.path());
+            }
+        }
+    }
+
+    /// Moves `path` (a file in one of the tables) to `rejected/`, as `<table>-<name>`, with a
+    /// numbered suffix when that name is taken; returns the new path.
+    pub fn reject(&self, path: &Path) -> Result<PathBuf, SinkError> {
+        let folder = self.rejected();
+        std::fs::create_dir_all(&folder).map_err(SinkError::io("cannot create", &folder))?;
+        let table = path.parent().and_then(|p| p.file_name()).map(|n| n.to_string_lossy()).unwrap_or_default();
+        let name = path.file_name().map(|n| n.to_string_lossy()).unwrap_or_default();
+        let mut dest = folder.join(format!("{table}-{name}"));
+        let mut n = 1;
+        while dest.exists() {
+            dest = folder.join(format!("{table}-{name}.{n}"));
+            n += 1;
+        }
+        std::fs::rename(path, &dest).map_err(SinkError::io("cannot move aside", path))?;
+        Ok(dest)
     }
 
     /// Removes everything a previous run wrote (parts, frequency responses, plots, the
@@ -132,6 +209,18 @@ impl OutputDir {
         found.sort_unstable();
         found
     }
+}
+
+/// The host name as it appears in temporary file names (no dots, which separate the fields).
+fn host_tag() -> String {
+    super::host_name().replace(['.', '/'], "_")
+}
+
+/// Whether a process of this host is alive (signal 0 reaches it, or it is not ours to signal).
+fn process_alive(pid: i32) -> bool {
+    // SAFETY: kill with signal 0 checks for the process and sends nothing.
+    let r = unsafe { libc::kill(pid, 0) };
+    r == 0 || std::io::Error::last_os_error().raw_os_error() != Some(libc::ESRCH)
 }
 
 /// Writes `bytes` to `path` atomically: a temporary file beside it, fsynced, then renamed.

@@ -1,13 +1,26 @@
-//! `manifest.json`: what a study's output folder holds. The part files are the truth; the
-//! manifest records which parts are complete with their status counts, the shards that ran,
-//! and the identity of the study (hash, version), so that a resume or a second shard can tell
-//! whether the folder is theirs. Every update is read–modify–write under an exclusive lock
-//! and lands atomically (write, fsync, rename).
+//! `manifest.json`: the authority on what a study's output folder holds. It records each
+//! completed part with its row count, status counts, byte size and content hash (xxh3), the
+//! steps that need every row (the `pareto` column, the Sobol' indices) and whether they are
+//! done, the shards that ran, and the identity of the study (hash, text, version), so that a
+//! resume or a second shard can tell whether the folder is theirs and every reader can tell
+//! a part of this dataset from any other file ([`super::verify`]). Every update is
+//! read–modify–write under an exclusive lock and lands atomically (write, fsync, rename).
 
 use super::{OutputDir, SinkError, dir::write_atomic};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::fs::File;
+
+/// A file as it was written: its rows, its size and the xxh3 hash of its bytes.
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct FileRecord {
+    /// Rows in the file.
+    pub rows: u64,
+    /// Size in bytes.
+    pub bytes: u64,
+    /// xxh3 (64 bits) of the file's bytes, in hex.
+    pub xxh3: String,
+}
 
 /// A completed part.
 #[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -16,6 +29,30 @@ pub struct PartRecord {
     pub rows: u64,
     /// Rows per status.
     pub status: BTreeMap<String, u64>,
+    /// The results file (`results/part-NNNNN.parquet`).
+    #[serde(default)]
+    pub file: Option<FileRecord>,
+    /// The part's file in the second table (`frf/` or `history/`), when it has one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub second: Option<FileRecord>,
+    /// The results file before a step rewrote it in place (the `pareto` pass): either is
+    /// this part until the step is done, so that a step cut short anywhere is resumable.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub previous: Option<FileRecord>,
+}
+
+/// A step that needs every row: `pareto` (the column of `[output] pareto`) or
+/// `sensitivity` (the Sobol' indices).
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct StepRecord {
+    /// Whether it is done for the parts as they are.
+    pub done: bool,
+    /// What it was asked to compute (the settings the study hash leaves out, such as
+    /// `[sensitivity] outputs`): a different one makes the step due again.
+    pub spec: String,
+    /// The file it wrote, when it writes one of its own (`sensitivity/indices.parquet`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub file: Option<FileRecord>,
 }
 
 /// A shard that ran (or runs) into this folder.
@@ -52,6 +89,15 @@ pub struct Manifest {
     pub parts: u64,
     /// Whether the study writes a frequency-response table.
     pub frf: bool,
+    /// The folder of the second table (`frf` or `history`), empty when there is none.
+    #[serde(default)]
+    pub second: String,
+    /// The study file's text as the last run read it (what `analyze` and `plot` use).
+    #[serde(default)]
+    pub study_text: String,
+    /// Where that study file was (its relative paths, such as a road profile, resolve there).
+    #[serde(default)]
+    pub study_file: String,
     /// Completed parts by number.
     pub parts_done: BTreeMap<u64, PartRecord>,
     /// Shards by "I/N".
@@ -60,9 +106,9 @@ pub struct Manifest {
     pub points_done: u64,
     /// Rows per status over the completed parts.
     pub status_counts: BTreeMap<String, u64>,
-    /// Whether the columns that need every row (`pareto`) have been filled in.
+    /// The steps that need every row, by name, and whether they are done.
     #[serde(default)]
-    pub analyzed: bool,
+    pub steps: BTreeMap<String, StepRecord>,
 }
 
 impl Manifest {
@@ -111,6 +157,18 @@ impl Manifest {
     /// Whether every part is complete.
     pub fn complete(&self) -> bool {
         self.parts_done.len() as u64 == self.parts
+    }
+
+    /// The steps not done yet.
+    pub fn steps_due(&self) -> Vec<&str> {
+        self.steps.iter().filter(|(_, s)| !s.done).map(|(n, _)| n.as_str()).collect()
+    }
+
+    /// Marks every step due (the parts changed under them).
+    pub fn steps_undone(&mut self) {
+        for step in self.steps.values_mut() {
+            step.done = false;
+        }
     }
 }
 

@@ -7,10 +7,11 @@ mod dir;
 mod lock;
 mod manifest;
 mod parquet;
+pub mod verify;
 
 pub use dir::OutputDir;
 pub use lock::{LockError, RunLock};
-pub use manifest::{Manifest, PartRecord, ShardRecord, host_name, local_time, now_unix};
+pub use manifest::{FileRecord, Manifest, PartRecord, ShardRecord, StepRecord, host_name, local_time, now_unix};
 pub use parquet::{EncodedChunk, ParquetSink, TableEncoder, TableMeta, read_points, read_statuses};
 
 use crate::table::Chunk;
@@ -30,9 +31,11 @@ pub enum SinkError {
         /// The cause.
         cause: std::io::Error,
     },
-    /// polars could not encode or write a table.
-    #[error("writing {path}: {message}")]
+    /// polars could not encode, write or read a table.
+    #[error("{action} {path}: {message}")]
     Parquet {
+        /// "writing" or "reading".
+        action: &'static str,
         /// The file.
         path: PathBuf,
         /// polars' message.
@@ -41,6 +44,9 @@ pub enum SinkError {
     /// The manifest is unreadable or belongs to another study.
     #[error("{0}")]
     Manifest(String),
+    /// The folder holds files the manifest does not vouch for, or misses some it lists.
+    #[error("{0}")]
+    Damaged(String),
 }
 
 impl SinkError {

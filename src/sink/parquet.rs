@@ -7,7 +7,7 @@
 //! the ridestudy version into the file metadata.
 
 use super::dir::sync_dir;
-use super::{ChunkEncoder, OutputDir, PartRecord, Sink, SinkError};
+use super::{ChunkEncoder, FileRecord, OutputDir, PartRecord, Sink, SinkError};
 use crate::table::Kind;
 use crate::table::{Chunk, Field, FrfRows, TableSchema};
 use polars::prelude::*;
@@ -70,7 +70,7 @@ impl TableFormat {
         // table, the frequency f (a float).
         let second = (leading[1].0 != "status").then(Vec::new);
         let empty = frame(leading, fields, Vec::new(), &[], vec![Vec::new(); fields.len()], second)
-            .map_err(|e| SinkError::Parquet { path: PathBuf::new(), message: e.to_string() })?;
+            .map_err(|e| SinkError::Parquet { action: "writing", path: PathBuf::new(), message: e.to_string() })?;
         let mut schema = empty.schema().to_arrow(CompatLevel::newest());
         let units = leading.iter().map(|(n, u)| (*n, *u)).chain(fields.iter().map(|f| (f.name, f.unit)));
         for (name, unit) in units {
@@ -81,7 +81,7 @@ impl TableFormat {
             }
         }
         let types = to_parquet_schema(&schema)
-            .map_err(|e| SinkError::Parquet { path: PathBuf::new(), message: e.to_string() })?
+            .map_err(|e| SinkError::Parquet { action: "writing", path: PathBuf::new(), message: e.to_string() })?
             .fields()
             .to_vec();
         let lz4 = CompressionOptions::Lz4Raw;
@@ -170,8 +170,11 @@ impl ChunkEncoder for TableEncoder {
     type Encoded = EncodedChunk;
 
     fn encode(&self, chunk: Chunk) -> Result<EncodedChunk, SinkError> {
-        let err =
-            |e: PolarsError| SinkError::Parquet { path: PathBuf::from("(encoding a chunk)"), message: e.to_string() };
+        let err = |e: PolarsError| SinkError::Parquet {
+            action: "writing",
+            path: PathBuf::from("(encoding a chunk)"),
+            message: e.to_string(),
+        };
         // Counted by reference, so that no row allocates.
         let mut counts: BTreeMap<&str, u64> = BTreeMap::new();
         for s in &chunk.status {
@@ -194,11 +197,53 @@ impl ChunkEncoder for TableEncoder {
     }
 }
 
+/// A file being written, hashed as it goes: its record costs no second read.
+struct Hashing {
+    file: File,
+    hasher: xxhash_rust::xxh3::Xxh3,
+    bytes: u64,
+}
+
+impl std::io::Write for Hashing {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let n = self.file.write(buf)?;
+        self.hasher.update(&buf[..n]);
+        self.bytes += n as u64;
+        Ok(n)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.file.flush()
+    }
+}
+
+/// The hex form of a content hash, as the manifest records it.
+pub(crate) fn hex(hash: u64) -> String {
+    format!("{hash:016x}")
+}
+
 /// One table file being written.
 struct OpenTable {
-    writer: FileWriter<BufWriter<File>>,
+    writer: FileWriter<BufWriter<Hashing>>,
+    part: u64,
+    rows: u64,
     tmp: PathBuf,
     dest: PathBuf,
+}
+
+/// A table file complete under its temporary name, not yet renamed.
+struct Closed {
+    record: FileRecord,
+    tmp: PathBuf,
+    dest: PathBuf,
+}
+
+impl Closed {
+    fn rename(self) -> Result<(), SinkError> {
+        std::fs::rename(&self.tmp, &self.dest).map_err(SinkError::io("cannot rename into place", &self.dest))?;
+        sync_dir(self.dest.parent().unwrap_or(Path::new(".")));
+        Ok(())
+    }
 }
 
 /// Writes a study's chunks as Parquet parts.
@@ -210,11 +255,12 @@ pub struct ParquetSink {
     frf: Option<OpenTable>,
     counts: PartRecord,
     on_part: Box<dyn FnMut(u64, PartRecord) -> Result<(), SinkError>>,
+    record_first: bool,
 }
 
 impl ParquetSink {
     /// A sink into `dir` with the study's table schema; `on_part` is told of every part that
-    /// reached its final name, with its status counts.
+    /// reached its final name, with its status counts and its files' records.
     pub fn new(
         dir: OutputDir,
         schema: TableSchema,
@@ -227,14 +273,24 @@ impl ParquetSink {
             std::fs::create_dir_all(&second).map_err(SinkError::io("cannot create", &second))?;
         }
         let encoder = TableEncoder::new(&schema)?;
-        Ok(Self { dir, encoder, meta, results: None, frf: None, counts: PartRecord::default(), on_part })
+        let counts = PartRecord::default();
+        Ok(Self { dir, encoder, meta, results: None, frf: None, counts, on_part, record_first: false })
+    }
+
+    /// A sink that rewrites parts already recorded (a step's pass): `on_part` hears of each
+    /// part before its file replaces the old one, so that the manifest always knows the file
+    /// at the final name, whenever the pass is cut short.
+    pub fn rewriting(mut self) -> Self {
+        self.record_first = true;
+        self
     }
 
     fn open(&self, table: &Path, part: u64, format: &TableFormat) -> Result<OpenTable, SinkError> {
         let dest = OutputDir::part_file(table, part);
         let name = table.file_name().unwrap_or_default().to_string_lossy();
-        let tmp = self.dir.private().join("tmp").join(format!("{name}-part-{part:05}.{}.tmp", std::process::id()));
+        let tmp = self.dir.temporary(&format!("{name}-part-{part:05}"));
         let file = File::create(&tmp).map_err(SinkError::io("cannot create", &tmp))?;
+        let file = Hashing { file, hasher: xxhash_rust::xxh3::Xxh3::new(), bytes: 0 };
         let writer = FileWriter::try_new(
             BufWriter::with_capacity(1 << 20, file),
             (*format.schema).clone(),
@@ -242,12 +298,13 @@ impl ParquetSink {
             write_options(CompressionOptions::Uncompressed, false),
         )
         .map_err(|e| parquet_error(&tmp, e))?;
-        Ok(OpenTable { writer, tmp, dest })
+        Ok(OpenTable { writer, part, rows: 0, tmp, dest })
     }
 
     /// The study's keys, as they appear in every file's metadata.
-    fn study_keys(&self) -> [(&'static str, &str); 5] {
+    fn study_keys<'a>(&'a self, part: &'a str) -> [(&'static str, &'a str); 6] {
         [
+            ("ridestudy.part", part),
             ("ridestudy.version", env!("CARGO_PKG_VERSION")),
             ("ridestudy.model", &self.meta.model),
             ("ridestudy.study_hash", &self.meta.study_hash),
@@ -259,8 +316,9 @@ impl ParquetSink {
     /// File metadata: the study's keys, and the Arrow schema (with the units) carrying the
     /// same keys in its own metadata, where pyarrow and pandas look for them
     /// (`pq.read_table(f).schema.metadata`); polars and DuckDB read the footer's.
-    fn key_values(&self, schema: &ArrowSchema) -> Vec<polars_parquet::write::KeyValue> {
-        let keys = self.study_keys();
+    fn key_values(&self, schema: &ArrowSchema, part: u64) -> Vec<polars_parquet::write::KeyValue> {
+        let part = part.to_string();
+        let keys = self.study_keys(&part);
         let mut kv: Vec<_> = keys
             .iter()
             .map(|(k, v)| polars_parquet::write::KeyValue { key: (*k).into(), value: Some((*v).into()) })
@@ -275,20 +333,29 @@ impl ParquetSink {
             DynIter::new(pages.iter().map(|column| {
                 Ok(DynStreamingIterator::new(fallible_streaming_iterator::convert(column.iter().map(Ok))))
             }));
+        table.rows += rows;
         table.writer.write(rows, group).map_err(|e| parquet_error(&table.tmp, e))
     }
 
-    fn finish(&self, mut table: OpenTable, schema: &ArrowSchema) -> Result<(), SinkError> {
-        table.writer.end(Some(self.key_values(schema))).map_err(|e| parquet_error(&table.tmp, e))?;
-        let file = table
+    /// Ends a file under its temporary name, synced, with its record; removes it on failure.
+    fn close(&self, table: OpenTable, schema: &ArrowSchema) -> Result<Closed, SinkError> {
+        let tmp = table.tmp.clone();
+        self.close_file(table, schema).inspect_err(|_| {
+            let _ = std::fs::remove_file(&tmp);
+        })
+    }
+
+    fn close_file(&self, mut table: OpenTable, schema: &ArrowSchema) -> Result<Closed, SinkError> {
+        let keys = self.key_values(schema, table.part);
+        table.writer.end(Some(keys)).map_err(|e| parquet_error(&table.tmp, e))?;
+        let hashing = table
             .writer
             .into_inner()
             .into_inner()
             .map_err(|e| SinkError::io("cannot flush", &table.tmp)(e.into_error()))?;
-        file.sync_all().map_err(SinkError::io("cannot sync", &table.tmp))?;
-        std::fs::rename(&table.tmp, &table.dest).map_err(SinkError::io("cannot rename into place", &table.dest))?;
-        sync_dir(table.dest.parent().unwrap_or(Path::new(".")));
-        Ok(())
+        hashing.file.sync_all().map_err(SinkError::io("cannot sync", &table.tmp))?;
+        let record = FileRecord { rows: table.rows, bytes: hashing.bytes, xxh3: hex(hashing.hasher.digest()) };
+        Ok(Closed { record, tmp: table.tmp, dest: table.dest })
     }
 
     /// Removes the files of an unfinished part (after a failure).
@@ -327,12 +394,32 @@ impl Sink for ParquetSink {
             Self::append(self.frf.as_mut().expect("opened"), rows, &pages)?;
         }
         if chunk.last_in_part {
-            if let (Some(t), Some(format)) = (self.frf.take(), &self.encoder.frf) {
-                self.finish(t, &format.schema)?;
-            }
+            let second = match (self.frf.take(), &self.encoder.frf) {
+                (Some(t), Some(format)) => Some(self.close(t, &format.schema)?),
+                _ => None,
+            };
             let t = self.results.take().expect("opened");
-            self.finish(t, &self.encoder.results.schema)?;
-            (self.on_part)(chunk.part, std::mem::take(&mut self.counts))?;
+            let results = self.close(t, &self.encoder.results.schema).inspect_err(|_| {
+                if let Some(s) = &second {
+                    let _ = std::fs::remove_file(&s.tmp);
+                }
+            })?;
+            let mut record = std::mem::take(&mut self.counts);
+            record.file = Some(results.record.clone());
+            record.second = second.as_ref().map(|s| s.record.clone());
+            // the second table first: a results part at its final name has all it needs
+            let temporaries: Vec<PathBuf> = second.iter().chain([&results]).map(|c| c.tmp.clone()).collect();
+            let recorded = if self.record_first { (self.on_part)(chunk.part, record.clone()) } else { Ok(()) };
+            let renamed = recorded.and_then(|()| second.map_or(Ok(()), Closed::rename)).and_then(|()| results.rename());
+            if let Err(e) = renamed {
+                for tmp in temporaries {
+                    let _ = std::fs::remove_file(tmp);
+                }
+                return Err(e);
+            }
+            if !self.record_first {
+                (self.on_part)(chunk.part, record)?;
+            }
         }
         Ok(())
     }
@@ -359,7 +446,12 @@ fn arrow_schema_key(
 }
 
 fn parquet_error(path: &Path, e: PolarsError) -> SinkError {
-    SinkError::Parquet { path: path.to_path_buf(), message: e.to_string() }
+    SinkError::Parquet { action: "writing", path: path.to_path_buf(), message: e.to_string() }
+}
+
+/// A read failure of a Parquet file.
+pub(crate) fn read_error(path: &Path, e: PolarsError) -> SinkError {
+    SinkError::Parquet { action: "reading", path: path.to_path_buf(), message: e.to_string() }
 }
 
 /// A column of typed values from the engine's f64 encoding (NaN is null for booleans,
@@ -413,21 +505,17 @@ fn frf_frame(fields: &[Field], key: (&'static str, &'static str), rows: FrfRows)
 /// Reads the `point` column of a part file.
 pub fn read_points(path: &Path) -> Result<Vec<u64>, SinkError> {
     let file = File::open(path).map_err(SinkError::io("cannot open", path))?;
-    let df = ParquetReader::new(file)
-        .with_columns(Some(vec!["point".into()]))
-        .finish()
-        .map_err(|e| parquet_error(path, e))?;
-    let points = df.column("point").and_then(|c| c.u64().cloned()).map_err(|e| parquet_error(path, e))?;
+    let df =
+        ParquetReader::new(file).with_columns(Some(vec!["point".into()])).finish().map_err(|e| read_error(path, e))?;
+    let points = df.column("point").and_then(|c| c.u64().cloned()).map_err(|e| read_error(path, e))?;
     Ok(points.into_no_null_iter().collect())
 }
 
 /// Reads the `status` column of a part file.
 pub fn read_statuses(path: &Path) -> Result<Vec<String>, SinkError> {
     let file = File::open(path).map_err(SinkError::io("cannot open", path))?;
-    let df = ParquetReader::new(file)
-        .with_columns(Some(vec!["status".into()]))
-        .finish()
-        .map_err(|e| parquet_error(path, e))?;
-    let status = df.column("status").and_then(|c| c.str().cloned()).map_err(|e| parquet_error(path, e))?;
+    let df =
+        ParquetReader::new(file).with_columns(Some(vec!["status".into()])).finish().map_err(|e| read_error(path, e))?;
+    let status = df.column("status").and_then(|c| c.str().cloned()).map_err(|e| read_error(path, e))?;
     Ok(status.iter().map(|s| s.unwrap_or("").to_string()).collect())
 }

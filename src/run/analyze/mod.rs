@@ -1,16 +1,22 @@
-//! What needs every row of a study, computed by the run that completes the dataset and by
-//! `ridestudy analyze DIR` (after a sharded or Slurm run): the Sobol' indices of a
-//! `[sensitivity]` study ([`sensitivity`]), and the `pareto` column (`[output] pareto`,
-//! here). Two passes over the parts, one part in memory at a time: the first builds
-//! each group's front of the two columns (minimising both), the second rewrites each part
-//! with its rows flagged, through the same sink as the run (a temporary file renamed into
-//! place), so that the files keep their schema and metadata and a crash leaves every part
-//! whole.
+//! What needs every row of a study: the steps, computed by the run that completes the
+//! dataset and by `ridestudy analyze DIR` (after a sharded or Slurm run), each recorded in
+//! the manifest as due or done, so that a step cut short (a kill, a full disk, a signal) is
+//! finished by the next run and reported by `status` until then:
+//! - the Sobol' indices of a `[sensitivity]` study ([`sensitivity`]);
+//! - the `pareto` column (`[output] pareto`, here). Two passes over the parts, one part in
+//!   memory at a time: the first builds each group's front of the two columns (minimising
+//!   both), the second rewrites each part with its rows flagged, through the same sink as the
+//!   run (a temporary file renamed into place), so that the files keep their schema and
+//!   metadata. The manifest hears of each new file before it replaces the old one and accepts
+//!   either until the step is done, so that a crash anywhere leaves every part whole and
+//!   verifiable.
+//!
+//! Both passes read only the parts the manifest records, and stop at a signal between parts.
 
 pub mod sensitivity;
 
-use super::{RunFailure, table_meta};
-use crate::sink::{ChunkEncoder, Manifest, OutputDir, ParquetSink, Sink, SinkError};
+use super::table_meta;
+use crate::sink::{ChunkEncoder, Manifest, OutputDir, ParquetSink, Sink, SinkError, StepRecord};
 use crate::study::{ParetoColumn, Study};
 use crate::table::{Chunk, Kind, TableSchema};
 use polars::prelude::*;
@@ -45,19 +51,121 @@ pub fn dominated(front: &[(f64, f64)], p: (f64, f64)) -> bool {
     }
 }
 
+/// The step that fills in the `pareto` column.
+pub const PARETO: &str = "pareto";
+/// The step that computes the Sobol' indices.
+pub const SENSITIVITY: &str = "sensitivity";
+
+/// Why a step did not finish.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum StepError {
+    /// Reading the parts or writing the step's files failed.
+    #[error("the {step} step failed: {source}")]
+    Sink {
+        /// The step.
+        step: &'static str,
+        /// The cause.
+        source: SinkError,
+    },
+    /// A signal stopped it between two parts.
+    #[error("the {step} step was interrupted by {}", super::signal_name(*signal))]
+    Interrupted {
+        /// The step.
+        step: &'static str,
+        /// The signal.
+        signal: i32,
+    },
+}
+
+impl StepError {
+    fn sink(step: &'static str) -> impl Fn(SinkError) -> StepError {
+        move |source| StepError::Sink { step, source }
+    }
+}
+
+/// An error when a stop was asked for.
+fn stop_asked(step: &'static str) -> Result<(), StepError> {
+    match crate::eval::stop::requested() {
+        Some(signal) => Err(StepError::Interrupted { step, signal }),
+        None => Ok(()),
+    }
+}
+
+/// The steps a study needs, with what each is asked to compute (the settings the study hash
+/// leaves out).
+pub fn steps_of(study: &Study) -> Vec<(&'static str, String)> {
+    let mut steps = Vec::new();
+    if let Some(p) = &study.output.pareto {
+        let names: Vec<&str> = p.columns.iter().map(|&c| study.model.outputs()[c].name).collect();
+        let by: Vec<&str> = p.by.iter().map(|&i| study.model.inputs()[i].name).collect();
+        steps.push((PARETO, format!("columns {names:?} by {by:?}")));
+    }
+    if let Some(spec) = study.sample.as_ref().and_then(|s| s.sensitivity.as_ref()) {
+        let names: Vec<&str> = spec.outputs.iter().map(|&c| study.model.outputs()[c].name).collect();
+        steps.push((SENSITIVITY, format!("outputs {names:?}, bootstrap {}", spec.bootstrap)));
+    }
+    steps
+}
+
+/// Brings the manifest's steps in line with the study's: a step it needs is added as due, or
+/// made due when asked to compute something else; a step it no longer needs is dropped.
+pub fn plan_steps(study: &Study, manifest: &mut Manifest) {
+    let wanted = steps_of(study);
+    manifest.steps.retain(|name, _| wanted.iter().any(|(n, _)| n == name));
+    for (name, spec) in wanted {
+        let step = manifest.steps.entry(name.to_string()).or_default();
+        if step.spec != spec {
+            *step = StepRecord { done: false, spec, file: None };
+        }
+    }
+}
+
+/// What the steps computed.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct StepsDone {
+    /// The rows on a front, when the pareto step ran.
+    pub pareto: Option<u64>,
+    /// The Sobol' indices, when the sensitivity step ran.
+    pub indices: Option<Vec<sensitivity::IndexRow>>,
+}
+
+/// Runs the steps of a complete dataset: those due, or all of them (`analyze`). The steps
+/// take the folder's step lock, so that two shards completing the folder at once do not
+/// rewrite the same parts together.
+pub fn run_steps(study: &Study, dir: &OutputDir, all: bool) -> Result<StepsDone, StepError> {
+    let lock_path = dir.private().join("lock-steps");
+    let lock = std::fs::File::create(&lock_path)
+        .and_then(|f| f.lock().map(|()| f))
+        .map_err(|e| StepError::Sink { step: "steps'", source: SinkError::io("cannot lock", &lock_path)(e) })?;
+    let mut done = StepsDone::default();
+    let manifest = Manifest::read(dir).map_err(StepError::sink(PARETO))?.unwrap_or_default();
+    let due = |name: &str| manifest.steps.get(name).is_some_and(|s| all || !s.done);
+    if due(PARETO) {
+        done.pareto = Some(pareto_column(study, dir, &manifest)?);
+    }
+    if due(SENSITIVITY) {
+        done.indices = Some(sensitivity::compute(study, dir, &manifest)?);
+    }
+    drop(lock);
+    Ok(done)
+}
+
 /// Fills in the `pareto` column of a complete study folder; returns the rows on a front.
-pub fn pareto_column(study: &Study, dir: &OutputDir) -> Result<u64, RunFailure> {
+fn pareto_column(study: &Study, dir: &OutputDir, manifest: &Manifest) -> Result<u64, StepError> {
     let Some(spec) = &study.output.pareto else { return Ok(0) };
     let schema = study.table();
-    let parts = OutputDir::parts_present(&dir.results());
+    let sink_error = StepError::sink(PARETO);
+    let parts: Vec<u64> = manifest.parts_done.keys().copied().collect();
     // pass 1: each group's front, merged part by part
     let mut fronts: BTreeMap<Vec<u64>, Vec<(f64, f64)>> = BTreeMap::new();
     let mut wanted: Vec<String> = vec!["status".into()];
     wanted.extend(spec.columns.iter().map(|&c| study.model.outputs()[c].name.to_string()));
     wanted.extend(spec.by.iter().map(|&i| study.model.inputs()[i].name.to_string()));
     for &j in &parts {
+        stop_asked(PARETO)?;
         let path = OutputDir::part_file(&dir.results(), j);
-        let rows = Rows::of(study, spec, &read(&path, Some(&wanted))?, &path)?;
+        let rows = read(&path, Some(&wanted)).and_then(|df| Rows::of(study, spec, &df, &path)).map_err(&sink_error)?;
         let mut local: BTreeMap<Vec<u64>, Vec<(f64, f64)>> = BTreeMap::new();
         for i in (0..rows.xy.len()).filter(|&i| rows.ok[i]) {
             local.entry(rows.group(i)).or_default().push(rows.xy[i]);
@@ -67,14 +175,25 @@ pub fn pareto_column(study: &Study, dir: &OutputDir) -> Result<u64, RunFailure> 
             fronts.insert(g, front(merged));
         }
     }
-    // pass 2: flag each part's rows and write it back in place
+    // pass 2: flag each part's rows and write it back in place; the manifest records the new
+    // file (keeping the old one as acceptable) before the rename
     let meta = table_meta(study);
-    let on_part = Box::new(|_: u64, _: crate::sink::PartRecord| Ok(()));
+    let folder = dir.clone();
+    let on_part = Box::new(move |j: u64, new: crate::sink::PartRecord| {
+        Manifest::update(&folder, |m| {
+            if let Some(record) = m.parts_done.get_mut(&j) {
+                record.previous = record.file.take();
+                record.file = new.file;
+            }
+            Ok(())
+        })
+        .map(|_| ())
+    });
     let writing = TableSchema { frf: None, ..schema.clone() };
-    let mut sink = ParquetSink::new(dir.clone(), writing, meta, on_part)?;
+    let mut sink = ParquetSink::new(dir.clone(), writing, meta, on_part).map_err(&sink_error)?.rewriting();
     let encoder = sink.encoder();
     let mut on_front = 0;
-    for &j in &parts {
+    let mut flag_part = |j: u64, sink: &mut ParquetSink| -> Result<(), SinkError> {
         let path = OutputDir::part_file(&dir.results(), j);
         let df = read(&path, None)?;
         let rows = Rows::of(study, spec, &df, &path)?;
@@ -85,12 +204,25 @@ pub fn pareto_column(study: &Study, dir: &OutputDir) -> Result<u64, RunFailure> 
             on_front += u64::from(on);
             *flag = if on { 1.0 } else { 0.0 };
         }
-        sink.write(encoder.encode(chunk)?)?;
+        sink.write(encoder.encode(chunk)?)
+    };
+    for &j in &parts {
+        let flagged = stop_asked(PARETO).and_then(|()| flag_part(j, &mut sink).map_err(&sink_error));
+        if let Err(e) = flagged {
+            sink.abandon();
+            return Err(e);
+        }
     }
     Manifest::update(dir, |m| {
-        m.analyzed = true;
+        for record in m.parts_done.values_mut() {
+            record.previous = None;
+        }
+        if let Some(step) = m.steps.get_mut(PARETO) {
+            step.done = true;
+        }
         Ok(())
-    })?;
+    })
+    .map_err(&sink_error)?;
     Ok(on_front)
 }
 
@@ -138,7 +270,7 @@ impl Rows {
 }
 
 pub(crate) fn bad(path: &std::path::Path, e: PolarsError) -> SinkError {
-    SinkError::Parquet { path: path.to_path_buf(), message: e.to_string() }
+    SinkError::Parquet { action: "reading", path: path.to_path_buf(), message: e.to_string() }
 }
 
 pub(crate) fn read(path: &std::path::Path, columns: Option<&[String]>) -> Result<DataFrame, SinkError> {
