@@ -99,6 +99,8 @@ fn full_disk_fails_clearly_and_keeps_earlier_results() {
     assert_eq!(out.status.code(), Some(1));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("No space left on device") && err.contains("big"), "{err}");
+    // the first error, the part that could not be written, not the manifest's update after it
+    assert!(!err.contains("manifest.json"), "{err}");
     assert_tables_identical(&before, &read_table(&disk.path().join("small/results")));
     // no half-written file at a final name
     for entry in std::fs::read_dir(disk.path().join("big/results")).unwrap().flatten() {
@@ -169,4 +171,116 @@ fn huge_grid_needs_yes() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("1003003001 points") && err.contains("GB of Parquet") && err.contains("--yes"), "{err}");
     assert!(!tmp.path().join("outputs/huge/results").exists());
+}
+
+/// A study with a `pareto` column and one with Sobol' indices, for the steps' faults.
+const PARETO: &str = r#"
+name = "front"
+model = "quarter_car"
+[fixed]
+m_s = 1000.0
+k = 70000.0
+[axes]
+mn_ms = { linspace = [0.05, 0.2, 10] }
+p_k = { linspace = [4.0, 12.0, 10] }
+c_copt = { linspace = [0.2, 3.0, 30] }
+b = { linspace = [0.0, 100.0, 30] }
+[road]
+B = 1e-6
+u = 25.0
+band = [0.5, 50.0]
+[output]
+columns = ["rms_body_acc_wk", "dlc", "rms_travel"]
+pareto = { columns = ["rms_body_acc_wk", "dlc"], by = ["mn_ms"] }
+"#;
+
+const SOBOL: &str = r#"
+name = "sob"
+model = "quarter_car"
+[fixed]
+m_s = 400.0
+p_k = 8.0
+mn_ms = 0.1
+[axes]
+k = { uniform = [15000.0, 45000.0] }
+c = { log_uniform = [500.0, 5000.0] }
+b = { uniform = [0.0, 60.0] }
+[sample]
+method = "sobol"
+n = 512
+seed = 1
+[sensitivity]
+outputs = ["rms_body_acc_wk", "dlc"]
+bootstrap = 100
+[road]
+class = "C"
+u = 20.0
+band = [0.5, 80.0]
+[output]
+columns = ["rms_body_acc_wk", "dlc", "rms_travel"]
+"#;
+
+/// Fills the file system of `dir` but for about `free` bytes; returns the filler file.
+fn fill(dir: &Path, free: u64) -> std::path::PathBuf {
+    use std::io::Write;
+    let path = dir.join("filler");
+    let mut file = std::fs::File::create(&path).unwrap();
+    for block in [1 << 20, 4096] {
+        let bytes = vec![0u8; block];
+        while file.write_all(&bytes).is_ok() {}
+    }
+    let _ = file.flush();
+    let len = file.metadata().unwrap().len();
+    file.set_len(len.saturating_sub(free)).unwrap();
+    path
+}
+
+fn mark_steps_due(manifest: &Path) {
+    let mut m: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(manifest).unwrap()).unwrap();
+    for step in m["steps"].as_object_mut().unwrap().values_mut() {
+        step["done"] = false.into();
+    }
+    std::fs::write(manifest, serde_json::to_string(&m).unwrap()).unwrap();
+}
+
+/// A full disk during the pareto pass (a plain rerun with 40 kB left, less than a part) and
+/// during the index computation (`analyze` on a full disk): the step fails naming the file
+/// it could not write, leaves no temporary file, status says the step is due (exit 1), and
+/// once space is freed a plain rerun completes the dataset as the uninterrupted run wrote it.
+#[test]
+#[ignore = "mounts a tmpfs, so needs root: cargo test --release --test faults -- --ignored"]
+fn full_disk_during_the_steps_is_reported_and_finished_later() {
+    let tmp = tempfile::tempdir().unwrap();
+    for (name, study, free, command) in [("front", PARETO, 40_000, "run"), ("sob", SOBOL, 0, "analyze")] {
+        let disk = Mount::new("32m");
+        let file = format!("{name}.toml");
+        write_study(tmp.path(), &file, study);
+        assert!(run(tmp.path(), &file, &tmp.path().join("ref"), &[]).status.success());
+        let table = read_table(&tmp.path().join(format!("ref/{name}/results")));
+        let indices = std::fs::read(tmp.path().join(format!("ref/{name}/sensitivity/indices.parquet"))).ok();
+        assert!(run(tmp.path(), &file, disk.path(), &[]).status.success());
+        let folder = disk.path().join(name);
+        mark_steps_due(&folder.join("manifest.json"));
+        let filler = fill(disk.path(), free);
+        let out = if command == "run" {
+            run(tmp.path(), &file, disk.path(), &[])
+        } else {
+            ridestudy(tmp.path()).arg("analyze").arg(&folder).output().unwrap()
+        };
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{name}: {err}");
+        assert!(err.contains("No space left on device") && err.contains("step failed"), "{name}: {err}");
+        assert!(!err.contains("manifest.json") && !err.contains("--resume"), "{name}: {err}");
+        let left = std::fs::read_dir(folder.join(".ridestudy/tmp")).unwrap().count();
+        assert_eq!(left, 0, "{name}: temporary files left");
+        let status = ridestudy(tmp.path()).arg("status").arg(&folder).output().unwrap();
+        assert_eq!(status.status.code(), Some(1), "{}", String::from_utf8_lossy(&status.stdout));
+        assert!(String::from_utf8_lossy(&status.stdout).contains("not done"));
+        std::fs::remove_file(filler).unwrap();
+        assert!(run(tmp.path(), &file, disk.path(), &[]).status.success());
+        let status = ridestudy(tmp.path()).arg("status").arg(&folder).arg("--verify").output().unwrap();
+        assert!(status.status.success(), "{}", String::from_utf8_lossy(&status.stdout));
+        assert_tables_identical(&table, &read_table(&folder.join("results")));
+        assert_eq!(indices, std::fs::read(folder.join("sensitivity/indices.parquet")).ok(), "{name}");
+    }
 }
