@@ -501,3 +501,40 @@ fn signals_stop_the_steps() {
         assert_tables_identical(&table, &read_table(&t.join(format!("{folder}/results"))));
     }
 }
+
+/// A part a killed run renamed but did not record is adopted by `run --resume` when whole
+/// (its frequency-response file with it), not moved aside or computed again; a damaged
+/// frequency-response file is named and its part computed again.
+#[test]
+fn a_whole_unrecorded_part_is_adopted() {
+    let tmp = tempfile::tempdir().unwrap();
+    let t = tmp.path();
+    let study = GRID
+        .replace("p_k = { linspace = [4.0, 12.0, 20] }", "p_k = { linspace = [4.0, 12.0, 2] }")
+        .replace("[output]", "[output]\nfrf = true\nfrf_points = 40");
+    write_study(t, "g2.toml", &study);
+    let table = reference(t, "g2.toml", "out");
+    let frf = read_table(&t.join("out/g2/frf"));
+    let path = t.join("out/g2/manifest.json");
+    let mut m = manifest(&path).unwrap();
+    m["parts_done"].as_object_mut().unwrap().remove("1");
+    std::fs::write(&path, serde_json::to_string(&m).unwrap()).unwrap();
+    let status = cli(t, &["status", "out/g2"]);
+    assert_eq!(status.status.code(), Some(1), "{}", text(&status));
+    assert!(text(&status).contains("results/part-00001.parquet: not in the manifest"), "{}", text(&status));
+    let resumed = ok(t, &["run", "g2.toml", "--out", "out", "--resume"]);
+    assert!(text(&resumed).contains("part-00001.parquet: adopted"), "{}", text(&resumed));
+    assert!(text(&resumed).contains(": 0 points computed"), "{}", text(&resumed));
+    assert!(!t.join("out/g2/rejected").exists());
+    ok(t, &["status", "out/g2", "--verify"]);
+    // a frequency-response file cut short
+    let second = t.join("out/g2/frf/part-00000.parquet");
+    let bytes = std::fs::read(&second).unwrap();
+    std::fs::write(&second, &bytes[..bytes.len() - 100]).unwrap();
+    let status = cli(t, &["status", "out/g2"]);
+    assert!(text(&status).contains("frf/part-00000.parquet: damaged"), "{}", text(&status));
+    ok(t, &["run", "g2.toml", "--out", "out", "--resume", "-q"]);
+    ok(t, &["status", "out/g2", "--verify"]);
+    assert_tables_identical(&table, &read_table(&t.join("out/g2/results")));
+    assert_tables_identical(&frf, &read_table(&t.join("out/g2/frf")));
+}

@@ -3,8 +3,8 @@
 //! what does not belong.
 
 use super::{RunFailure, RunObserver, RunOptions, analyze};
-use crate::points::{Parts, Shard};
-use crate::sink::{Manifest, OutputDir, PartRecord, RunLock, verify};
+use crate::points::Parts;
+use crate::sink::{Manifest, OutputDir, PartRecord, verify};
 use crate::study::Study;
 use std::collections::BTreeMap;
 
@@ -65,7 +65,7 @@ pub(super) fn reconcile(
     })?;
     let depth = if opts.resume { verify::Depth::Full } else { verify::Depth::Quick };
     let report = verify::check(dir, &m, depth)?;
-    let problems: Vec<&verify::Problem> = report.problems.iter().filter(|p| !in_flight(dir, &m, parts, p)).collect();
+    let problems: Vec<&verify::Problem> = report.problems.iter().filter(|p| !verify::in_flight(dir, &m, p)).collect();
     if !problems.is_empty() {
         if !opts.resume {
             let shown: String = problems.iter().take(verify::SHOWN).map(|p| format!("\n  {p}")).collect();
@@ -81,17 +81,6 @@ pub(super) fn reconcile(
     Ok(m.parts_done)
 }
 
-/// Whether a problem is a part another live run has just renamed and not yet recorded.
-fn in_flight(dir: &OutputDir, m: &Manifest, parts: &Parts, problem: &verify::Problem) -> bool {
-    let verify::Problem::Unlisted { part: Some(j), .. } = problem else { return false };
-    m.shards.iter().any(|(name, record)| {
-        record.state == "running"
-            && name
-                .parse::<Shard>()
-                .is_ok_and(|shard| *j < parts.count() && *j % shard.count == shard.index && RunLock::held(dir, shard))
-    })
-}
-
 /// Repairs the folder: adopts the whole parts of this study the manifest missed, moves every
 /// other problem file to `rejected/` and drops its record, so that its part is computed again.
 fn repair(
@@ -102,17 +91,26 @@ fn repair(
     problems: &[&verify::Problem],
     observer: &mut dyn RunObserver,
 ) -> Result<(), RunFailure> {
+    // first the parts to adopt, then everything else but their second-table files
     let mut adopted = BTreeMap::new();
-    let mut dropped = Vec::new();
     for problem in problems {
-        let path = problem.path();
-        if let verify::Problem::Unlisted { part: Some(j), .. } = problem
+        if let verify::Problem::Unlisted { part: Some(j), path, .. } = problem
             && path.parent() == Some(dir.results().as_path())
             && let Some(record) = adoptable(study, dir, parts, m, *j)
         {
             observer
                 .note(&format!("{}: adopted (a whole part of this study, written but not recorded)", path.display()));
             adopted.insert(*j, record);
+        }
+    }
+    let mut dropped = Vec::new();
+    for problem in problems {
+        let path = problem.path();
+        if let verify::Problem::Unlisted { part: Some(j), .. } = problem
+            && adopted
+                .get(j)
+                .is_some_and(|r: &PartRecord| path.parent() == Some(dir.results().as_path()) || r.second.is_some())
+        {
             continue;
         }
         if path.exists() {

@@ -90,7 +90,9 @@ pub fn dataset_status(root: &Path, depth: Depth) -> Result<DatasetStatus, SinkEr
             root.display()
         ))
     })?;
-    let report = verify::check(&dir, &manifest, depth)?;
+    let mut report = verify::check(&dir, &manifest, depth)?;
+    // a part a running shard has just renamed is its, not a problem (it records it next)
+    report.problems.retain(|p| !verify::in_flight(&dir, &manifest, p));
     let mut status = DatasetStatus {
         study: manifest.study.clone(),
         points: manifest.points,

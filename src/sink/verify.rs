@@ -172,6 +172,18 @@ pub fn check(dir: &OutputDir, manifest: &Manifest, depth: Depth) -> Result<Repor
     Ok(report)
 }
 
+/// Whether a problem is a part another live run has just renamed and not yet recorded: a
+/// part of a shard the manifest lists as running whose lock is held.
+pub fn in_flight(dir: &OutputDir, m: &Manifest, problem: &Problem) -> bool {
+    let Problem::Unlisted { part: Some(j), .. } = problem else { return false };
+    m.shards.iter().any(|(name, record)| {
+        record.state == "running"
+            && name
+                .parse::<crate::points::Shard>()
+                .is_ok_and(|shard| *j < m.parts && *j % shard.count == shard.index && super::RunLock::held(dir, shard))
+    })
+}
+
 /// Checks the dataset for a reader that needs all of it (`analyze`, `plot`): an error that
 /// names every problem and the repair when it is incomplete or not sound; the manifest
 /// otherwise.
