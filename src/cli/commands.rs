@@ -422,7 +422,130 @@ pub fn list(dir: &Path) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// `ridestudy model`: a model's inputs and outputs, read from its specification.
+/// What a model needs of one input, read off the model's own rules ([`needs`]).
+#[derive(Clone, Debug, PartialEq)]
+enum Need {
+    /// Required (`road`: only with a `[road]`).
+    Required { road: bool },
+    /// One of the keys of a rule that any one of them satisfies.
+    OneOf { road: bool, keys: Vec<&'static str> },
+    /// One of the keys of a rule that takes several of them (the rule says which).
+    Rule { road: bool, keys: Vec<&'static str> },
+    /// Not given, it takes this value.
+    Default(String),
+    /// Not needed.
+    Optional,
+}
+
+impl std::fmt::Display for Need {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let road = |r: bool| if r { " with a [road]" } else { "" };
+        match self {
+            Need::Required { road: r } => write!(f, "required{}", road(*r)),
+            Need::OneOf { road: r, keys } => write!(f, "one of {}{}", keys.join(", "), road(*r)),
+            Need::Rule { road: r, keys } => write!(f, "a rule of {}{} (below)", keys.join(", "), road(*r)),
+            Need::Default(v) => write!(f, "default {v}"),
+            Need::Optional => f.write_str("optional"),
+        }
+    }
+}
+
+/// A rule of a model that takes several keys: its keys, its message, whether with a road.
+struct Rule {
+    keys: Vec<&'static str>,
+    message: String,
+    road: bool,
+}
+
+/// Each input's need, found by running the model's resolution rules (the ones the validator
+/// runs on a study's keys) on placeholders: starting from no key, each rule that refuses names
+/// the keys that would satisfy it, and its first key not yet given is given until the rules
+/// accept, first without a road, then with one. A rule all of whose keys had to be given
+/// requires each; one that one key satisfied takes any one of them. An input left out of
+/// every rule whose resolved value is the same whatever the placeholders is a default.
+fn needs(spec: &ridestudy::models::ModelSpec) -> (Vec<Need>, Vec<Rule>) {
+    use ridestudy::table::{MAX_INPUTS, Mode};
+    let n = spec.inputs.len();
+    let index = |name: &str| spec.inputs.iter().position(|i| i.name == name);
+    let placeholders = |given: &[bool], scale: f64| {
+        let mut v = [f64::NAN; MAX_INPUTS];
+        for (i, input) in spec.inputs.iter().enumerate().filter(|(i, _)| given[*i]) {
+            v[i] = match input.kind {
+                Kind::Label(_) | Kind::Layout | Kind::Curve => 0.0,
+                _ => scale * (1.0 + 0.01 * i as f64),
+            };
+        }
+        v
+    };
+    let mut given = vec![false; n];
+    let mut rules: Vec<Rule> = Vec::new();
+    for road in [false, true] {
+        for _ in 0..=n {
+            let mut v = placeholders(&given, 1.0);
+            let Err(e) = (spec.resolve)(&mut v, Mode::Structure { road }) else { break };
+            let keys: Vec<usize> = e.keys.iter().filter_map(|k| index(k)).collect();
+            let Some(&next) = keys.iter().find(|&&k| !given[k]) else { break };
+            if keys.len() != e.keys.len() {
+                break;
+            }
+            given[next] = true;
+            if !rules.iter().any(|r| r.keys == e.keys) {
+                let message = e.message.trim_start_matches("under-determined: ").to_string();
+                rules.push(Rule { keys: e.keys.clone(), message, road });
+            }
+        }
+    }
+    let mut need = vec![Need::Optional; n];
+    for rule in &rules {
+        let taken = rule.keys.iter().filter(|k| index(k).is_some_and(|i| given[i])).count();
+        for k in rule.keys.iter().filter_map(|k| index(k)) {
+            if need[k] == Need::Optional {
+                need[k] = match taken {
+                    _ if taken == rule.keys.len() => Need::Required { road: rule.road },
+                    1 => Need::OneOf { road: rule.road, keys: rule.keys.clone() },
+                    _ => Need::Rule { road: rule.road, keys: rule.keys.clone() },
+                };
+            }
+        }
+    }
+    let (mut a, mut b) = (placeholders(&given, 1.0), placeholders(&given, 2.0));
+    let resolved = (spec.resolve)(&mut a, Mode::Point).is_ok() && (spec.resolve)(&mut b, Mode::Point).is_ok();
+    for (i, input) in spec.inputs.iter().enumerate() {
+        if need[i] != Need::Optional || given[i] {
+            continue;
+        }
+        if input.kind == Kind::Layout {
+            need[i] = Need::Default(ridestudy::models::network::DEFAULT_LAYOUT.to_string());
+        } else if resolved && a[i].is_finite() && a[i] == b[i] {
+            need[i] = Need::Default(match input.kind {
+                Kind::Label(labels) => labels.get(a[i] as usize).map_or(String::new(), |l| l.to_string()),
+                _ => run::format_number(a[i]),
+            });
+        }
+    }
+    // a rule that requires each of its keys says no more than `required`
+    rules.retain(|r| r.keys.iter().any(|k| index(k).is_some_and(|i| !matches!(need[i], Need::Required { .. }))));
+    (need, rules)
+}
+
+/// One line of an input: name, unit, need, doc.
+fn input_line(input: &ridestudy::table::InputSpec, need: &Need, width: usize) -> String {
+    let unit = if input.unit.is_empty() { String::new() } else { format!("[{}]", input.unit) };
+    format!("  {:<width$} {:<10} {:<36} {}", input.name, unit, need.to_string(), input.doc)
+}
+
+/// The rules that take several keys.
+fn print_rules(rules: &[Rule]) {
+    if !rules.is_empty() {
+        println!("\nrules of several keys:");
+    }
+    for rule in rules {
+        println!("  {}{}", rule.message, if rule.road { " (with a [road])" } else { "" });
+    }
+}
+
+/// `ridestudy model`: a model's inputs (with what it needs of each) and outputs, read from
+/// its specification and its rules.
 pub fn model(name: Option<&str>) -> Result<ExitCode> {
     use ridestudy::models::ModelKind;
     let models: Vec<ModelKind> = match name {
@@ -441,11 +564,12 @@ pub fn model(name: Option<&str>) -> Result<ExitCode> {
             println!();
         }
         println!("{}: {}", spec.name, spec.doc);
-        println!("\ninputs ([fixed], [axes], or [road] for the road's):");
-        for i in spec.inputs {
-            let unit = if i.unit.is_empty() { String::new() } else { format!("[{}]", i.unit) };
-            println!("  {:<14} {:<12} {}", i.name, unit, i.doc);
+        println!("\ninputs ([fixed], [axes], or [road] for the road's), with what the model needs of each:");
+        let (need, rules) = needs(spec);
+        for (i, input) in spec.inputs.iter().enumerate() {
+            println!("{}", input_line(input, &need[i], 14));
         }
+        print_rules(&rules);
         println!("\noutputs (* on request in [output] columns, R with a [road]):");
         for c in spec.outputs {
             let unit = if c.unit.is_empty() { String::new() } else { format!("[{}]", c.unit) };
@@ -457,14 +581,14 @@ pub fn model(name: Option<&str>) -> Result<ExitCode> {
             println!("\nfrequency-response columns ([output] frf = true): f, {}", names.join(", "));
         }
         if let Some(time) = m.in_time() {
-            let extra = &time.spec().inputs[spec.inputs.len()..];
+            let time_spec = time.spec();
+            let (need, _) = needs(time_spec);
             println!("\nin the time domain (a study with [time]), also the nonlinear elements:");
-            for i in extra {
-                let unit = if i.unit.is_empty() { String::new() } else { format!("[{}]", i.unit) };
-                println!("  {:<18} {:<12} {}", i.name, unit, i.doc);
+            for (i, input) in time_spec.inputs.iter().enumerate().skip(spec.inputs.len()) {
+                println!("{}", input_line(input, &need[i], 18));
             }
             println!("and instead of the outputs above (* on request):");
-            for c in time.spec().outputs {
+            for c in time_spec.outputs {
                 let unit = if c.unit.is_empty() { String::new() } else { format!("[{}]", c.unit) };
                 println!("  {:<22} {:<2} {:<10} {}", c.name, if c.on_request { "*" } else { "" }, unit, c.doc);
             }
