@@ -4,7 +4,7 @@
 
 use crate::road::inputs as road;
 use crate::road::iso2631::COMFORT_LABELS;
-use crate::table::{Column, Field, InputSpec, Kind};
+use crate::table::{Column, Field, InputSpec, Kind, Written};
 
 crate::slots! {
     /// The inputs of the full car, in table order (the results' input columns).
@@ -34,9 +34,11 @@ crate::slots! {
         eta = InputSpec::new("1", "stiffness ratio k1 a1/(k2 a2)"),
         l = InputSpec::new("m", "wheelbase a1 + a2"),
         chi = InputSpec::new("1", "a2 / l"),
-        beta = InputSpec::new("s", "proportional damping c1/k1 = c2/k2"),
+        // a ratio of a proportionally damped car, written only when the study gives it: a
+        // car given by c1, c2 (or p1, p2) in other ratios has no beta (or p_k)
+        beta = InputSpec::new("s", "proportional damping c1/k1 = c2/k2").written(Written::WhenGiven),
         mn_ms = InputSpec::new("1", "total unsprung (four wheels) / sprung mass, split between the axles as the sprung mass is, then equally between the wheels"),
-        p_k = InputSpec::new("1", "tyre / suspension stiffness, per wheel"),
+        p_k = InputSpec::new("1", "tyre / suspension stiffness, per wheel").written(Written::WhenGiven),
         r_x = InputSpec::new("m", "roll radius of gyration, J_x = m_s r_x^2"),
         u = road::U,
         B = road::B,
