@@ -323,6 +323,18 @@ impl Validator<'_> {
             return self.err(span, key, "an axis table has exactly one key, linspace or logspace", hint);
         }
         let (kind, spec) = t.iter().next().expect("one entry");
+        if !matches!(kind.as_str(), "linspace" | "logspace") {
+            let forms = ["linspace", "logspace", "uniform", "log_uniform"];
+            let close = did_you_mean(kind, &forms).map(|c| format!("did you mean `{c}`? ")).unwrap_or_default();
+            return self.err(
+                span,
+                key,
+                format!("`{}` is not a distribution nor a spacing of an axis", echo::short(kind)),
+                format!(
+                    "{close}an axis is a list, {{ linspace = [a, b, n] }} or {{ logspace = [a, b, n] }}; a sampled axis (with [sample]) is {{ uniform = [lo, hi] }} or {{ log_uniform = [lo, hi] }}, the only distributions there are"
+                ),
+            );
+        }
         let nums: Option<Vec<f64>> = spec
             .as_array()
             .map(|a| a.iter().map(|v| v.as_float().or(v.as_integer().map(|x| x as f64))).collect())
