@@ -167,7 +167,7 @@ fn reruns_and_other_studies() {
     assert!(out.status.success() && String::from_utf8_lossy(&out.stdout).contains("up to date"));
     write_study(tmp.path(), "qc.toml", &QUARTER.replace("u = 20.0", "u = 25.0"));
     let (code, err) = stderr_of(&["run", "qc.toml"], tmp.path());
-    assert_eq!(code, 1);
+    assert_eq!(code, 2, "a rerun that needs --force is a usage error");
     assert!(err.contains("different study") && err.contains("--force"), "{err}");
     assert!(ridestudy(tmp.path()).args(["run", "qc.toml", "--force"]).status().unwrap().success());
     let df = read_table(&tmp.path().join("outputs/qc/results"));

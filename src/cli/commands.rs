@@ -159,6 +159,10 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
                 eprintln!("error: {}: {e}", study.name);
                 failed.push(study.name.clone());
             }
+            // a folder that needs --resume, --force or another --out: the command line's to fix
+            Err(RunFailure::Refused(why)) => {
+                return Err(anyhow::Error::new(UsageError(why))).with_context(|| format!("running {}", study.name));
+            }
             Err(e) => return Err(e).with_context(|| format!("running {}", study.name)),
         }
     }
