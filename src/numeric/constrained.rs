@@ -101,8 +101,12 @@ pub fn starts(d: usize, n: usize) -> impl Iterator<Item = Vec<f64>> {
 
 /// What every evaluation leaves behind: the best designs so far, and the scratch values
 /// (allocated once per minimisation, none per evaluation).
-struct Tracker<F> {
+struct Tracker<'s, F> {
     f: F,
+    /// Asked before each evaluation whether to give up.
+    stop: &'s dyn Fn() -> bool,
+    /// `stop` said so: no evaluation is made any more, and COBYLA sees a constant problem.
+    stopped: bool,
     vars: Vec<Variable>,
     /// The design of the last point, in its own units, and its constraint values.
     x: Vec<f64>,
@@ -123,11 +127,13 @@ struct Tracker<F> {
     scale: f64,
 }
 
-impl<F: FnMut(&[f64], &mut [f64]) -> f64> Tracker<F> {
-    fn new(f: F, vars: &[Variable], m: usize, ctol: f64) -> Self {
+impl<'s, F: FnMut(&[f64], &mut [f64]) -> f64> Tracker<'s, F> {
+    fn new(f: F, stop: &'s dyn Fn() -> bool, vars: &[Variable], m: usize, ctol: f64) -> Self {
         let d = vars.len();
         Self {
             f,
+            stop,
+            stopped: false,
             vars: vars.to_vec(),
             x: vec![f64::NAN; d],
             g: vec![f64::NAN; m],
@@ -146,7 +152,15 @@ impl<F: FnMut(&[f64], &mut [f64]) -> f64> Tracker<F> {
 
     /// Moves to unit coordinates `t`, evaluating there unless it is the last point.
     fn at(&mut self, t: &[f64]) {
-        if self.evaluations > 0 && self.last.as_slice() == t {
+        if self.stopped || (self.evaluations > 0 && self.last.as_slice() == t) {
+            return;
+        }
+        if (self.stop)() {
+            // COBYLA cannot be told to end: it is left to run out on a constant problem (no
+            // descent, so its trust region shrinks to nothing in some twenty cheap steps)
+            self.stopped = true;
+            self.value = f64::NAN;
+            self.g.fill(f64::NAN);
             return;
         }
         self.last.copy_from_slice(t);
@@ -200,17 +214,35 @@ pub fn minimize<F: FnMut(&[f64], &mut [f64]) -> f64>(
     given: &[&[f64]],
     settings: &Settings,
 ) -> Outcome {
+    minimize_until(f, vars, m, given, settings, &|| false).expect("never stopped")
+}
+
+/// [`minimize`], giving up (`None`) as soon as `stop` says so, which it is asked before
+/// each evaluation of `f` (so a search is abandoned within one evaluation's time). While
+/// `stop` says no, the search and its answer are exactly [`minimize`]'s.
+pub fn minimize_until<F: FnMut(&[f64], &mut [f64]) -> f64>(
+    f: F,
+    vars: &[Variable],
+    m: usize,
+    given: &[&[f64]],
+    settings: &Settings,
+    stop: &dyn Fn() -> bool,
+) -> Option<Outcome> {
+    type Shared<'a, 's, F> = &'a RefCell<Tracker<'s, F>>;
     let d = vars.len();
-    let tracker = RefCell::new(Tracker::new(f, vars, m, settings.ctol));
-    let objective = |t: &[f64], s: &mut &RefCell<Tracker<F>>| s.borrow_mut().objective(t);
+    let tracker = RefCell::new(Tracker::new(f, stop, vars, m, settings.ctol));
+    let objective = |t: &[f64], s: &mut Shared<F>| s.borrow_mut().objective(t);
     let constraints: Vec<_> =
-        (0..m).map(|k| move |t: &[f64], s: &mut &RefCell<Tracker<F>>| s.borrow_mut().constraint(k, t)).collect();
-    let cons: Vec<&dyn cobyla::Func<&RefCell<Tracker<F>>>> =
-        constraints.iter().map(|c| c as &dyn cobyla::Func<&RefCell<Tracker<F>>>).collect();
+        (0..m).map(|k| move |t: &[f64], s: &mut Shared<F>| s.borrow_mut().constraint(k, t)).collect();
+    let cons: Vec<&dyn cobyla::Func<Shared<F>>> =
+        constraints.iter().map(|c| c as &dyn cobyla::Func<Shared<F>>).collect();
     let bounds = vec![(0.0, 1.0); d];
     let unit = |x: &&[f64]| -> Vec<f64> { x.iter().zip(vars).map(|(&x, v)| v.unit(x)).collect() };
     let mut converged = false;
     for t0 in given.iter().map(unit).chain(starts(d, settings.starts)) {
+        if tracker.borrow().stopped {
+            return None;
+        }
         let stop = cobyla::StopTols { xtol_abs: vec![settings.xtol; d], ..cobyla::StopTols::default() };
         let result = cobyla::minimize(
             objective,
@@ -234,8 +266,11 @@ pub fn minimize<F: FnMut(&[f64], &mut [f64]) -> f64>(
         );
     }
     let t = tracker.into_inner();
+    if t.stopped {
+        return None;
+    }
     let feasible = t.best_value < f64::INFINITY;
-    if feasible {
+    Some(if feasible {
         Outcome { x: t.best, value: t.best_value, violation: 0.0, feasible, converged, evaluations: t.evaluations }
     } else {
         Outcome {
@@ -246,7 +281,7 @@ pub fn minimize<F: FnMut(&[f64], &mut [f64]) -> f64>(
             converged,
             evaluations: t.evaluations,
         }
-    }
+    })
 }
 
 #[cfg(test)]
@@ -332,6 +367,34 @@ mod tests {
         assert!(!out.feasible);
         assert_relative_eq!(out.x[0], 1.0, epsilon = 1e-9);
         assert_relative_eq!(out.violation, 1.0, epsilon = 1e-9);
+    }
+
+    #[test]
+    fn a_stop_abandons_the_search_at_the_next_evaluation() {
+        use std::cell::Cell;
+        let vars = [Variable::new(-1.5, 3.0), Variable::new(-0.5, 2.5)];
+        let calls = Cell::new(0u64);
+        let ellipse = |x: &[f64], g: &mut [f64]| {
+            calls.set(calls.get() + 1);
+            g[0] = 2.0 - x[0] - x[1];
+            (x[0] - 2.0).powi(2) + 4.0 * (x[1] - 1.0).powi(2)
+        };
+        // never stopped: the answer of `minimize`, bit for bit
+        let whole = minimize(ellipse, &vars, 1, &[], &Settings::default());
+        let until = minimize_until(ellipse, &vars, 1, &[], &Settings::default(), &|| false);
+        assert_eq!(until.as_ref(), Some(&whole));
+        // stopped after 25 evaluations (inside the first start) or 200 (a later one; 291 in all), with
+        // an evaluation budget a constant problem could spend for long: nothing more is
+        // evaluated, and it ends at once
+        let settings = Settings { max_evals: 1_000_000, ..Settings::default() };
+        for after in [25, 200] {
+            calls.set(0);
+            let started = std::time::Instant::now();
+            let stop = || calls.get() >= after;
+            assert_eq!(minimize_until(ellipse, &vars, 1, &[], &settings, &stop), None);
+            assert_eq!(calls.get(), after);
+            assert!(started.elapsed().as_secs_f64() < 0.5, "{:?} after the stop", started.elapsed());
+        }
     }
 
     #[test]
