@@ -92,8 +92,11 @@ impl Executor {
 
     /// Evaluates `parts` of the grid with `model` and writes them to `sink`; `tick` is called
     /// on the calling thread a few times a second (for progress output). A stop request
-    /// ([`super::stop`]) ends it early with [`RunError::Interrupted`] once the chunks in
-    /// flight are written; the sink then holds an unfinished part to abandon.
+    /// ([`super::stop`]) ends it early with [`RunError::Interrupted`]: no chunk is handed
+    /// out any more, and each chunk in flight is dropped, unwritten, at its next point (an
+    /// optimisation hears it at its next evaluation of the model, so a chunk of long
+    /// optimisations stops as promptly as one of grid points); the chunks finished before it
+    /// are written, and the sink then holds an unfinished part to abandon.
     pub fn run<M: PointModel, S: Sink>(
         &self,
         model: &M,
@@ -131,7 +134,9 @@ impl Executor {
                             w = written.1.wait(w).expect("window lock");
                         }
                         drop(w);
-                        let chunk = evaluate_chunk(model, points, schema, chunks.get(i), &mut ws);
+                        let Some(chunk) = evaluate_chunk(model, points, schema, chunks.get(i), &mut ws) else {
+                            break;
+                        };
                         if self.fail_fast
                             && let Some(k) = chunk.status.iter().position(|s| s != OK)
                         {
@@ -255,13 +260,15 @@ impl<'a> ChunkList<'a> {
     }
 }
 
+/// The rows of one chunk; `None` when a stop request came before its last point was done
+/// (the point in flight may have been abandoned half way, so no row of the chunk is kept).
 fn evaluate_chunk<M: PointModel>(
     model: &M,
     source: &dyn PointSource,
     schema: &TableSchema,
     spec: ChunkSpec,
     ws: &mut M::Workspace,
-) -> Chunk {
+) -> Option<Chunk> {
     let n = (spec.end - spec.start) as usize;
     let mut columns: Vec<Vec<f64>> = (0..schema.fields.len()).map(|_| Vec::with_capacity(n)).collect();
     let mut points = Vec::with_capacity(n);
@@ -274,6 +281,9 @@ fn evaluate_chunk<M: PointModel>(
         cursor.advance();
         out.fill(f64::NAN);
         let mut st = model.evaluate_at(point, &mut values, ws, &mut out);
+        if super::stop::requested().is_some() {
+            return None;
+        }
         if st.is_ok()
             && let Some(&c) = schema.outputs.iter().find(|&&c| out[c].is_nan())
         {
@@ -302,5 +312,5 @@ fn evaluate_chunk<M: PointModel>(
         points.push(point);
         status.push(st.err().unwrap_or(Cow::Borrowed(OK)));
     }
-    Chunk { part: spec.part, last_in_part: spec.last, points, status, columns, frf }
+    Some(Chunk { part: spec.part, last_in_part: spec.last, points, status, columns, frf })
 }

@@ -10,6 +10,10 @@
 //! from a neighbour), so it is the same bit for bit whatever the thread, part or shard. A
 //! trade-off curve's two end optimisations are cached per worker for the rows that share
 //! them, which changes the time taken, never the result.
+//!
+//! A stop request ([`super::stop`]) is heard between two evaluations of the model: the
+//! search is abandoned and the row ends with [`INTERRUPTED`], which the executor never
+//! writes (it drops the chunk, as it drops every chunk a stop request reaches).
 
 use super::{FrfRows, MAX_OUTPUTS, PointModel, Status};
 use crate::numeric::constrained::{self, Outcome, Settings, Variable};
@@ -22,6 +26,9 @@ use std::borrow::Cow;
 pub const INFEASIBLE: &str = "infeasible";
 /// Status of a row whose search ran out of evaluations from every start.
 pub const NOT_CONVERGED: &str = "not converged";
+/// Status of a row whose search a stop request abandoned (never written: its chunk is
+/// dropped).
+pub const INTERRUPTED: &str = "interrupted";
 
 /// A study's optimisation over one of its models.
 pub struct Optimizing<'a, M> {
@@ -76,7 +83,8 @@ impl<'a, M: PointModel> Optimizing<'a, M> {
     }
 
     /// Minimises `target` (the objective, or the curve's column) at the point of the axes
-    /// `base`, under the constraints and, with `cap`, `column <= cap` on output `cap.0`.
+    /// `base`, under the constraints and, with `cap`, `column <= cap` on output `cap.0`;
+    /// `None` when a stop request abandoned the search.
     fn solve(
         &self,
         base: &Values,
@@ -84,7 +92,7 @@ impl<'a, M: PointModel> Optimizing<'a, M> {
         target: (usize, bool),
         cap: Option<(usize, f64)>,
         given: &[&[f64]],
-    ) -> Outcome {
+    ) -> Option<Outcome> {
         let mut out = [f64::NAN; MAX_OUTPUTS];
         let problem = |x: &[f64], g: &mut [f64]| -> f64 {
             let mut values = self.at(base, x);
@@ -104,21 +112,22 @@ impl<'a, M: PointModel> Optimizing<'a, M> {
         };
         let vars: Vec<Variable> = self.vary.iter().map(|v| v.1).collect();
         let m = self.bounds.len() + usize::from(cap.is_some());
-        constrained::minimize(problem, &vars, m, given, &self.settings)
+        let stop = || super::stop::requested().is_some();
+        constrained::minimize_until(problem, &vars, m, given, &self.settings, &stop)
     }
 
     /// The ends of the curve at `base` (the least `column` the constraints allow, and the
-    /// optimum without the curve's bound).
-    fn ends(&self, base: &Values, ws: &mut M::Workspace, column: usize) -> Ends {
-        let optimum = self.solve(base, ws, (self.objective, self.maximize), None, &[]);
-        let least = self.solve(base, ws, (column, false), None, &[&optimum.x]);
+    /// optimum without the curve's bound); `None` when a stop request abandoned them.
+    fn ends(&self, base: &Values, ws: &mut M::Workspace, column: usize) -> Option<Ends> {
+        let optimum = self.solve(base, ws, (self.objective, self.maximize), None, &[])?;
+        let least = self.solve(base, ws, (column, false), None, &[&optimum.x])?;
         let mut values = self.at(base, &optimum.x);
         let mut out = [f64::NAN; MAX_OUTPUTS];
         let at_optimum = match self.search.evaluate(&mut values, ws, &mut out) {
             Ok(()) => out[column],
             Err(_) => f64::NAN,
         };
-        Ends { least, optimum, at_optimum }
+        Some(Ends { least, optimum, at_optimum })
     }
 
     fn at(&self, base: &Values, x: &[f64]) -> Values {
@@ -161,9 +170,12 @@ impl<M: PointModel> PointModel for Optimizing<'_, M> {
         out: &mut [f64; MAX_OUTPUTS],
     ) -> Status {
         let base = *values;
+        let abandoned = || Err(Cow::Borrowed(INTERRUPTED));
         let (outcome, evaluations, curve) = match self.curve {
             None => {
-                let o = self.solve(&base, &mut ws.search, (self.objective, self.maximize), None, &[]);
+                let Some(o) = self.solve(&base, &mut ws.search, (self.objective, self.maximize), None, &[]) else {
+                    return abandoned();
+                };
                 let n = o.evaluations;
                 (o, n, None)
             }
@@ -171,7 +183,11 @@ impl<M: PointModel> PointModel for Optimizing<'_, M> {
                 let (outer, j) = (point / n, point % n);
                 let Workspace { search, curve, .. } = ws;
                 if curve.as_ref().is_none_or(|(p, _)| *p != outer) {
-                    *curve = Some((outer, self.ends(&base, search, column)));
+                    // abandoned ends are never cached: the cache holds finished searches only
+                    let Some(ends) = self.ends(&base, search, column) else {
+                        return abandoned();
+                    };
+                    *curve = Some((outer, ends));
                 }
                 let ends = &curve.as_ref().expect("just set").1;
                 let (lo, hi) = (ends.least.value, ends.at_optimum.max(ends.least.value));
@@ -179,7 +195,11 @@ impl<M: PointModel> PointModel for Optimizing<'_, M> {
                 let given = [ends.least.x.as_slice(), ends.optimum.x.as_slice()];
                 let before = ends.least.evaluations + ends.optimum.evaluations + 1;
                 let feasible_ends = ends.least.feasible && ends.optimum.feasible;
-                let o = self.solve(&base, search, (self.objective, self.maximize), Some((column, epsilon)), &given);
+                let Some(o) =
+                    self.solve(&base, search, (self.objective, self.maximize), Some((column, epsilon)), &given)
+                else {
+                    return abandoned();
+                };
                 let evaluations = before + o.evaluations;
                 let o = Outcome { feasible: o.feasible && feasible_ends, ..o };
                 (o, evaluations, Some((j, epsilon)))

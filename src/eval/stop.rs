@@ -1,7 +1,9 @@
 //! A request to stop a run early, made from a signal handler (Ctrl-C, SIGTERM from Slurm's
-//! pre-emption or `kill`): the executor stops handing out chunks, the chunks in flight end,
-//! the part being written is dropped and the run ends with [`RunError::Interrupted`]
-//! (super::RunError::Interrupted), its completed parts kept for `--resume`.
+//! pre-emption or `kill`): the executor stops handing out chunks, the chunks in flight are
+//! dropped unwritten at their next point (an optimisation hears it at its next evaluation of
+//! the model and abandons its row), the part being written is dropped and the run ends with
+//! [`RunError::Interrupted`](super::RunError::Interrupted), its completed parts kept for
+//! `--resume`. One relaxed load of [`requested`] is all a check costs.
 
 use std::sync::atomic::{AtomicI32, Ordering};
 
