@@ -205,3 +205,75 @@ fn a_ratio_varied_reaches_the_same_optimum() {
     }
     assert!(col(&by_ratio, "c_copt")[0] > 0.05 && col(&by_ratio, "c_copt")[0] < 5.0);
 }
+
+/// One time-domain optimisation (a 2 s pothole simulation per evaluation, 12 starts): a
+/// study of one chunk that takes seconds.
+const LONG: &str = r#"name = "long"
+model = "quarter_car"
+[fixed]
+m_s = 320.0
+m_n = 42.0
+k = 24000.0
+p = 210000.0
+bump_stop_gap = 0.05
+k_bump_stop = 250000.0
+[road]
+u = 10.0
+events = [{ pothole = { depth = 0.05, length = 0.8, at = 5.0 } }]
+[time]
+duration = 2.0
+[optimize]
+vary = { c_bump = [300.0, 6000.0], c_rebound = [300.0, 10000.0] }
+minimize = "vdv_body_acc_wk"
+starts = 12
+subject_to = ["min_travel >= -0.045", "lift_off_time <= 0.03"]
+[output]
+columns = ["vdv_body_acc_wk", "min_travel", "lift_off_time"]
+"#;
+
+#[test]
+fn a_signal_stops_a_long_optimisation_inside_its_chunk_and_resume_completes_it() {
+    use std::io::{BufRead, BufReader, Read};
+    use std::time::{Duration, Instant};
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    write_study(dir, "long.toml", LONG);
+    let args = ["run", "long.toml", "--threads", "1", "--out"];
+    // the uninterrupted run: its one chunk is nearly all of its time
+    let started = Instant::now();
+    let out = ridestudy(dir).args(args).arg("reference").arg("-q").output().unwrap();
+    let whole = started.elapsed();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let reference = read_table(&dir.join("reference/long/results"));
+    assert_eq!(statuses(&reference), ["ok"]);
+    // SIGINT a while after the run has started its chunk
+    let started = Instant::now();
+    let mut child = ridestudy(dir).args(args).arg("stopped").stderr(std::process::Stdio::piped()).spawn().unwrap();
+    let mut stderr = BufReader::new(child.stderr.take().unwrap());
+    let mut seen = String::new();
+    while !seen.contains("points to compute") {
+        assert!(stderr.read_line(&mut seen).unwrap() > 0, "the run ended before it started: {seen}");
+    }
+    std::thread::sleep(whole / 10);
+    // SAFETY: signalling our own child process.
+    assert_eq!(unsafe { libc::kill(child.id() as i32, libc::SIGINT) }, 0);
+    let signalled = Instant::now();
+    stderr.read_to_string(&mut seen).unwrap();
+    let code = child.wait().unwrap().code();
+    let (stopped, latency) = (started.elapsed(), signalled.elapsed());
+    assert_eq!(code, Some(130), "{seen}");
+    assert!(seen.contains("long: interrupted by SIGINT"), "{seen}");
+    let manifest = std::fs::read_to_string(dir.join("stopped/long/manifest.json")).unwrap();
+    let manifest: serde_json::Value = serde_json::from_str(&manifest).unwrap();
+    assert_eq!(manifest["shards"]["0/1"]["state"], "interrupted", "{manifest}");
+    // the optimisation in flight was abandoned, not finished, and nothing of it written
+    assert!(
+        stopped < whole / 3,
+        "stopped after {stopped:?} ({latency:?} after the signal); the uninterrupted run took {whole:?}"
+    );
+    let results = dir.join("stopped/long/results");
+    assert_eq!(std::fs::read_dir(&results).map_or(0, |d| d.count()), 0, "a part of the interrupted run was written");
+    let out = ridestudy(dir).args(args).arg("stopped").args(["--resume", "-q"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_tables_identical(&reference, &read_table(&results));
+}
