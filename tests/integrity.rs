@@ -31,33 +31,6 @@ columns = ["rms_body_acc_wk", "dlc", "rms_travel"]
 pareto = { columns = ["rms_body_acc_wk", "dlc"], by = ["mn_ms"] }
 "#;
 
-/// A Sobol' study: 512 samples of three inputs, 2560 rows.
-const SOBOL: &str = r#"
-name = "sob"
-model = "quarter_car"
-[fixed]
-m_s = 400.0
-p_k = 8.0
-mn_ms = 0.1
-[axes]
-k = { uniform = [15000.0, 45000.0] }
-c = { log_uniform = [500.0, 5000.0] }
-b = { uniform = [0.0, 60.0] }
-[sample]
-method = "sobol"
-n = 512
-seed = 1
-[sensitivity]
-outputs = ["rms_body_acc_wk"]
-bootstrap = 50
-[road]
-class = "C"
-u = 20.0
-band = [0.5, 80.0]
-[output]
-columns = ["rms_body_acc_wk", "dlc", "rms_travel"]
-"#;
-
 fn cli(dir: &Path, args: &[&str]) -> Output {
     ridestudy(dir).args(args).output().unwrap()
 }
@@ -100,10 +73,10 @@ fn another_studys_part_is_named_and_replaced() {
     assert_eq!(status.status.code(), Some(1), "{}", text(&status));
     assert!(text(&status).contains("part-00000.parquet: another study's file"), "{}", text(&status));
     let run = cli(t, &["run", "g2.toml", "--out", "base", "-q"]);
-    assert_eq!(run.status.code(), Some(1), "{}", text(&run));
+    assert_eq!(run.status.code(), Some(2), "{}", text(&run));
     assert!(text(&run).contains("part-00000.parquet") && text(&run).contains("--resume"), "{}", text(&run));
     let analyze = cli(t, &["analyze", "base/g2"]);
-    assert_eq!(analyze.status.code(), Some(1), "{}", text(&analyze));
+    assert_eq!(analyze.status.code(), Some(2), "{}", text(&analyze));
     assert!(text(&analyze).contains("another study's file"), "{}", text(&analyze));
 
     let resumed = ok(t, &["run", "g2.toml", "--out", "base", "--resume"]);
@@ -129,7 +102,7 @@ fn a_stray_part_is_never_read() {
     assert!(text(&status).contains("part-00099.parquet: stray"), "{}", text(&status));
     for args in [&["run", "sob.toml", "-q", "--out", "out"][..], &["analyze", "out/sob"]] {
         let out = cli(t, args);
-        assert_eq!(out.status.code(), Some(1), "{args:?}: {}", text(&out));
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {}", text(&out));
         assert!(text(&out).contains("part-00099.parquet") && !text(&out).contains("panicked"), "{}", text(&out));
     }
     ok(t, &["run", "sob.toml", "-q", "--out", "out", "--resume"]);
@@ -214,7 +187,7 @@ fn analyze_uses_the_manifest_study() {
     // a study file given to analyze must be the same study
     write_study(t, "other.toml", &SOBOL.replace("m_s = 400.0", "m_s = 500.0"));
     let out = cli(t, &["analyze", "out/sob", "--study", "other.toml"]);
-    assert_eq!(out.status.code(), Some(1), "{}", text(&out));
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out));
     assert!(text(&out).contains("another study"), "{}", text(&out));
 }
 
@@ -303,7 +276,7 @@ fn status_of_a_huge_study_streams() {
     assert!(text(&status).contains("INCOMPLETE: 20000 of 2000000000000 points"), "{}", text(&status));
     assert!(text(&status).contains("missing parts: 20, 21,"), "{}", text(&status));
     let analyze = cli(t, &["analyze", "out/g2"]);
-    assert_eq!(analyze.status.code(), Some(1), "{}", text(&analyze));
+    assert_eq!(analyze.status.code(), Some(2), "{}", text(&analyze));
     assert!(text(&analyze).contains("is not complete"), "{}", text(&analyze));
 }
 
@@ -329,27 +302,6 @@ fn read_and_step_errors_say_what_happened() {
     std::fs::remove_file(&private).unwrap();
     ok(t, &["status", "out/g2"]);
 }
-
-/// 90 000 points in 44 parts with a `pareto` column: a pass of a few tenths of a second.
-const BIG_GRID: &str = r#"
-name = "g3"
-model = "quarter_car"
-[fixed]
-m_s = 1000.0
-k = 70000.0
-[axes]
-mn_ms = { linspace = [0.05, 0.2, 10] }
-p_k = { linspace = [4.0, 12.0, 10] }
-c_copt = { linspace = [0.2, 3.0, 30] }
-b = { linspace = [0.0, 100.0, 30] }
-[road]
-B = 1e-6
-u = 25.0
-band = [0.5, 50.0]
-[output]
-columns = ["rms_body_acc_wk", "dlc", "rms_travel"]
-pareto = { columns = ["rms_body_acc_wk", "dlc"], by = ["mn_ms"] }
-"#;
 
 /// A Sobol' study whose indices take most of a second (2048 samples, 20 000 bootstrap draws).
 fn big_sobol() -> String {
@@ -396,7 +348,7 @@ fn steps_done(manifest_path: &Path) -> bool {
 fn kill_9_during_the_steps_then_plain_reruns_give_the_uninterrupted_dataset() {
     let tmp = tempfile::tempdir().unwrap();
     let t = tmp.path();
-    for (name, study) in [("g3", BIG_GRID.to_string()), ("sob2", big_sobol())] {
+    for (name, study) in [("front", PARETO.to_string()), ("sob2", big_sobol())] {
         let file = format!("{name}.toml");
         write_study(t, &file, &study);
         let table = reference(t, &file, "ref");
@@ -477,7 +429,7 @@ fn signals_stop_the_steps() {
     let tmp = tempfile::tempdir().unwrap();
     let t = tmp.path();
     for (name, study, sig, code) in
-        [("g3", BIG_GRID.to_string(), libc::SIGINT, 130), ("sob2", big_sobol(), libc::SIGTERM, 143)]
+        [("front", PARETO.to_string(), libc::SIGINT, 130), ("sob2", big_sobol(), libc::SIGTERM, 143)]
     {
         let file = format!("{name}.toml");
         write_study(t, &file, &study);

@@ -338,7 +338,11 @@ pub fn run_study(study: &Study, opts: &RunOptions, observer: &mut dyn RunObserve
 /// validated again where its file was), or `file` when given, which must be the same study
 /// (the same hash; settings outside it, such as `[sensitivity] outputs`, may differ).
 pub fn folder_study(dir: &OutputDir, file: Option<&std::path::Path>) -> Result<Study, RunFailure> {
-    let m = verify::complete_dataset(dir)?;
+    // an incomplete or damaged folder is refused, with what to run (not "--resume" blindly)
+    let m = verify::complete_dataset(dir).map_err(|e| match e {
+        SinkError::Damaged(message) => RunFailure::Refused(message),
+        e => RunFailure::Sink(e),
+    })?;
     let study = match file {
         Some(path) => Study::load(path).map_err(|e| RunFailure::Refused(e.to_string()))?,
         None => {

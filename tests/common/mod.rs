@@ -67,3 +67,52 @@ pub fn assert_tables_identical(a: &DataFrame, b: &DataFrame) {
 pub fn floats(df: &DataFrame, name: &str) -> Vec<f64> {
     df.column(name).unwrap().cast(&DataType::Float64).unwrap().f64().unwrap().into_no_null_iter().collect()
 }
+
+/// 90 000 points in 44 parts with a `pareto` column: a pareto pass of a few tenths of a
+/// second (the steps' fault tests).
+pub const PARETO: &str = r#"
+name = "front"
+model = "quarter_car"
+[fixed]
+m_s = 1000.0
+k = 70000.0
+[axes]
+mn_ms = { linspace = [0.05, 0.2, 10] }
+p_k = { linspace = [4.0, 12.0, 10] }
+c_copt = { linspace = [0.2, 3.0, 30] }
+b = { linspace = [0.0, 100.0, 30] }
+[road]
+B = 1e-6
+u = 25.0
+band = [0.5, 50.0]
+[output]
+columns = ["rms_body_acc_wk", "dlc", "rms_travel"]
+pareto = { columns = ["rms_body_acc_wk", "dlc"], by = ["mn_ms"] }
+"#;
+
+/// A Sobol' study: 512 samples of three inputs, 2560 rows (the steps' fault tests).
+pub const SOBOL: &str = r#"
+name = "sob"
+model = "quarter_car"
+[fixed]
+m_s = 400.0
+p_k = 8.0
+mn_ms = 0.1
+[axes]
+k = { uniform = [15000.0, 45000.0] }
+c = { log_uniform = [500.0, 5000.0] }
+b = { uniform = [0.0, 60.0] }
+[sample]
+method = "sobol"
+n = 512
+seed = 1
+[sensitivity]
+outputs = ["rms_body_acc_wk"]
+bootstrap = 50
+[road]
+class = "C"
+u = 20.0
+band = [0.5, 80.0]
+[output]
+columns = ["rms_body_acc_wk", "dlc", "rms_travel"]
+"#;
