@@ -234,7 +234,7 @@ columns = ["vdv_body_acc_wk", "min_travel", "lift_off_time"]
 #[test]
 fn a_signal_stops_a_long_optimisation_inside_its_chunk_and_resume_completes_it() {
     use std::io::{BufRead, BufReader, Read};
-    use std::time::{Duration, Instant};
+    use std::time::Instant;
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
     write_study(dir, "long.toml", LONG);
