@@ -57,3 +57,169 @@ fn model_shows_each_inputs_default_and_whether_it_is_required() {
         }
     }
 }
+
+// ---------------------------------------------------------------------------------------
+// The study-file keys: the validator's, `ridestudy keys` and the manual's.
+
+use ridestudy::study::keys::{self, TABLES, Table};
+use ridestudy::study::raw;
+use serde::de::{self, Deserializer, Visitor};
+use std::cell::Cell;
+
+/// A deserializer that records the field names serde's derive passes to `deserialize_struct`
+/// (the keys a `deny_unknown_fields` struct accepts) and reads nothing.
+struct Fields<'a>(&'a Cell<&'static [&'static str]>);
+
+impl<'de> Deserializer<'de> for Fields<'_> {
+    type Error = de::value::Error;
+
+    fn deserialize_any<V: Visitor<'de>>(self, _: V) -> Result<V::Value, Self::Error> {
+        Err(de::Error::custom("only a struct's fields are read"))
+    }
+
+    fn deserialize_struct<V: Visitor<'de>>(
+        self,
+        _: &'static str,
+        fields: &'static [&'static str],
+        _: V,
+    ) -> Result<V::Value, Self::Error> {
+        self.0.set(fields);
+        Err(de::Error::custom("fields recorded"))
+    }
+
+    serde::forward_to_deserialize_any! {
+        bool i8 i16 i32 i64 i128 u8 u16 u32 u64 u128 f32 f64 char str string bytes byte_buf option unit
+        unit_struct newtype_struct seq tuple tuple_struct map enum identifier ignored_any
+    }
+}
+
+/// The keys the validator's serde stage accepts in `T`'s table.
+fn accepted<T: for<'de> serde::Deserialize<'de>>() -> Vec<&'static str> {
+    let cell = Cell::new(&[][..]);
+    let _ = T::deserialize(Fields(&cell));
+    assert!(!cell.get().is_empty(), "no fields recorded");
+    cell.get().to_vec()
+}
+
+fn table(name: &str) -> &'static Table {
+    keys::table(name).unwrap_or_else(|| panic!("no table {name} in study::keys::TABLES"))
+}
+
+#[test]
+fn the_key_table_holds_every_key_the_validator_accepts() {
+    let cases: [(&str, Vec<&str>); 11] = [
+        ("top level", accepted::<raw::RawStudy>()),
+        ("[grid]", accepted::<raw::RawGrid>()),
+        ("[road]", accepted::<raw::RawRoad>()),
+        ("[output]", accepted::<raw::RawOutput>()),
+        ("[output] pareto", accepted::<raw::RawParetoColumn>()),
+        ("[optimize]", accepted::<raw::RawOptimize>()),
+        ("[optimize] pareto", accepted::<raw::RawPareto>()),
+        ("[sample]", accepted::<raw::RawSample>()),
+        ("[sensitivity]", accepted::<raw::RawSensitivity>()),
+        ("[time]", accepted::<raw::RawTime>()),
+        ("[dampers]", accepted::<raw::RawCurve>()),
+    ];
+    for (name, mut serde_keys) in cases {
+        let mut listed = keys::key_names(table(name).keys);
+        serde_keys.sort_unstable();
+        listed.sort_unstable();
+        assert_eq!(listed, serde_keys, "{name}: study::keys against the validator's");
+    }
+    // the tables read by hand take their keys from the same list: a key it lists is accepted
+    let base =
+        "name = \"k\"\nmodel = \"quarter_car\"\n[fixed]\nm_s = 1000.0\nmn_ms = 0.1\nk = 7e4\np_k = 8.0\nc_copt = 1.0\n";
+    let heatmap = keys::key_names(table("heatmap table").keys).join(" = \"x\", ");
+    let text = format!("{base}[axes]\nb = [0.0, 20.0]\nc = [1e3, 2e3]\n[output]\nplots = [{{ {heatmap} = \"x\" }}]\n");
+    let err = ridestudy::study::from_text(std::path::Path::new("k.toml"), &text).unwrap_err().to_string();
+    assert!(!err.contains("unknown key"), "{err}");
+}
+
+#[test]
+fn keys_lists_every_table_and_key_with_type_default_and_unit() {
+    let text = run(&["keys"]);
+    for t in TABLES {
+        let start = text
+            .lines()
+            .position(|l| l.starts_with(t.name) && l[t.name.len()..].starts_with(':'))
+            .unwrap_or_else(|| panic!("no table `{}` in ridestudy keys:\n{text}", t.name));
+        let body: Vec<&str> = text.lines().skip(start + 1).take_while(|l| l.starts_with("  ")).collect();
+        assert_eq!(body.len(), t.keys.len(), "{}: {body:?}", t.name);
+        for k in t.keys {
+            let line = body
+                .iter()
+                .find(|l| l.split_whitespace().next() == Some(k.key))
+                .unwrap_or_else(|| panic!("{}: no key {}", t.name, k.key));
+            for part in [k.kind, k.default, k.unit, k.doc, k.example] {
+                assert!(line.contains(part), "{} {}: `{part}` not in {line}", t.name, k.key);
+            }
+        }
+    }
+}
+
+/// The section of the manual whose heading names `name` (in backquotes), to the next heading
+/// of the same or a higher level.
+fn section<'a>(manual: &'a str, name: &str) -> &'a str {
+    let quoted = format!("`{name}`");
+    let lines: Vec<&str> = manual.lines().collect();
+    let start = lines
+        .iter()
+        .position(|l| l.starts_with('#') && l.contains(&quoted))
+        .unwrap_or_else(|| panic!("docs/manual.md has no heading with {quoted}"));
+    let level = lines[start].chars().take_while(|c| *c == '#').count();
+    let end = lines[start + 1..]
+        .iter()
+        .position(|l| l.starts_with('#') && l.chars().take_while(|c| *c == '#').count() <= level)
+        .map_or(lines.len(), |e| start + 1 + e);
+    let from = manual.find(lines[start]).unwrap();
+    let to = if end < lines.len() { manual[from..].find(lines[end]).unwrap() + from } else { manual.len() };
+    &manual[from..to]
+}
+
+fn manual() -> String {
+    std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/manual.md")).unwrap()
+}
+
+#[test]
+fn the_manual_documents_every_key_the_validator_accepts() {
+    let manual = manual();
+    let mut missing = Vec::new();
+    for t in TABLES {
+        let text = section(&manual, t.name);
+        for k in t.keys {
+            // the key's row: `key` first, then its type, default, unit and example
+            let row = text.lines().find(|l| l.starts_with(&format!("| `{}` |", k.key))).map(|l| l.replace("\\|", "|"));
+            let Some(row) = row else {
+                missing.push(format!("{} {}: no row `| `{}` |`", t.name, k.key, k.key));
+                continue;
+            };
+            for part in [k.kind, k.default, k.unit, k.example] {
+                if !row.contains(part) {
+                    missing.push(format!("{} {}: `{part}` not in its row", t.name, k.key));
+                }
+            }
+        }
+        if !text.contains("```toml") {
+            missing.push(format!("{}: no example", t.name));
+        }
+    }
+    assert!(missing.is_empty(), "docs/manual.md's study-file reference lacks:\n{}", missing.join("\n"));
+}
+
+#[test]
+fn the_manual_names_every_plot_and_the_defaults_are_the_validators() {
+    let manual = manual();
+    let plots = section(&manual, "plots");
+    for p in ridestudy::study::PlotKind::ALL {
+        assert!(plots.contains(&format!("| `{}` |", p.name())), "the plots section lacks a row for {}", p.name());
+    }
+    let default = |t: &str, k: &str| table(t).keys.iter().find(|x| x.key == k).unwrap().default;
+    let number = |t: &str, k: &str| default(t, k).parse::<f64>().unwrap();
+    use ridestudy::study::{optimize, sample};
+    assert_eq!(number("[optimize]", "starts"), optimize::DEFAULT_STARTS as f64);
+    assert_eq!(number("[optimize]", "max_evaluations"), optimize::DEFAULT_MAX_EVALUATIONS as f64);
+    assert_eq!(number("[sensitivity]", "bootstrap"), sample::DEFAULT_BOOTSTRAP as f64);
+    assert_eq!(number("[road]", "rtol"), ridestudy::road::DEFAULT_RTOL);
+    assert_eq!(number("[time]", "rtol"), ridestudy::models::time::config::DEFAULT_RTOL);
+    assert_eq!(number("[output] history", "dt"), ridestudy::models::time::config::DEFAULT_HISTORY_DT);
+}

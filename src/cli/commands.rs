@@ -601,6 +601,27 @@ pub fn model(name: Option<&str>) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// `ridestudy keys`: every table of a study file and its keys, from the list the validator
+/// takes them from ([`ridestudy::study::keys`]).
+pub fn keys() -> Result<ExitCode> {
+    use ridestudy::study::keys::TABLES;
+    let width = |f: fn(&ridestudy::study::keys::Key) -> &str, most: usize| {
+        TABLES.iter().flat_map(|t| t.keys).map(|k| f(k).chars().count()).max().unwrap_or(0).min(most)
+    };
+    let (wk, wt, wd, wu) =
+        (width(|k| k.key, 16), width(|k| k.kind, 22), width(|k| k.default, 22), width(|k| k.unit, 10));
+    println!("The tables of a study file and their keys (docs/manual.md, section 6, explains each):");
+    println!("  {:<wk$} {:<wt$} {:<wd$} {:<wu$} what it is; an example", "key", "type", "default", "unit");
+    for t in TABLES {
+        println!("\n{}: {}", t.name, t.doc);
+        for k in t.keys {
+            let unit = if k.unit.is_empty() { "-" } else { k.unit };
+            println!("  {:<wk$} {:<wt$} {:<wd$} {:<wu$} {}; {}", k.key, k.kind, k.default, unit, k.doc, k.example);
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
 /// `ridestudy status`.
 pub fn status(dir: &Path, verify: bool) -> Result<ExitCode> {
     let depth = if verify { ridestudy::sink::verify::Depth::Full } else { ridestudy::sink::verify::Depth::Quick };

@@ -34,6 +34,7 @@ Examples:
   ridestudy run studies/                  run every shipped study (skips manual ones)
   ridestudy check studies/damper-map.toml  validate a study and show its first points
   ridestudy model half_car                the keys a half-car study takes, and its columns
+  ridestudy keys                          every table of a study file and its keys
   ridestudy run studies/optimum-comfort.toml   the best k and c per m_n/m_s and speed, constrained
   ridestudy run studies/sensitivity-inerter.toml   which of six inputs drives comfort (Sobol' indices)
   ridestudy run studies/overnight.toml --threads 2 --resume
@@ -80,6 +81,9 @@ enum Command {
         /// A model name (quarter_car, pitch_plane, half_car, ...).
         name: Option<String>,
     },
+    /// List every table of a study file and its keys, with the type, default, unit, an
+    /// example and what each is (the list the validator takes its keys from).
+    Keys,
     /// Report whether an output folder holds its complete dataset and nothing else (exit 0
     /// only then): every part its manifest records, each file the one written, no other file
     /// in its tables, every step that needs all rows done.
@@ -209,6 +213,7 @@ pub fn run() -> anyhow::Result<ExitCode> {
         Command::Check { study } => commands::check(&study),
         Command::List { dir } => commands::list(&dir),
         Command::Model { name } => commands::model(name.as_deref()),
+        Command::Keys => commands::keys(),
         Command::Status { dir, verify } => commands::status(&dir, verify),
         Command::Plot { dir } => commands::plot(&dir),
         Command::Analyze { dir, study } => commands::analyze(&dir, study.as_deref()),

@@ -6,6 +6,7 @@
 
 pub(crate) mod echo;
 pub mod expr;
+pub mod keys;
 pub mod optimize;
 mod plots;
 pub mod raw;

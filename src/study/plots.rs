@@ -257,7 +257,7 @@ pub enum Best {
 
 impl HeatmapSpec {
     /// The keys of the table form, for the did-you-mean of an unknown key.
-    pub const KEYS: [&'static str; 6] = ["heatmap", "x", "y", "levels", "feasible", "best"];
+    pub const KEYS: [&'static str; 6] = super::keys::names(super::keys::HEATMAP);
 
     /// The file stem of its images (before any slice suffix).
     pub fn stem(&self) -> String {

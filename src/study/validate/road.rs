@@ -119,7 +119,10 @@ impl Validator<'_> {
         let hint = "\"identical\", \"independent\", \"isotropic\" or { model = \"isotropic\" } (Dodds & Robson 1973)";
         let label = match value.get_ref() {
             toml::Value::Table(t) => {
-                if let Some(other) = t.keys().find(|k| k.as_str() != "model") {
+                if let Some(other) = t
+                    .keys()
+                    .find(|k| !crate::study::keys::names::<1>(crate::study::keys::COHERENCE).contains(&k.as_str()))
+                {
                     let other = echo::short(other);
                     let problem =
                         format!("unknown key `{other}`: the isotropic model has no parameters but the road's w");

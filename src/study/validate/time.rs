@@ -141,7 +141,11 @@ impl Validator<'_> {
             };
             let Some(t) = spec.as_table() else { return bad("an event's keys are a table".into()) };
             let size = if kind == EventKind::Pothole { "depth" } else { "height" };
-            let allowed = [size, "length", "at", "track"];
+            let allowed: [&str; 4] = crate::study::keys::names(if kind == EventKind::Pothole {
+                crate::study::keys::POTHOLE
+            } else {
+                crate::study::keys::BUMP
+            });
             if let Some(k) = t.keys().find(|k| !allowed.contains(&k.as_str())) {
                 return bad(format!("unknown key `{}` of the event (it takes {})", echo::short(k), allowed.join(", ")));
             }
@@ -317,7 +321,9 @@ impl Validator<'_> {
         let Some(inner) = inner else {
             return self.err(span, "road.profile", "a profile table has one key, synth", hint);
         };
-        if let Some(k) = inner.keys().find(|k| !["seed", "length"].contains(&k.as_str())) {
+        if let Some(k) =
+            inner.keys().find(|k| !crate::study::keys::names::<2>(crate::study::keys::SYNTH).contains(&k.as_str()))
+        {
             return self.err(span, "road.profile", format!("unknown key `{}` of synth", echo::short(k)), hint);
         }
         let seed = match inner.get("seed") {
@@ -346,7 +352,9 @@ impl Validator<'_> {
         let Some(t) = h.get_ref().as_table() else {
             return self.err(h.span(), "output.history", "expected a table", hint);
         };
-        if let Some(k) = t.keys().find(|k| !["points", "dt"].contains(&k.as_str())) {
+        if let Some(k) =
+            t.keys().find(|k| !crate::study::keys::names::<2>(crate::study::keys::HISTORY).contains(&k.as_str()))
+        {
             return self.err(h.span(), "output.history", format!("unknown key `{}`", echo::short(k)), hint);
         }
         let points: Option<Vec<u64>> = t
