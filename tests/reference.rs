@@ -223,3 +223,52 @@ fn the_manual_names_every_plot_and_the_defaults_are_the_validators() {
     assert_eq!(number("[time]", "rtol"), ridestudy::models::time::config::DEFAULT_RTOL);
     assert_eq!(number("[output] history", "dt"), ridestudy::models::time::config::DEFAULT_HISTORY_DT);
 }
+
+// ---------------------------------------------------------------------------------------
+// Units readable from every reader: the footer's `ridestudy.units`.
+
+/// The footer's key-value metadata of a Parquet file.
+fn footer_keys(path: &std::path::Path) -> std::collections::BTreeMap<String, String> {
+    let mut file = std::fs::File::open(path).unwrap();
+    let meta = polars_parquet::read::read_metadata(&mut file).unwrap();
+    meta.key_value_metadata()
+        .iter()
+        .flatten()
+        .map(|kv| (kv.key.clone(), kv.value.clone().unwrap_or_default()))
+        .collect()
+}
+
+#[test]
+fn every_parquet_file_carries_its_columns_units_in_its_footer() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = "name = \"units\"\nmodel = \"quarter_car\"\n[fixed]\nm_s = 1000.0\nm_n = 100.0\nk = 7e4\np = 5.6e5\n\
+                 [axes]\nc_copt = [0.5, 1.0]\n[road]\nB = 1e-6\nu = 20.0\n[output]\nfrf = true\nfrf_points = 20\n";
+    common::write_study(dir.path(), "units.toml", study);
+    let out = common::ridestudy(dir.path()).args(["run", "units.toml", "-q"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    for (table, expect) in
+        [("results", [("rms_body_acc", "m/s^2"), ("c", "N s/m")]), ("frf", [("f", "Hz"), ("point", "")])]
+    {
+        let folder = dir.path().join("outputs/units").join(table);
+        let part = std::fs::read_dir(&folder).unwrap().flatten().map(|e| e.path()).next().unwrap();
+        let keys = footer_keys(&part);
+        let units: std::collections::BTreeMap<String, String> = serde_json::from_str(
+            keys.get("ridestudy.units")
+                .unwrap_or_else(|| panic!("{table}: no ridestudy.units among {:?}", keys.keys())),
+        )
+        .unwrap();
+        let df = common::read_table(&folder);
+        let columns: Vec<String> = df.get_column_names().iter().map(|c| c.to_string()).collect();
+        assert_eq!(
+            units.keys().cloned().collect::<std::collections::BTreeSet<_>>(),
+            columns.iter().cloned().collect(),
+            "{table}"
+        );
+        for (column, unit) in expect {
+            assert_eq!(units[column], unit, "{table}: {column}");
+        }
+        // the keys the manifest checks read are kept
+        assert_eq!(keys["ridestudy.part"], "0", "{table}");
+        assert!(keys.contains_key("ridestudy.study_hash") && keys.contains_key("ridestudy.study"), "{table}");
+    }
+}

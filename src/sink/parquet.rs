@@ -3,8 +3,9 @@
 //! row group to a file in `.ridestudy/tmp/`, and when the part is complete fsyncs it and
 //! renames it into `results/` (and `frf/`). A reader never sees a half-written file at a final
 //! name, a crash loses only the parts in flight, and the encoding work scales with the
-//! workers. Units go into the Arrow field metadata (key `unit`), the study text, its hash and
-//! the ridestudy version into the file metadata.
+//! workers. Units go into the Arrow field metadata (key `unit`) and, all columns together,
+//! into the file metadata's `ridestudy.units`, beside the study text, its hash and the
+//! ridestudy version.
 
 use super::dir::sync_dir;
 use super::{ChunkEncoder, FileRecord, OutputDir, PartRecord, Sink, SinkError};
@@ -313,12 +314,15 @@ impl ParquetSink {
         ]
     }
 
-    /// File metadata: the study's keys, and the Arrow schema (with the units) carrying the
-    /// same keys in its own metadata, where pyarrow and pandas look for them
-    /// (`pq.read_table(f).schema.metadata`); polars and DuckDB read the footer's.
+    /// File metadata: the study's keys and `ridestudy.units` (the columns' units, as a JSON
+    /// object in column order, for the readers that show the footer but not the Arrow
+    /// fields' metadata: polars' `read_parquet_metadata`, DuckDB's `parquet_kv_metadata`),
+    /// and the Arrow schema (with the units) carrying the same keys in its own metadata,
+    /// where pyarrow and pandas look for them (`pq.read_table(f).schema.metadata`).
     fn key_values(&self, schema: &ArrowSchema, part: u64) -> Vec<polars_parquet::write::KeyValue> {
         let part = part.to_string();
-        let keys = self.study_keys(&part);
+        let units = units_json(schema);
+        let keys: Vec<(&str, &str)> = self.study_keys(&part).into_iter().chain([(UNITS_KEY, units.as_str())]).collect();
         let mut kv: Vec<_> = keys
             .iter()
             .map(|(k, v)| polars_parquet::write::KeyValue { key: (*k).into(), value: Some((*v).into()) })
@@ -423,6 +427,23 @@ impl Sink for ParquetSink {
         }
         Ok(())
     }
+}
+
+/// The file-level key holding each column's unit.
+pub const UNITS_KEY: &str = "ridestudy.units";
+
+/// The units of a table's columns as a JSON object, column → unit (the Arrow field's `unit`,
+/// empty where it has none), in column order.
+fn units_json(schema: &ArrowSchema) -> String {
+    let pairs: Vec<String> = schema
+        .iter()
+        .map(|(name, field)| {
+            let unit = field.metadata.as_ref().and_then(|m| m.get("unit")).map_or("", |u| u.as_str());
+            let text = |s: &str| serde_json::to_string(s).expect("a string is JSON");
+            format!("{}:{}", text(name.as_str()), text(unit))
+        })
+        .collect();
+    format!("{{{}}}", pairs.join(","))
 }
 
 /// The `ARROW:schema` key as Arrow writers store it (the IPC schema message, length-prefixed

@@ -6,6 +6,7 @@ acceleration 0.944459 m/s^2 over the full band).
 
 usage: check_readers.py PATH/TO/ridestudy
 """
+import json
 import subprocess
 import sys
 import tempfile
@@ -63,9 +64,22 @@ def main() -> int:
             assert key in table_meta, f"pyarrow: no {key!r} in the schema metadata: {list(table_meta)}"
         assert b'name = "readers"' in table_meta[b"ridestudy.study"]
         assert table_meta[b"ridestudy.study_hash"] == part.metadata.metadata[b"ridestudy.study_hash"]
+        # every reader sees the units in the footer's key `ridestudy.units` (column -> unit, JSON)
+        first = next(results.glob("*.parquet"))
+        polars_units = json.loads(pl.read_parquet_metadata(first)["ridestudy.units"])
+        rows = duckdb.sql(f"select value from parquet_kv_metadata('{first}') where key = 'ridestudy.units'").fetchall()
+        assert len(rows) == 1, f"duckdb: ridestudy.units appears {len(rows)} times"
+        text = rows[0][0]
+        duckdb_units = json.loads(text.decode() if isinstance(text, bytes) else text)
+        for name, units in (("polars", polars_units), ("duckdb", duckdb_units)):
+            assert set(units) == set(df.columns), f"{name}: ridestudy.units covers {sorted(units)}, not {df.columns}"
+            for col in df.columns:
+                expected = part.schema_arrow.field(col).metadata[b"unit"].decode()
+                assert units[col] == expected, f"{name}: {col} in {units[col]!r}, the field says {expected!r}"
+            assert units["rms_body_acc"] == "m/s^2" and units["c"] == "N s/m" and units["point"] == "", units
         count = duckdb.sql(f"select count(*) from read_parquet('{results}/*.parquet')").fetchall()[0][0]
         assert count == 21, f"duckdb: {count} rows"
-        print(f"polars {pl.__version__}, pandas {pd.__version__}, duckdb {duckdb.__version__}: 21 rows, units and rms_body_acc = {value:.6f} m/s^2 read back")
+        print(f"polars {pl.__version__}, pandas {pd.__version__}, duckdb {duckdb.__version__}: 21 rows, units (ridestudy.units too) and rms_body_acc = {value:.6f} m/s^2 read back")
     return 0
 
 
