@@ -272,3 +272,21 @@ fn every_parquet_file_carries_its_columns_units_in_its_footer() {
         assert!(keys.contains_key("ridestudy.study_hash") && keys.contains_key("ridestudy.study"), "{table}");
     }
 }
+
+// ---------------------------------------------------------------------------------------
+// The README's quick start.
+
+#[test]
+fn the_quick_start_says_what_the_first_build_costs_and_that_nothing_else_is_needed() {
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let start = &readme[..readme.find("\n## ").expect("a first section")];
+    // its first two commands, the ones tests/studies.rs and CI run
+    let block = start.split("```sh\n").nth(1).and_then(|b| b.split("```").next()).expect("a shell block");
+    assert_eq!(block.lines().collect::<Vec<_>>(), ["cargo run --release -- run studies/", "cargo test --release"]);
+    assert!(start.contains("Nothing else is needed"), "the quick start does not say that nothing else is needed");
+    assert!(start.contains("Rust toolchain"), "the quick start does not say what is needed");
+    assert!(
+        start.contains("What the first build costs") && start.contains(" min "),
+        "no measured cost of the first build"
+    );
+}
