@@ -346,23 +346,9 @@ pub const HISTORY: &[Key] = &[
 /// A heatmap among `[output] plots`.
 pub const HEATMAP: &[Key] = &[
     key("heatmap", "string", "required", "", "{ heatmap = \"rms_travel\" }", "the numeric column to colour"),
-    key(
-        "x",
-        "string",
-        "the later of the two longest axes",
-        "",
-        "x = \"c\"",
-        "the axis across",
-    ),
+    key("x", "string", "the later of the two longest axes", "", "x = \"c\"", "the axis across"),
     key("y", "string", "the earlier of the two longest axes", "", "y = \"k\"", "the axis up"),
-    key(
-        "levels",
-        "list of numbers",
-        "[] (no contours)",
-        "column's",
-        "levels = [0.005, 0.01]",
-        "the contour levels",
-    ),
+    key("levels", "list of numbers", "[] (no contours)", "column's", "levels = [0.005, 0.01]", "the contour levels"),
     key(
         "feasible",
         "list of strings",
