@@ -635,7 +635,11 @@ pub fn status(dir: &Path, verify: bool) -> Result<ExitCode> {
 /// again. A signal stops it between parts (exit 130 or 143), the step left due.
 pub fn analyze(dir: &Path, study_file: Option<&Path>) -> Result<ExitCode> {
     let out = ridestudy::sink::OutputDir::existing(dir);
-    let study = run::folder_study(&out, study_file)?;
+    // a folder that needs a repair or the right study: the command line's to fix
+    let study = run::folder_study(&out, study_file).map_err(|e| match e {
+        RunFailure::Refused(why) => anyhow::Error::new(UsageError(why)),
+        e => e.into(),
+    })?;
     if run::analyze::steps_of(&study).is_empty() {
         println!(
             "{}: nothing to analyze (the study asks for no `[output] pareto` column and no [sensitivity])",
