@@ -231,33 +231,45 @@ subject_to = ["min_travel >= -0.045", "lift_off_time <= 0.03"]
 columns = ["vdv_body_acc_wk", "min_travel", "lift_off_time"]
 "#;
 
-#[test]
-fn a_signal_stops_a_long_optimisation_inside_its_chunk_and_resume_completes_it() {
-    use std::io::{BufRead, BufReader, Read};
-    use std::time::Instant;
-    let tmp = tempfile::tempdir().unwrap();
-    let dir = tmp.path();
-    write_study(dir, "long.toml", LONG);
-    let args = ["run", "long.toml", "--threads", "1", "--out"];
-    // the uninterrupted run: its one chunk is nearly all of its time
-    let started = Instant::now();
-    let out = ridestudy(dir).args(args).arg("reference").arg("-q").output().unwrap();
-    let whole = started.elapsed();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let reference = read_table(&dir.join("reference/long/results"));
-    assert_eq!(statuses(&reference), ["ok"]);
-    // SIGINT a while after the run has started its chunk
-    let started = Instant::now();
-    let mut child = ridestudy(dir).args(args).arg("stopped").stderr(std::process::Stdio::piped()).spawn().unwrap();
-    let mut stderr = BufReader::new(child.stderr.take().unwrap());
+/// Starts `ridestudy run long.toml --threads 1 --out <out>` and returns once it says it
+/// computes its points (what comes before, such as a preview, is not timed): the child, its
+/// stderr so far and the rest of it, and when the computing began.
+fn start_long(dir: &Path, out: &str) -> (std::process::Child, String, impl std::io::Read, std::time::Instant) {
+    use std::io::BufRead;
+    let mut child = ridestudy(dir)
+        .args(["run", "long.toml", "--threads", "1", "--out", out])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stderr = std::io::BufReader::new(child.stderr.take().unwrap());
     let mut seen = String::new();
     while !seen.contains("points to compute") {
         assert!(stderr.read_line(&mut seen).unwrap() > 0, "the run ended before it started: {seen}");
     }
-    std::thread::sleep(whole / 10);
+    (child, seen, stderr, std::time::Instant::now())
+}
+
+#[test]
+fn a_signal_stops_a_long_optimisation_inside_its_chunk_and_resume_completes_it() {
+    use std::io::Read;
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    write_study(dir, "long.toml", LONG);
+    // the uninterrupted run: its one chunk is nearly all of its computing time
+    let (mut child, mut seen, mut stderr, started) = start_long(dir, "reference");
+    stderr.read_to_string(&mut seen).unwrap();
+    let done = child.wait().unwrap();
+    let chunk = started.elapsed();
+    assert!(done.success(), "{seen}");
+    let reference = read_table(&dir.join("reference/long/results"));
+    assert_eq!(statuses(&reference), ["ok"]);
+    // SIGINT a tenth of the way into the chunk
+    let (mut child, mut seen, mut stderr, started) = start_long(dir, "stopped");
+    std::thread::sleep(chunk / 10);
     // SAFETY: signalling our own child process.
     assert_eq!(unsafe { libc::kill(child.id() as i32, libc::SIGINT) }, 0);
-    let signalled = Instant::now();
+    let signalled = std::time::Instant::now();
     stderr.read_to_string(&mut seen).unwrap();
     let code = child.wait().unwrap().code();
     let (stopped, latency) = (started.elapsed(), signalled.elapsed());
@@ -268,12 +280,15 @@ fn a_signal_stops_a_long_optimisation_inside_its_chunk_and_resume_completes_it()
     assert_eq!(manifest["shards"]["0/1"]["state"], "interrupted", "{manifest}");
     // the optimisation in flight was abandoned, not finished, and nothing of it written
     assert!(
-        stopped < whole / 3,
-        "stopped after {stopped:?} ({latency:?} after the signal); the uninterrupted run took {whole:?}"
+        stopped < chunk / 3,
+        "stopped {stopped:?} into its chunk ({latency:?} after the signal); the uninterrupted chunk took {chunk:?}"
     );
     let results = dir.join("stopped/long/results");
     assert_eq!(std::fs::read_dir(&results).map_or(0, |d| d.count()), 0, "a part of the interrupted run was written");
-    let out = ridestudy(dir).args(args).arg("stopped").args(["--resume", "-q"]).output().unwrap();
+    let out = ridestudy(dir)
+        .args(["run", "long.toml", "--threads", "1", "--out", "stopped", "--resume", "-q"])
+        .output()
+        .unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     assert_tables_identical(&reference, &read_table(&results));
 }
