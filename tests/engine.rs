@@ -278,7 +278,7 @@ fn pareto_column() {
             let part = read_table(&dir.join("sharded/front/results"));
             assert_eq!(part.column("pareto").unwrap().null_count(), part.height(), "unknown until complete");
             let (code, err) = stderr_of(&["analyze", "sharded/front"], dir);
-            assert!(code == 1 && err.contains("not complete"), "{code}: {err}");
+            assert!(code == 2 && err.contains("not complete"), "{code}: {err}");
         }
     }
     assert_tables_identical(&df, &read_table(&dir.join("sharded/front/results")));
