@@ -58,6 +58,9 @@ pub enum StudyError {
         /// What would be valid.
         hint: String,
     },
+    /// Several errors of one file, in file order (each an [`StudyError::Invalid`]).
+    #[error("{} errors, in file order:\n{}", .0.len(), .0.iter().map(|e| format!("error: {e}")).collect::<Vec<_>>().join("\n"))]
+    Many(Vec<StudyError>),
 }
 
 /// Where an input's value comes from.

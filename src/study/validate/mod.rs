@@ -49,8 +49,33 @@ pub fn from_text(path: &Path, text: &str) -> Result<Study, StudyError> {
         path: path.to_path_buf(),
         message: echo::lines(&with_suggestion(&e.to_string())),
     })?;
-    Validator { path, text, layouts: Default::default(), curves: Default::default(), notes: Default::default() }
-        .study(raw)
+    let validator = Validator {
+        path,
+        text,
+        layouts: Default::default(),
+        curves: Default::default(),
+        notes: Default::default(),
+        errors: Default::default(),
+    };
+    let result = validator.study(raw);
+    let mut errors = validator.errors.into_inner();
+    match result {
+        Ok(study) if errors.is_empty() => return Ok(study),
+        Ok(_) => {}
+        Err(e) => errors.push(e),
+    }
+    Err(in_file_order(errors))
+}
+
+/// One error as it is, several as [`StudyError::Many`] sorted by line (stably; an error not
+/// located last).
+fn in_file_order(mut errors: Vec<StudyError>) -> StudyError {
+    let line = |e: &StudyError| match e {
+        StudyError::Invalid { line, .. } if *line > 0 => *line,
+        _ => usize::MAX,
+    };
+    errors.sort_by_key(line);
+    if errors.len() == 1 { errors.pop().expect("one error") } else { StudyError::Many(errors) }
 }
 
 struct Validator<'a> {
@@ -62,9 +87,21 @@ struct Validator<'a> {
     curves: std::cell::RefCell<Vec<String>>,
     /// Notes for `check` and `run`.
     notes: std::cell::RefCell<Vec<String>>,
+    /// The errors met so far by checks after which the others still run (so that a
+    /// negative mass is reported beside a plot error, not hidden behind it).
+    errors: std::cell::RefCell<Vec<StudyError>>,
 }
 
 impl Validator<'_> {
+    /// Keeps the error of `result` for the end and says whether there was none.
+    fn keep(&self, result: Result<(), StudyError>) -> bool {
+        let ok = result.is_ok();
+        if let Err(e) = result {
+            self.errors.borrow_mut().push(e);
+        }
+        ok
+    }
+
     fn line(&self, span: std::ops::Range<usize>) -> usize {
         self.text[..span.start.min(self.text.len())].bytes().filter(|&b| b == b'\n').count() + 1
     }
@@ -210,16 +247,24 @@ impl Validator<'_> {
             axes: &axes,
             optimizing: optimize.is_some(),
         };
-        let output = self.output(model, raw.output.as_ref(), context)?;
-        if let Err(e) = model.check(&given, road.is_some()) {
+        // an error of [output] is kept, and the study checked on with the default outputs
+        let (output, output_ok) = match self.output(model, raw.output.as_ref(), context) {
+            Ok(output) => (output, true),
+            Err(e) => {
+                self.errors.borrow_mut().push(e);
+                (self.output(model, None, context)?, false)
+            }
+        };
+        let structure = model.check(&given, road.is_some()).map_err(|e| {
             let key = e.keys.first().copied().unwrap_or("");
             let span = match model.input_index(key).map(|i| spans[i].clone()) {
                 Some(span) if given[model.input_index(key).unwrap()] => span,
                 _ => missing(key),
             };
             let hint = format!("{} accepts: {}", model, input_names(model));
-            return self.err(span, key, e.message, hint);
-        }
+            self.err::<()>(span, key, e.message, hint).unwrap_err()
+        });
+        let inputs_ok = self.keep(structure);
         let plot_spans: Vec<(bool, std::ops::Range<usize>)> = raw
             .output
             .as_ref()
@@ -265,8 +310,10 @@ impl Validator<'_> {
             ),
             notes: self.notes.borrow().clone(),
         };
-        self.check_history(&study, history_span)?;
-        self.check_plots(&study, &plot_spans)?;
+        if output_ok {
+            self.keep(self.check_history(&study, history_span));
+            self.keep(self.check_plots(&study, &plot_spans));
+        }
         // the indices are drawn whenever they are computed
         let sensitivity = study.sample.as_ref().is_some_and(|s| s.sensitivity.is_some());
         if sensitivity && !study.output.plots.contains(&PlotKind::Sensitivity) {
@@ -277,9 +324,11 @@ impl Validator<'_> {
         if history && !study.output.plots.contains(&PlotKind::History) {
             study.output.plots.push(PlotKind::History);
         }
-        self.check_vary_bounds(&study, &spans)?;
-        self.check_sample_bounds(&study, &spans)?;
-        self.check_fixed_resolution(&study, &spans)?;
+        if inputs_ok {
+            self.keep(self.check_vary_bounds(&study, &spans));
+            self.keep(self.check_sample_bounds(&study, &spans));
+            self.keep(self.check_fixed_resolution(&study, &spans));
+        }
         Ok(study)
     }
 }

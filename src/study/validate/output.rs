@@ -10,6 +10,7 @@ use crate::study::{Best, HeatmapSpec};
 type Plots = (Vec<PlotKind>, Vec<HeatmapSpec>, (Vec<usize>, Vec<usize>));
 
 /// What `[output]` is checked against: the rest of the study.
+#[derive(Clone, Copy)]
 pub(super) struct OutputContext<'a> {
     /// The study has a road.
     pub road: bool,
@@ -72,11 +73,14 @@ impl Validator<'_> {
                 for name in list.get_ref() {
                     let Some(c) = model.output_index(name.get_ref()) else {
                         let names: Vec<&str> = model.outputs().iter().map(|c| c.name).collect();
+                        let close = close_name(name.get_ref(), &names)
+                            .map(|c| format!("did you mean `{c}`? "))
+                            .unwrap_or_default();
                         return self.err(
                             name.span(),
                             "output.columns",
                             format!("`{}` is not an output of {model}", echo::short(name.get_ref())),
-                            format!("one of {}", names.join(", ")),
+                            format!("{close}one of {}", names.join(", ")),
                         );
                     };
                     if model.outputs()[c].needs_road && !road {
@@ -477,7 +481,7 @@ impl Validator<'_> {
             };
             let Some(c) = model.output_index(name) else {
                 let valid: Vec<&str> = model.outputs().iter().map(|o| o.name).collect();
-                let close = did_you_mean(name, &valid).map(|c| format!("did you mean `{c}`? ")).unwrap_or_default();
+                let close = close_name(name, &valid).map(|c| format!("did you mean `{c}`? ")).unwrap_or_default();
                 return self.err(
                     span,
                     key,
@@ -634,8 +638,18 @@ impl Validator<'_> {
 fn column_hint(model: ModelKind, name: &str) -> String {
     let names: Vec<&str> =
         model.inputs().iter().map(|i| i.name).chain(model.outputs().iter().map(|c| c.name)).collect();
-    match did_you_mean(name, &names) {
+    match close_name(name, &names) {
         Some(close) => format!("did you mean `{close}`? (an input or output of {model})"),
         None => format!("name an input or output of {model}"),
     }
+}
+
+/// The column closest to `name`: a typo ([`did_you_mean`]), or the same quantity where the
+/// model measures it (`rms_seat_acc_wk` of the two-axle cars is `rms_body_acc_wk` of the
+/// quarter car, and the other way round).
+pub(super) fn close_name<'a>(name: &str, valid: &[&'a str]) -> Option<&'a str> {
+    did_you_mean(name, valid).or_else(|| {
+        let other = if name.contains("seat") { name.replace("seat", "body") } else { name.replace("body", "seat") };
+        valid.iter().copied().find(|v| *v == other).or_else(|| did_you_mean(&other, valid))
+    })
 }
