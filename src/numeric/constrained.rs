@@ -62,13 +62,29 @@ pub struct Settings {
     pub xtol: f64,
     /// A constraint holds when its value is ≥ −ctol.
     pub ctol: f64,
+    /// When no start has converged, COBYLA runs again from the best design so far (the best
+    /// feasible one, or the least violating), up to this many times, each with `max_evals`
+    /// evaluations and a trust region of [`RESTART_RADIUS`] to begin with; the search has
+    /// converged when a restart converges or lowers the best feasible objective by no more
+    /// than [`STATIONARY`].
+    pub restarts: usize,
 }
 
 impl Default for Settings {
     fn default() -> Self {
-        Self { starts: 4, max_evals: 1000, xtol: 1e-7, ctol: 1e-6 }
+        Self { starts: 4, max_evals: 1000, xtol: 1e-7, ctol: 1e-6, restarts: 3 }
     }
 }
+
+/// COBYLA's initial trust-region radius (ρ_beg) in unit coordinates: a quarter of the box
+/// from a start, a twentieth from a restart at the best design so far.
+pub const START_RADIUS: f64 = 0.25;
+/// See [`START_RADIUS`].
+pub const RESTART_RADIUS: f64 = 0.05;
+/// A restart from the best feasible design that lowers its objective by no more than this
+/// (relative) makes it converged: stationary to well within the model's accuracy, where
+/// COBYLA may wander on a flat valley or a constraint met only at a point.
+pub const STATIONARY: f64 = 1e-7;
 
 /// The answer of [`minimize`].
 #[derive(Clone, Debug, PartialEq)]
@@ -206,7 +222,8 @@ impl<'s, F: FnMut(&[f64], &mut [f64]) -> f64> Tracker<'s, F> {
 /// Minimises `f` over the box of `vars` subject to its `m` constraints (`f(x, g)` writes
 /// g[0..m], each ≥ 0 where it holds, and returns the objective; NaN where the design cannot
 /// be evaluated). COBYLA runs from each given start (in the variables' units) and then from
-/// [`starts`]`(d, settings.starts)`; the answer is the best feasible evaluation seen.
+/// [`starts`]`(d, settings.starts)`, and again from the best design so far while no start has
+/// converged ([`Settings::restarts`]); the answer is the best feasible evaluation seen.
 pub fn minimize<F: FnMut(&[f64], &mut [f64]) -> f64>(
     f: F,
     vars: &[Variable],
@@ -239,22 +256,19 @@ pub fn minimize_until<F: FnMut(&[f64], &mut [f64]) -> f64>(
     let bounds = vec![(0.0, 1.0); d];
     let unit = |x: &&[f64]| -> Vec<f64> { x.iter().zip(vars).map(|(&x, v)| v.unit(x)).collect() };
     let mut converged = false;
-    for t0 in given.iter().map(unit).chain(starts(d, settings.starts)) {
-        if tracker.borrow().stopped {
-            return None;
-        }
+    let run = |t0: &[f64], radius: f64| -> bool {
         let stop = cobyla::StopTols { xtol_abs: vec![settings.xtol; d], ..cobyla::StopTols::default() };
         let result = cobyla::minimize(
             objective,
-            &t0,
+            t0,
             &bounds,
             &cons,
             &tracker,
             settings.max_evals,
-            cobyla::RhoBeg::All(0.25),
+            cobyla::RhoBeg::All(radius),
             Some(stop),
         );
-        converged |= matches!(
+        matches!(
             result,
             Ok((
                 cobyla::SuccessStatus::Success
@@ -263,7 +277,31 @@ pub fn minimize_until<F: FnMut(&[f64], &mut [f64]) -> f64>(
                 _,
                 _
             ))
-        );
+        )
+    };
+    for t0 in given.iter().map(unit).chain(starts(d, settings.starts)) {
+        if tracker.borrow().stopped {
+            return None;
+        }
+        converged |= run(&t0, START_RADIUS);
+    }
+    // every start ran out of evaluations: go on from the best design so far, which is
+    // stationary (converged, to the objective's accuracy) once a restart cannot improve it
+    for _ in 0..settings.restarts {
+        if converged || tracker.borrow().stopped {
+            break;
+        }
+        let (t0, before) = {
+            let t = tracker.borrow();
+            let x = if t.best_value < f64::INFINITY { &t.best } else { &t.least };
+            if x.iter().any(|x| x.is_nan()) {
+                break;
+            }
+            (unit(&x.as_slice()), t.best_value)
+        };
+        converged |= run(&t0, RESTART_RADIUS);
+        let after = tracker.borrow().best_value;
+        converged |= before < f64::INFINITY && before - after <= STATIONARY * before.abs();
     }
     let t = tracker.into_inner();
     if t.stopped {
