@@ -40,6 +40,7 @@ pub use modes::{QuarterCarModes, characteristic_polynomial};
 pub use peaks::{Peak, PeakWorkspace, Response};
 pub use point::QuarterCarPoints;
 pub use road::QuarterCarRms;
+pub use road_layout::{AGREE, ALL_CORNERS, LayoutOptimum, SEARCH, box_starts};
 
 /// The quarter car as the engine, the validator and the listing see it.
 pub const SPEC: super::ModelSpec = super::ModelSpec {

@@ -23,6 +23,41 @@ const PEAKS: [Out; 4] = [Out::peak_body_acc, Out::f_peak_body_acc, Out::peak_tyr
 /// The RMS columns and the dynamic load coefficient.
 const RMS: [Out; 5] = [Out::rms_body_acc, Out::rms_body_acc_wk, Out::rms_tyre_load, Out::rms_travel, Out::dlc];
 
+/// `best_rms_body_acc_wk` and where it is reached, indexed like [`ELEMENTS`] (the main
+/// spring `k`, fixed, has no column: its slot holds the value's).
+const BEST_WK: [Out; 9] = [
+    Out::best_rms_body_acc_wk,
+    Out::best_rms_body_acc_wk_at_c,
+    Out::best_rms_body_acc_wk_at_b,
+    Out::best_rms_body_acc_wk_at_k_s,
+    Out::best_rms_body_acc_wk_at_c_s,
+    Out::best_rms_body_acc_wk_at_b_s,
+    Out::best_rms_body_acc_wk_at_k_n,
+    Out::best_rms_body_acc_wk_at_c_n,
+    Out::best_rms_body_acc_wk_at_b_n,
+];
+/// `best_rms_tyre_load` and where it is reached, as [`BEST_WK`].
+const BEST_TYRE: [Out; 9] = [
+    Out::best_rms_tyre_load,
+    Out::best_rms_tyre_load_at_c,
+    Out::best_rms_tyre_load_at_b,
+    Out::best_rms_tyre_load_at_k_s,
+    Out::best_rms_tyre_load_at_c_s,
+    Out::best_rms_tyre_load_at_b_s,
+    Out::best_rms_tyre_load_at_k_n,
+    Out::best_rms_tyre_load_at_c_n,
+    Out::best_rms_tyre_load_at_b_n,
+];
+/// The statuses of a layout optimum whose starts disagree by more than
+/// [`super::AGREE`] (it may not be the least in the box).
+pub const LOCAL_WK: &str = "local optimum: the starts of best_rms_body_acc_wk disagree";
+/// See [`LOCAL_WK`].
+pub const LOCAL_TYRE: &str = "local optimum: the starts of best_rms_tyre_load disagree";
+/// The statuses of a layout optimum whose best start ran out of evaluations.
+pub const UNCONVERGED_WK: &str = "not converged: best_rms_body_acc_wk";
+/// See [`UNCONVERGED_WK`].
+pub const UNCONVERGED_TYRE: &str = "not converged: best_rms_tyre_load";
+
 /// Writes `values` into the output slots `slots`.
 fn put<const K: usize>(out: &mut [f64; MAX_OUTPUTS], slots: [Out; K], values: [f64; K]) {
     for (s, v) in slots.into_iter().zip(values) {
@@ -151,7 +186,7 @@ impl PointModel for QuarterCarPoints {
             ]) {
                 note(&mut status, self.optimal_dampers(road, &car, point, ws, out));
             }
-            if self.wants(&[Out::best_rms_body_acc_wk, Out::best_rms_tyre_load]) {
+            if self.wants(&BEST_WK) || self.wants(&BEST_TYRE) {
                 let values = Self::element_values(v);
                 let layout = LayoutCar { m_s: car.m_s, m_n: car.m_n, p: car.p, network: &self.default_network, values };
                 note(&mut status, self.best(road, &layout, point, out));
@@ -216,7 +251,7 @@ impl QuarterCarPoints {
                     Err(e) => note(&mut status, Err(e)),
                 }
             }
-            if self.wants(&[Out::best_rms_body_acc_wk, Out::best_rms_tyre_load]) {
+            if self.wants(&BEST_WK) || self.wants(&BEST_TYRE) {
                 note(&mut status, self.best(road, &car, point, out));
             }
         }
@@ -241,6 +276,9 @@ impl QuarterCarPoints {
         Ok(())
     }
 
+    /// `best_rms_body_acc_wk`, `best_rms_tyre_load` and where they are reached, when asked
+    /// for; the row's status says when a search did not converge or its starts disagree (the
+    /// values are written all the same).
     fn best(
         &self,
         road: &RoadSetup,
@@ -248,14 +286,27 @@ impl QuarterCarPoints {
         point: RoadPoint,
         out: &mut [f64; MAX_OUTPUTS],
     ) -> Result<(), ModelError> {
-        for (slot, target) in
-            [(Out::best_rms_body_acc_wk, Target::BodyAccWk), (Out::best_rms_tyre_load, Target::TyreLoad)]
-        {
-            if self.wants(&[slot]) {
-                out[slot] = road.layout_optimum(car, point, target)?;
+        let mut verdict = Ok(());
+        for (slots, target, local, unconverged) in [
+            (BEST_WK, Target::BodyAccWk, LOCAL_WK, UNCONVERGED_WK),
+            (BEST_TYRE, Target::TyreLoad, LOCAL_TYRE, UNCONVERGED_TYRE),
+        ] {
+            if !self.wants(&slots) {
+                continue;
+            }
+            let best = road.layout_optimum(car, point, target)?;
+            out[slots[0]] = best.value;
+            let used = car.network.elements();
+            for (e, &slot) in slots.iter().enumerate().skip(1) {
+                out[slot] = if used.contains(&e) { best.values[e] } else { 0.0 };
+            }
+            if verdict.is_ok() && !best.converged {
+                verdict = Err(ModelError::Undefined(unconverged));
+            } else if verdict.is_ok() && !best.agree {
+                verdict = Err(ModelError::Undefined(local));
             }
         }
-        Ok(())
+        verdict
     }
 
     fn modes(&self, car: &QuarterCar, ws: &mut Workspace, out: &mut [f64; MAX_OUTPUTS]) -> Result<(), ModelError> {

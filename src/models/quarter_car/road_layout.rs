@@ -1,25 +1,78 @@
 //! Road statistics of a quarter car with a general suspension layout, and the best a layout
 //! can do: the least RMS body acceleration (Wk-weighted) or tyre load over the values of its
-//! elements, by a bounded Nelder–Mead minimisation (argmin) in the logarithms of the values.
+//! elements, each within a factor [`SEARCH`] of its given value, by the constrained search of
+//! `[optimize]` ([`crate::numeric::constrained`], in the logarithms of the values) from the
+//! box's centre, the centres of its faces and its corners.
 
 use super::QuarterCarRms;
 use crate::models::ModelError;
 use crate::models::network::ELEMENTS;
 use crate::models::quarter_car::{CharacteristicRoots, LayoutCar, LayoutSpectrum};
+use crate::numeric::constrained::{self, Settings, Variable};
 use crate::numeric::eig::EigenWorkspace;
 use crate::numeric::poly::Poly;
 use crate::numeric::rational::even_odd_product;
 use crate::numeric::state_space::CovarianceWorkspace;
 use crate::road::certified::{Poles, Request, RoadWorkspace, Spectrum};
 use crate::road::{RoadPoint, RoadSetup, Target};
-use argmin::core::{CostFunction, Error as ArgminError, Executor};
-use argmin::solver::neldermead::NelderMead;
 use nalgebra::Complex;
-use std::cell::RefCell;
 use std::f64::consts::PI;
 
 /// How far the optimiser may move each element from its given value: a factor 30 either way.
-const SEARCH: f64 = 3.401_197_381_662_155; // ln 30
+pub const SEARCH: f64 = 30.0;
+
+/// The starts of a layout optimum agree when their values are within this (relative) of the
+/// least: the documented accuracy of `best_*`.
+pub const AGREE: f64 = 1e-6;
+
+/// Free elements up to which every corner of the box is a start (2^d of them); beyond, the
+/// two corners with every element low or every element high.
+pub const ALL_CORNERS: usize = 4;
+
+/// The search from each start: COBYLA to a trust radius of 1e-7 of the box with 300
+/// evaluations, then from its best design again up to 15 times until a restart converges or
+/// no longer improves it (COBYLA's trust region only shrinks, so on the long, flat valleys of
+/// the tyre load a restart, which widens it again, goes further than more evaluations).
+pub const LAYOUT_SEARCH: Settings = Settings { starts: 0, max_evals: 300, xtol: 1e-7, ctol: 1e-6, restarts: 15 };
+
+/// The least RMS response a layout reaches ([`RoadSetup::layout_optimum`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LayoutOptimum {
+    /// The least value found [m/s² or N].
+    pub value: f64,
+    /// The element values where it is reached, indexed like [`ELEMENTS`] (the main spring
+    /// `k` and the elements given as 0 at their given values).
+    pub values: [f64; ELEMENTS.len()],
+    /// Whether the start that found it converged.
+    pub converged: bool,
+    /// Whether every start ended within [`AGREE`] of it (otherwise a start ended at
+    /// another local optimum, or stalled, and `value` may not be the least in the box).
+    pub agree: bool,
+    /// Evaluations over all starts.
+    pub evaluations: u64,
+}
+
+/// The starts in the unit cube of `d` free elements: the centre (the given values), the
+/// centre of each face, and the corners (all of them up to [`ALL_CORNERS`] elements).
+pub fn box_starts(d: usize) -> Vec<Vec<f64>> {
+    let mut out = vec![vec![0.5; d]];
+    for i in 0..d {
+        for side in [0.0, 1.0] {
+            let mut t = vec![0.5; d];
+            t[i] = side;
+            out.push(t);
+        }
+    }
+    if d <= ALL_CORNERS {
+        for bits in 0..1usize << d {
+            out.push((0..d).map(|i| if bits >> i & 1 == 1 { 1.0 } else { 0.0 }).collect());
+        }
+    } else {
+        out.push(vec![0.0; d]);
+        out.push(vec![1.0; d]);
+    }
+    out
+}
 
 /// A layout car as a [`Spectrum`] of [body acceleration, the same Wk-weighted, tyre load,
 /// travel]: rational, with the poles of its realisation.
@@ -106,73 +159,66 @@ impl RoadSetup {
 
     /// The least RMS response (`Target::BodyAccWk` or `Target::TyreLoad`) a layout reaches
     /// by changing the values of its elements other than the main spring k, each within a
-    /// factor 30 of its given value (elements given as 0 stay 0).
-    pub fn layout_optimum(&self, car: &LayoutCar, road: RoadPoint, target: Target) -> Result<f64, ModelError> {
+    /// factor [`SEARCH`] of its given value (elements given as 0 stay 0): COBYLA from each
+    /// of [`box_starts`], each evaluation certified to the study's rtol (an uncertified one
+    /// counts as a failed evaluation).
+    pub fn layout_optimum(
+        &self,
+        car: &LayoutCar,
+        road: RoadPoint,
+        target: Target,
+    ) -> Result<LayoutOptimum, ModelError> {
         let free: Vec<usize> = car.network.elements().into_iter().filter(|&e| e != 0 && car.values[e] > 0.0).collect();
-        let problem = Optimum {
-            setup: self,
-            car,
-            road,
-            target,
-            free: &free,
-            eig: RefCell::new(EigenWorkspace::new(4)),
-            ws: RefCell::new(RoadWorkspace::default()),
+        let mut eig = EigenWorkspace::new(4);
+        let mut ws = RoadWorkspace::default();
+        let wk = target == Target::BodyAccWk;
+        let mut rms = |values: &[f64; ELEMENTS.len()]| -> Result<f64, ModelError> {
+            let car = LayoutCar { values: *values, ..car.clone() };
+            let r = self.layout_car(&car, road, wk, &mut eig, &mut ws)?;
+            let certified = !r.infinite() && r.error <= 0.5 * self.rtol();
+            Ok(if !certified {
+                f64::NAN
+            } else if wk {
+                r.body_acc_wk
+            } else {
+                r.tyre_load
+            })
         };
         if free.is_empty() {
-            return problem.rms(&car.values);
+            let value = rms(&car.values)?;
+            if !value.is_finite() {
+                return Err(ModelError::Undefined("no certified variance at the given element values"));
+            }
+            return Ok(LayoutOptimum { value, values: car.values, converged: true, agree: true, evaluations: 1 });
         }
-        let start = vec![0.0; free.len()];
-        let mut simplex = vec![start.clone()];
-        for i in 0..free.len() {
-            let mut v = start.clone();
-            v[i] = 0.7;
-            simplex.push(v);
+        let vars: Vec<Variable> =
+            free.iter().map(|&e| Variable::new(car.values[e] / SEARCH, car.values[e] * SEARCH)).collect();
+        let settings = LAYOUT_SEARCH;
+        let mut problem = |x: &[f64], _: &mut [f64]| -> f64 {
+            let mut values = car.values;
+            for (&e, &x) in free.iter().zip(x) {
+                values[e] = x;
+            }
+            rms(&values).unwrap_or(f64::NAN)
+        };
+        let mut ends = Vec::new();
+        let mut evaluations = 0;
+        for t in box_starts(free.len()) {
+            let x0: Vec<f64> = t.iter().zip(&vars).map(|(&t, v)| v.at(t)).collect();
+            let o = constrained::minimize(&mut problem, &vars, 0, &[&x0], &settings);
+            evaluations += o.evaluations;
+            ends.push(o);
         }
-        let solver =
-            NelderMead::new(simplex).with_sd_tolerance(1e-7).map_err(|_| ModelError::Numerical("optimiser setup"))?;
-        let result = Executor::new(problem, solver)
-            .configure(|s| s.max_iters(120 * free.len() as u64))
-            .run()
-            .map_err(|_| ModelError::Numerical("optimiser failed"))?;
-        let best = result.state().get_best_cost();
-        if best.is_finite() { Ok(best) } else { Err(ModelError::Undefined("no element values give a finite variance")) }
-    }
-}
-
-/// The objective of [`RoadSetup::layout_optimum`].
-struct Optimum<'a> {
-    setup: &'a RoadSetup,
-    car: &'a LayoutCar<'a>,
-    road: RoadPoint,
-    target: Target,
-    free: &'a [usize],
-    eig: RefCell<EigenWorkspace>,
-    ws: RefCell<RoadWorkspace>,
-}
-
-impl Optimum<'_> {
-    fn rms(&self, values: &[f64; ELEMENTS.len()]) -> Result<f64, ModelError> {
-        let car = LayoutCar { values: *values, ..self.car.clone() };
-        let wk = self.target == Target::BodyAccWk;
-        let r = self.setup.layout_car(&car, self.road, wk, &mut self.eig.borrow_mut(), &mut self.ws.borrow_mut())?;
-        Ok(if wk { r.body_acc_wk } else { r.tyre_load })
-    }
-}
-
-impl CostFunction for Optimum<'_> {
-    type Param = Vec<f64>;
-    type Output = f64;
-
-    fn cost(&self, t: &Vec<f64>) -> Result<f64, ArgminError> {
-        let mut values = self.car.values;
-        let mut excess = 0.0;
-        for (&e, &ti) in self.free.iter().zip(t) {
-            let clamped = ti.clamp(-SEARCH, SEARCH);
-            excess += (ti - clamped).powi(2);
-            values[e] = self.car.values[e] * clamped.exp();
+        let best = ends
+            .iter()
+            .filter(|o| o.feasible && o.value.is_finite())
+            .min_by(|a, b| a.value.total_cmp(&b.value))
+            .ok_or(ModelError::Undefined("no element values give a certified finite variance"))?;
+        let agree = ends.iter().all(|o| o.value.is_finite() && o.value <= best.value + AGREE * best.value.abs());
+        let mut values = car.values;
+        for (&e, &x) in free.iter().zip(&best.x) {
+            values[e] = x;
         }
-        let rms = self.rms(&values).unwrap_or(f64::INFINITY);
-        // outside the box: the value at the nearest point of the box, made worse
-        Ok(rms * (1.0 + excess))
+        Ok(LayoutOptimum { value: best.value, values, converged: best.converged, agree, evaluations })
     }
 }

@@ -72,6 +72,22 @@ crate::slots! {
         best_rms_body_acc_wk = Column::new("m/s^2", "least rms_body_acc_wk over the layout's element values (k fixed)").with_road().on_request(),
         best_rms_tyre_load = Column::new("N", "least rms_tyre_load over the layout's element values (k fixed)").with_road().on_request(),
         rms_error = Column::new("1", "estimated relative error of the row's least accurate RMS").with_road().on_request(),
+        best_rms_body_acc_wk_at_c = Column::new("N s/m", "c where best_rms_body_acc_wk is reached (0 when the layout has no such element)").with_road().on_request(),
+        best_rms_body_acc_wk_at_b = Column::new("kg", "b where best_rms_body_acc_wk is reached (0 when the layout has no such element)").with_road().on_request(),
+        best_rms_body_acc_wk_at_k_s = Column::new("N/m", "k_s where best_rms_body_acc_wk is reached (0 when the layout has no such element)").with_road().on_request(),
+        best_rms_body_acc_wk_at_c_s = Column::new("N s/m", "c_s where best_rms_body_acc_wk is reached (0 when the layout has no such element)").with_road().on_request(),
+        best_rms_body_acc_wk_at_b_s = Column::new("kg", "b_s where best_rms_body_acc_wk is reached (0 when the layout has no such element)").with_road().on_request(),
+        best_rms_body_acc_wk_at_k_n = Column::new("N/m", "k_n where best_rms_body_acc_wk is reached (0 when the layout has no such element)").with_road().on_request(),
+        best_rms_body_acc_wk_at_c_n = Column::new("N s/m", "c_n where best_rms_body_acc_wk is reached (0 when the layout has no such element)").with_road().on_request(),
+        best_rms_body_acc_wk_at_b_n = Column::new("kg", "b_n where best_rms_body_acc_wk is reached (0 when the layout has no such element)").with_road().on_request(),
+        best_rms_tyre_load_at_c = Column::new("N s/m", "c where best_rms_tyre_load is reached (0 when the layout has no such element)").with_road().on_request(),
+        best_rms_tyre_load_at_b = Column::new("kg", "b where best_rms_tyre_load is reached (0 when the layout has no such element)").with_road().on_request(),
+        best_rms_tyre_load_at_k_s = Column::new("N/m", "k_s where best_rms_tyre_load is reached (0 when the layout has no such element)").with_road().on_request(),
+        best_rms_tyre_load_at_c_s = Column::new("N s/m", "c_s where best_rms_tyre_load is reached (0 when the layout has no such element)").with_road().on_request(),
+        best_rms_tyre_load_at_b_s = Column::new("kg", "b_s where best_rms_tyre_load is reached (0 when the layout has no such element)").with_road().on_request(),
+        best_rms_tyre_load_at_k_n = Column::new("N/m", "k_n where best_rms_tyre_load is reached (0 when the layout has no such element)").with_road().on_request(),
+        best_rms_tyre_load_at_c_n = Column::new("N s/m", "c_n where best_rms_tyre_load is reached (0 when the layout has no such element)").with_road().on_request(),
+        best_rms_tyre_load_at_b_n = Column::new("kg", "b_n where best_rms_tyre_load is reached (0 when the layout has no such element)").with_road().on_request(),
     }
 }
 
