@@ -30,9 +30,12 @@ fn run(method: &str) -> (Vec<String>, polars::prelude::DataFrame) {
     let tmp = tempfile::tempdir().unwrap();
     write_study(tmp.path(), "acc.toml", &STUDY.replace("METHOD", method));
     let out = ridestudy(tmp.path()).args(["run", "acc.toml", "-q"]).output().unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let df = read_table(&tmp.path().join("outputs/acc/results"));
-    let status = df.column("status").unwrap().str().unwrap().iter().map(|s| s.unwrap().to_string()).collect();
+    let status: Vec<String> =
+        df.column("status").unwrap().str().unwrap().iter().map(|s| s.unwrap().to_string()).collect();
+    // a study none of whose points is ok is an error (exit 1), its rows written all the same
+    let code = if status.iter().any(|s| s == "ok") { 0 } else { 1 };
+    assert_eq!(out.status.code(), Some(code), "{}", String::from_utf8_lossy(&out.stderr));
     (status, df)
 }
 

@@ -145,12 +145,34 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
         for note in &study.notes {
             eprintln!("{}: note: {note}", study.name);
         }
+        // the plausibility notes, from the resolved points and a few evaluated ones (none of
+        // an optimisation or a time-domain study, whose points may take seconds each)
+        let few = if study.time.is_some() || study.optimize.is_some() { 0 } else { 64 };
+        let preview = run::preview(study, args.threads, few).ok();
+        for note in preview.iter().flat_map(|p| &p.notes) {
+            eprintln!("{}: note: {note}", study.name);
+        }
         let mut display = Display::new(args.quiet);
         ran += 1;
         match run::run_study(study, &opts, &mut display) {
             Ok(summary) => {
                 print_summary(study, &summary);
                 draw_plots(study, &summary);
+                let complete = summary.points_done == summary.points && summary.points > 0;
+                if complete && !summary.status_counts.keys().any(|s| run::holds_a_result(s)) {
+                    let first = preview.as_ref().and_then(|p| p.first.clone());
+                    let first = first.or_else(|| run::preview(study, args.threads, 1).ok()?.first).unwrap_or_default();
+                    let why = format!(
+                        "every one of the {} points failed ({}); point 0: {first}",
+                        summary.points,
+                        failure_counts(&summary.status_counts)
+                    );
+                    if !folder {
+                        bail!("{}: {why}", study.name);
+                    }
+                    eprintln!("error: {}: {why}", study.name);
+                    failed.push(study.name.clone());
+                }
             }
             Err(e @ RunFailure::Interrupted { signal, .. }) => {
                 return Ok(interrupted(signal, &studies[n + 1..], Some((study, &e)), &invalid));
@@ -358,7 +380,35 @@ pub fn check(path: &Path) -> Result<ExitCode> {
     }
     let preview = run::preview_statuses(&study, 0).context("evaluating the preview of the statuses")?;
     print!("{}", preview.render());
+    for note in &preview.notes {
+        println!("note: {note}");
+    }
+    if preview.all_fail() {
+        let counts = failure_counts(&preview.counts);
+        let first = preview.first.clone().unwrap_or_default();
+        if preview.whole() {
+            bail!("every one of the {} points fails ({counts}): the run would fail; point 0: {first}", preview.points);
+        }
+        println!(
+            "note: every one of the {} points evaluated fails ({counts}): the run will most likely fail; point 0: {first}",
+            preview.evaluated
+        );
+    }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Failing statuses counted by their kind (the text before the first `:`): `10 over-determined`.
+fn failure_counts(counts: &std::collections::BTreeMap<String, u64>) -> String {
+    let mut kinds: Vec<(String, u64)> = Vec::new();
+    for (status, &n) in counts {
+        let kind = status.split(':').next().unwrap_or(status).trim().to_string();
+        match kinds.iter_mut().find(|k| k.0 == kind) {
+            Some(k) => k.1 += n,
+            None => kinds.push((kind, n)),
+        }
+    }
+    kinds.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(&b.0)));
+    kinds.iter().map(|(k, n)| format!("{n} {k}")).collect::<Vec<_>>().join(", ")
 }
 
 fn input_text(study: &Study, i: usize, v: f64) -> String {

@@ -11,7 +11,7 @@ mod status;
 mod summary;
 
 pub use estimate::{Estimate, estimate};
-pub use preview::{StatusPreview, preview_points, preview_statuses};
+pub use preview::{StatusPreview, holds_a_result, preview, preview_points, preview_statuses};
 pub use status::{DatasetStatus, dataset_status};
 pub use summary::{SUMMARY_ROWS, SummaryTable, format_number, indices_table, summary_table};
 

@@ -8,6 +8,7 @@ pub(crate) mod echo;
 pub mod expr;
 pub mod keys;
 pub mod optimize;
+pub mod plausible;
 mod plots;
 pub mod raw;
 pub mod sample;
