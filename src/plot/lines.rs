@@ -54,6 +54,7 @@ pub(crate) fn draw(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
             unit: t.unit(name).to_string(),
             lines,
             failed,
+            unconverged: Vec::new(),
             bound: None,
             span: None,
         });

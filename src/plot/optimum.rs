@@ -12,6 +12,7 @@ use super::figure::{
 use super::read::{self, Table};
 use super::sweep::Sweep;
 use super::{PlotError, Plots, label};
+use crate::eval::optimize::NOT_CONVERGED;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::PathBuf;
@@ -21,8 +22,11 @@ pub(crate) struct Panel {
     pub name: String,
     pub unit: String,
     pub lines: Vec<Vec<(f64, f64)>>,
-    /// Rows that are not ok (infeasible, not converged), drawn as hollow red markers.
+    /// Rows that are not ok (infeasible, an evaluation that failed), drawn as red rings.
     pub failed: Vec<(f64, f64)>,
+    /// Rows `not converged` (the best feasible design found), on their group's line and
+    /// drawn as hollow markers of its colour: (group, point).
+    pub unconverged: Vec<(usize, (f64, f64))>,
     pub bound: Option<(f64, &'static str)>,
     /// A design input's box (its panel spans it, in log where the search does).
     pub span: Option<AxisCoord>,
@@ -68,6 +72,7 @@ pub(crate) fn draw(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
         let v = t.require("optimum", name, "the optimisation's columns are always written")?;
         let mut lines = vec![Vec::new(); groups.len()];
         let mut failed = Vec::new();
+        let mut unconverged = Vec::new();
         for i in 0..t.rows {
             if let (Some(last), Some(index)) = (last, index)
                 && index[i].total_cmp(&last).is_ne()
@@ -84,6 +89,10 @@ pub(crate) fn draw(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
             let point = (sweep.centre(idx[xd]), v[i]);
             if t.ok(i) {
                 lines[g].push(point);
+            } else if not_converged(&t, i) {
+                // the best feasible design found: on its line, marked hollow
+                lines[g].push(point);
+                unconverged.push((g, point));
             } else {
                 failed.push(point);
             }
@@ -103,13 +112,21 @@ pub(crate) fn draw(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
                 AxisCoord::linear(v.lo, v.hi)
             }
         });
-        panels.push(Panel { name: name.to_string(), unit: t.unit(name).to_string(), lines, failed, bound, span });
+        panels.push(Panel {
+            name: name.to_string(),
+            unit: t.unit(name).to_string(),
+            lines,
+            failed,
+            unconverged,
+            bound,
+            span,
+        });
     }
     let sense = if opt.maximize { "maximum" } else { "minimum" };
     let fig = OptimumPlot {
         title: format!("{}: {sense} of {} per {}", study.name, opt.objective_name, label::symbol(sweep.name)),
         subtitle: format!(
-            "{} Dashed: the bounds (a line on one is an active constraint); red rings: rows not ok.",
+            "{} Dashed: the bounds (a line on one is an active constraint); hollow: not converged (the best feasible design found); red rings: other rows not ok.",
             label::sentence(&study.description)
         ),
         sweep,
@@ -117,6 +134,12 @@ pub(crate) fn draw(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
         panels,
     };
     save(&fig, &p.plots_dir()?, "optimum")
+}
+
+/// Whether row `i` is an optimisation's `not converged` (its design is the best feasible one
+/// found, so it is drawn, marked).
+fn not_converged(t: &Table, i: usize) -> bool {
+    t.text("status").is_some_and(|s| s[i] == NOT_CONVERGED)
 }
 
 /// The legend labels of the lines, one per value of the grouping dimension (at most eight;
@@ -192,9 +215,24 @@ impl Figure for OptimumPlot {
                 }
                 chart.draw_series(line.iter().map(|&p| Circle::new(p, 3, c.filled())))?;
             }
-            chart
-                .draw_series(panel.failed.iter().map(|&p| Circle::new(p, 6, RGBColor(200, 30, 30).stroke_width(2))))?;
-            let has_labels = panel.bound.is_some() || (k == 0 && self.groups.len() > 1);
+            if !panel.unconverged.is_empty() {
+                chart.draw_series(panel.unconverged.iter().map(|&(_, p)| Circle::new(p, 6, WHITE.filled())))?;
+                chart
+                    .draw_series(panel.unconverged.iter().map(|&(g, p)| Circle::new(p, 6, colour(g).stroke_width(2))))?
+                    .label(NOT_CONVERGED)
+                    .legend(|(x, y)| Circle::new((x + SAMPLE / 2, y), 5, BLACK.stroke_width(2)));
+            }
+            if !panel.failed.is_empty() {
+                let red = RGBColor(200, 30, 30);
+                chart
+                    .draw_series(panel.failed.iter().map(|&p| Circle::new(p, 6, red.stroke_width(2))))?
+                    .label("not ok")
+                    .legend(move |(x, y)| Circle::new((x + SAMPLE / 2, y), 5, red.stroke_width(2)));
+            }
+            let has_labels = panel.bound.is_some()
+                || (k == 0 && self.groups.len() > 1)
+                || !panel.unconverged.is_empty()
+                || !panel.failed.is_empty();
             if has_labels {
                 let xs = self.sweep.coord();
                 let pts = panel.lines.iter().flatten().map(|p| (xs.fraction(p.0), y.fraction(p.1)));
