@@ -65,8 +65,8 @@ pub struct Settings {
     /// When no start has converged, COBYLA runs again from the best design so far (the best
     /// feasible one, or the least violating), up to this many times, each with `max_evals`
     /// evaluations and a trust region of [`RESTART_RADIUS`] to begin with; the search has
-    /// converged when a restart converges or lowers the best feasible objective by no more
-    /// than [`STATIONARY`].
+    /// converged when a restart converges or (with `max_evals` at least [`STATIONARY_RUN`])
+    /// lowers the best feasible objective by no more than [`STATIONARY`].
     pub restarts: usize,
 }
 
@@ -85,6 +85,9 @@ pub const RESTART_RADIUS: f64 = 0.05;
 /// (relative) makes it converged: stationary to well within the model's accuracy, where
 /// COBYLA may wander on a flat valley or a constraint met only at a point.
 pub const STATIONARY: f64 = 1e-7;
+/// The least `max_evals` for which a restart without improvement counts as stationary (a
+/// shorter run proves little).
+pub const STATIONARY_RUN: usize = 200;
 
 /// The answer of [`minimize`].
 #[derive(Clone, Debug, PartialEq)]
@@ -301,7 +304,8 @@ pub fn minimize_until<F: FnMut(&[f64], &mut [f64]) -> f64>(
         };
         converged |= run(&t0, RESTART_RADIUS);
         let after = tracker.borrow().best_value;
-        converged |= before < f64::INFINITY && before - after <= STATIONARY * before.abs();
+        let long = settings.max_evals >= STATIONARY_RUN;
+        converged |= long && before < f64::INFINITY && before - after <= STATIONARY * before.abs();
     }
     let t = tracker.into_inner();
     if t.stopped {
