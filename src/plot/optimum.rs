@@ -250,6 +250,8 @@ struct CurvePlot {
     x_desc: String,
     y_desc: String,
     curves: Vec<(String, Vec<(f64, f64)>)>,
+    /// The curves' `not converged` rows (on their curve, drawn hollow): (curve, point).
+    unconverged: Vec<(usize, (f64, f64))>,
     /// A grid study's designs matching each curve's point of the axes (`[output] cloud`).
     clouds: Vec<Vec<(f64, f64)>>,
     /// The cloud's study, when drawn.
@@ -271,14 +273,20 @@ pub(crate) fn draw_curves(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
     let mut curves: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
     let mut by_outer: std::collections::BTreeMap<u64, Vec<(f64, f64)>> = Default::default();
     let mut first_row: std::collections::BTreeMap<u64, usize> = Default::default();
-    for i in (0..t.rows).filter(|&i| t.ok(i)) {
+    let mut unconverged_rows: std::collections::BTreeMap<u64, Vec<(f64, f64)>> = Default::default();
+    for i in (0..t.rows).filter(|&i| t.ok(i) || not_converged(&t, i)) {
         by_outer.entry(points[i] / curve.points).or_default().push((x[i], y[i]));
         first_row.entry(points[i] / curve.points).or_insert(i);
+        if !t.ok(i) {
+            unconverged_rows.entry(points[i] / curve.points).or_default().push((x[i], y[i]));
+        }
     }
+    let mut unconverged = Vec::new();
     let names = if t.rows == 0 { Vec::new() } else { label::varying(study, &t, &(0..t.rows).collect::<Vec<_>>()) };
     let mut rows_of_curves = Vec::new();
-    for (outer, mut line) in by_outer.into_iter().take(8) {
+    for (k, (outer, mut line)) in by_outer.into_iter().take(8).enumerate() {
         line.sort_by(|a, b| b.1.total_cmp(&a.1));
+        unconverged.extend(unconverged_rows.get(&outer).into_iter().flatten().map(|&p| (k, p)));
         let row = first_row[&outer];
         let name =
             if names.is_empty() { "ε-constraint curve".to_string() } else { label::point_label(&t, &names, row) };
@@ -294,12 +302,13 @@ pub(crate) fn draw_curves(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
     let fig = CurvePlot {
         title: format!("{}: exact trade-off of {xc} against {yc}", study.name),
         subtitle: format!(
-            "{} Each point is an optimum with {yc} ≤ ε; lower left is better.{cloud_note}",
+            "{} Each point is an optimum with {yc} ≤ ε (hollow: not converged, the best feasible design found); lower left is better.{cloud_note}",
             label::sentence(&study.description)
         ),
         x_desc: label::titled(xc, t.unit(xc)),
         y_desc: label::titled(yc, t.unit(yc)),
         curves,
+        unconverged,
         clouds,
         cloud,
     };
@@ -373,6 +382,13 @@ impl Figure for CurvePlot {
                         + Circle::new((SAMPLE / 2, 0), 4, c.filled())
                 },
             );
+        }
+        if !self.unconverged.is_empty() {
+            chart.draw_series(self.unconverged.iter().map(|&(_, p)| Circle::new(p, 6, WHITE.filled())))?;
+            chart
+                .draw_series(self.unconverged.iter().map(|&(k, p)| Circle::new(p, 6, colour(k).stroke_width(2))))?
+                .label(NOT_CONVERGED)
+                .legend(|(x, y)| Circle::new((x + SAMPLE / 2, y), 5, BLACK.stroke_width(2)));
         }
         legend(&mut chart.configure_series_labels(), corner).draw()?;
         Ok(())

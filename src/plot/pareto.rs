@@ -22,6 +22,9 @@ struct ParetoPlot {
     x_desc: String,
     y_desc: String,
     points: Vec<(f64, f64)>,
+    /// Rows whose search (an optimum column's) did not converge or whose starts disagree:
+    /// drawn hollow, left out of the fronts.
+    unsure: Vec<(f64, f64)>,
     fronts: Vec<(String, Vec<(f64, f64)>)>,
 }
 
@@ -46,6 +49,12 @@ pub(crate) fn draw(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
     let (x, y) = (t.num(xc).unwrap_or_default(), t.num(yc).unwrap_or_default());
     let rows: Vec<usize> = (0..t.rows).filter(|&i| t.ok(i) && x[i].is_finite() && y[i].is_finite()).collect();
     let points: Vec<(f64, f64)> = rows.iter().map(|&i| (x[i], y[i])).collect();
+    let status = t.text("status");
+    let unsure: Vec<(f64, f64)> = (0..t.rows)
+        .filter(|&i| status.is_some_and(|s| s[i].starts_with("not converged") || s[i].starts_with("local optimum")))
+        .filter(|&i| x[i].is_finite() && y[i].is_finite())
+        .map(|i| (x[i], y[i]))
+        .collect();
     let swept = p.study.axes.iter().any(|a| a.name == GROUP_BY && a.values.len() > 1);
     let fronts = match t.num(GROUP_BY).filter(|_| swept) {
         Some(g) => {
@@ -63,6 +72,7 @@ pub(crate) fn draw(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
         x_desc: format!("{xc} [{}] (comfort)", label::unit(t.unit(xc))),
         y_desc: format!("{yc} [{}] (road holding)", label::unit(t.unit(yc))),
         points,
+        unsure,
         fronts,
     };
     save(&fig, &p.plots_dir()?, "pareto")
@@ -81,8 +91,9 @@ impl Figure for ParetoPlot {
         DB::ErrorType: 'static,
     {
         let area = header(root, &self.title, &self.subtitle)?;
-        let (x0, x1) = padded(self.points.iter().map(|p| p.0));
-        let (y0, y1) = padded(self.points.iter().map(|p| p.1));
+        let all = || self.points.iter().chain(&self.unsure);
+        let (x0, x1) = padded(all().map(|p| p.0));
+        let (y0, y1) = padded(all().map(|p| p.1));
         let (x, y) = (AxisCoord::linear(x0, x1), AxisCoord::linear(y0, y1));
         let corner = quiet_corner(self.points.iter().map(|p| (x.fraction(p.0), y.fraction(p.1))));
         let mut chart = xy_chart(&area, (x, y), (&self.x_desc, &self.y_desc))?;
@@ -91,6 +102,13 @@ impl Figure for ParetoPlot {
             .draw_series(self.points.iter().map(|&p| Circle::new(p, 2, grey.filled())))?
             .label("design points")
             .legend(move |(x, y)| Circle::new((x + SAMPLE / 2, y), 3, grey.filled()));
+        if !self.unsure.is_empty() {
+            let dark = RGBColor(110, 110, 110);
+            chart
+                .draw_series(self.unsure.iter().map(|&p| Circle::new(p, 4, dark.stroke_width(2))))?
+                .label("not converged or local optimum (not in the front)")
+                .legend(move |(x, y)| Circle::new((x + SAMPLE / 2, y), 4, dark.stroke_width(2)));
+        }
         for (k, (name, line)) in self.fronts.iter().enumerate() {
             let c = colour(k);
             // Markers only where they can be told apart.
