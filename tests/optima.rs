@@ -97,8 +97,9 @@ fn refined_grid(dir: &Path, layout: &str, elements: &[(&str, f64)], target: &str
 /// `best_rms_<target>` of `layout` and where it is reached (the elements' columns), checked
 /// against [`refined_grid`]: never above it, within 1e-5 of it when ok, and the RMS at the
 /// reported element values (evaluated again as a grid point) is the reported value. `on`:
-/// the elements expected on a bound of the box, low (-1) or high (+1).
-fn check_layout(dir: &Path, layout: &str, elements: &[(&str, f64)], target: &str, on: &[(&str, i32)]) {
+/// the elements expected on a bound of the box, low (-1) or high (+1), the others inside
+/// (`None`: not checked).
+fn check_layout(dir: &Path, layout: &str, elements: &[(&str, f64)], target: &str, on: Option<&[(&str, i32)]>) {
     let best_col = format!("best_rms_{target}");
     let fixed: String = elements.iter().map(|(e, v)| format!("{e} = {v:e}\n")).collect();
     let text = format!(
@@ -122,6 +123,7 @@ fn check_layout(dir: &Path, layout: &str, elements: &[(&str, f64)], target: &str
     let x: Vec<f64> = elements.iter().map(|(e, _)| floats(&df, &format!("{best_col}_at_{e}"))[0]).collect();
     for (&(e, v), &xe) in elements.iter().zip(&x) {
         assert!(xe >= v / 30.0 * (1.0 - 1e-12) && xe <= v * 30.0 * (1.0 + 1e-12), "{what}: {e} = {xe} outside its box");
+        let Some(on) = on else { continue };
         let side = on.iter().find(|(n, _)| *n == e).map_or(0, |o| o.1);
         let bound = match side {
             -1 => Some(v / 30.0),
@@ -146,10 +148,10 @@ fn check_layout(dir: &Path, layout: &str, elements: &[(&str, f64)], target: &str
 fn layout_optimum_inside_the_box() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
-    check_layout(dir, "k | c", &[("c", 6614.0)], "body_acc_wk", &[]);
-    check_layout(dir, "k | c", &[("c", 6614.0)], "tyre_load", &[]);
-    check_layout(dir, "k | (c_s - b_s)", &[("c_s", 6614.0), ("b_s", 100.0)], "body_acc_wk", &[]);
-    check_layout(dir, "k | (c_s - b_s)", &[("c_s", 6614.0), ("b_s", 100.0)], "tyre_load", &[]);
+    check_layout(dir, "k | c", &[("c", 6614.0)], "body_acc_wk", Some(&[]));
+    check_layout(dir, "k | c", &[("c", 6614.0)], "tyre_load", Some(&[]));
+    check_layout(dir, "k | (c_s - b_s)", &[("c_s", 6614.0), ("b_s", 100.0)], "body_acc_wk", Some(&[]));
+    check_layout(dir, "k | (c_s - b_s)", &[("c_s", 6614.0), ("b_s", 100.0)], "tyre_load", Some(&[]));
 }
 
 /// The optimum on one bound: the inerter of `k | c | b_s` at its least for road holding, the
@@ -158,9 +160,9 @@ fn layout_optimum_inside_the_box() {
 fn layout_optimum_on_a_bound() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
-    check_layout(dir, "k | c | b_s", &[("c", 6614.0), ("b_s", 100.0)], "tyre_load", &[("b_s", -1)]);
-    check_layout(dir, "k | c | b", &[("c", 6614.0), ("b", 100.0)], "tyre_load", &[("b", -1)]);
-    check_layout(dir, "k | (k_s - c_s)", &[("k_s", 35000.0), ("c_s", 6614.0)], "body_acc_wk", &[("k_s", 1)]);
+    check_layout(dir, "k | c | b_s", &[("c", 6614.0), ("b_s", 100.0)], "tyre_load", Some(&[("b_s", -1)]));
+    check_layout(dir, "k | c | b", &[("c", 6614.0), ("b", 100.0)], "tyre_load", Some(&[("b", -1)]));
+    check_layout(dir, "k | (k_s - c_s)", &[("k_s", 35000.0), ("c_s", 6614.0)], "body_acc_wk", Some(&[("k_s", 1)]));
 }
 
 /// The optimum on two bounds: `k | c | b_s` for road holding from a damper of 100 N s/m (its
@@ -169,7 +171,7 @@ fn layout_optimum_on_a_bound() {
 fn layout_optimum_on_two_bounds() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
-    check_layout(dir, "k | c | b_s", &[("c", 100.0), ("b_s", 100.0)], "tyre_load", &[("c", 1), ("b_s", -1)]);
+    check_layout(dir, "k | c | b_s", &[("c", 100.0), ("b_s", 100.0)], "tyre_load", Some(&[("c", 1), ("b_s", -1)]));
 }
 
 /// The layouts with three and four free elements, whose boxes hold several local optima: the
@@ -179,10 +181,24 @@ fn layout_optimum_of_three_and_four_elements() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
     let three = [("c", 6614.0), ("c_s", 6614.0), ("b_s", 100.0)];
-    check_layout(dir, "k | c | (c_s - b_s)", &three, "body_acc_wk", &[("c_s", 1)]);
-    check_layout(dir, "k | c | (c_s - b_s)", &three, "tyre_load", &[("c", -1)]);
+    check_layout(dir, "k | c | (c_s - b_s)", &three, "body_acc_wk", Some(&[("c_s", 1)]));
+    check_layout(dir, "k | c | (c_s - b_s)", &three, "tyre_load", Some(&[("c", -1)]));
     let four = [("c", 6614.0), ("k_s", 35000.0), ("c_s", 6614.0), ("b_s", 100.0)];
-    check_layout(dir, "k | c | ((k_s | c_s) - b_s)", &four, "body_acc_wk", &[("c", -1)]);
+    check_layout(dir, "k | c | ((k_s | c_s) - b_s)", &four, "body_acc_wk", Some(&[("c", -1)]));
+}
+
+/// Where the bounded Nelder–Mead stalled (as a new user would try them): `k | c | (k_s -
+/// b_s)` for comfort came out 4.6 % above the least value, `k | c | ((k_s | c_s) - b_s)`
+/// 3.7 % (comfort, every element a tenth of the road car's) and 8.7 % (road holding, ten
+/// times).
+#[test]
+fn layout_optima_where_the_old_search_stalled() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    check_layout(dir, "k | c | (k_s - b_s)", &[("c", 6614.0), ("k_s", 35000.0), ("b_s", 100.0)], "body_acc_wk", None);
+    let four = |x: f64| [("c", 6614.0 * x), ("k_s", 35000.0 * x), ("c_s", 6614.0 * x), ("b_s", 100.0 * x)];
+    check_layout(dir, "k | c | ((k_s | c_s) - b_s)", &four(0.1), "body_acc_wk", None);
+    check_layout(dir, "k | c | ((k_s | c_s) - b_s)", &four(10.0), "tyre_load", None);
 }
 
 /// The full car of `full-car-optimum` (identical tracks, class C at 25 m/s).
