@@ -274,10 +274,18 @@ fn inerter_map_frequencies() {
 
 /// Layouts: the road car's `k | c` at c_opt on the full band is exact, so its RMS values are
 /// the errata's (B = 1e-6, u = 20) scaled to class C at 25 m/s; every layout's best is no worse
-/// than its given element values.
+/// than its given element values. The comfort of the three- and four-element layouts has
+/// several local optima in the box, which their rows say (`local optimum`: the starts of the
+/// layout's optimum disagree); every other row is ok.
 #[test]
 fn layouts_study() {
-    let df = table("layouts");
+    let df = read_table(&shipped().join("layouts").join("results"));
+    let status = strings(&df, "status");
+    let local = "local optimum: the starts of best_rms_body_acc_wk disagree";
+    for (s, l) in status.iter().zip(strings(&df, "layout")) {
+        let several = l == "k | c | (c_s - b_s)" || l == "k | c | ((k_s | c_s) - b_s)";
+        assert_eq!(s, if several { local } else { "ok" }, "layouts: {l}");
+    }
     let (m_s, layout) = (floats(&df, "m_s"), strings(&df, "layout"));
     let i = (0..df.height()).find(|&i| m_s[i] == 1000.0 && layout[i] == "k | c").unwrap();
     let road = (2.56e-6f64 * 25.0 / (1e-6 * 20.0)).sqrt();
