@@ -2,8 +2,7 @@
 //! is the authority: a dataset is complete when every part is recorded, every recorded file
 //! passes the check ([`crate::sink::verify`]: quick by default, the content hash of every
 //! byte with `--verify`), no other file is in its tables, and every step that needs all rows
-//! is done. Memory and time do not depend on the number of points: a second per thousand
-//! parts for the quick check.
+//! is done. Memory and time grow with the parts recorded, not with the study's points.
 
 use crate::points::Shard;
 use crate::sink::verify::{self, Depth, Report};

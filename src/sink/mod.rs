@@ -12,6 +12,7 @@ pub mod verify;
 pub use dir::OutputDir;
 pub use lock::{LockError, RunLock};
 pub use manifest::{FileRecord, Manifest, PartRecord, ShardRecord, StepRecord, host_name, local_time, now_unix};
+pub(crate) use parquet::read_error;
 pub use parquet::{EncodedChunk, ParquetSink, TableEncoder, TableMeta, read_points, read_statuses};
 
 use crate::table::Chunk;

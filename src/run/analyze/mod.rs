@@ -270,7 +270,7 @@ impl Rows {
 }
 
 pub(crate) fn bad(path: &std::path::Path, e: PolarsError) -> SinkError {
-    SinkError::Parquet { action: "reading", path: path.to_path_buf(), message: e.to_string() }
+    crate::sink::read_error(path, e)
 }
 
 pub(crate) fn read(path: &std::path::Path, columns: Option<&[String]>) -> Result<DataFrame, SinkError> {
