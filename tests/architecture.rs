@@ -52,18 +52,119 @@ fn files(module: &str) -> Vec<PathBuf> {
     out
 }
 
-/// The code of a file before its test module, comments removed.
+/// The code of a file that is not under test: comments, string and character literals
+/// removed, and every item marked `#[cfg(test)]` (with the attributes after its mark) cut
+/// out, wherever it stands in the file: a test module declared early does not hide the
+/// code after it.
 fn code(path: &Path) -> String {
-    let text = fs::read_to_string(path).unwrap();
-    let mut out = String::new();
-    for line in text.lines() {
-        if line.trim_start().starts_with("#[cfg(test)]") {
-            break;
+    without_test_items(&strip(&fs::read_to_string(path).unwrap()))
+}
+
+/// The text without comments (`//`, nested `/* */`), string literals (plain, byte and raw)
+/// and character literals, each replaced by a space, so that braces can be counted.
+fn strip(text: &str) -> String {
+    let c: Vec<char> = text.chars().collect();
+    let mut out = String::with_capacity(text.len());
+    let mut i = 0;
+    let at = |i: usize, s: &str| s.chars().enumerate().all(|(k, ch)| c.get(i + k) == Some(&ch));
+    while i < c.len() {
+        if at(i, "//") {
+            while i < c.len() && c[i] != '\n' {
+                i += 1;
+            }
+        } else if at(i, "/*") {
+            let mut depth = 0;
+            while i < c.len() {
+                if at(i, "/*") {
+                    depth += 1;
+                    i += 2;
+                } else if at(i, "*/") {
+                    depth -= 1;
+                    i += 2;
+                    if depth == 0 {
+                        break;
+                    }
+                } else {
+                    i += 1;
+                }
+            }
+            out.push(' ');
+        } else if c[i] == 'r'
+            && (c.get(i + 1) == Some(&'"') || c.get(i + 1) == Some(&'#'))
+            && (i == 0 || !(c[i - 1].is_alphanumeric() || c[i - 1] == '_'))
+        {
+            let hashes = c[i + 1..].iter().take_while(|&&ch| ch == '#').count();
+            if c.get(i + 1 + hashes) != Some(&'"') {
+                out.push(c[i]);
+                i += 1;
+                continue;
+            }
+            let close: String = std::iter::once('"').chain(std::iter::repeat_n('#', hashes)).collect();
+            i += 2 + hashes;
+            while i < c.len() && !at(i, &close) {
+                i += 1;
+            }
+            i += close.chars().count();
+            out.push(' ');
+        } else if c[i] == '"' {
+            i += 1;
+            while i < c.len() && c[i] != '"' {
+                i += if c[i] == '\\' { 2 } else { 1 };
+            }
+            i += 1;
+            out.push(' ');
+        } else if c[i] == '\'' && (c.get(i + 1) == Some(&'\\') || c.get(i + 2) == Some(&'\'')) {
+            // a character literal ('x', '\n', '\u{..}'); a lifetime ('a) has no closing quote
+            i += 1;
+            while i < c.len() && c[i] != '\'' {
+                i += if c[i] == '\\' { 2 } else { 1 };
+            }
+            i += 1;
+            out.push(' ');
+        } else {
+            out.push(c[i]);
+            i += 1;
         }
-        let line = line.split("//").next().unwrap_or("");
-        out.push_str(line);
-        out.push('\n');
     }
+    out
+}
+
+/// The stripped code with every `#[cfg(test)]` item removed: the mark, any attributes after
+/// it, and the item up to its `;` or its matching closing brace.
+fn without_test_items(code: &str) -> String {
+    const MARK: &str = "#[cfg(test)]";
+    let mut out = String::new();
+    let mut rest = code;
+    while let Some(start) = rest.find(MARK) {
+        out.push_str(&rest[..start]);
+        let mut item = rest[start + MARK.len()..].trim_start();
+        // further attributes of the same item
+        while item.starts_with("#[") {
+            let end = item.find(']').map_or(item.len(), |e| e + 1);
+            item = item[end..].trim_start();
+        }
+        let mut depth = 0usize;
+        let mut end = item.len();
+        for (k, ch) in item.char_indices() {
+            match ch {
+                '{' => depth += 1,
+                '}' => {
+                    depth = depth.saturating_sub(1);
+                    if depth == 0 {
+                        end = k + 1;
+                        break;
+                    }
+                }
+                ';' if depth == 0 => {
+                    end = k + 1;
+                    break;
+                }
+                _ => {}
+            }
+        }
+        rest = &item[end..];
+    }
+    out.push_str(rest);
     out
 }
 
@@ -120,8 +221,49 @@ fn no_module_imports_one_above_it() {
 /// The checker itself: it sees a plain path, a group, and ignores comments and test code.
 #[test]
 fn the_checker_sees_imports() {
-    let modules: BTreeSet<String> = ["road", "study", "table"].map(String::from).into();
+    let modules: BTreeSet<String> = ["road", "study", "table", "plot", "run"].map(String::from).into();
     let code_text = "use crate::road::X;\nuse crate::{study::S, table::T};\n// crate::plot\n";
-    let found = imports(code_text, &modules);
+    let found = imports(&without_test_items(&strip(code_text)), &modules);
     assert_eq!(found, ["road", "study", "table"].map(String::from).into());
+}
+
+/// Only the items marked `#[cfg(test)]` are left out: code after an early test module, and
+/// between two of them, is read, whatever braces its strings and characters hold.
+#[test]
+fn the_checker_reads_past_test_modules() {
+    let modules: BTreeSet<String> = ["road", "study", "table", "plot", "run", "sink"].map(String::from).into();
+    let code_text = r##"
+//! A model.
+#[cfg(test)]
+mod tests;
+#[cfg(test)]
+#[allow(dead_code)]
+mod inline {
+    use crate::run::R;
+    fn f() -> &'static str { "}" }
+}
+fn g<'a>(x: &'a str) -> char { let _ = r#"{ crate::plot "#; let _ = "\"{"; '{' }
+/* crate::sink, /* nested */ still a comment */
+use crate::study::Upward;
+#[cfg(test)] fn helper() { let _ = crate::table::T; }
+pub fn h() { crate::road::x(); }
+"##;
+    let found = imports(&without_test_items(&strip(code_text)), &modules);
+    assert_eq!(found, ["road", "study"].map(String::from).into(), "read: {}", without_test_items(&strip(code_text)));
+}
+
+/// The real files: a model's `mod.rs` declares its test module within its first lines, and
+/// the code after it is read (an upward import planted there would be found).
+#[test]
+fn the_checker_reads_a_whole_model() {
+    let path = root().join("src/models/quarter_car/mod.rs");
+    let text = fs::read_to_string(&path).unwrap();
+    let first_test = text.lines().position(|l| l.trim_start().starts_with("#[cfg(test)]"));
+    let read = code(&path);
+    let lines = text.lines().count();
+    assert!(first_test.is_some_and(|l| l < lines / 4), "the case this guards: a test module early in the file");
+    assert!(read.lines().count() > lines * 3 / 4, "only {} of {lines} lines read", read.lines().count());
+    let planted = format!("{text}\n#[cfg(test)]\nmod planted_tests;\nuse crate::run::Planted;\n");
+    let modules = modules();
+    assert!(imports(&without_test_items(&strip(&planted)), &modules).contains("run"));
 }
