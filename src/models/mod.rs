@@ -24,102 +24,121 @@ use std::fmt;
 
 pub use crate::table::ModelError;
 
-/// A model a study can name (`model = "…"`): the one registration of every model.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum ModelKind {
+/// The one registration of every model: its variant and doc, its specification, the adapter
+/// that evaluates its points, and its domain. [`ModelKind`], [`ModelKind::ALL`],
+/// [`ModelKind::TIME`], [`ModelKind::spec`], [`ModelKind::visit`] and
+/// [`ModelKind::visit_pair`] are generated from this table; adding a model is one row here
+/// (see ARCHITECTURE.md, "How to add a model").
+macro_rules! register_models {
+    ($($(#[doc = $doc:literal])* $name:ident => $spec:expr, $points:expr, $domain:ident;)*) => {
+        /// A model a study can name (`model = "…"`), registered in [`register_models!`].
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+        pub enum ModelKind {
+            $($(#[doc = $doc])* $name,)*
+        }
+
+        impl ModelKind {
+            /// Every frequency-domain model, in the order the documentation lists them (each
+            /// of the three cars also has a time-domain model, [`Self::TIME`]).
+            pub const ALL: &'static [ModelKind] = register_models!(@only frequency $($name $domain)*);
+
+            /// The time-domain models, named like their frequency-domain ones: a study selects
+            /// them with a `[time]` table.
+            pub const TIME: &'static [ModelKind] = register_models!(@only time $($name $domain)*);
+
+            /// The model's specification.
+            pub fn spec(self) -> &'static ModelSpec {
+                match self {
+                    $(ModelKind::$name => &$spec,)*
+                }
+            }
+
+            /// Runs `f` with the model's adapter for a study's configuration.
+            pub fn visit<R>(self, config: &ModelConfig, f: impl ModelVisitor<Output = R>) -> R {
+                match self {
+                    $(ModelKind::$name => f.visit(&($points)(config)),)*
+                }
+            }
+
+            /// Runs `f` with two adapters of the model, for two configurations (an
+            /// optimisation's search, which computes only what it needs, and its full row).
+            pub fn visit_pair<R>(
+                self,
+                first: &ModelConfig,
+                second: &ModelConfig,
+                f: impl PairVisitor<Output = R>,
+            ) -> R {
+                match self {
+                    $(ModelKind::$name => f.visit(&($points)(first), &($points)(second)),)*
+                }
+            }
+        }
+
+        // every registered model's row fits the engine's rows: a model with more inputs or
+        // outputs fails to compile here, at its registration, not at run time
+        $(const _: () = assert!(
+            $spec.inputs.len() <= crate::table::MAX_INPUTS && $spec.outputs.len() <= MAX_OUTPUTS,
+            concat!("model ", stringify!($name), " has more inputs or outputs than a row holds (table::row)")
+        );)*
+    };
+    // the variants of one domain, in the table's order
+    (@only $want:ident $($name:ident $domain:ident)*) => {{
+        const ROWS: &[(ModelKind, bool)] =
+            &[$((ModelKind::$name, register_models!(@is $want $domain)),)*];
+        const COUNT: usize = {
+            let (mut n, mut i) = (0, 0);
+            while i < ROWS.len() {
+                n += ROWS[i].1 as usize;
+                i += 1;
+            }
+            n
+        };
+        const ONLY: [ModelKind; COUNT] = {
+            let mut out = [ROWS[0].0; COUNT];
+            let (mut n, mut i) = (0, 0);
+            while i < ROWS.len() {
+                if ROWS[i].1 {
+                    out[n] = ROWS[i].0;
+                    n += 1;
+                }
+                i += 1;
+            }
+            out
+        };
+        &ONLY
+    }};
+    (@is frequency frequency) => { true };
+    (@is time time) => { true };
+    (@is $want:ident $domain:ident) => { false };
+}
+
+register_models! {
     /// `quarter_car`: the book's full car as a quarter car, Fig. 10.4.
-    QuarterCar,
+    QuarterCar => quarter_car::SPEC, quarter_car::QuarterCarPoints::new, frequency;
     /// `pitch_plane`: bounce and pitch on rigid tyres, Fig. 10.15.
-    PitchPlane,
+    PitchPlane => pitch_plane::SPEC, pitch_plane::PitchPlanePoints::new, frequency;
     /// `half_car`: the 4-DOF model of eqs. 10.5–10.8.
-    HalfCar,
+    HalfCar => half_car::SPEC, half_car::HalfCarPoints::new, frequency;
     /// `full_car`: the 7-DOF car with roll, anti-roll bars and a two-track road.
-    FullCar,
+    FullCar => full_car::SPEC, full_car::FullCarPoints::new, frequency;
     /// `quarter_car` with `[time]`: integrated in time.
-    QuarterCarTime,
+    QuarterCarTime => time::cars::QUARTER, |c| time::TimePoints::new(time::Body::Quarter, c), time;
     /// `half_car` with `[time]`.
-    HalfCarTime,
+    HalfCarTime => time::cars::HALF, |c| time::TimePoints::new(time::Body::Half, c), time;
     /// `full_car` with `[time]`.
-    FullCarTime,
+    FullCarTime => time::cars::FULL, |c| time::TimePoints::new(time::Body::Full, c), time;
 }
 
 impl ModelKind {
-    /// Every frequency-domain model, in the order the documentation lists them (each of
-    /// the three cars also has a time-domain model, [`Self::TIME`]).
-    pub const ALL: [ModelKind; 4] =
-        [ModelKind::QuarterCar, ModelKind::PitchPlane, ModelKind::HalfCar, ModelKind::FullCar];
-
-    /// The time-domain models, named like their frequency-domain ones: a study selects them
-    /// with a `[time]` table.
-    pub const TIME: [ModelKind; 3] = [ModelKind::QuarterCarTime, ModelKind::HalfCarTime, ModelKind::FullCarTime];
-
-    /// The model's specification.
-    pub fn spec(self) -> &'static ModelSpec {
-        match self {
-            ModelKind::QuarterCar => &quarter_car::SPEC,
-            ModelKind::PitchPlane => &pitch_plane::SPEC,
-            ModelKind::HalfCar => &half_car::SPEC,
-            ModelKind::FullCar => &full_car::SPEC,
-            ModelKind::QuarterCarTime => &time::cars::QUARTER,
-            ModelKind::HalfCarTime => &time::cars::HALF,
-            ModelKind::FullCarTime => &time::cars::FULL,
-        }
-    }
-
     /// The model in the time domain (a study with `[time]`), `None` for the pitch plane,
-    /// which has no tyres.
+    /// which has no tyres: the time-domain model of the same name.
     pub fn in_time(self) -> Option<ModelKind> {
-        match self {
-            ModelKind::QuarterCar | ModelKind::QuarterCarTime => Some(ModelKind::QuarterCarTime),
-            ModelKind::HalfCar | ModelKind::HalfCarTime => Some(ModelKind::HalfCarTime),
-            ModelKind::FullCar | ModelKind::FullCarTime => Some(ModelKind::FullCarTime),
-            ModelKind::PitchPlane => None,
-        }
+        Self::TIME.iter().copied().find(|m| m.name() == self.name())
     }
 
     /// Whether the model is integrated in time.
     pub fn is_time(self) -> bool {
         Self::TIME.contains(&self)
-    }
-
-    /// The time-domain car of a time-domain model.
-    fn body(self) -> time::Body {
-        match self {
-            ModelKind::HalfCarTime => time::Body::Half,
-            ModelKind::FullCarTime => time::Body::Full,
-            _ => time::Body::Quarter,
-        }
-    }
-
-    /// Runs `f` with the model's adapter for a study's configuration.
-    pub fn visit<R>(self, config: &ModelConfig, f: impl ModelVisitor<Output = R>) -> R {
-        match self {
-            ModelKind::QuarterCar => f.visit(&quarter_car::QuarterCarPoints::new(config)),
-            ModelKind::PitchPlane => f.visit(&pitch_plane::PitchPlanePoints::new(config)),
-            ModelKind::HalfCar => f.visit(&half_car::HalfCarPoints::new(config)),
-            ModelKind::FullCar => f.visit(&full_car::FullCarPoints::new(config)),
-            ModelKind::QuarterCarTime | ModelKind::HalfCarTime | ModelKind::FullCarTime => {
-                f.visit(&time::TimePoints::new(self.body(), config))
-            }
-        }
-    }
-
-    /// Runs `f` with two adapters of the model, for two configurations (an optimisation's
-    /// search, which computes only what it needs, and its full row).
-    pub fn visit_pair<R>(self, first: &ModelConfig, second: &ModelConfig, f: impl PairVisitor<Output = R>) -> R {
-        match self {
-            ModelKind::QuarterCar => {
-                f.visit(&quarter_car::QuarterCarPoints::new(first), &quarter_car::QuarterCarPoints::new(second))
-            }
-            ModelKind::PitchPlane => {
-                f.visit(&pitch_plane::PitchPlanePoints::new(first), &pitch_plane::PitchPlanePoints::new(second))
-            }
-            ModelKind::HalfCar => f.visit(&half_car::HalfCarPoints::new(first), &half_car::HalfCarPoints::new(second)),
-            ModelKind::FullCar => f.visit(&full_car::FullCarPoints::new(first), &full_car::FullCarPoints::new(second)),
-            ModelKind::QuarterCarTime | ModelKind::HalfCarTime | ModelKind::FullCarTime => {
-                f.visit(&time::TimePoints::new(self.body(), first), &time::TimePoints::new(self.body(), second))
-            }
-        }
     }
 
     /// The name used in study files.
@@ -129,7 +148,7 @@ impl ModelKind {
 
     /// Parses a study file's `model` value.
     pub fn parse(name: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|m| m.name() == name)
+        Self::ALL.iter().copied().find(|m| m.name() == name)
     }
 
     /// The model's input parameters.
@@ -423,7 +442,7 @@ mod tests {
     /// input, every `plain_only` and `headline` name is one of its outputs).
     #[test]
     fn specifications_are_consistent() {
-        for model in ModelKind::ALL {
+        for &model in ModelKind::ALL {
             let spec = model.spec();
             let mut names: Vec<&str> =
                 spec.inputs.iter().map(|i| i.name).chain(spec.outputs.iter().map(|c| c.name)).collect();
