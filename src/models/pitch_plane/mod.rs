@@ -219,6 +219,8 @@ impl PitchPlane {
 }
 
 #[cfg(test)]
+mod dense_tests;
+#[cfg(test)]
 mod tests;
 
 impl super::TwoAxle for PitchPlane {
