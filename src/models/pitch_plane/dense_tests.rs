@@ -118,8 +118,8 @@ fn check(car: Car) {
     let pairs_ref: Vec<(&str, f64, f64)> = pairs.iter().map(|(n, a, b)| (n.as_str(), *a, *b)).collect();
     dense::compare(&pairs_ref, 1e-9).unwrap_or_else(|e| panic!("{car:?} undamped:\n{e}"));
     // the bounce mode: the one whose node is farther from G_s
-    let farther = if out[Out::d_1].abs() > out[Out::d_2].abs() { 1.0 } else { 2.0 };
-    assert_eq!(out[Out::bounce_mode], farther, "{car:?}: bounce mode");
+    let farther: u32 = if out[Out::d_1].abs() > out[Out::d_2].abs() { 1 } else { 2 };
+    assert_eq!(out[Out::bounce_mode] as u32, farther, "{car:?}: bounce mode");
     // damped modes, matched by damped frequency
     let damped = d.modes();
     let engine = [
