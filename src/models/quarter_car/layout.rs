@@ -183,9 +183,9 @@ impl<'a> LayoutCar<'a> {
         Some((sys, rows))
     }
 
-    /// The modes of the car with its network, ordered by ω (the network's internal states
-    /// add modes to the car's two; the first two are reported as the car's).
-    pub fn damped_modes(&self, ws: &mut EigenWorkspace, out: &mut [DampedMode]) -> Result<usize, ModelError> {
+    /// Loads the realisation's state matrix (in real time: A·ω₀) into `ws`, resized when
+    /// needed, and solves its eigenproblem; returns the number of states.
+    fn solve(&self, ws: &mut EigenWorkspace) -> Result<usize, ModelError> {
         let (sys, _) = self.realisation().ok_or(ModelError::Numerical("the layout's realisation is too large"))?;
         let n = sys.n;
         if ws.dim() != n {
@@ -198,27 +198,26 @@ impl<'a> LayoutCar<'a> {
             }
         }
         ws.solve().map_err(|_| ModelError::Numerical("eigensolver did not converge"))?;
+        Ok(n)
+    }
+
+    /// The modes of the car with its network, ordered by ω (the network's internal states
+    /// add modes to the car's two; the first two are reported as the car's).
+    pub fn damped_modes(&self, ws: &mut EigenWorkspace, out: &mut [DampedMode]) -> Result<usize, ModelError> {
+        self.solve(ws)?;
         Ok(damped_modes(ws, out))
     }
 
     /// Every root of the characteristic polynomial P (the car's two modes and the network's
     /// internal ones), from the realisation's eigenvalues, with bounds on their relative
     /// errors ([`crate::numeric::roots::bound`] on P scaled to ω₀). A root with ζ below
-    /// 1e-12 is put on the imaginary axis: an undamped mode.
+    /// 1e-12 is put on the imaginary axis: an undamped mode. `ws` keeps the solved
+    /// eigenproblem, so [`damped_modes`] can read the same modes from it without a second
+    /// solve.
     pub fn characteristic_roots(&self, ws: &mut EigenWorkspace) -> Result<CharacteristicRoots, ModelError> {
         let (big_p, _) = self.polynomials();
-        let (sys, _) = self.realisation().ok_or(ModelError::Numerical("the layout's realisation is too large"))?;
-        let n = sys.n;
-        if ws.dim() != n {
-            *ws = EigenWorkspace::new(n);
-        }
+        let n = self.solve(ws)?;
         let w0 = self.omega0();
-        for i in 0..n {
-            for j in 0..n {
-                ws.set(i, j, sys.a[i][j] * w0);
-            }
-        }
-        ws.solve().map_err(|_| ModelError::Numerical("eigensolver did not converge"))?;
         let mut scaled = [0.0; POLY_CAP];
         for (j, (out, v)) in scaled.iter_mut().zip(big_p.coeffs()).enumerate() {
             *out = v * w0.powi(j as i32);

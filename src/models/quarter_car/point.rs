@@ -226,24 +226,30 @@ impl QuarterCarPoints {
             .map_err(|e| Cow::Owned(e.status()))?;
         let mut status = Ok(());
         out[Out::c_opt] = crate::models::quarter_car::c_opt(v[In::m_s], v[In::k], v[In::p]);
-        if self.wants(&MODES) {
-            note(&mut status, self.layout_modes(&car, ws, out));
-        }
-        if self.wants(&PEAKS) {
-            match car.characteristic_roots(&mut ws.eig) {
-                Ok(roots) => {
-                    let acc = car.peak(Response::BodyAcc, &roots, &mut ws.peaks);
-                    let tyre = car.peak(Response::TyreLoad, &roots, &mut ws.peaks);
+        let rms = self.road.is_some() && (self.wants(&RMS) || self.wants(&[Out::comfort, Out::rms_error]));
+        // one eigen-decomposition of the realisation serves the modes, the peaks and the RMS
+        let roots = (self.wants(&MODES) || self.wants(&PEAKS) || rms).then(|| car.characteristic_roots(&mut ws.eig));
+        match roots {
+            Some(Ok(ref roots)) => {
+                if self.wants(&MODES) {
+                    note(&mut status, Self::layout_modes(&car, ws, out));
+                }
+                if self.wants(&PEAKS) {
+                    let acc = car.peak(Response::BodyAcc, roots, &mut ws.peaks);
+                    let tyre = car.peak(Response::TyreLoad, roots, &mut ws.peaks);
                     put(out, PEAKS, [acc.value, acc.f, tyre.value, tyre.f]);
                 }
-                Err(e) => note(&mut status, Err(e)),
             }
+            Some(Err(ref e)) => note(&mut status, Err(e.clone())),
+            None => {}
         }
         if let Some(road) = &self.road {
             let point = ROAD.point(v);
-            if self.wants(&RMS) || self.wants(&[Out::comfort, Out::rms_error]) {
+            if let Some(Ok(roots)) = roots
+                && rms
+            {
                 let with_wk = self.wants(&[Out::rms_body_acc_wk, Out::comfort]);
-                match road.layout_car(&car, point, with_wk, &mut ws.eig, &mut ws.road) {
+                match road.layout_car_with_roots(&car, roots, point, with_wk, &mut ws.road) {
                     Ok(r) => {
                         self.write_rms(&r, car.m_s + car.m_n, with_wk, out);
                         note_accuracy(&mut status, r.error, r.infinite(), road.rtol());
@@ -258,15 +264,12 @@ impl QuarterCarPoints {
         status
     }
 
-    fn layout_modes(
-        &self,
-        car: &LayoutCar,
-        ws: &mut Workspace,
-        out: &mut [f64; MAX_OUTPUTS],
-    ) -> Result<(), ModelError> {
+    /// The car's two modes from the eigen-decomposition `ws.eig` holds (solved by
+    /// [`LayoutCar::characteristic_roots`]).
+    fn layout_modes(car: &LayoutCar, ws: &Workspace, out: &mut [f64; MAX_OUTPUTS]) -> Result<(), ModelError> {
         let mut modes =
             [DampedMode { mu: nalgebra::Complex::new(0.0, 0.0), omega: 0.0, zeta: 0.0, omega_d: 0.0, index: 0 }; 12];
-        let n = car.damped_modes(&mut ws.eig, &mut modes)?;
+        let n = crate::numeric::eig::damped_modes(&ws.eig, &mut modes);
         if n < 2 {
             return Err(ModelError::Numerical("fewer than two modes"));
         }

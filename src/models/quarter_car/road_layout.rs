@@ -148,6 +148,18 @@ impl RoadSetup {
         ws: &mut RoadWorkspace,
     ) -> Result<QuarterCarRms, ModelError> {
         let roots = car.characteristic_roots(eig)?;
+        self.layout_car_with_roots(car, roots, road, with_wk, ws)
+    }
+
+    /// [`Self::layout_car`] from the car's characteristic roots, already computed.
+    pub fn layout_car_with_roots(
+        &self,
+        car: &LayoutCar,
+        roots: CharacteristicRoots,
+        road: RoadPoint,
+        with_wk: bool,
+        ws: &mut RoadWorkspace,
+    ) -> Result<QuarterCarRms, ModelError> {
         let (_, numerators) = car.polynomials();
         let numerators = numerators.each_ref().map(even_odd);
         let spectrum = LayoutCarSpectrum { car, roots, numerators, squared: car.spectrum() };

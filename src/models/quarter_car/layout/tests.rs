@@ -144,3 +144,24 @@ fn spectrum_equals_the_squared_gains() {
         }
     }
 }
+
+/// One eigen-decomposition serves a point: the modes read from the workspace that
+/// `characteristic_roots` solved are the ones `damped_modes` solves afresh, and the roots are
+/// those modes (a three-element layout, whose realisation has more states than the car).
+#[test]
+fn the_roots_workspace_holds_the_modes() {
+    let net = Network::parse("k | (c - k_s)").unwrap();
+    let car = LayoutCar::new(1000.0, 100.0, 560e3, &net, values(&[("k", 70e3), ("c", 5000.0), ("k_s", 9e4)])).unwrap();
+    let mut shared = EigenWorkspace::new(4);
+    let roots = car.characteristic_roots(&mut shared).unwrap();
+    let mut from_roots = [placeholder(); 12];
+    let n = crate::numeric::eig::damped_modes(&shared, &mut from_roots);
+    let mut fresh = [placeholder(); 12];
+    let m = car.damped_modes(&mut EigenWorkspace::new(2), &mut fresh).unwrap();
+    assert_eq!((n, roots.n), (m, 5), "the car's two modes among the five roots of its realisation");
+    for (a, b) in from_roots[..n].iter().zip(&fresh[..m]) {
+        assert_eq!((a.mu, a.omega, a.zeta), (b.mu, b.omega, b.zeta));
+        let root = roots.roots[..roots.n].iter().find(|r| (**r - a.mu).norm() <= 1e-12 * a.mu.norm());
+        assert!(root.is_some() || a.mu.im == 0.0, "mode {} not among the roots {:?}", a.mu, &roots.roots[..roots.n]);
+    }
+}
