@@ -2,6 +2,7 @@
 //! named slots generated together with the table, so that no index is written by hand. The
 //! per-wheel parameters (`m_n1` … `p2`) are those of each of the two wheels of an axle.
 
+use crate::models::two_axle::inputs as two_axle;
 use crate::road::inputs as road;
 use crate::road::iso2631::COMFORT_LABELS;
 use crate::table::{Column, Field, InputSpec, Kind, Written};
@@ -9,11 +10,11 @@ use crate::table::{Column, Field, InputSpec, Kind, Written};
 crate::slots! {
     /// The inputs of the full car, in table order (the results' input columns).
     pub enum In: InputSpec = INPUTS {
-        m_s = InputSpec::new("kg", "sprung mass"),
+        m_s = two_axle::M_S,
         J_x = InputSpec::new("kg m^2", "roll moment of inertia about G_s"),
-        J_y = InputSpec::new("kg m^2", "pitch moment of inertia about G_s"),
-        a1 = InputSpec::new("m", "distance of the front axle ahead of G_s"),
-        a2 = InputSpec::new("m", "distance of the rear axle behind G_s"),
+        J_y = two_axle::J_Y,
+        a1 = two_axle::A1,
+        a2 = two_axle::A2,
         t1 = InputSpec::new("m", "front track width"),
         t2 = InputSpec::new("m", "rear track width"),
         m_n1 = InputSpec::new("kg", "unsprung mass of each front wheel"),
@@ -30,13 +31,13 @@ crate::slots! {
         k_arb2 = InputSpec::new("N/m", "rear anti-roll bar: 1/2 k_arb2 (travel_rl - travel_rr)^2"),
         x_seat = InputSpec::new("m", "seat position from G_s, positive rearward"),
         y_seat = InputSpec::new("m", "seat position from G_s, positive to the left"),
-        rho = InputSpec::new("1", "dynamic index J_y/(m_s a1 a2)"),
-        eta = InputSpec::new("1", "stiffness ratio k1 a1/(k2 a2)"),
-        l = InputSpec::new("m", "wheelbase a1 + a2"),
-        chi = InputSpec::new("1", "a2 / l"),
+        rho = two_axle::RHO,
+        eta = two_axle::ETA,
+        l = two_axle::L,
+        chi = two_axle::CHI,
         // a ratio of a proportionally damped car, written only when the study gives it: a
         // car given by c1, c2 (or p1, p2) in other ratios has no beta (or p_k)
-        beta = InputSpec::new("s", "proportional damping c1/k1 = c2/k2").written(Written::WhenGiven),
+        beta = two_axle::BETA.written(Written::WhenGiven),
         mn_ms = InputSpec::new("1", "total unsprung (four wheels) / sprung mass, split between the axles as the sprung mass is, then equally between the wheels"),
         p_k = InputSpec::new("1", "tyre / suspension stiffness, per wheel").written(Written::WhenGiven),
         r_x = InputSpec::new("m", "roll radius of gyration, J_x = m_s r_x^2"),

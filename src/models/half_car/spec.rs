@@ -1,6 +1,7 @@
 //! The table of the half car (eqs. 10.5-10.8): its inputs, outputs and frequency-response fields, with
 //! named slots generated together with the table, so that no index is written by hand.
 
+use crate::models::two_axle::inputs as two_axle;
 use crate::road::inputs as road;
 use crate::road::iso2631::COMFORT_LABELS;
 use crate::table::{Column, Field, InputSpec, Kind};
@@ -8,10 +9,10 @@ use crate::table::{Column, Field, InputSpec, Kind};
 crate::slots! {
     /// The inputs of the half car, in table order (the results' input columns).
     pub enum In: InputSpec = INPUTS {
-        m_s = InputSpec::new("kg", "sprung mass"),
-        J_y = InputSpec::new("kg m^2", "pitch moment of inertia about G_s"),
-        a1 = InputSpec::new("m", "distance of the front axle ahead of G_s"),
-        a2 = InputSpec::new("m", "distance of the rear axle behind G_s"),
+        m_s = two_axle::M_S,
+        J_y = two_axle::J_Y,
+        a1 = two_axle::A1,
+        a2 = two_axle::A2,
         m_n1 = InputSpec::new("kg", "front unsprung mass"),
         m_n2 = InputSpec::new("kg", "rear unsprung mass"),
         k1 = InputSpec::new("N/m", "front suspension stiffness"),
@@ -23,11 +24,11 @@ crate::slots! {
         p1 = InputSpec::new("N/m", "front tyre stiffness"),
         p2 = InputSpec::new("N/m", "rear tyre stiffness"),
         x_seat = InputSpec::new("m", "seat position from G_s, positive rearward"),
-        rho = InputSpec::new("1", "dynamic index J_y/(m_s a1 a2)"),
-        eta = InputSpec::new("1", "stiffness ratio k1 a1/(k2 a2)"),
-        l = InputSpec::new("m", "wheelbase a1 + a2"),
-        chi = InputSpec::new("1", "a2 / l"),
-        beta = InputSpec::new("s", "proportional damping c1/k1 = c2/k2"),
+        rho = two_axle::RHO,
+        eta = two_axle::ETA,
+        l = two_axle::L,
+        chi = two_axle::CHI,
+        beta = two_axle::BETA,
         mn_ms = InputSpec::new("1", "total unsprung / sprung mass, split between the axles as the sprung mass is (10.9)"),
         p_k = InputSpec::new("1", "tyre / suspension stiffness, per axle"),
         u = road::U,

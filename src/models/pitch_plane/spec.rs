@@ -1,26 +1,27 @@
 //! The table of the pitch plane (Fig. 10.15): its inputs, outputs, with
 //! named slots generated together with the table, so that no index is written by hand.
 
+use crate::models::two_axle::inputs as two_axle;
 use crate::table::{Column, InputSpec, Kind};
 
 crate::slots! {
     /// The inputs of the pitch plane, in table order (the results' input columns).
     pub enum In: InputSpec = INPUTS {
-        m_s = InputSpec::new("kg", "sprung mass"),
-        J_y = InputSpec::new("kg m^2", "pitch moment of inertia about G_s"),
-        a1 = InputSpec::new("m", "distance of the front axle ahead of G_s"),
-        a2 = InputSpec::new("m", "distance of the rear axle behind G_s"),
+        m_s = two_axle::M_S,
+        J_y = two_axle::J_Y,
+        a1 = two_axle::A1,
+        a2 = two_axle::A2,
         k1 = InputSpec::new("N/m", "front axle stiffness"),
         k2 = InputSpec::new("N/m", "rear axle stiffness"),
         c1 = InputSpec::new("N s/m", "front axle damping"),
         c2 = InputSpec::new("N s/m", "rear axle damping"),
         k3 = InputSpec::new("N/m", "bounce-only interconnection stiffness (10.9)"),
         c3 = InputSpec::new("N s/m", "bounce-only interconnection damping (10.9)"),
-        rho = InputSpec::new("1", "dynamic index J_y/(m_s a1 a2) (10.80)"),
-        eta = InputSpec::new("1", "stiffness ratio k1 a1/(k2 a2) (10.81)"),
-        l = InputSpec::new("m", "wheelbase a1 + a2"),
-        chi = InputSpec::new("1", "a2 / l"),
-        beta = InputSpec::new("s", "proportional damping c1/k1 = c2/k2 (10.70)"),
+        rho = two_axle::RHO,
+        eta = two_axle::ETA,
+        l = two_axle::L,
+        chi = two_axle::CHI,
+        beta = two_axle::BETA,
         k_zz = InputSpec::new("N/m", "bounce stiffness of the general matrix (10.111)"),
         k_ztheta = InputSpec::new("N", "bounce-pitch coupling stiffness (10.111)"),
         k_thetatheta = InputSpec::new("N m", "pitch stiffness (10.111)"),
