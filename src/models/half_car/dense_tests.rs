@@ -11,11 +11,11 @@ use nalgebra::DVector;
 use std::f64::consts::TAU;
 
 /// (m_n, k, c, b, p) of an axle.
-type Axle = (f64, f64, f64, f64, f64);
+pub(super) type Axle = (f64, f64, f64, f64, f64);
 
 /// The dense half car: w = (z_s, θ, y1, y2), the travels t_iᵀw, the tyres on y_i − h_i,
 /// the rear wheel path delayed by l/u; outputs in the order of the RMS columns.
-fn dense_half_car(body: (f64, f64, f64, f64), front: Axle, rear: Axle, x_seat: f64, u: f64) -> DenseModel {
+pub(super) fn dense_half_car(body: (f64, f64, f64, f64), front: Axle, rear: Axle, x_seat: f64, u: f64) -> DenseModel {
     let (m_s, j_y, a1, a2) = body;
     let mut d = DenseModel::new(4);
     d.m[(0, 0)] = m_s;

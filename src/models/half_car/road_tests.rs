@@ -1,6 +1,9 @@
 //! The half car's road statistics with the wheelbase delay, certified by adaptive
-//! quadrature, against the independent reference band integral.
+//! quadrature, and their error estimate, against the independent reference band integral of
+//! the dense model's responses (`dense_tests::dense_half_car`, assembled from the elements:
+//! nothing of the model's own frequency response is reused).
 
+use super::dense_tests::dense_half_car;
 use super::{Axle, HalfCar};
 use crate::models::TwoAxle;
 use crate::road::quadrature;
@@ -31,22 +34,14 @@ fn half_car_certified() {
         let zeta = modes.iter().map(|m| m.zeta).fold(1.0, f64::min);
         let s = setup(Band::Hz(0.5, 80.0), 512, Method::Auto);
         let r = s.half_car(&car, road, &mut eig, &mut RoadWorkspace::default()).unwrap();
-        let frf = car.frf();
         let tau = car.l() / u;
+        let front = (car.m_n1, car.k1, car.c1, car.b1, car.p1);
+        let rear = (car.m_n2, car.k2, car.c2, car.b2, car.p2);
+        let dense = dense_half_car((car.m_s, car.j_y, car.a1, car.a2), front, rear, car.x_seat, u);
         let want = quadrature::reference_variances(
             |om| {
-                let h = frf.axle_inputs_lu(om).delayed(tau);
-                let x2 = om.powi(4);
-                let seat = h.z_seat.norm_sqr() * x2;
-                [
-                    seat,
-                    seat,
-                    h.theta.norm_sqr() * x2,
-                    h.tyre_load[0].norm_sqr(),
-                    h.tyre_load[1].norm_sqr(),
-                    h.travel[0].norm_sqr(),
-                    h.travel[1].norm_sqr(),
-                ]
+                let g = dense.gains(om);
+                std::array::from_fn(|i| g[i].norm_sqr())
             },
             [false, true, false, false, false, false, false],
             road,
