@@ -9,7 +9,7 @@ use crate::numeric::eig::EigenWorkspace;
 use crate::road::coherence::Coherence;
 use crate::road::iso2631::comfort_label;
 use crate::road::{RoadSetup, RoadWorkspace};
-use crate::table::{FrfRows, MAX_OUTPUTS, Mode, Status, Values};
+use crate::table::{FrfRows, MAX_OUTPUTS, Mode, Status, Values, Wanted};
 use std::borrow::Cow;
 use std::f64::consts::TAU;
 
@@ -44,7 +44,7 @@ const RMS: [Out; 18] = [
 
 /// The full car of one study.
 pub struct FullCarPoints {
-    want: u64,
+    want: Wanted,
     road: Option<RoadSetup>,
     frf: Option<FrfGrid>,
 }
@@ -75,12 +75,7 @@ impl FullCarPoints {
     pub fn new(config: &ModelConfig) -> Self {
         let road = config.road.map(|r| RoadSetup::new(r, &config.w_values));
         let frf = config.frf.map(|(lo, hi, n)| FrfGrid::new(lo, hi, n));
-        Self { want: config.wanted(), road, frf }
-    }
-
-    /// Whether the study asks for any of `slots`.
-    fn wants(&self, slots: &[Out]) -> bool {
-        slots.iter().any(|s| self.want & s.bit() != 0)
+        Self { want: Wanted(config.wanted()), road, frf }
     }
 
     /// The road statistics of a point into `out`.
@@ -133,7 +128,7 @@ impl PointModel for FullCarPoints {
         super::resolve::resolve(v, Mode::Point).map_err(|e| Cow::Owned(e.status))?;
         let car = car(v).map_err(|e| Cow::Owned(e.status()))?;
         let mut status: Status = Ok(());
-        if self.wants(&F_D) || self.wants(&ZETA) {
+        if self.want.any(&F_D) || self.want.any(&ZETA) {
             match car.damped_modes(&mut ws.eig) {
                 Ok(modes) => {
                     for (j, m) in modes.iter().enumerate() {
@@ -145,7 +140,7 @@ impl PointModel for FullCarPoints {
             }
         }
         if let Some(road) = &self.road
-            && self.wants(&RMS)
+            && self.want.any(&RMS)
         {
             let road_status = self.road_statistics(road, &car, v, ws, out);
             if status.is_ok() {

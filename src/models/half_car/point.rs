@@ -8,7 +8,7 @@ use crate::models::{FrfGrid, G, ModelConfig, ModelError, PointModel, note_accura
 use crate::numeric::eig::EigenWorkspace;
 use crate::road::iso2631::comfort_label;
 use crate::road::{RoadSetup, RoadWorkspace};
-use crate::table::{FrfRows, MAX_OUTPUTS, Mode, Status, Values};
+use crate::table::{FrfRows, MAX_OUTPUTS, Mode, Status, Values, Wanted};
 use std::borrow::Cow;
 use std::f64::consts::TAU;
 
@@ -30,7 +30,7 @@ const RMS: [Out; 9] = [
 
 /// The half car of one study.
 pub struct HalfCarPoints {
-    want: u64,
+    want: Wanted,
     road: Option<RoadSetup>,
     frf: Option<FrfGrid>,
 }
@@ -47,12 +47,7 @@ impl HalfCarPoints {
     pub fn new(config: &ModelConfig) -> Self {
         let road = config.road.map(|r| RoadSetup::new(r, &config.w_values));
         let frf = config.frf.map(|(lo, hi, n)| FrfGrid::new(lo, hi, n));
-        Self { want: config.wanted(), road, frf }
-    }
-
-    /// Whether the study asks for any of `slots`.
-    fn wants(&self, slots: &[Out]) -> bool {
-        slots.iter().any(|s| self.want & s.bit() != 0)
+        Self { want: Wanted(config.wanted()), road, frf }
     }
 }
 
@@ -73,7 +68,7 @@ impl PointModel for HalfCarPoints {
         super::resolve::resolve(v, Mode::Point).map_err(|e| Cow::Owned(e.status))?;
         let car = car(v).map_err(|e| Cow::Owned(e.status()))?;
         let mut status: Status = Ok(());
-        if self.wants(&F_D) || self.wants(&ZETA) {
+        if self.want.any(&F_D) || self.want.any(&ZETA) {
             match car.damped_modes(&mut ws.eig) {
                 Ok(modes) => {
                     for (j, m) in modes.iter().enumerate() {
@@ -85,7 +80,7 @@ impl PointModel for HalfCarPoints {
             }
         }
         if let Some(road) = &self.road
-            && (self.wants(&RMS) || self.wants(&[Out::comfort, Out::rms_error]))
+            && (self.want.any(&RMS) || self.want.any(&[Out::comfort, Out::rms_error]))
         {
             match road.half_car(&car, ROAD.point(v), &mut ws.eig, &mut ws.road) {
                 Ok(r) => {

@@ -5,7 +5,7 @@ use super::spec::{In, Out};
 use crate::models::pitch_plane::PitchPlane;
 use crate::models::{ModelConfig, ModelError, PointModel};
 use crate::numeric::eig::EigenWorkspace;
-use crate::table::{MAX_OUTPUTS, Mode, Status, Values};
+use crate::table::{MAX_OUTPUTS, Mode, Status, Values, Wanted};
 use std::borrow::Cow;
 use std::f64::consts::TAU;
 
@@ -17,7 +17,7 @@ const DAMPED: [Out; 6] =
 
 /// The pitch plane of one study.
 pub struct PitchPlanePoints {
-    want: u64,
+    want: Wanted,
 }
 
 /// Builds the car of a resolved point.
@@ -29,12 +29,7 @@ pub(super) fn car(v: &Values) -> Result<PitchPlane, ModelError> {
 impl PitchPlanePoints {
     /// The adapter for a pitch-plane study.
     pub fn new(config: &ModelConfig) -> Self {
-        Self { want: config.wanted() }
-    }
-
-    /// Whether the study asks for any of `slots`.
-    fn wants(&self, slots: &[Out]) -> bool {
-        slots.iter().any(|s| self.want & s.bit() != 0)
+        Self { want: Wanted(config.wanted()) }
     }
 }
 
@@ -65,13 +60,13 @@ impl PointModel for PitchPlanePoints {
             out[Out::bounce_mode] = f64::from(mode);
         }
         out[Out::proportional] = if car.proportional() { 1.0 } else { 0.0 };
-        if self.wants(&MODAL) && !undamped.degenerate() {
+        if self.want.any(&MODAL) && !undamped.degenerate() {
             let pc = car.principal_coordinates();
             for (slot, value) in MODAL.into_iter().zip([pc.m[0], pc.m[1], pc.k[0], pc.k[1], pc.c[0], pc.c[1]]) {
                 out[slot] = value;
             }
         }
-        if self.wants(&DAMPED) {
+        if self.want.any(&DAMPED) {
             match car.damped_modes(ws) {
                 Ok([m1, m2]) => {
                     out[Out::zeta_1] = m1.mode.zeta;

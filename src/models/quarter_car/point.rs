@@ -9,7 +9,7 @@ use crate::models::{FrfGrid, G, ModelConfig, ModelError, PointModel, note, note_
 use crate::numeric::eig::{DampedMode, EigenWorkspace};
 use crate::road::iso2631::comfort_label;
 use crate::road::{RoadPoint, RoadSetup, RoadWorkspace, Target};
-use crate::table::{FrfRows, MAX_OUTPUTS, Mode, Status, Values};
+use crate::table::{FrfRows, MAX_OUTPUTS, Mode, Status, Values, Wanted};
 use std::borrow::Cow;
 use std::f64::consts::TAU;
 
@@ -67,7 +67,7 @@ fn put<const K: usize>(out: &mut [f64; MAX_OUTPUTS], slots: [Out; K], values: [f
 
 /// The quarter car of one study.
 pub struct QuarterCarPoints {
-    want: u64,
+    want: Wanted,
     road: Option<RoadSetup>,
     peak_band: (f64, f64),
     frf: Option<FrfGrid>,
@@ -91,7 +91,7 @@ impl QuarterCarPoints {
         let frf = config.frf.map(|(lo, hi, n)| FrfGrid::new(lo, hi, n));
         let networks = config.layouts.iter().map(|l| Network::parse(l).expect("validated layout")).collect();
         let default_network = Network::parse(DEFAULT_LAYOUT).expect("the default layout parses");
-        Self { want: config.wanted(), road, peak_band: config.peak_band, frf, networks, default_network }
+        Self { want: Wanted(config.wanted()), road, peak_band: config.peak_band, frf, networks, default_network }
     }
 
     /// The network of a resolved point, unless it is the chapter's `k | c | b`.
@@ -103,11 +103,6 @@ impl QuarterCarPoints {
     /// The element values of a resolved point, indexed like [`ELEMENTS`].
     fn element_values(v: &Values) -> [f64; ELEMENTS.len()] {
         [In::k, In::c, In::b, In::k_s, In::c_s, In::b_s, In::k_n, In::c_n, In::b_n].map(|slot| v[slot])
-    }
-
-    /// Whether the study asks for any of `slots`.
-    fn wants(&self, slots: &[Out]) -> bool {
-        slots.iter().any(|s| self.want & s.bit() != 0)
     }
 }
 
@@ -146,37 +141,37 @@ impl PointModel for QuarterCarPoints {
         }
         let car = car(v).map_err(|e| Cow::Owned(e.status()))?;
         let mut status = Ok(());
-        if self.wants(&UNDAMPED) {
+        if self.want.any(&UNDAMPED) {
             let [w1, w2] = car.undamped_omegas();
             let [a1, a2] = car.undamped_omegas_approx();
             put(out, UNDAMPED, [w1 / TAU, w2 / TAU, a1 / TAU, a2 / TAU, car.stuck_omega() / TAU]);
         }
         out[Out::c_opt] = car.c_opt();
-        if self.wants(&[Out::c_tangent]) {
+        if self.want.any(&[Out::c_tangent]) {
             note(&mut status, car.c_tangent().map(|c| out[Out::c_tangent] = c));
         }
-        if self.wants(&MODES) {
+        if self.want.any(&MODES) {
             note(&mut status, self.modes(&car, ws, out));
         }
-        if self.wants(&PEAKS) {
+        if self.want.any(&PEAKS) {
             let acc = car.peak(Response::BodyAcc, &mut ws.peaks);
             let tyre = car.peak(Response::TyreLoad, &mut ws.peaks);
             put(out, PEAKS, [acc.value, acc.f, tyre.value, tyre.f]);
         }
-        if self.wants(&[Out::c_road_holding, Out::peak_tyre_load_min]) {
+        if self.want.any(&[Out::c_road_holding, Out::peak_tyre_load_min]) {
             let (c, peak) = car.c_road_holding(&mut ws.peaks);
             out[Out::c_road_holding] = c;
             out[Out::peak_tyre_load_min] = peak.value;
         }
         if let Some(road) = &self.road {
             let point = ROAD.point(v);
-            if self.wants(&RMS) || self.wants(&[Out::comfort, Out::rms_error]) {
+            if self.want.any(&RMS) || self.want.any(&[Out::comfort, Out::rms_error]) {
                 match self.rms(road, &car, point, ws, out) {
                     Ok(r) => note_accuracy(&mut status, r.error, r.infinite(), road.rtol()),
                     Err(e) => note(&mut status, Err(e)),
                 }
             }
-            if self.wants(&[
+            if self.want.any(&[
                 Out::c_min_rms_body_acc,
                 Out::c_min_rms_body_acc_wk,
                 Out::c_min_rms_tyre_load,
@@ -186,7 +181,7 @@ impl PointModel for QuarterCarPoints {
             ]) {
                 note(&mut status, self.optimal_dampers(road, &car, point, ws, out));
             }
-            if self.wants(&BEST_WK) || self.wants(&BEST_TYRE) {
+            if self.want.any(&BEST_WK) || self.want.any(&BEST_TYRE) {
                 let values = Self::element_values(v);
                 let layout = LayoutCar { m_s: car.m_s, m_n: car.m_n, p: car.p, network: &self.default_network, values };
                 note(&mut status, self.best(road, &layout, point, out));
@@ -226,15 +221,16 @@ impl QuarterCarPoints {
             .map_err(|e| Cow::Owned(e.status()))?;
         let mut status = Ok(());
         out[Out::c_opt] = crate::models::quarter_car::c_opt(v[In::m_s], v[In::k], v[In::p]);
-        let rms = self.road.is_some() && (self.wants(&RMS) || self.wants(&[Out::comfort, Out::rms_error]));
+        let rms = self.road.is_some() && (self.want.any(&RMS) || self.want.any(&[Out::comfort, Out::rms_error]));
         // one eigen-decomposition of the realisation serves the modes, the peaks and the RMS
-        let roots = (self.wants(&MODES) || self.wants(&PEAKS) || rms).then(|| car.characteristic_roots(&mut ws.eig));
+        let roots =
+            (self.want.any(&MODES) || self.want.any(&PEAKS) || rms).then(|| car.characteristic_roots(&mut ws.eig));
         match roots {
             Some(Ok(ref roots)) => {
-                if self.wants(&MODES) {
+                if self.want.any(&MODES) {
                     note(&mut status, Self::layout_modes(&car, ws, out));
                 }
-                if self.wants(&PEAKS) {
+                if self.want.any(&PEAKS) {
                     let acc = car.peak(Response::BodyAcc, roots, &mut ws.peaks);
                     let tyre = car.peak(Response::TyreLoad, roots, &mut ws.peaks);
                     put(out, PEAKS, [acc.value, acc.f, tyre.value, tyre.f]);
@@ -248,7 +244,7 @@ impl QuarterCarPoints {
             if let Some(Ok(roots)) = roots
                 && rms
             {
-                let with_wk = self.wants(&[Out::rms_body_acc_wk, Out::comfort]);
+                let with_wk = self.want.any(&[Out::rms_body_acc_wk, Out::comfort]);
                 match road.layout_car_with_roots(&car, roots, point, with_wk, &mut ws.road) {
                     Ok(r) => {
                         self.write_rms(&r, car.m_s + car.m_n, with_wk, out);
@@ -257,7 +253,7 @@ impl QuarterCarPoints {
                     Err(e) => note(&mut status, Err(e)),
                 }
             }
-            if self.wants(&BEST_WK) || self.wants(&BEST_TYRE) {
+            if self.want.any(&BEST_WK) || self.want.any(&BEST_TYRE) {
                 note(&mut status, self.best(road, &car, point, out));
             }
         }
@@ -294,7 +290,7 @@ impl QuarterCarPoints {
             (BEST_WK, Target::BodyAccWk, LOCAL_WK, UNCONVERGED_WK),
             (BEST_TYRE, Target::TyreLoad, LOCAL_TYRE, UNCONVERGED_TYRE),
         ] {
-            if !self.wants(&slots) {
+            if !self.want.any(&slots) {
                 continue;
             }
             let best = road.layout_optimum(car, point, target)?;
@@ -327,7 +323,7 @@ impl QuarterCarPoints {
         ws: &mut Workspace,
         out: &mut [f64; MAX_OUTPUTS],
     ) -> Result<QuarterCarRms, ModelError> {
-        let with_wk = self.wants(&[Out::rms_body_acc_wk, Out::comfort]);
+        let with_wk = self.want.any(&[Out::rms_body_acc_wk, Out::comfort]);
         let r = road.quarter_car(car, point, with_wk, &mut ws.road)?;
         self.write_rms(&r, car.total_mass(), with_wk, out);
         Ok(r)
@@ -356,7 +352,7 @@ impl QuarterCarPoints {
             (Out::c_min_rms_body_acc_wk, Out::rms_body_acc_wk_min, Target::BodyAccWk),
             (Out::c_min_rms_tyre_load, Out::rms_tyre_load_min, Target::TyreLoad),
         ] {
-            if self.wants(&[slot, value]) {
+            if self.want.any(&[slot, value]) {
                 let best = road.quarter_car_optimal_damper(car, point, target, &mut ws.road)?;
                 (out[slot], out[value]) = (best.x, best.value);
             }
