@@ -49,10 +49,31 @@ impl Coherence {
     /// γ at spatial frequency n [cycles/m] between tracks `b` [m] apart on a road of
     /// waviness `w` (> 0 for the isotropic model).
     pub fn gamma(self, n: f64, b: f64, w: f64) -> f64 {
-        match self {
-            Self::Identical => 1.0,
-            Self::Independent => 0.0,
-            Self::Isotropic => isotropic(TAU * n * b, 0.5 * w),
+        self.kernel(w).gamma(n, b)
+    }
+
+    /// The model on a road of waviness `w`, with what does not depend on the frequency
+    /// computed once: what a spectrum evaluated at many frequencies holds.
+    pub fn kernel(self, w: f64) -> CoherenceKernel {
+        CoherenceKernel { model: self, isotropic: (self == Self::Isotropic).then(|| Isotropic::new(0.5 * w)) }
+    }
+}
+
+/// A [`Coherence`] on one road ([`Coherence::kernel`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CoherenceKernel {
+    model: Coherence,
+    isotropic: Option<Isotropic>,
+}
+
+impl CoherenceKernel {
+    /// γ at spatial frequency n [cycles/m] between tracks `b` [m] apart.
+    pub fn gamma(&self, n: f64, b: f64) -> f64 {
+        match (self.model, &self.isotropic) {
+            (Coherence::Identical, _) => 1.0,
+            (Coherence::Independent, _) => 0.0,
+            (Coherence::Isotropic, Some(k)) => k.eval(TAU * n * b),
+            (Coherence::Isotropic, None) => unreachable!("an isotropic kernel holds its order"),
         }
     }
 }
@@ -64,32 +85,54 @@ const STEP: f64 = 1.0 / 6.0;
 
 /// 2^(1−ν) x^ν K_ν(x)/Γ(ν) for x ≥ 0, ν > 0 (1 at x = 0, decreasing to 0).
 pub fn isotropic(x: f64, nu: f64) -> f64 {
-    if x <= 0.0 {
-        return 1.0;
+    Isotropic::new(nu).eval(x)
+}
+
+/// [`isotropic`] of one order ν, with the constants of the order computed once (the
+/// normalisation 2^(1−ν) h/Γ(ν) and the recurrence's steps e^h and e^(νh)).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Isotropic {
+    nu: f64,
+    scale: f64,
+    step_t: f64,
+    step_nu: f64,
+}
+
+impl Isotropic {
+    /// The kernel of order ν > 0.
+    pub fn new(nu: f64) -> Self {
+        Self { nu, scale: 2f64.powf(1.0 - nu) * STEP / gamma(nu), step_t: STEP.exp(), step_nu: (nu * STEP).exp() }
     }
-    if x > 700.0 {
-        return 0.0;
-    }
-    // x^ν K_ν(x) = Σ h e^(−x cosh t) x^ν cosh(νt), with the terms past the integrand's
-    // peak (x sinh t ≈ ν) summed until negligible; e^t and x^ν e^(±νt) by recurrence, so
-    // that each node costs one exponential
-    let peak = (nu / x).asinh();
-    let (step_t, step_nu) = (STEP.exp(), (nu * STEP).exp());
-    let (mut e_t, mut up, mut down) = (1.0f64, x.powf(nu), x.powf(nu));
-    let mut sum = 0.5 * (-x).exp() * up;
-    let mut k = 1.0;
-    loop {
-        e_t *= step_t;
-        up *= step_nu;
-        down /= step_nu;
-        let g = (-x * 0.5 * (e_t + 1.0 / e_t)).exp() * 0.5 * (up + down);
-        sum += g;
-        if k * STEP > peak && g <= 1e-18 * sum {
-            break;
+
+    /// 2^(1−ν) x^ν K_ν(x)/Γ(ν) at x ≥ 0.
+    pub fn eval(&self, x: f64) -> f64 {
+        if x <= 0.0 {
+            return 1.0;
         }
-        k += 1.0;
+        if x > 700.0 {
+            return 0.0;
+        }
+        // x^ν K_ν(x) = Σ h e^(−x cosh t) x^ν cosh(νt), with the terms past the integrand's
+        // peak (x sinh t = ν) summed until negligible; e^t and x^ν e^(±νt) by recurrence, so
+        // that each node costs one exponential (and its sinh t, for the peak, none)
+        let nu = self.nu;
+        #[allow(clippy::float_cmp)] // exactly 1, the ISO roads' w = 2, needs no power
+        let x_nu = if nu == 1.0 { x } else { x.powf(nu) };
+        let (mut e_t, mut up, mut down) = (1.0f64, x_nu, x_nu);
+        let mut sum = 0.5 * (-x).exp() * up;
+        loop {
+            e_t *= self.step_t;
+            up *= self.step_nu;
+            down /= self.step_nu;
+            let inv = 1.0 / e_t;
+            let g = (-x * 0.5 * (e_t + inv)).exp() * 0.5 * (up + down);
+            sum += g;
+            if x * 0.5 * (e_t - inv) > nu && g <= 1e-18 * sum {
+                break;
+            }
+        }
+        (self.scale * sum).min(1.0)
     }
-    (2f64.powf(1.0 - nu) * STEP * sum / gamma(nu)).min(1.0)
 }
 
 /// Γ(ν) for ν > 0 by Lanczos' approximation (g = 7, nine coefficients; relative error about

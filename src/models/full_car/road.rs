@@ -18,7 +18,7 @@ use super::{FullCar, FullCarFrf};
 use crate::models::ModelError;
 use crate::numeric::eig::EigenWorkspace;
 use crate::road::certified::{Poles, Request, RoadWorkspace, Spectrum};
-use crate::road::coherence::Coherence;
+use crate::road::coherence::{Coherence, CoherenceKernel};
 use crate::road::{RoadPoint, RoadSetup};
 use nalgebra::Complex;
 use std::f64::consts::TAU;
@@ -53,11 +53,10 @@ struct FullCarSpectrum {
     tau: f64,
     /// Speed [m/s], for the spatial frequency n = f/u of the coherence.
     u: f64,
-    /// Waviness of the road (the isotropic coherence's order).
-    w: f64,
     /// Distance between the tracks, the front track t1 [m].
     track: f64,
-    coherence: Coherence,
+    /// The tracks' coherence on this road (the isotropic model's order from its waviness).
+    coherence: CoherenceKernel,
     poles: [Complex<f64>; 14],
 }
 
@@ -83,7 +82,7 @@ impl Spectrum<N> for FullCarSpectrum {
     }
 
     fn squared_gains(&self, omega: f64) -> [f64; N] {
-        let gamma = self.coherence.gamma(omega / (TAU * self.u), self.track, self.w);
+        let gamma = self.coherence.gamma(omega / (TAU * self.u), self.track);
         let (ws, wa) = (0.5 * (1.0 + gamma), 0.5 * (1.0 - gamma));
         let g = self.frf.delayed(omega, self.tau);
         let both = |s: Complex<f64>, a: Complex<f64>| s.norm_sqr() * ws + a.norm_sqr() * wa;
@@ -139,9 +138,8 @@ impl RoadSetup {
             frf: car.frf(),
             tau: car.l() / road.u,
             u: road.u,
-            w: road.w,
             track: car.t1,
-            coherence,
+            coherence: coherence.kernel(road.w),
             poles,
         };
         let mut weighted = [false; N];
