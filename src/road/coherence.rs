@@ -54,27 +54,122 @@ impl Coherence {
 
     /// The model on a road of waviness `w`, with what does not depend on the frequency
     /// computed once: what a spectrum evaluated at many frequencies holds.
-    pub fn kernel(self, w: f64) -> CoherenceKernel {
-        CoherenceKernel { model: self, isotropic: (self == Self::Isotropic).then(|| Isotropic::new(0.5 * w)) }
+    pub fn kernel(self, w: f64) -> CoherenceKernel<'static> {
+        CoherenceKernel {
+            model: self,
+            isotropic: (self == Self::Isotropic).then(|| Isotropic::new(0.5 * w)),
+            table: None,
+        }
+    }
+
+    /// [`Self::kernel`] reading the isotropic coherence from `table` when it is of the
+    /// road's order (a study's tables are built once, [`IsotropicTable`]).
+    pub fn kernel_with<'a>(self, w: f64, tables: &'a [IsotropicTable]) -> CoherenceKernel<'a> {
+        let table = tables.iter().find(|t| t.nu.to_bits() == (0.5 * w).to_bits());
+        CoherenceKernel { table: if self == Self::Isotropic { table } else { None }, ..self.kernel(w) }
     }
 }
 
 /// A [`Coherence`] on one road ([`Coherence::kernel`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct CoherenceKernel {
+pub struct CoherenceKernel<'a> {
     model: Coherence,
     isotropic: Option<Isotropic>,
+    table: Option<&'a IsotropicTable>,
 }
 
-impl CoherenceKernel {
+impl CoherenceKernel<'_> {
     /// γ at spatial frequency n [cycles/m] between tracks `b` [m] apart.
     pub fn gamma(&self, n: f64, b: f64) -> f64 {
         match (self.model, &self.isotropic) {
             (Coherence::Identical, _) => 1.0,
             (Coherence::Independent, _) => 0.0,
-            (Coherence::Isotropic, Some(k)) => k.eval(TAU * n * b),
+            (Coherence::Isotropic, Some(k)) => {
+                let x = TAU * n * b;
+                self.table.and_then(|t| t.eval(x)).unwrap_or_else(|| k.eval(x))
+            }
             (Coherence::Isotropic, None) => unreachable!("an isotropic kernel holds its order"),
         }
+    }
+}
+
+/// Chebyshev nodes per segment of an [`IsotropicTable`] (its interpolants' degree + 1).
+const NODES: usize = 24;
+/// The table's first segment starts at 2^FIRST and each spans one octave up to 2^LAST.
+const FIRST: i32 = -8;
+const LAST: i32 = 6;
+/// The largest difference from the direct sum a table may have at its checks (γ ≤ 1): the
+/// direct sum's own accuracy (its tests hold it to 1e-14 against tabulated Bessel values;
+/// the two differ by its rounding noise, up to 4.4e-15 measured for ν = 1).
+const TABLE_ATOL: f64 = 1e-14;
+
+/// The isotropic coherence of one order ν tabulated once per study: a Chebyshev interpolant
+/// of degree 23 on each octave of x from 2^-8 to 2^6 (γ is analytic there, its nearest
+/// singularity at x = 0 three half-widths from an octave's centre, so the interpolants
+/// converge as 5.8^-n, to the direct sum's rounding noise here), at a few multiplications
+/// per value where the direct sum costs tens of exponentials. Outside the octaves, and when
+/// the checks at build time (every segment at points between its nodes, against the direct
+/// sum) find a difference above [`TABLE_ATOL`], the direct sum answers.
+#[derive(Clone, Debug, PartialEq)]
+pub struct IsotropicTable {
+    nu: f64,
+    /// Chebyshev coefficients per octave, c_0 halved.
+    coeffs: Vec<[f64; NODES]>,
+}
+
+impl IsotropicTable {
+    /// The table of order ν > 0; `None` when its checks fail.
+    pub fn new(nu: f64) -> Option<Self> {
+        let direct = Isotropic::new(nu);
+        let mut coeffs = Vec::with_capacity((LAST - FIRST) as usize);
+        for octave in FIRST..LAST {
+            let (a, b) = (2f64.powi(octave), 2f64.powi(octave + 1));
+            let (mid, half) = (0.5 * (a + b), 0.5 * (b - a));
+            let theta = |j: usize| std::f64::consts::PI * (j as f64 + 0.5) / NODES as f64;
+            let values: Vec<f64> = (0..NODES).map(|j| direct.eval(mid + half * theta(j).cos())).collect();
+            let mut c = [0.0; NODES];
+            for (k, ck) in c.iter_mut().enumerate() {
+                let sum: f64 = values.iter().enumerate().map(|(j, v)| v * (k as f64 * theta(j)).cos()).sum();
+                *ck = 2.0 / NODES as f64 * sum;
+            }
+            c[0] *= 0.5;
+            coeffs.push(c);
+        }
+        let table = Self { nu, coeffs };
+        // between the nodes, where an interpolant is worst, and at the octaves' ends
+        let checks_ok = (FIRST..LAST).all(|octave| {
+            (0..=16).all(|i| {
+                let x = 2f64.powi(octave) * (1.0 + i as f64 / 16.0);
+                table.eval(x).is_some_and(|t| (t - direct.eval(x)).abs() <= TABLE_ATOL)
+            })
+        });
+        checks_ok.then_some(table)
+    }
+
+    /// The order ν.
+    pub fn order(&self) -> f64 {
+        self.nu
+    }
+
+    /// γ at x from the octave's interpolant; `None` outside the tabulated octaves.
+    pub fn eval(&self, x: f64) -> Option<f64> {
+        if !(x >= 2f64.powi(FIRST) && x <= 2f64.powi(LAST)) {
+            return None;
+        }
+        // the octave from the exponent bits: x = m 2^e, 1 ≤ m < 2
+        let e = ((x.to_bits() >> 52) & 0x7ff) as i32 - 1023;
+        let octave = e.min(LAST - 1);
+        let a = 2f64.powi(octave);
+        let t = (x - 1.5 * a) / (0.5 * a);
+        let c = &self.coeffs[(octave - FIRST) as usize];
+        // Clenshaw
+        let (mut b1, mut b2) = (0.0, 0.0);
+        for &ck in c[1..].iter().rev() {
+            let b0 = 2.0 * t * b1 - b2 + ck;
+            b2 = b1;
+            b1 = b0;
+        }
+        Some((t * b1 - b2 + c[0]).min(1.0))
     }
 }
 
@@ -167,6 +262,33 @@ fn gamma(nu: f64) -> f64 {
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+
+    /// The table against the direct sum over its whole range, at 20 000 points spread in
+    /// log x, to the direct sum's accuracy (absolute, so 1 − γ, which weights the
+    /// antisymmetric and roll terms, too), and the direct sum outside it.
+    #[test]
+    fn the_table_is_the_direct_sum() {
+        for nu in [0.5, 1.0, 1.2, 1.5, 2.0] {
+            let table = IsotropicTable::new(nu).expect("the table's checks pass");
+            let direct = Isotropic::new(nu);
+            for i in 0..20_000 {
+                let x = 2f64.powf(FIRST as f64 + (LAST - FIRST) as f64 * i as f64 / 19_999.0);
+                let (t, d) = (table.eval(x).unwrap(), direct.eval(x));
+                assert!((t - d).abs() <= TABLE_ATOL, "nu {nu}, x {x}: {t} vs {d}");
+            }
+            assert_eq!(table.eval(1e-3), None);
+            assert_eq!(table.eval(65.0), None);
+            let kernel = Coherence::Isotropic.kernel_with(2.0 * nu, std::slice::from_ref(&table));
+            let (below, inside) = (1e-3 / TAU, 0.3 / TAU);
+            let (x_below, x_inside) = (TAU * below, TAU * inside);
+            assert_eq!(kernel.gamma(below, 1.0).to_bits(), direct.eval(x_below).to_bits(), "below: the direct sum");
+            assert_eq!(
+                kernel.gamma(inside, 1.0).to_bits(),
+                table.eval(x_inside).unwrap().to_bits(),
+                "inside: the table"
+            );
+        }
+    }
 
     /// The closed forms of the half-integer orders: K_½ gives e^−x (w = 1), K_3/2 gives
     /// (1 + x)e^−x (w = 3).

@@ -91,6 +91,9 @@ pub struct RoadSetup {
     pub(crate) weights: Vec<WeightsOfW>,
     /// The Wk weighting prepared for the band's partial fractions.
     pub(crate) wk_filter: crate::numeric::rational::Filter,
+    /// The isotropic coherence tabulated for each w of the study (two-track models only,
+    /// [`Self::with_coherence_tables`]).
+    pub(crate) isotropic: Vec<coherence::IsotropicTable>,
 }
 
 impl RoadSetup {
@@ -115,7 +118,19 @@ impl RoadSetup {
             Band::Full => (0.0, f64::INFINITY),
         };
         let wk_filter = certified::wk_filter(omega_band);
-        Self { band: road.band, method: road.method, rtol: road.rtol, grid, weights, wk_filter }
+        Self { band: road.band, method: road.method, rtol: road.rtol, grid, weights, wk_filter, isotropic: Vec::new() }
+    }
+
+    /// The setup with the isotropic coherence tabulated once for each w > 0 of `w_values`
+    /// (what a two-track model evaluates at every frequency of every point).
+    pub fn with_coherence_tables(mut self, w_values: &[f64]) -> Self {
+        for &w in w_values {
+            let nu = 0.5 * w;
+            if w > 0.0 && w.is_finite() && !self.isotropic.iter().any(|t| t.order().to_bits() == nu.to_bits()) {
+                self.isotropic.extend(coherence::IsotropicTable::new(nu));
+            }
+        }
+        self
     }
 
     /// The band.

@@ -73,7 +73,7 @@ pub(super) fn car(v: &Values) -> Result<FullCar, ModelError> {
 impl FullCarPoints {
     /// The adapter for a full-car study.
     pub fn new(config: &ModelConfig) -> Self {
-        let road = config.road.map(|r| RoadSetup::new(r, &config.w_values));
+        let road = config.road.map(|r| RoadSetup::new(r, &config.w_values).with_coherence_tables(&config.w_values));
         let frf = config.frf.map(|(lo, hi, n)| FrfGrid::new(lo, hi, n));
         Self { want: Wanted(config.wanted()), road, frf }
     }

@@ -47,7 +47,7 @@ pub struct FullCarRms {
 
 /// The full car as a [`Spectrum`] of [seat acceleration, the same Wk-weighted, pitch and
 /// roll acceleration, tyre load fl, fr, rl, rr, travel fl, fr, rl, rr].
-struct FullCarSpectrum {
+struct FullCarSpectrum<'a> {
     frf: FullCarFrf,
     /// The rear inputs' delay l/u [s].
     tau: f64,
@@ -56,11 +56,11 @@ struct FullCarSpectrum {
     /// Distance between the tracks, the front track t1 [m].
     track: f64,
     /// The tracks' coherence on this road (the isotropic model's order from its waviness).
-    coherence: CoherenceKernel,
+    coherence: CoherenceKernel<'a>,
     poles: [Complex<f64>; 14],
 }
 
-impl Spectrum<N> for FullCarSpectrum {
+impl Spectrum<N> for FullCarSpectrum<'_> {
     fn poles(&self, out: &mut Poles) -> Result<(), ModelError> {
         out.reset(1.0);
         for p in self.poles {
@@ -139,7 +139,7 @@ impl RoadSetup {
             tau: car.l() / road.u,
             u: road.u,
             track: car.t1,
-            coherence: coherence.kernel(road.w),
+            coherence: coherence.kernel_with(road.w, &self.isotropic),
             poles,
         };
         let mut weighted = [false; N];
