@@ -199,3 +199,25 @@ fn the_full_car_writes_no_nan_input_in_an_ok_row() {
     assert_eq!(floats(&df, "beta"), vec![0.08, 0.08]);
     assert_eq!(floats(&df, "p_k"), vec![9.0, 9.0]);
 }
+
+#[test]
+fn the_half_car_writes_no_nan_input_in_an_ok_row() {
+    // the shipped Latin hypercube draws c1 and c2 apart: the car has no proportional damping
+    let study = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/lhs-half-car.toml");
+    let tmp = tempfile::tempdir().unwrap();
+    let out = ridestudy(tmp.path()).arg("run").arg(&study).args(["--out", "out", "-q"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let df = read_table(&tmp.path().join("out/lhs-half-car/results"));
+    let status: Vec<String> =
+        df.column("status").unwrap().str().unwrap().iter().map(|s| s.unwrap().to_string()).collect();
+    let ok: Vec<usize> = (0..status.len()).filter(|&r| status[r] == "ok").collect();
+    assert!(!ok.is_empty(), "{status:?}");
+    for input in ridestudy::models::ModelKind::HalfCar.inputs() {
+        let Ok(c) = df.column(input.name) else { continue };
+        let Ok(values) = c.f64() else { continue };
+        let nan = ok.iter().filter(|&&r| values.get(r).is_none_or(f64::is_nan)).count();
+        assert_eq!(nan, 0, "input {} is NaN in {nan} of {} ok rows", input.name, ok.len());
+    }
+    // p_k is given, and written
+    assert!(floats(&df, "p_k").iter().all(|&p| p == 8.0));
+}

@@ -3,7 +3,7 @@
 
 use crate::road::inputs as road;
 use crate::road::iso2631::COMFORT_LABELS;
-use crate::table::{Column, Field, InputSpec, Kind};
+use crate::table::{Column, Field, InputSpec, Kind, Written};
 
 crate::slots! {
     /// The inputs of the half car, in table order (the results' input columns).
@@ -27,9 +27,11 @@ crate::slots! {
         eta = InputSpec::new("1", "stiffness ratio k1 a1/(k2 a2)"),
         l = InputSpec::new("m", "wheelbase a1 + a2"),
         chi = InputSpec::new("1", "a2 / l"),
-        beta = InputSpec::new("s", "proportional damping c1/k1 = c2/k2"),
+        // written only when given: a car given by c1, c2 (or p1, p2) in other ratios has no
+        // beta (or p_k), and the column would hold NaN in ok rows
+        beta = InputSpec::new("s", "proportional damping c1/k1 = c2/k2").written(Written::WhenGiven),
         mn_ms = InputSpec::new("1", "total unsprung / sprung mass, split between the axles as the sprung mass is (10.9)"),
-        p_k = InputSpec::new("1", "tyre / suspension stiffness, per axle"),
+        p_k = InputSpec::new("1", "tyre / suspension stiffness, per axle").written(Written::WhenGiven),
         u = road::U,
         B = road::B,
         w = road::W,
