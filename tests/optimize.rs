@@ -292,3 +292,18 @@ fn a_signal_stops_a_long_optimisation_inside_its_chunk_and_resume_completes_it()
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     assert_tables_identical(&reference, &read_table(&results));
 }
+
+/// `check` says how the search goes on when no start converges: the restarts from the best
+/// design so far, how many and with what budget.
+#[test]
+fn check_states_the_restarts() {
+    let study = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/optimum-comfort.toml");
+    let dir = tempfile::tempdir().unwrap();
+    let out = ridestudy(dir.path()).arg("check").arg(&study).output().unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{stdout}{}", String::from_utf8_lossy(&out.stderr));
+    let restarts = ridestudy::numeric::constrained::Settings::default().restarts;
+    let line =
+        stdout.lines().find(|l| l.contains("restart")).unwrap_or_else(|| panic!("no line on the restarts:\n{stdout}"));
+    assert!(line.contains(&format!("up to {restarts} restarts")) && line.contains("best design so far"), "{line}");
+}

@@ -356,6 +356,12 @@ pub fn check(path: &Path) -> Result<ExitCode> {
             println!("  trade-off curve: {} points against {} (pareto_index, pareto_epsilon)", p.points, p.name);
         }
         println!("  {} starts of up to {} evaluations each", opt.starts, opt.max_evaluations);
+        let restarts = ridestudy::numeric::constrained::Settings::default().restarts;
+        println!(
+            "  then, while no start has converged, up to {restarts} restarts from the best design so far (each of up to {} evaluations, in a trust region of {} of the box)",
+            opt.max_evaluations,
+            ridestudy::numeric::constrained::RESTART_RADIUS
+        );
     }
     let shown = study.grid_points().min(3);
     let note = if study.optimize.is_some() { " (design inputs at the centre of their box)" } else { "" };
