@@ -290,3 +290,24 @@ fn the_quick_start_says_what_the_first_build_costs_and_that_nothing_else_is_need
         "no measured cost of the first build"
     );
 }
+
+/// The quarter car's section of the output columns names each of its columns in backquotes,
+/// or a family of them as `prefix<element>` on a line that names the element.
+#[test]
+fn the_manual_documents_every_column_of_the_quarter_car() {
+    let manual = manual();
+    let outputs = &manual[manual.find("## 4. Output columns").unwrap()..manual.find("## 5. Commands").unwrap()];
+    let text = section(outputs, "quarter_car");
+    let covered = |name: &str| {
+        text.contains(&format!("`{name}`"))
+            || text.lines().any(|l| {
+                l.match_indices("<element>`").any(|(at, _)| {
+                    let prefix = &l[l[..at].rfind('`').unwrap() + 1..at];
+                    name.strip_prefix(prefix).is_some_and(|element| l.contains(&format!("`{element}`")))
+                })
+            })
+    };
+    let missing: Vec<&str> =
+        ridestudy::models::ModelKind::QuarterCar.outputs().iter().map(|c| c.name).filter(|n| !covered(n)).collect();
+    assert!(missing.is_empty(), "docs/manual.md's quarter_car columns lack: {missing:?}");
+}
