@@ -23,11 +23,15 @@ fn config() -> Config {
 /// be walked at its ends.
 fn check(text: &str) {
     match from_text(Path::new("fuzz.toml"), text) {
-        Err(StudyError::Syntax { message, .. }) => assert!(!message.is_empty()),
-        Err(StudyError::Invalid { key, problem, hint, .. }) => {
-            assert!(!problem.is_empty() && !hint.is_empty(), "an empty message for `{key}`");
+        // several errors: each locates itself, in file order (an error not located last)
+        Err(StudyError::Many(errors)) => {
+            assert!(errors.len() >= 2, "a list of {} errors", errors.len());
+            let lines: Vec<usize> = errors.iter().map(|e| located(e).unwrap_or(usize::MAX)).collect();
+            assert!(lines.is_sorted(), "not in file order: {lines:?}");
         }
-        Err(e) => panic!("unexpected error kind: {e}"),
+        Err(e) => {
+            located(&e);
+        }
         Ok(study) => {
             let grid = Grid::new(&study);
             let mut v = [f64::NAN; MAX_INPUTS];
@@ -38,6 +42,23 @@ fn check(text: &str) {
             let _ = study.model.resolve(&mut v);
         }
     }
+}
+
+/// Asserts that `e` is an error that says what is wrong (a TOML message, or a key's problem
+/// and hint), and gives its line (`None`: not located).
+fn located(e: &StudyError) -> Option<usize> {
+    let line = match e {
+        StudyError::Syntax { message, line, .. } => {
+            assert!(!message.is_empty());
+            *line
+        }
+        StudyError::Invalid { key, problem, hint, line, .. } => {
+            assert!(!problem.is_empty() && !hint.is_empty(), "an empty message for `{key}`");
+            *line
+        }
+        e => panic!("unexpected error kind: {e}"),
+    };
+    (line > 0).then_some(line)
 }
 
 /// Every key of every model, read from the models' specifications (so that a new input is

@@ -126,9 +126,11 @@ fn every_error_of_a_study_is_reported_in_file_order() {
     assert_eq!(out.status.code(), Some(2), "{stderr}");
     let mass = stderr.find(":5: `m_s`").unwrap_or_else(|| panic!("the negative mass: {stderr}"));
     let column = stderr.find(":11: `output.columns`").unwrap_or_else(|| panic!("the column: {stderr}"));
-    assert!(mass < column, "file order: {stderr}");
+    // the plot of the same table is not hidden behind the column
+    let plot = stderr.find(":12: `output.plots`").unwrap_or_else(|| panic!("the plot: {stderr}"));
+    assert!(mass < column && column < plot, "file order: {stderr}");
     assert!(stderr.contains("did you mean `f_u1`?"), "{stderr}");
-    assert!(stderr.contains("2 errors"), "{stderr}");
+    assert!(stderr.contains("3 errors"), "{stderr}");
 }
 
 #[test]

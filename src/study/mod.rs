@@ -36,12 +36,14 @@ pub enum StudyError {
         /// The cause.
         cause: std::io::Error,
     },
-    /// The TOML does not parse, or does not have the shape of a study (unknown key, wrong
-    /// type); the message names the line and column.
+    /// The TOML does not parse, or an entry does not have the shape of a study (unknown key,
+    /// wrong type, missing key); the message names the line and column.
     #[error("{path}: {message}")]
     Syntax {
         /// The study file.
         path: PathBuf,
+        /// 1-based line of the mistake (0 when not located), for the file order.
+        line: usize,
         /// toml's message, with the line and a snippet.
         message: String,
     },
@@ -59,7 +61,8 @@ pub enum StudyError {
         /// What would be valid.
         hint: String,
     },
-    /// Several errors of one file, in file order (each an [`StudyError::Invalid`]).
+    /// Several errors of one file, in file order (each an [`StudyError::Invalid`] or a
+    /// [`StudyError::Syntax`]).
     #[error("{} errors, in file order:\n{}", .0.len(), .0.iter().map(|e| format!("error: {e}")).collect::<Vec<_>>().join("\n"))]
     Many(Vec<StudyError>),
 }

@@ -1,6 +1,9 @@
 //! Stage one of reading a study: a serde mirror of the TOML file, with unknown keys rejected
 //! and every value kept with its position so that stage two ([`super::validate`]) can name
-//! the line of whatever it refuses.
+//! the line of whatever it refuses. The file is read entry by entry ([`read()`]), so that
+//! every structural mistake is reported, not only the first.
+
+mod read;
 
 use indexmap::IndexMap;
 use serde::Deserialize;
@@ -56,6 +59,20 @@ pub struct RawStudy {
     /// Damper force–velocity curves, by name.
     #[serde(default)]
     pub dampers: Option<Spanned<IndexMap<Spanned<String>, Spanned<RawCurve>>>>,
+    /// The entries of the file left out because they could not be read (each reported), as
+    /// dotted paths (`road`, `output.plots`), and the tables an unknown top-level key may
+    /// have meant (`road` for `[raod]`): what is missing there is not missing a second time.
+    #[serde(skip)]
+    pub refused: Vec<String>,
+}
+
+impl RawStudy {
+    /// Whether the entry `path` (or the table holding it) was left out for a mistake.
+    pub fn refused(&self, path: &str) -> bool {
+        self.refused
+            .iter()
+            .any(|r| path == r || path.strip_prefix(r.as_str()).is_some_and(|rest| rest.starts_with('.')))
+    }
 }
 
 /// `[time]`.
@@ -254,9 +271,19 @@ pub struct RawParetoColumn {
     pub by: Option<Spanned<Vec<Spanned<String>>>>,
 }
 
-/// Parses the text of a study file (stage one).
+/// Parses the text of a study file (stage one): the study without the entries that could
+/// not be read, and every structural mistake in the order found; no study when its model
+/// could not be read (or the file is not TOML).
+pub fn read(text: &str) -> (Option<RawStudy>, Vec<toml::de::Error>) {
+    read::read(text)
+}
+
+/// [`read`], refusing the file at its first structural mistake.
 pub fn parse(text: &str) -> Result<RawStudy, toml::de::Error> {
-    toml::from_str(text)
+    match read(text) {
+        (Some(study), errors) if errors.is_empty() => Ok(study),
+        (_, mut errors) => Err(errors.remove(0)),
+    }
 }
 
 #[cfg(test)]

@@ -3,59 +3,39 @@
 use super::*;
 
 impl Validator<'_> {
-    pub(super) fn dims(&self, raw: &RawStudy, axes: &[Axis], sampled: &[&str]) -> Result<Vec<Vec<usize>>, StudyError> {
+    /// The grid's dimensions: each axis alone, or with the axes of its zip group. A name
+    /// that is no axis is refused (and left out of its group); an axis whose values were
+    /// refused is left out without a word (its length is unknown).
+    pub(super) fn dims(&self, raw: &RawStudy, axes: &[Axis], sampled: &[&str]) -> Vec<Vec<usize>> {
         let mut group_of: Vec<Option<usize>> = vec![None; axes.len()];
         let mut groups: Vec<Vec<usize>> = Vec::new();
-        if let Some(zip) = raw.grid.as_ref().and_then(|g| g.get_ref().zip.as_ref()) {
-            for group in zip.get_ref() {
-                let mut members = Vec::new();
-                for name in group {
-                    let Some(a) = axes.iter().position(|a| a.name == name.get_ref()) else {
-                        if sampled.contains(&name.get_ref().as_str()) {
-                            return self.err(
-                                name.span(),
-                                "grid.zip",
-                                format!("`{}` is a distribution axis", echo::short(name.get_ref())),
-                                "the distribution axes advance together already (one sample group): zip only list axes",
-                            );
-                        }
-                        return self.err(
-                            name.span(),
-                            "grid.zip",
-                            format!("`{}` is not an axis", echo::short(name.get_ref())),
-                            "zip groups list names from [axes]",
-                        );
-                    };
-                    if group_of[a].is_some() {
-                        return self.err(
-                            name.span(),
-                            "grid.zip",
-                            format!("`{}` is in two zip groups", echo::short(name.get_ref())),
-                            "put each axis in at most one group",
-                        );
-                    }
+        let zip = raw.grid.as_ref().and_then(|g| g.get_ref().zip.as_ref());
+        for group in zip.map(|z| z.get_ref().as_slice()).unwrap_or_default() {
+            let mut members = Vec::new();
+            for name in group {
+                if let Some(Some(a)) = self.kept(self.zip_member(name, axes, sampled, &group_of)) {
                     group_of[a] = Some(groups.len());
                     members.push(a);
                 }
-                if let Some(&first) = members.first() {
-                    let n = axes[first].values.len();
-                    if let Some(&bad) = members.iter().find(|&&m| axes[m].values.len() != n) {
-                        return self.err(
-                            zip.span(),
-                            "grid.zip",
-                            format!(
-                                "`{}` has {} values but `{}` has {n}",
-                                axes[bad].name,
-                                axes[bad].values.len(),
-                                axes[first].name
-                            ),
-                            "axes zipped together need equal lengths",
-                        );
-                    }
-                }
-                members.sort_unstable();
-                groups.push(members);
             }
+            if let Some(&first) = members.first() {
+                let n = axes[first].values.len();
+                if let Some(&bad) = members.iter().find(|&&m| axes[m].values.len() != n) {
+                    self.keep(self.err(
+                        zip.expect("a zip").span(),
+                        "grid.zip",
+                        format!(
+                            "`{}` has {} values but `{}` has {n}",
+                            axes[bad].name,
+                            axes[bad].values.len(),
+                            axes[first].name
+                        ),
+                        "axes zipped together need equal lengths",
+                    ));
+                }
+            }
+            members.sort_unstable();
+            groups.push(members);
         }
         // Each dimension sits at the place of its first member, in file order.
         let mut dims = Vec::new();
@@ -66,7 +46,45 @@ impl Validator<'_> {
                 Some(_) => {}
             }
         }
-        Ok(dims)
+        dims
+    }
+
+    /// The axis a zip group names (`None`: an axis whose values were refused).
+    fn zip_member(
+        &self,
+        name: &Spanned<String>,
+        axes: &[Axis],
+        sampled: &[&str],
+        group_of: &[Option<usize>],
+    ) -> Result<Option<usize>, StudyError> {
+        let Some(a) = axes.iter().position(|a| a.name == name.get_ref()) else {
+            if self.broken_axes.borrow().contains(name.get_ref()) || self.refused("axes") {
+                return Ok(None);
+            }
+            if sampled.contains(&name.get_ref().as_str()) {
+                return self.err(
+                    name.span(),
+                    "grid.zip",
+                    format!("`{}` is a distribution axis", echo::short(name.get_ref())),
+                    "the distribution axes advance together already (one sample group): zip only list axes",
+                );
+            }
+            return self.err(
+                name.span(),
+                "grid.zip",
+                format!("`{}` is not an axis", echo::short(name.get_ref())),
+                "zip groups list names from [axes]",
+            );
+        };
+        if group_of[a].is_some() {
+            return self.err(
+                name.span(),
+                "grid.zip",
+                format!("`{}` is in two zip groups", echo::short(name.get_ref())),
+                "put each axis in at most one group",
+            );
+        }
+        Ok(Some(a))
     }
 
     /// The study's points, every product checked: the dimensions' lengths, the sample

@@ -37,7 +37,7 @@ impl Validator<'_> {
     /// on a few points of the axes, so that an axis value invalid in itself does not hide
     /// them. A fixed value is refused when no such point makes a valid car and one of them
     /// finds the value itself, or a parameter it alone gives (m_n from `mn_ms`), invalid.
-    fn check_fixed_values(&self, study: &Study, spans: &[std::ops::Range<usize>]) -> Result<(), StudyError> {
+    pub(super) fn check_fixed_values(&self, study: &Study, spans: &[std::ops::Range<usize>]) -> Result<(), StudyError> {
         let uniform = study.axes.is_empty() && study.sample.is_none() && study.optimize.is_none();
         let mut blamed = None;
         for base in probe_points(study) {
@@ -99,7 +99,8 @@ impl Validator<'_> {
         Ok(index as f64)
     }
 
-    /// Every element the layouts use is given, and every element given is used.
+    /// Every element the layouts use is given, and every element given is used (each error
+    /// kept).
     pub(super) fn check_layout_elements(
         &self,
         model: ModelKind,
@@ -124,22 +125,22 @@ impl Validator<'_> {
             };
             if used[e] && !is_given {
                 let at = if given("layout") { span("layout") } else { missing(name) };
-                return self.err(
+                self.keep(self.err(
                     at,
                     name,
                     format!("the layout uses element `{name}` but no value is given"),
                     format!("give `{name}` in [fixed] or [axes]"),
-                );
+                ));
             }
             let explicitly = if *name == "c" { given("c") || given("c_copt") } else { given(name) };
             if !used[e] && explicitly {
                 let key = if *name == "c" && !given("c") { "c_copt" } else { name };
-                return self.err(
+                self.keep(self.err(
                     span(key),
                     key,
                     format!("`{name}` is not in any of the study's layouts"),
                     format!("remove it, or use it in the layout (layouts: {})", layouts.join("; ")),
-                );
+                ));
             }
         }
         Ok(())
@@ -154,18 +155,26 @@ impl Validator<'_> {
     ) -> Result<usize, StudyError> {
         let name = key.get_ref();
         match model.input_index(name) {
-            Some(i) if model.inputs()[i].road && !road_ok => self.err(
-                key.span(),
-                &format!("{table}.{}", echo::short(name)),
-                "road inputs belong in [road] (or [axes] to sweep them)",
-                "move it to [road]",
-            ),
+            Some(i) if model.inputs()[i].road && !road_ok => {
+                // the road lacks it: not reported again as missing
+                self.incomplete.set(true);
+                self.err(
+                    key.span(),
+                    &format!("{table}.{}", echo::short(name)),
+                    "road inputs belong in [road] (or [axes] to sweep them)",
+                    "move it to [road]",
+                )
+            }
             Some(i) => Ok(i),
             None => {
                 self.nonlinear_key(model, key, table)?;
                 let names: Vec<&str> = model.inputs().iter().map(|i| i.name).collect();
                 let hint = match did_you_mean(name, &names) {
-                    Some(close) => format!("did you mean `{close}`? ({model} accepts: {})", input_names(model)),
+                    Some(close) => {
+                        // a misspelt input: not reported again as missing
+                        self.incomplete.set(true);
+                        format!("did you mean `{close}`? ({model} accepts: {})", input_names(model))
+                    }
                     None => format!("{model} accepts: {}", input_names(model)),
                 };
                 let name = echo::short(name);
@@ -249,6 +258,8 @@ impl Validator<'_> {
             (Kind::Layout, _) => self.err(value.span(), key, "expected a layout string", LAYOUT_HINT),
             (Kind::Curve, toml::Value::String(s)) => match self.curves.borrow().iter().position(|c| c == s) {
                 Some(p) => Ok(p as f64),
+                // a curve refused: reported at its own line
+                None if self.refused_curves.borrow().contains(s) => Err(already_reported()),
                 None => self.err(
                     value.span(),
                     key,

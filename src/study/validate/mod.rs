@@ -43,35 +43,61 @@ pub fn is_valid_name(name: &str) -> bool {
         && name.bytes().next().is_some_and(|b| b.is_ascii_alphanumeric())
 }
 
-/// Validates the text of a study file read from `path`.
+/// Validates the text of a study file read from `path`: every error of the file, in file
+/// order (the structural ones found while reading it, then those of its values; a check
+/// that needs a value that was refused is skipped, not reported a second time).
 pub fn from_text(path: &Path, text: &str) -> Result<Study, StudyError> {
-    let raw = raw::parse(text).map_err(|e| StudyError::Syntax {
-        path: path.to_path_buf(),
-        message: echo::lines(&with_suggestion(&e.to_string())),
-    })?;
-    let validator = Validator {
-        path,
-        text,
-        layouts: Default::default(),
-        curves: Default::default(),
-        notes: Default::default(),
-        errors: Default::default(),
-    };
-    let result = validator.study(raw);
-    let mut errors = validator.errors.into_inner();
-    match result {
-        Ok(study) if errors.is_empty() => return Ok(study),
-        Ok(_) => {}
-        Err(e) => errors.push(e),
+    let (raw, structural) = raw::read(text);
+    let mut errors: Vec<StudyError> = structural.iter().map(|e| syntax_error(path, text, e)).collect();
+    if let Some(raw) = raw {
+        let validator = Validator {
+            path,
+            text,
+            refused: raw.refused.clone(),
+            layouts: Default::default(),
+            curves: Default::default(),
+            notes: Default::default(),
+            errors: Default::default(),
+            incomplete: Default::default(),
+            broken_axes: Default::default(),
+            refused_curves: Default::default(),
+        };
+        let study = validator.study(raw);
+        errors.extend(validator.errors.into_inner());
+        if let Some(study) = study
+            && errors.is_empty()
+        {
+            return Ok(study);
+        }
     }
     Err(in_file_order(errors))
+}
+
+/// The error of a check whose cause was reported already (a key left out because it could
+/// not be read): [`Validator::kept`] drops it.
+fn already_reported() -> StudyError {
+    StudyError::Many(Vec::new())
+}
+
+/// A mistake found while reading the file (toml's message, with its line and a snippet).
+fn syntax_error(path: &Path, text: &str, e: &toml::de::Error) -> StudyError {
+    StudyError::Syntax {
+        path: path.to_path_buf(),
+        line: e.span().map_or(0, |s| line_of(text, s.start)),
+        message: echo::lines(with_suggestion(&e.to_string()).trim_end()),
+    }
+}
+
+/// The 1-based line of byte `at` of `text`.
+fn line_of(text: &str, at: usize) -> usize {
+    text[..at.min(text.len())].bytes().filter(|&b| b == b'\n').count() + 1
 }
 
 /// One error as it is, several as [`StudyError::Many`] sorted by line (stably; an error not
 /// located last).
 fn in_file_order(mut errors: Vec<StudyError>) -> StudyError {
     let line = |e: &StudyError| match e {
-        StudyError::Invalid { line, .. } if *line > 0 => *line,
+        StudyError::Invalid { line, .. } | StudyError::Syntax { line, .. } if *line > 0 => *line,
         _ => usize::MAX,
     };
     errors.sort_by_key(line);
@@ -81,6 +107,8 @@ fn in_file_order(mut errors: Vec<StudyError>) -> StudyError {
 struct Validator<'a> {
     path: &'a Path,
     text: &'a str,
+    /// The entries of the file that could not be read ([`RawStudy::refused`]).
+    refused: Vec<String>,
     /// The layout expressions met so far (the `layout` input's values index this list).
     layouts: std::cell::RefCell<Vec<String>>,
     /// The names of the `[dampers]` curves (the `damper` inputs' values index this list).
@@ -90,20 +118,63 @@ struct Validator<'a> {
     /// The errors met so far by checks after which the others still run (so that a
     /// negative mass is reported beside a plot error, not hidden behind it).
     errors: std::cell::RefCell<Vec<StudyError>>,
+    /// An input's key or value was refused, or a table of inputs could not be read: the
+    /// checks of which inputs are given (and of the values they resolve to together) would
+    /// report it again as missing, and are skipped.
+    incomplete: std::cell::Cell<bool>,
+    /// The axes whose values were refused (the zip groups naming them are not checked).
+    broken_axes: std::cell::RefCell<Vec<String>>,
+    /// The `[dampers]` curves refused (a damper naming one is not reported again).
+    refused_curves: std::cell::RefCell<Vec<String>>,
+}
+
+/// The inputs as `[fixed]`, `[axes]`, `[road]` and `[optimize]` give them.
+struct Given {
+    /// The source of each input of the model (`None`: not given).
+    inputs: Vec<Option<Source>>,
+    /// Where each is given.
+    spans: Vec<std::ops::Range<usize>>,
+    /// The list axes, in file order.
+    axes: Vec<Axis>,
+    /// The distribution axes.
+    sampled: sample::SampledAxes,
 }
 
 impl Validator<'_> {
     /// Keeps the error of `result` for the end and says whether there was none.
     fn keep(&self, result: Result<(), StudyError>) -> bool {
-        let ok = result.is_ok();
-        if let Err(e) = result {
-            self.errors.borrow_mut().push(e);
+        self.kept(result).is_some()
+    }
+
+    /// The value of `result`, its error kept for the end (but an [`already_reported`] one).
+    fn kept<T>(&self, result: Result<T, StudyError>) -> Option<T> {
+        result
+            .map_err(|e| {
+                if !matches!(&e, StudyError::Many(v) if v.is_empty()) {
+                    self.errors.borrow_mut().push(e)
+                }
+            })
+            .ok()
+    }
+
+    /// [`Self::kept`], marking the study's inputs incomplete on an error.
+    fn kept_input<T>(&self, result: Result<T, StudyError>) -> Option<T> {
+        let value = self.kept(result);
+        if value.is_none() {
+            self.incomplete.set(true);
         }
-        ok
+        value
+    }
+
+    /// Whether the entry `path` of the file (or the table holding it) could not be read.
+    fn refused(&self, path: &str) -> bool {
+        self.refused
+            .iter()
+            .any(|r| path == r || path.strip_prefix(r.as_str()).is_some_and(|rest| rest.starts_with('.')))
     }
 
     fn line(&self, span: std::ops::Range<usize>) -> usize {
-        self.text[..span.start.min(self.text.len())].bytes().filter(|&b| b == b'\n').count() + 1
+        line_of(self.text, span.start)
     }
 
     fn err<T>(
@@ -122,11 +193,12 @@ impl Validator<'_> {
         })
     }
 
-    /// The study's `name` (a folder name) and its `model`.
+    /// The study's `name` (a folder name, its error kept) and its `model` (the model the
+    /// rest of the file is checked against: without it nothing else is).
     fn name_and_model(&self, raw: &RawStudy) -> Result<(String, ModelKind), StudyError> {
         let name = raw.name.get_ref().clone();
         if !is_valid_name(&name) {
-            return self.err(raw.name.span(), "name", format!("{} is not a valid study name", echo::quoted(&name)), "use 1-64 lower-case letters, digits, '-' and '_', starting with a letter or digit (it names the output folder)");
+            self.keep(self.err(raw.name.span(), "name", format!("{} is not a valid study name", echo::quoted(&name)), "use 1-64 lower-case letters, digits, '-' and '_', starting with a letter or digit (it names the output folder)"));
         }
         let Some(model) = ModelKind::parse(raw.model.get_ref()) else {
             let valid: Vec<&str> = ModelKind::ALL.iter().map(|m| m.name()).collect();
@@ -140,76 +212,168 @@ impl Validator<'_> {
         Ok((name, model))
     }
 
-    fn study(&self, raw: RawStudy) -> Result<Study, StudyError> {
-        let (name, model) = self.name_and_model(&raw)?;
-        let model = match (&raw.time, model.in_time()) {
+    /// The model in its domain: in time with `[time]`, whose keys a frequency-domain study
+    /// refuses. A `[time]` that could not be read leaves the domain unknown: nothing that
+    /// depends on the model is checked.
+    fn domain(&self, raw: &RawStudy, model: ModelKind) -> Result<Option<ModelKind>, StudyError> {
+        if self.refused("time") {
+            return Ok(None);
+        }
+        match (&raw.time, model.in_time()) {
             (None, _) => {
-                self.refuse_time_keys(&raw)?;
-                model
+                self.refuse_time_keys(raw);
+                Ok(Some(model))
             }
-            (Some(_), Some(time)) => time,
-            (Some(t), None) => {
-                return self.err(
-                    t.span(),
-                    "time",
-                    format!("{model} has no tyres and cannot be driven over a road in time"),
-                    "use model = \"half_car\" (the pitch plane on tyres) for a [time] study",
-                );
-            }
-        };
-        let curves = self.dampers(&raw)?;
+            (Some(_), Some(time)) => Ok(Some(time)),
+            (Some(t), None) => self.err(
+                t.span(),
+                "time",
+                format!("{model} has no tyres and cannot be driven over a road in time"),
+                "use model = \"half_car\" (the pitch plane on tyres) for a [time] study",
+            ),
+        }
+    }
+
+    /// The study, every error kept (`None`: its model, or its domain, is unknown).
+    fn study(&self, raw: RawStudy) -> Option<Study> {
+        let (name, model) = self.kept(self.name_and_model(&raw))?;
+        let model = self.kept(self.domain(&raw, model))??;
+        let curves = self.dampers(&raw);
         *self.curves.borrow_mut() = curves.iter().map(|c| c.name.clone()).collect();
-        let mut inputs: Vec<Option<Source>> = vec![None; model.inputs().len()];
-        let mut spans: Vec<std::ops::Range<usize>> = vec![0..0; model.inputs().len()];
-        let mut axes = Vec::new();
-        let mut sampled = sample::SampledAxes::default();
-        if let Some(fixed) = &raw.fixed {
-            for (key, value) in fixed.get_ref() {
-                let i = self.input_key(model, key, "fixed", false)?;
-                self.claim(&mut inputs, &mut spans, i, key, "fixed")?;
-                let at = format!("fixed.{}", echo::short(key.get_ref()));
-                inputs[i] = Some(Source::Fixed(self.scalar(model, i, value, &at)?));
-            }
-        }
-        if let Some(table) = &raw.axes {
-            for (key, value) in table.get_ref() {
-                let i = self.input_key(model, key, "axes", true)?;
-                self.claim(&mut inputs, &mut spans, i, key, "axes")?;
-                if let Some(distribution) = self.distribution(model, i, value)? {
-                    if sampled.inputs.is_empty() {
-                        sampled.after_axes = axes.len();
-                    }
-                    inputs[i] = Some(Source::Sampled(sampled.inputs.len()));
-                    sampled.inputs.push(crate::study::Sampled { input: i, name: model.inputs()[i].name, distribution });
-                    sampled.spans.push(key.span());
-                    continue;
-                }
-                inputs[i] = Some(Source::Axis(axes.len()));
-                axes.push(Axis { input: i, name: model.inputs()[i].name, values: self.axis(model, i, value)? });
-            }
-        }
-        let road = match &raw.road {
-            Some(road) => Some(self.road(model, road, &mut inputs, &mut spans)?),
-            None => None,
-        };
-        let time = match raw.time {
-            Some(_) => {
-                self.refuse_layouts(model, &inputs, &spans)?;
-                Some(std::sync::Arc::new(self.time(model, &raw, &inputs, &axes, curves)?))
-            }
-            None => None,
-        };
-        let optimize = match &raw.optimize {
-            Some(o) => Some(self.optimize(model, o, &inputs, &mut spans, road.is_some())?),
-            None => None,
-        };
+        let mut given = self.given(model, &raw);
+        let road = raw.road.as_ref().and_then(|road| self.road(model, road, &mut given.inputs, &mut given.spans));
+        let time = raw.time.as_ref().and_then(|_| {
+            self.kept_input(self.refuse_layouts(model, &given.inputs, &given.spans))?;
+            self.kept(self.time(model, &raw, &given.inputs, &given.axes, curves)).map(std::sync::Arc::new)
+        });
+        // a road that could not be read is not missing where a column needs one
+        let has_road = road.is_some() || self.refused("road");
+        let optimize =
+            raw.optimize.as_ref().and_then(|o| self.optimize(model, o, &given.inputs, &mut given.spans, has_road));
+        let Given { mut inputs, spans, axes, sampled } = given;
         let sampled_names: Vec<&str> = sampled.inputs.iter().map(|s| s.name).collect();
-        let dims = self.dims(&raw, &axes, &sampled_names)?;
-        let sample = self.sample(model, &raw, sampled, &dims, road.is_some())?;
-        let points = self.count_points(&axes, &dims, &raw, sample.as_ref(), optimize.as_ref())?;
+        let dims = self.dims(&raw, &axes, &sampled_names);
+        let drawn: Vec<usize> = sampled.inputs.iter().map(|s| s.input).collect();
+        let sample = self.sample(model, &raw, sampled, &dims, has_road);
+        if sample.is_none() && !drawn.is_empty() {
+            // a sample group refused: its inputs have no values (and are not missing)
+            self.incomplete.set(true);
+            for i in drawn {
+                inputs[i] = None;
+            }
+        }
+        let points = self.kept(self.count_points(&axes, &dims, &raw, sample.as_ref(), optimize.as_ref())).unwrap_or(0);
         let layouts: Vec<String> = self.layouts.borrow().clone();
         let general = layouts.iter().any(|l| !Network::parse(l).is_ok_and(|n| n.is_default()));
-        if let (Some(spec), Some(table)) = (sample.as_ref().and_then(|s| s.sensitivity.as_ref()), &raw.sensitivity)
+        self.keep(self.check_sensitivity_layouts(model, &raw, sample.as_ref(), general));
+        let varied = |i: usize| optimize.as_ref().is_some_and(|o| o.vary.iter().any(|v| v.input == i));
+        let given: Vec<bool> = inputs.iter().enumerate().map(|(i, s)| s.is_some() || varied(i)).collect();
+        let complete =
+            !self.incomplete.get() && !["fixed", "axes", "road", "optimize.vary"].iter().any(|t| self.refused(t));
+        let missing = |key: &str| missing_span(&raw, model, key);
+        if complete {
+            self.keep(self.check_layout_elements(model, &layouts, &given, &spans, &missing));
+        }
+        // the optimisation's objective and constrained outputs are computed whatever [output] asks
+        let mut required = optimize.as_ref().map(|o| o.searched_outputs(model)).unwrap_or_default();
+        required.extend(sample.iter().flat_map(|s| s.sensitivity.iter()).flat_map(|s| s.outputs.iter().copied()));
+        let context = output::OutputContext {
+            road: has_road,
+            points,
+            general_layout: general,
+            required: &required,
+            axes: &axes,
+            optimizing: raw.optimize.is_some(),
+        };
+        let (output, plot_spans) = self.output(model, raw.output.as_ref(), context);
+        let structure_ok =
+            !complete || self.keep(self.check_structure(model, &given, &spans, road.is_some(), &missing));
+        let history_span = raw.output.as_ref().and_then(|o| o.get_ref().history.as_ref()).map_or(0..0, |h| h.span());
+        let parts = Parts { name, model, inputs, axes, dims, road, output, optimize, sample, layouts, time };
+        let study = self.assemble(&raw, parts);
+        // with [time], [optimize] or [sample] refused, what needs them is not checked
+        let refused = |table: bool, read: bool| table && !read;
+        let partial = refused(study.model.is_time(), study.time.is_some())
+            || refused(raw.optimize.is_some() || self.refused("optimize"), study.optimize.is_some())
+            || refused(raw.sample.is_some() || self.refused("sample"), study.sample.is_some());
+        if !partial {
+            self.keep(self.check_history(&study, history_span));
+            self.check_plots(&study, &plot_spans);
+        }
+        // a [time] study whose time domain is refused may hold inputs it refuses (layouts)
+        if structure_ok && (!study.model.is_time() || study.time.is_some()) {
+            self.keep(self.check_vary_bounds(&study, &spans));
+            self.keep(self.check_sample_bounds(&study, &spans));
+            self.keep(if complete {
+                self.check_fixed_resolution(&study, &spans)
+            } else {
+                self.check_fixed_values(&study, &spans)
+            });
+        }
+        Some(study)
+    }
+
+    /// `[fixed]` and `[axes]`: each key an input given once, each value valid; a key or value
+    /// refused leaves the input out (and the study's inputs incomplete) and the others are
+    /// read on.
+    fn given(&self, model: ModelKind, raw: &RawStudy) -> Given {
+        let n = model.inputs().len();
+        let mut given =
+            Given { inputs: vec![None; n], spans: vec![0..0; n], axes: Vec::new(), sampled: Default::default() };
+        for (key, value) in raw.fixed.as_ref().map(|t| t.get_ref().iter()).into_iter().flatten() {
+            let Some(i) = self.kept(self.input_key(model, key, "fixed", false)) else { continue };
+            if !self.keep(self.claim(&mut given.inputs, &mut given.spans, i, key, "fixed")) {
+                continue;
+            }
+            let at = format!("fixed.{}", echo::short(key.get_ref()));
+            given.inputs[i] = self.kept_input(self.scalar(model, i, value, &at)).map(Source::Fixed);
+        }
+        for (key, value) in raw.axes.as_ref().map(|t| t.get_ref().iter()).into_iter().flatten() {
+            let Some(i) = self.kept(self.input_key(model, key, "axes", true)) else { continue };
+            if !self.keep(self.claim(&mut given.inputs, &mut given.spans, i, key, "axes")) {
+                continue;
+            }
+            self.axis_entry(model, i, key, value, &mut given);
+        }
+        given
+    }
+
+    /// One entry of `[axes]`: a distribution (a sampled input) or a list axis.
+    fn axis_entry(
+        &self,
+        model: ModelKind,
+        i: usize,
+        key: &Spanned<String>,
+        value: &Spanned<toml::Value>,
+        given: &mut Given,
+    ) {
+        let name = model.inputs()[i].name;
+        let refuse = || self.broken_axes.borrow_mut().push(name.to_string());
+        let Some(distribution) = self.kept_input(self.distribution(model, i, value)) else { return refuse() };
+        if let Some(distribution) = distribution {
+            let sampled = &mut given.sampled;
+            if sampled.inputs.is_empty() {
+                sampled.after_axes = given.axes.len();
+            }
+            given.inputs[i] = Some(Source::Sampled(sampled.inputs.len()));
+            sampled.inputs.push(crate::study::Sampled { input: i, name, distribution });
+            sampled.spans.push(key.span());
+            return;
+        }
+        let Some(values) = self.kept_input(self.axis(model, i, value)) else { return refuse() };
+        given.inputs[i] = Some(Source::Axis(given.axes.len()));
+        given.axes.push(Axis { input: i, name, values });
+    }
+
+    /// A sensitivity output that exists only for the chapter's layout, in a study of others.
+    fn check_sensitivity_layouts(
+        &self,
+        model: ModelKind,
+        raw: &RawStudy,
+        sample: Option<&crate::study::Sample>,
+        general: bool,
+    ) -> Result<(), StudyError> {
+        if let (Some(spec), Some(table)) = (sample.and_then(|s| s.sensitivity.as_ref()), &raw.sensitivity)
             && general
             && let Some(&c) = spec.outputs.iter().find(|&&c| model.spec().plain_only.contains(&model.outputs()[c].name))
         {
@@ -223,66 +387,44 @@ impl Validator<'_> {
                 "name outputs every layout has (the RMS columns, dlc, the modes)",
             );
         }
-        // a key given nowhere belongs in [road] (a road input of a study with a road) or in
-        // [fixed]: errors about it point there
-        let table_span = |t: &Option<Spanned<raw::RawTable>>| t.as_ref().map(|t| t.span());
-        let home = table_span(&raw.fixed).or_else(|| table_span(&raw.axes)).unwrap_or(0..0);
-        let road_home = raw.road.as_ref().map(|r| r.span()).unwrap_or_else(|| home.clone());
-        let missing = |key: &str| {
-            let is_road = model.input_index(key).is_some_and(|i| model.inputs()[i].road);
-            let span = if is_road { road_home.clone() } else { home.clone() };
-            span.start..span.start
-        };
-        let varied = |i: usize| optimize.as_ref().is_some_and(|o| o.vary.iter().any(|v| v.input == i));
-        let given: Vec<bool> = inputs.iter().enumerate().map(|(i, s)| s.is_some() || varied(i)).collect();
-        self.check_layout_elements(model, &layouts, &given, &spans, &missing)?;
-        // the optimisation's objective and constrained outputs are computed whatever [output] asks
-        let mut required = optimize.as_ref().map(|o| o.searched_outputs(model)).unwrap_or_default();
-        required.extend(sample.iter().flat_map(|s| s.sensitivity.iter()).flat_map(|s| s.outputs.iter().copied()));
-        let context = output::OutputContext {
-            road: road.is_some(),
-            points,
-            general_layout: general,
-            required: &required,
-            axes: &axes,
-            optimizing: optimize.is_some(),
-        };
-        // an error of [output] is kept, and the study checked on with the default outputs
-        let (output, output_ok) = match self.output(model, raw.output.as_ref(), context) {
-            Ok(output) => (output, true),
-            Err(e) => {
-                self.errors.borrow_mut().push(e);
-                (self.output(model, None, context)?, false)
-            }
-        };
-        let structure = model.check(&given, road.is_some()).map_err(|e| {
+        Ok(())
+    }
+
+    /// The given inputs determine a car (none missing, none over-determined).
+    fn check_structure(
+        &self,
+        model: ModelKind,
+        given: &[bool],
+        spans: &[std::ops::Range<usize>],
+        road: bool,
+        missing: &dyn Fn(&str) -> std::ops::Range<usize>,
+    ) -> Result<(), StudyError> {
+        model.check(given, road).map_err(|e| {
             let key = e.keys.first().copied().unwrap_or("");
-            let span = match model.input_index(key).map(|i| spans[i].clone()) {
-                Some(span) if given[model.input_index(key).unwrap()] => span,
+            let span = match model.input_index(key) {
+                Some(i) if given[i] => spans[i].clone(),
                 _ => missing(key),
             };
             let hint = format!("{} accepts: {}", model, input_names(model));
             self.err::<()>(span, key, e.message, hint).unwrap_err()
-        });
-        let inputs_ok = self.keep(structure);
-        let plot_spans: Vec<(bool, std::ops::Range<usize>)> = raw
-            .output
-            .as_ref()
-            .and_then(|o| o.get_ref().plots.as_ref())
-            .map(|l| {
-                // the heatmap tables (a scatter table is checked where it is read)
-                let heatmap = |p: &toml::Value| p.as_table().is_some_and(|t| !t.contains_key("scatter"));
-                l.get_ref().iter().map(|p| (heatmap(p.get_ref()), p.span())).collect()
-            })
-            .unwrap_or_default();
-        let history_span = raw.output.as_ref().and_then(|o| o.get_ref().history.as_ref()).map_or(0..0, |h| h.span());
+        })
+    }
+
+    /// The validated study, from its parts and the file's own keys.
+    fn assemble(&self, raw: &RawStudy, parts: Parts) -> Study {
+        let Parts { name, model, inputs, axes, dims, road, output, optimize, sample, layouts, time } = parts;
+        // leaked once per study read: a few strings, kept for the process's life so that the
+        // layout and damper columns can be label columns like the others
+        let leak = |names: Vec<String>| -> &'static [&'static str] {
+            Box::leak(names.into_iter().map(|l| &*Box::leak(l.into_boxed_str())).collect::<Vec<_>>().into_boxed_slice())
+        };
         let mut study = Study {
             path: self.path.to_path_buf(),
             text: self.text.to_string(),
             name,
             model,
-            description: raw.description.map(|d| d.into_inner()).unwrap_or_default(),
-            manual: raw.manual.map(|m| m.into_inner()).unwrap_or(false),
+            description: raw.description.as_ref().map(|d| d.get_ref().clone()).unwrap_or_default(),
+            manual: raw.manual.as_ref().is_some_and(|m| *m.get_ref()),
             inputs,
             axes,
             dims,
@@ -290,47 +432,50 @@ impl Validator<'_> {
             output,
             optimize,
             sample,
-            // leaked once per study read: a few strings, kept for the process's life so that
-            // the layout column can be a label column like the others
-            layouts: Box::leak(
-                layouts
-                    .into_iter()
-                    .map(|l| &*Box::leak(l.into_boxed_str()))
-                    .collect::<Vec<&'static str>>()
-                    .into_boxed_slice(),
-            ),
+            layouts: leak(layouts),
             time,
-            dampers: Box::leak(
-                self.curves
-                    .borrow()
-                    .iter()
-                    .map(|l| &*Box::leak(l.clone().into_boxed_str()))
-                    .collect::<Vec<&'static str>>()
-                    .into_boxed_slice(),
-            ),
+            dampers: leak(self.curves.borrow().clone()),
             notes: self.notes.borrow().clone(),
         };
-        if output_ok {
-            self.keep(self.check_history(&study, history_span));
-            self.keep(self.check_plots(&study, &plot_spans));
-        }
-        // the indices are drawn whenever they are computed
+        // the indices are drawn whenever they are computed, and the histories whenever they
+        // are written
         let sensitivity = study.sample.as_ref().is_some_and(|s| s.sensitivity.is_some());
-        if sensitivity && !study.output.plots.contains(&PlotKind::Sensitivity) {
-            study.output.plots.push(PlotKind::Sensitivity);
-        }
-        // and the histories whenever they are written
         let history = study.time.as_ref().is_some_and(|t| !t.history.is_empty());
-        if history && !study.output.plots.contains(&PlotKind::History) {
-            study.output.plots.push(PlotKind::History);
+        for (drawn, plot) in [(sensitivity, PlotKind::Sensitivity), (history, PlotKind::History)] {
+            if drawn && !study.output.plots.contains(&plot) {
+                study.output.plots.push(plot);
+            }
         }
-        if inputs_ok {
-            self.keep(self.check_vary_bounds(&study, &spans));
-            self.keep(self.check_sample_bounds(&study, &spans));
-            self.keep(self.check_fixed_resolution(&study, &spans));
-        }
-        Ok(study)
+        study
     }
+}
+
+/// What a study is made of, before it is assembled.
+struct Parts {
+    name: String,
+    model: ModelKind,
+    inputs: Vec<Option<Source>>,
+    axes: Vec<Axis>,
+    dims: Vec<Vec<usize>>,
+    road: Option<Road>,
+    output: Output,
+    optimize: Option<crate::study::Optimize>,
+    sample: Option<crate::study::Sample>,
+    layouts: Vec<String>,
+    time: Option<std::sync::Arc<crate::models::time::TimeConfig>>,
+}
+
+/// Where an error about `key`, given nowhere, points: the table where it belongs (`[road]`
+/// for a road input of a study with a road, else `[fixed]`, else `[axes]`).
+fn missing_span(raw: &RawStudy, model: ModelKind, key: &str) -> std::ops::Range<usize> {
+    let table_span = |t: &Option<Spanned<raw::RawTable>>| t.as_ref().map(|t| t.span());
+    let home = table_span(&raw.fixed).or_else(|| table_span(&raw.axes)).unwrap_or(0..0);
+    let is_road = model.input_index(key).is_some_and(|i| model.inputs()[i].road);
+    let span = match (&raw.road, is_road) {
+        (Some(road), true) => road.span(),
+        _ => home,
+    };
+    span.start..span.start
 }
 
 fn road_span(r: &RawRoad) -> std::ops::Range<usize> {

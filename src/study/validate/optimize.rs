@@ -11,6 +11,8 @@ use raw::RawOptimize;
 const MAX_PARETO_POINTS: i64 = 10_000;
 
 impl Validator<'_> {
+    /// `[optimize]`: each entry checked, every error kept; `None` when it has no design
+    /// input or no objective left (the study's inputs are then incomplete).
     pub(super) fn optimize(
         &self,
         model: ModelKind,
@@ -18,117 +20,12 @@ impl Validator<'_> {
         inputs: &[Option<Source>],
         spans: &mut [std::ops::Range<usize>],
         road: bool,
-    ) -> Result<Optimize, StudyError> {
+    ) -> Option<Optimize> {
         let r = raw.get_ref();
-        let Some(table) = r.vary.as_ref().filter(|t| !t.get_ref().is_empty()) else {
-            return self.err(
-                raw.span(),
-                "optimize.vary",
-                "[optimize] varies nothing",
-                "give the design inputs and their bounds, e.g. vary = { k = [10000.0, 100000.0], c = [300.0, 10000.0] }",
-            );
-        };
-        let mut vary = Vec::new();
-        for (key, value) in table.get_ref() {
-            let name = format!("optimize.vary.{}", echo::short(key.get_ref()));
-            let i = self.input_key(model, key, "optimize.vary", true)?;
-            let input = &model.inputs()[i];
-            if input.kind != Kind::F64 {
-                return self.err(
-                    key.span(),
-                    &name,
-                    format!("`{}` is not a continuous input", input.name),
-                    "vary numbers (stiffnesses, dampings, ratios); sweep labels and layouts as [axes]",
-                );
-            }
-            if let Some(source) = inputs[i] {
-                let place = match source {
-                    Source::Axis(_) => "an axis",
-                    Source::Sampled(_) => "a distribution axis",
-                    Source::Fixed(_) if input.road => "given in [road]",
-                    Source::Fixed(_) => "fixed",
-                };
-                return self.err(
-                    key.span(),
-                    &name,
-                    format!("`{}` is varied by [optimize] and also {place}", input.name),
-                    "an input is either a design input of the optimisation or given: remove one of the two",
-                );
-            }
-            let bounds = match value.get_ref() {
-                toml::Value::Array(a) if a.len() == 2 => a.iter().map(number).collect::<Option<Vec<f64>>>(),
-                _ => None,
-            };
-            let Some([lo, hi]) = bounds.as_deref().map(|b| [b[0], b[1]]) else {
-                return self.err(
-                    value.span(),
-                    &name,
-                    format!("expected [lo, hi], found {}", type_name(value.get_ref())),
-                    format!("two numbers in {}, e.g. {} = [{}, {}]", input.unit, input.name, 1.0, 10.0),
-                );
-            };
-            if !(lo.is_finite() && hi.is_finite() && lo < hi) {
-                return self.err(
-                    value.span(),
-                    &name,
-                    format!("bounds [{lo}, {hi}]: the lower bound must be below the upper, both finite"),
-                    "write [lo, hi] with lo < hi",
-                );
-            }
-            for end in [lo, hi] {
-                self.in_range(model, i, end, value.span(), &name)?;
-            }
-            spans[i] = key.span();
-            vary.push(Vary { input: i, name: input.name, lo, hi });
-        }
-        let (objective_key, maximize) = match (&r.minimize, &r.maximize) {
-            (Some(m), None) => (m, false),
-            (None, Some(m)) => (m, true),
-            (Some(_), Some(m)) => {
-                return self.err(
-                    m.span(),
-                    "optimize.maximize",
-                    "both minimize and maximize given",
-                    "keep one objective",
-                );
-            }
-            (None, None) => {
-                return self.err(
-                    raw.span(),
-                    "optimize.minimize",
-                    "[optimize] has no objective",
-                    "add minimize = \"column\" (or maximize), e.g. minimize = \"rms_body_acc_wk\"",
-                );
-            }
-        };
-        let key = if maximize { "optimize.maximize" } else { "optimize.minimize" };
-        let objective = self.optimized_output(model, objective_key, key, road)?;
-        let subject_to = self.subject_to(model, r.subject_to.as_ref(), road)?;
-        let pareto = match &r.pareto {
-            None => None,
-            Some(p) => {
-                let p = p.get_ref();
-                let against = self.optimized_output(model, &p.against, "optimize.pareto.against", road)?;
-                if against == objective {
-                    return self.err(
-                        p.against.span(),
-                        "optimize.pareto.against",
-                        format!("the curve trades `{}` against itself", echo::short(p.against.get_ref())),
-                        "name another output (e.g. the objective rms_body_acc_wk against dlc)",
-                    );
-                }
-                let points = *p.points.get_ref();
-                if !(2..=MAX_PARETO_POINTS).contains(&points) {
-                    return self.err(
-                        p.points.span(),
-                        "optimize.pareto.points",
-                        format!("{points} points"),
-                        format!("an integer from 2 to {MAX_PARETO_POINTS}"),
-                    );
-                }
-                Some(Pareto { against, name: model.outputs()[against].name, points: points as u64 })
-            }
-        };
+        let vary = self.vary(model, raw, inputs, spans);
+        let objective = self.kept(self.objective(model, raw, road));
+        let subject_to = self.subject_to(model, r.subject_to.as_ref(), road);
+        let pareto = self.kept(self.trade_off(model, r.pareto.as_ref(), objective.map(|o| o.0), road)).flatten();
         let count = |v: &Option<Spanned<i64>>, key: &str, range: std::ops::RangeInclusive<i64>, default: usize| match v
         {
             None => Ok(default),
@@ -140,10 +37,15 @@ impl Validator<'_> {
                 format!("an integer from {} to {} (default {default})", range.start(), range.end()),
             ),
         };
-        let starts = count(&r.starts, "optimize.starts", 1..=256, DEFAULT_STARTS)?;
-        let max_evaluations =
-            count(&r.max_evaluations, "optimize.max_evaluations", 20..=1_000_000, DEFAULT_MAX_EVALUATIONS)?;
-        Ok(Optimize {
+        let starts = self.kept(count(&r.starts, "optimize.starts", 1..=256, DEFAULT_STARTS)).unwrap_or(DEFAULT_STARTS);
+        let max_evaluations = self
+            .kept(count(&r.max_evaluations, "optimize.max_evaluations", 20..=1_000_000, DEFAULT_MAX_EVALUATIONS))
+            .unwrap_or(DEFAULT_MAX_EVALUATIONS);
+        let (Some(vary), Some((objective, maximize))) = (vary, objective) else {
+            self.incomplete.set(true);
+            return None;
+        };
+        Some(Optimize {
             vary,
             objective,
             objective_name: model.outputs()[objective].name,
@@ -155,49 +57,201 @@ impl Validator<'_> {
         })
     }
 
+    /// `[optimize] vary`: the design inputs, each an input of the model given nowhere else
+    /// with finite bounds lo < hi (each refused at its line, the others read on); `None` when
+    /// none is left.
+    fn vary(
+        &self,
+        model: ModelKind,
+        raw: &Spanned<RawOptimize>,
+        inputs: &[Option<Source>],
+        spans: &mut [std::ops::Range<usize>],
+    ) -> Option<Vec<Vary>> {
+        let Some(table) = raw.get_ref().vary.as_ref().filter(|t| !t.get_ref().is_empty()) else {
+            if !self.refused("optimize.vary") {
+                self.keep(self.err(
+                    raw.span(),
+                    "optimize.vary",
+                    "[optimize] varies nothing",
+                    "give the design inputs and their bounds, e.g. vary = { k = [10000.0, 100000.0], c = [300.0, 10000.0] }",
+                ));
+            }
+            return None;
+        };
+        let mut vary = Vec::new();
+        for (key, value) in table.get_ref() {
+            if let Some(v) = self.kept_input(self.design_input(model, key, value, inputs)) {
+                spans[v.input] = key.span();
+                vary.push(v);
+            }
+        }
+        (!vary.is_empty()).then_some(vary)
+    }
+
+    /// One design input of `[optimize] vary` and its bounds.
+    fn design_input(
+        &self,
+        model: ModelKind,
+        key: &Spanned<String>,
+        value: &Spanned<toml::Value>,
+        inputs: &[Option<Source>],
+    ) -> Result<Vary, StudyError> {
+        let name = format!("optimize.vary.{}", echo::short(key.get_ref()));
+        let i = self.input_key(model, key, "optimize.vary", true)?;
+        let input = &model.inputs()[i];
+        if input.kind != Kind::F64 {
+            return self.err(
+                key.span(),
+                &name,
+                format!("`{}` is not a continuous input", input.name),
+                "vary numbers (stiffnesses, dampings, ratios); sweep labels and layouts as [axes]",
+            );
+        }
+        if let Some(source) = inputs[i] {
+            let place = match source {
+                Source::Axis(_) => "an axis",
+                Source::Sampled(_) => "a distribution axis",
+                Source::Fixed(_) if input.road => "given in [road]",
+                Source::Fixed(_) => "fixed",
+            };
+            return self.err(
+                key.span(),
+                &name,
+                format!("`{}` is varied by [optimize] and also {place}", input.name),
+                "an input is either a design input of the optimisation or given: remove one of the two",
+            );
+        }
+        let bounds = match value.get_ref() {
+            toml::Value::Array(a) if a.len() == 2 => a.iter().map(number).collect::<Option<Vec<f64>>>(),
+            _ => None,
+        };
+        let Some([lo, hi]) = bounds.as_deref().map(|b| [b[0], b[1]]) else {
+            return self.err(
+                value.span(),
+                &name,
+                format!("expected [lo, hi], found {}", type_name(value.get_ref())),
+                format!("two numbers in {}, e.g. {} = [{}, {}]", input.unit, input.name, 1.0, 10.0),
+            );
+        };
+        if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+            return self.err(
+                value.span(),
+                &name,
+                format!("bounds [{lo}, {hi}]: the lower bound must be below the upper, both finite"),
+                "write [lo, hi] with lo < hi",
+            );
+        }
+        for end in [lo, hi] {
+            self.in_range(model, i, end, value.span(), &name)?;
+        }
+        Ok(Vary { input: i, name: input.name, lo, hi })
+    }
+
+    /// The objective: (output, whether maximised).
+    fn objective(&self, model: ModelKind, raw: &Spanned<RawOptimize>, road: bool) -> Result<(usize, bool), StudyError> {
+        let r = raw.get_ref();
+        let (objective_key, maximize) = match (&r.minimize, &r.maximize) {
+            (Some(m), None) => (m, false),
+            (None, Some(m)) => (m, true),
+            (Some(_), Some(m)) => {
+                return self.err(
+                    m.span(),
+                    "optimize.maximize",
+                    "both minimize and maximize given",
+                    "keep one objective",
+                );
+            }
+            (None, None) if self.refused("optimize.minimize") || self.refused("optimize.maximize") => {
+                return Err(already_reported());
+            }
+            (None, None) => {
+                return self.err(
+                    raw.span(),
+                    "optimize.minimize",
+                    "[optimize] has no objective",
+                    "add minimize = \"column\" (or maximize), e.g. minimize = \"rms_body_acc_wk\"",
+                );
+            }
+        };
+        let key = if maximize { "optimize.maximize" } else { "optimize.minimize" };
+        Ok((self.optimized_output(model, objective_key, key, road)?, maximize))
+    }
+
+    /// `[optimize] pareto`: the curve against a second output (`None` when not asked for).
+    fn trade_off(
+        &self,
+        model: ModelKind,
+        raw: Option<&Spanned<raw::RawPareto>>,
+        objective: Option<usize>,
+        road: bool,
+    ) -> Result<Option<Pareto>, StudyError> {
+        let Some(p) = raw.map(|p| p.get_ref()) else { return Ok(None) };
+        let against = self.optimized_output(model, &p.against, "optimize.pareto.against", road)?;
+        if objective == Some(against) {
+            return self.err(
+                p.against.span(),
+                "optimize.pareto.against",
+                format!("the curve trades `{}` against itself", echo::short(p.against.get_ref())),
+                "name another output (e.g. the objective rms_body_acc_wk against dlc)",
+            );
+        }
+        let points = *p.points.get_ref();
+        if !(2..=MAX_PARETO_POINTS).contains(&points) {
+            return self.err(
+                p.points.span(),
+                "optimize.pareto.points",
+                format!("{points} points"),
+                format!("an integer from 2 to {MAX_PARETO_POINTS}"),
+            );
+        }
+        Ok(Some(Pareto { against, name: model.outputs()[against].name, points: points as u64 }))
+    }
+
     /// `[optimize] subject_to`: bounds `column <= number` or `column >= number` on inputs or
-    /// on outputs an optimisation can use, never on a label.
+    /// on outputs an optimisation can use, never on a label (each refused at its line).
     fn subject_to(
         &self,
         model: ModelKind,
         list: Option<&Spanned<Vec<Spanned<String>>>>,
         road: bool,
-    ) -> Result<Vec<Constraint>, StudyError> {
-        let mut subject_to = Vec::new();
-        for entry in list.map(|l| l.get_ref().as_slice()).unwrap_or_default() {
-            let (text, span) = (entry.get_ref(), entry.span());
-            let c = Constraint::parse(text).or_else(|e| {
-                self.err(
-                    span.clone(),
-                    "optimize.subject_to",
-                    format!("expression {}: {e}", echo::quoted(text)),
-                    "write `column <= number` or `column >= number`, e.g. \"rms_travel <= 0.01\"",
-                )
-            })?;
-            if let Some((problem, hint)) = label_refusal(model, &c.column) {
-                return self.err(
-                    span,
-                    "optimize.subject_to",
-                    format!("expression {}: {problem}", echo::quoted(text)),
-                    hint,
-                );
-            }
-            if model.input_index(&c.column).is_none() {
-                let named = Spanned::new(span.clone(), c.column.clone());
-                self.optimized_output(model, &named, "optimize.subject_to", road).map_err(|e| match e {
-                    StudyError::Invalid { path, line, key, problem, hint } => StudyError::Invalid {
-                        path,
-                        line,
-                        key,
-                        problem: format!("expression {}: {problem}", echo::quoted(text)),
-                        hint,
-                    },
-                    other => other,
-                })?;
-            }
-            subject_to.push(c);
+    ) -> Vec<Constraint> {
+        let entries = list.map(|l| l.get_ref().as_slice()).unwrap_or_default();
+        entries.iter().filter_map(|entry| self.kept(self.constraint(model, entry, road))).collect()
+    }
+
+    /// One constraint of `[optimize] subject_to`.
+    fn constraint(&self, model: ModelKind, entry: &Spanned<String>, road: bool) -> Result<Constraint, StudyError> {
+        let (text, span) = (entry.get_ref(), entry.span());
+        let c = Constraint::parse(text).or_else(|e| {
+            self.err(
+                span.clone(),
+                "optimize.subject_to",
+                format!("expression {}: {e}", echo::quoted(text)),
+                "write `column <= number` or `column >= number`, e.g. \"rms_travel <= 0.01\"",
+            )
+        })?;
+        if let Some((problem, hint)) = label_refusal(model, &c.column) {
+            return self.err(
+                span,
+                "optimize.subject_to",
+                format!("expression {}: {problem}", echo::quoted(text)),
+                hint,
+            );
         }
-        Ok(subject_to)
+        if model.input_index(&c.column).is_none() {
+            let named = Spanned::new(span.clone(), c.column.clone());
+            self.optimized_output(model, &named, "optimize.subject_to", road).map_err(|e| match e {
+                StudyError::Invalid { path, line, key, problem, hint } => StudyError::Invalid {
+                    path,
+                    line,
+                    key,
+                    problem: format!("expression {}: {problem}", echo::quoted(text)),
+                    hint,
+                },
+                other => other,
+            })?;
+        }
+        Ok(c)
     }
 
     /// An output an optimisation can use: a number the study can compute.

@@ -26,273 +26,277 @@ pub(super) struct OutputContext<'a> {
     pub optimizing: bool,
 }
 
+/// Where each plot of `[output] plots` that was accepted is written: the named plots (with
+/// the scatter and lines tables, in the order of [`Output::plots`]) and the heatmap tables.
+#[derive(Default)]
+pub(super) struct PlotSpans {
+    pub named: Vec<std::ops::Range<usize>>,
+    pub heatmaps: Vec<std::ops::Range<usize>>,
+}
+
 impl Validator<'_> {
+    /// `[output]`, each key and each entry of its lists checked on its own: what is refused
+    /// is left out (or its default), its error kept.
     pub(super) fn output(
         &self,
         model: ModelKind,
         raw: Option<&Spanned<RawOutput>>,
         cx: OutputContext<'_>,
-    ) -> Result<Output, StudyError> {
-        let OutputContext { road, points, general_layout, required, axes, optimizing } = cx;
-        let plain_only = |c: usize| general_layout && model.spec().plain_only.contains(&model.outputs()[c].name);
-        let default_columns = || -> Vec<usize> {
-            (0..model.outputs().len())
-                .filter(|&c| {
-                    !model.outputs()[c].on_request && (road || !model.outputs()[c].needs_road) && !plain_only(c)
-                })
-                .collect()
+    ) -> (Output, PlotSpans) {
+        let mut columns = match raw.and_then(|r| r.get_ref().columns.as_ref()) {
+            None => self.default_columns(model, cx),
+            Some(list) => list.get_ref().iter().filter_map(|name| self.kept(self.column(model, name, cx))).collect(),
         };
-        let with_required = |mut cols: Vec<usize>| {
-            cols.extend(required);
-            cols.sort_unstable();
-            cols.dedup();
-            cols
+        columns.extend(cx.required);
+        columns.sort_unstable();
+        columns.dedup();
+        let mut output = Output {
+            columns,
+            plots: Vec::new(),
+            heatmaps: Vec::new(),
+            scatter: Vec::new(),
+            lines: Vec::new(),
+            summary_sort: None,
+            feasible: Vec::new(),
+            pareto: None,
+            cloud: None,
+            frf: None,
+            peak_band: DEFAULT_PEAK_BAND,
+            summary: Vec::new(),
+            reference: Vec::new(),
         };
-        let Some(raw) = raw else {
-            return Ok(Output {
-                columns: with_required(default_columns()),
-                plots: Vec::new(),
-                heatmaps: Vec::new(),
-                scatter: Vec::new(),
-                lines: Vec::new(),
-                summary_sort: None,
-                feasible: Vec::new(),
-                pareto: None,
-                cloud: None,
-                frf: None,
-                peak_band: DEFAULT_PEAK_BAND,
-                summary: Vec::new(),
-                reference: Vec::new(),
-            });
-        };
+        let Some(raw) = raw else { return (output, PlotSpans::default()) };
         let r = raw.get_ref();
-        let columns = match &r.columns {
-            None => default_columns(),
-            Some(list) => {
-                let mut cols = Vec::new();
-                for name in list.get_ref() {
-                    let Some(c) = model.output_index(name.get_ref()) else {
-                        let names: Vec<&str> = model.outputs().iter().map(|c| c.name).collect();
-                        let close = close_name(name.get_ref(), &names)
-                            .map(|c| format!("did you mean `{c}`? "))
-                            .unwrap_or_default();
-                        return self.err(
-                            name.span(),
-                            "output.columns",
-                            format!("`{}` is not an output of {model}", echo::short(name.get_ref())),
-                            format!("{close}one of {}", names.join(", ")),
-                        );
-                    };
-                    if model.outputs()[c].needs_road && !road {
-                        return self.err(
-                            name.span(),
-                            "output.columns",
-                            format!("`{}` needs a random road", echo::short(name.get_ref())),
-                            "add a [road] table (class or B, and u)",
-                        );
-                    }
-                    if plain_only(c) {
-                        return self.err(
-                            name.span(),
-                            "output.columns",
-                            format!("`{}` is defined for the chapter's k | c | b layout only", name.get_ref()),
-                            "remove it, or run the other layouts in a study of their own",
-                        );
-                    }
-                    if !cols.contains(&c) {
-                        cols.push(c);
-                    }
-                }
-                cols
+        let columns = &output.columns;
+        let ((plots, heatmaps, (scatter, lines)), spans) = self.plots(model, r.plots.as_ref(), columns);
+        output.frf = self.kept(self.frf(r)).flatten();
+        output.peak_band = self
+            .kept(self.pair(r.peak_band.as_ref(), "output.peak_band", DEFAULT_PEAK_BAND))
+            .unwrap_or(DEFAULT_PEAK_BAND);
+        let summary = r.summary.as_ref().map(|l| l.get_ref().as_slice()).unwrap_or_default();
+        output.summary = summary.iter().filter_map(|s| self.kept(self.summary_column(model, s))).collect();
+        output.reference = self.reference(r, &output.summary, cx.points);
+        output.summary_sort = self.kept(self.summary_sort(model, r, columns)).flatten();
+        output.feasible = self.feasible(model, r.feasible.as_ref(), columns);
+        output.pareto =
+            r.pareto.as_ref().and_then(|p| self.kept(self.pareto_column(model, p, columns, cx.axes, cx.optimizing)));
+        output.cloud = self.kept(self.cloud(r, cx.optimizing && plots.contains(&PlotKind::Pareto))).flatten();
+        (output.plots, output.heatmaps, output.scatter, output.lines) = (plots, heatmaps, scatter, lines);
+        (output, spans)
+    }
+
+    /// The columns of a study that names none: every one that is not on request (and that
+    /// the study can compute).
+    fn default_columns(&self, model: ModelKind, cx: OutputContext<'_>) -> Vec<usize> {
+        let plain_only = |c: usize| cx.general_layout && model.spec().plain_only.contains(&model.outputs()[c].name);
+        (0..model.outputs().len())
+            .filter(|&c| {
+                !model.outputs()[c].on_request && (cx.road || !model.outputs()[c].needs_road) && !plain_only(c)
+            })
+            .collect()
+    }
+
+    /// One name of `[output] columns`.
+    fn column(&self, model: ModelKind, name: &Spanned<String>, cx: OutputContext<'_>) -> Result<usize, StudyError> {
+        let Some(c) = model.output_index(name.get_ref()) else {
+            let names: Vec<&str> = model.outputs().iter().map(|c| c.name).collect();
+            let close = close_name(name.get_ref(), &names).map(|c| format!("did you mean `{c}`? ")).unwrap_or_default();
+            return self.err(
+                name.span(),
+                "output.columns",
+                format!("`{}` is not an output of {model}", echo::short(name.get_ref())),
+                format!("{close}one of {}", names.join(", ")),
+            );
+        };
+        if model.outputs()[c].needs_road && !cx.road {
+            return self.err(
+                name.span(),
+                "output.columns",
+                format!("`{}` needs a random road", echo::short(name.get_ref())),
+                "add a [road] table (class or B, and u)",
+            );
+        }
+        if cx.general_layout && model.spec().plain_only.contains(&model.outputs()[c].name) {
+            return self.err(
+                name.span(),
+                "output.columns",
+                format!("`{}` is defined for the chapter's k | c | b layout only", name.get_ref()),
+                "remove it, or run the other layouts in a study of their own",
+            );
+        }
+        Ok(c)
+    }
+
+    /// `[output] frf`, `frf_band` and `frf_points`: the table's band and frequencies.
+    fn frf(&self, r: &RawOutput) -> Result<Option<(f64, f64, usize)>, StudyError> {
+        if r.frf.as_ref().is_none_or(|f| !*f.get_ref()) {
+            return Ok(None);
+        }
+        let band = self.kept(self.pair(r.frf_band.as_ref(), "output.frf_band", DEFAULT_PEAK_BAND));
+        let n = match &r.frf_points {
+            None => 400,
+            Some(p) if (2..=MAX_FREQUENCIES).contains(p.get_ref()) => *p.get_ref() as usize,
+            Some(p) => {
+                return self.err(
+                    p.span(),
+                    "output.frf_points",
+                    format!("{} frequencies", p.get_ref()),
+                    format!("an integer from 2 to {MAX_FREQUENCIES} (default 400)"),
+                );
             }
         };
-        let columns = with_required(columns);
-        let (plots, heatmaps, (scatter, lines)) = self.plots(model, r.plots.as_ref(), &columns)?;
-        let frf = match r.frf.as_ref().map(|f| *f.get_ref()) {
-            Some(true) => {
-                let band = self.pair(r.frf_band.as_ref(), "output.frf_band", DEFAULT_PEAK_BAND)?;
-                let n = match &r.frf_points {
-                    None => 400,
-                    Some(p) if (2..=MAX_FREQUENCIES).contains(p.get_ref()) => *p.get_ref() as usize,
-                    Some(p) => {
-                        return self.err(
-                            p.span(),
-                            "output.frf_points",
-                            format!("{} frequencies", p.get_ref()),
-                            format!("an integer from 2 to {MAX_FREQUENCIES} (default 400)"),
-                        );
-                    }
-                };
-                Some((band.0, band.1, n))
-            }
-            _ => None,
-        };
-        let peak_band = self.pair(r.peak_band.as_ref(), "output.peak_band", DEFAULT_PEAK_BAND)?;
-        let summary = match &r.summary {
-            None => Vec::new(),
-            Some(list) => {
-                let mut out = Vec::new();
-                for s in list.get_ref() {
-                    if model.input_index(s.get_ref()).is_none() && model.output_index(s.get_ref()).is_none() {
-                        return self.err(
-                            s.span(),
-                            "output.summary",
-                            format!("`{}` is not a column of {model}", echo::short(s.get_ref())),
-                            "name inputs or outputs of the model",
-                        );
-                    }
-                    out.push(s.get_ref().clone());
-                }
-                out
-            }
-        };
+        Ok(band.map(|band| (band.0, band.1, n)))
+    }
+
+    /// One name of `[output] summary`.
+    fn summary_column(&self, model: ModelKind, s: &Spanned<String>) -> Result<String, StudyError> {
+        if model.input_index(s.get_ref()).is_none() && model.output_index(s.get_ref()).is_none() {
+            return self.err(
+                s.span(),
+                "output.summary",
+                format!("`{}` is not a column of {model}", echo::short(s.get_ref())),
+                column_hint(model, s.get_ref()),
+            );
+        }
+        Ok(s.get_ref().clone())
+    }
+
+    /// `[output.reference]`: one published value per point of each summary column (`points`
+    /// 0: the count is unknown, not checked).
+    fn reference(&self, r: &RawOutput, summary: &[String], points: u64) -> Vec<(String, Vec<f64>)> {
         let mut reference = Vec::new();
-        if let Some(table) = &r.reference {
-            for (key, values) in table.get_ref() {
-                if !summary.contains(key.get_ref()) {
-                    return self.err(
+        for (key, values) in r.reference.as_ref().map(|t| t.get_ref().iter()).into_iter().flatten() {
+            if !summary.contains(key.get_ref()) {
+                if !self.refused("output.summary") {
+                    self.keep(self.err(
                         key.span(),
                         "output.reference",
                         format!("`{}` is not in output.summary", echo::short(key.get_ref())),
                         "reference values are printed beside summary columns: list the column in summary",
-                    );
+                    ));
                 }
-                if values.get_ref().len() as u64 != points {
-                    return self.err(
-                        values.span(),
-                        &format!("output.reference.{}", echo::short(key.get_ref())),
-                        format!("{} values for {points} points", values.get_ref().len()),
-                        "give one published value per grid point",
-                    );
-                }
-                reference.push((key.get_ref().clone(), values.get_ref().clone()));
+                continue;
             }
+            if points > 0 && values.get_ref().len() as u64 != points {
+                self.keep(self.err(
+                    values.span(),
+                    &format!("output.reference.{}", echo::short(key.get_ref())),
+                    format!("{} values for {points} points", values.get_ref().len()),
+                    "give one published value per grid point",
+                ));
+                continue;
+            }
+            reference.push((key.get_ref().clone(), values.get_ref().clone()));
         }
-        let summary_sort = match &r.summary_sort {
-            None => None,
-            Some(s) if model.input_index(s.get_ref()).is_some() => Some(s.get_ref().clone()),
+        reference
+    }
+
+    /// `[output] summary_sort`: an input, or an output the study computes.
+    fn summary_sort(&self, model: ModelKind, r: &RawOutput, columns: &[usize]) -> Result<Option<String>, StudyError> {
+        match &r.summary_sort {
+            None => Ok(None),
+            Some(s) if model.input_index(s.get_ref()).is_some() => Ok(Some(s.get_ref().clone())),
             Some(s) if model.output_index(s.get_ref()).is_some_and(|c| columns.contains(&c)) => {
-                Some(s.get_ref().clone())
+                Ok(Some(s.get_ref().clone()))
             }
             Some(s) if model.output_index(s.get_ref()).is_some() => {
                 let name = s.get_ref();
-                return self.err(
+                self.err(
                     s.span(),
                     "output.summary_sort",
                     format!("the study does not compute `{name}`"),
                     format!("add \"{name}\" to [output] columns"),
-                );
+                )
             }
-            Some(s) => {
-                let hint = column_hint(model, s.get_ref());
-                return self.err(
-                    s.span(),
-                    "output.summary_sort",
-                    format!("`{}` is not a column of {model}", echo::short(s.get_ref())),
-                    hint,
-                );
-            }
-        };
-        let feasible = self.feasible(model, r.feasible.as_ref(), &columns)?;
-        let pareto = match &r.pareto {
-            None => None,
-            Some(p) => Some(self.pareto_column(model, p, &columns, axes, optimizing)?),
-        };
-        let cloud = match &r.cloud {
-            None => None,
-            Some(c) if !is_valid_name(c.get_ref()) => {
-                return self.err(
-                    c.span(),
-                    "output.cloud",
-                    format!("{} is not a study name", echo::quoted(c.get_ref())),
-                    "name a grid study whose output folder sits beside this one's, e.g. cloud = \"damper-map\"",
-                );
-            }
-            Some(c) if !(optimizing && plots.contains(&PlotKind::Pareto)) => {
-                return self.err(
-                    c.span(),
-                    "output.cloud",
-                    "only the trade-off plot of an [optimize] study draws a cloud",
-                    "add pareto = { ... } to [optimize] and \"pareto\" to [output] plots, or remove `cloud`",
-                );
-            }
-            Some(c) => Some(c.get_ref().clone()),
-        };
-        Ok(Output {
-            columns,
-            plots,
-            heatmaps,
-            scatter,
-            lines,
-            summary_sort,
-            feasible,
-            pareto,
-            cloud,
-            frf,
-            peak_band,
-            summary,
-            reference,
-        })
+            Some(s) => self.err(
+                s.span(),
+                "output.summary_sort",
+                format!("`{}` is not a column of {model}", echo::short(s.get_ref())),
+                column_hint(model, s.get_ref()),
+            ),
+        }
+    }
+
+    /// `[output] cloud`, which only the trade-off plot of an optimisation draws.
+    fn cloud(&self, r: &RawOutput, trade_off: bool) -> Result<Option<String>, StudyError> {
+        match &r.cloud {
+            None => Ok(None),
+            Some(c) if !is_valid_name(c.get_ref()) => self.err(
+                c.span(),
+                "output.cloud",
+                format!("{} is not a study name", echo::quoted(c.get_ref())),
+                "name a grid study whose output folder sits beside this one's, e.g. cloud = \"damper-map\"",
+            ),
+            Some(c) if !trade_off => self.err(
+                c.span(),
+                "output.cloud",
+                "only the trade-off plot of an [optimize] study draws a cloud",
+                "add pareto = { ... } to [optimize] and \"pareto\" to [output] plots, or remove `cloud`",
+            ),
+            Some(c) => Ok(Some(c.get_ref().clone())),
+        }
     }
 
     /// `[output] feasible`: bounds `column <= number` or `column >= number` on inputs or on
-    /// outputs the study computes (`columns`), never on a label.
+    /// outputs the study computes (`columns`), never on a label (each refused at its line).
     fn feasible(
         &self,
         model: ModelKind,
         list: Option<&Spanned<Vec<Spanned<String>>>>,
         columns: &[usize],
-    ) -> Result<Vec<Constraint>, StudyError> {
-        let mut feasible = Vec::new();
-        for entry in list.map(|l| l.get_ref().as_slice()).unwrap_or_default() {
-            let (text, span) = (entry.get_ref(), entry.span());
-            let c = match Constraint::parse(text) {
-                Ok(c) => c,
-                Err(e) => {
-                    return self.err(
-                        span,
-                        "output.feasible",
-                        format!("expression {}: {e}", echo::quoted(text)),
-                        "write `column <= number` or `column >= number`, e.g. \"rms_travel <= 0.01\"",
-                    );
-                }
-            };
-            if let Some((problem, hint)) = label_refusal(model, &c.column) {
+    ) -> Vec<Constraint> {
+        let entries = list.map(|l| l.get_ref().as_slice()).unwrap_or_default();
+        entries.iter().filter_map(|entry| self.kept(self.feasible_bound(model, entry, columns))).collect()
+    }
+
+    /// One bound of `[output] feasible`.
+    fn feasible_bound(
+        &self,
+        model: ModelKind,
+        entry: &Spanned<String>,
+        columns: &[usize],
+    ) -> Result<Constraint, StudyError> {
+        let (text, span) = (entry.get_ref(), entry.span());
+        let c = match Constraint::parse(text) {
+            Ok(c) => c,
+            Err(e) => {
                 return self.err(
                     span,
                     "output.feasible",
-                    format!("expression {}: {problem}", echo::quoted(text)),
+                    format!("expression {}: {e}", echo::quoted(text)),
+                    "write `column <= number` or `column >= number`, e.g. \"rms_travel <= 0.01\"",
+                );
+            }
+        };
+        if let Some((problem, hint)) = label_refusal(model, &c.column) {
+            return self.err(span, "output.feasible", format!("expression {}: {problem}", echo::quoted(text)), hint);
+        }
+        match (model.input_index(&c.column), model.output_index(&c.column)) {
+            (Some(_), _) => {}
+            (None, Some(o)) if columns.contains(&o) => {}
+            (None, Some(_)) => {
+                return self.err(
+                    span,
+                    "output.feasible",
+                    format!("expression {}: the study does not compute `{}`", echo::quoted(text), c.column),
+                    format!("add \"{}\" to [output] columns", c.column),
+                );
+            }
+            (None, None) => {
+                let hint = column_hint(model, &c.column);
+                return self.err(
+                    span,
+                    "output.feasible",
+                    format!(
+                        "expression {}: `{}` is not a column of {model}",
+                        echo::quoted(text),
+                        echo::short(&c.column)
+                    ),
                     hint,
                 );
             }
-            match (model.input_index(&c.column), model.output_index(&c.column)) {
-                (Some(_), _) => {}
-                (None, Some(o)) if columns.contains(&o) => {}
-                (None, Some(_)) => {
-                    return self.err(
-                        span,
-                        "output.feasible",
-                        format!("expression {}: the study does not compute `{}`", echo::quoted(text), c.column),
-                        format!("add \"{}\" to [output] columns", c.column),
-                    );
-                }
-                (None, None) => {
-                    let hint = column_hint(model, &c.column);
-                    return self.err(
-                        span,
-                        "output.feasible",
-                        format!(
-                            "expression {}: `{}` is not a column of {model}",
-                            echo::quoted(text),
-                            echo::short(&c.column)
-                        ),
-                        hint,
-                    );
-                }
-            }
-            feasible.push(c);
         }
-        Ok(feasible)
+        Ok(c)
     }
 
     /// `[output] pareto = { columns = [two outputs], by = [axes] }`.
@@ -405,54 +409,76 @@ impl Validator<'_> {
         }
     }
 
-    /// The entries of `[output] plots`: names of plots, and tables of chosen heatmaps.
+    /// The entries of `[output] plots`: names of plots, and tables of chosen heatmaps, scatter
+    /// matrices and lines plots (each refused at its line, the others read on), with where
+    /// each accepted one is written.
     fn plots(
         &self,
         model: ModelKind,
         raw: Option<&Spanned<Vec<Spanned<toml::Value>>>>,
         columns: &[usize],
-    ) -> Result<Plots, StudyError> {
+    ) -> (Plots, PlotSpans) {
         let (mut plots, mut heatmaps, mut scatter, mut lines) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        let mut spans = PlotSpans::default();
         for entry in raw.map(|l| l.get_ref().as_slice()).unwrap_or_default() {
             let span = entry.span();
-            match entry.get_ref() {
-                toml::Value::String(name) => {
-                    let Some(kind) = PlotKind::parse(name) else {
-                        let names: Vec<&str> = PlotKind::ALL.iter().map(|k| k.name()).collect();
-                        let hint = match did_you_mean(name, &names) {
-                            Some(close) => format!(
-                                "did you mean `{close}`? (one of {}, or a table {{ heatmap = \"column\" }})",
-                                names.join(", ")
-                            ),
-                            None => format!(
-                                "one of {}, or a table {{ heatmap = \"column\", x = \"axis\", y = \"axis\" }}",
-                                names.join(", ")
-                            ),
-                        };
-                        return self.err(span, "output.plots", format!("unknown plot {}", echo::quoted(name)), hint);
-                    };
-                    plots.push(kind);
+            let plot = match entry.get_ref() {
+                toml::Value::String(name) => self.plot_name(name, span.clone()),
+                toml::Value::Table(table) if table.contains_key("scatter") => self
+                    .chosen_outputs(model, span.clone(), table, columns, "scatter", 4)
+                    .map(|c| (PlotKind::Scatter, Some(c))),
+                toml::Value::Table(table) if table.contains_key("lines") => self
+                    .chosen_outputs(model, span.clone(), table, columns, "lines", 6)
+                    .map(|c| (PlotKind::Lines, Some(c))),
+                toml::Value::Table(table) => {
+                    if let Some(heatmap) = self.kept(self.heatmap(span.clone(), table)) {
+                        heatmaps.push(heatmap);
+                        spans.heatmaps.push(span);
+                    }
+                    continue;
                 }
-                toml::Value::Table(table) if table.contains_key("scatter") => {
-                    scatter = self.chosen_outputs(model, span, table, columns, "scatter", 4)?;
-                    plots.push(PlotKind::Scatter);
-                }
-                toml::Value::Table(table) if table.contains_key("lines") => {
-                    lines = self.chosen_outputs(model, span, table, columns, "lines", 6)?;
-                    plots.push(PlotKind::Lines);
-                }
-                toml::Value::Table(table) => heatmaps.push(self.heatmap(span, table)?),
-                other => {
-                    return self.err(
-                        span,
-                        "output.plots",
-                        format!("a {} among the plots", other.type_str()),
-                        "name a plot (\"heatmap\", \"pareto\", ...) or give a table { heatmap = \"column\", x = \"axis\", y = \"axis\" }",
-                    );
-                }
+                other => self.err(
+                    span.clone(),
+                    "output.plots",
+                    format!("a {} among the plots", other.type_str()),
+                    "name a plot (\"heatmap\", \"pareto\", ...) or give a table { heatmap = \"column\", x = \"axis\", y = \"axis\" }",
+                ),
+            };
+            let Some((kind, chosen)) = self.kept(plot) else { continue };
+            match (kind, chosen) {
+                (PlotKind::Scatter, Some(c)) => scatter = c,
+                (PlotKind::Lines, Some(c)) => lines = c,
+                _ => {}
             }
+            plots.push(kind);
+            spans.named.push(span);
         }
-        Ok((plots, heatmaps, (scatter, lines)))
+        ((plots, heatmaps, (scatter, lines)), spans)
+    }
+
+    /// A plot named in `[output] plots`.
+    fn plot_name(
+        &self,
+        name: &str,
+        span: std::ops::Range<usize>,
+    ) -> Result<(PlotKind, Option<Vec<usize>>), StudyError> {
+        let Some(kind) = PlotKind::parse(name) else {
+            let names: Vec<&str> = PlotKind::ALL.iter().map(|k| k.name()).collect();
+            let hint = match did_you_mean(name, &names) {
+                Some(close) => {
+                    format!(
+                        "did you mean `{close}`? (one of {}, or a table {{ heatmap = \"column\" }})",
+                        names.join(", ")
+                    )
+                }
+                None => format!(
+                    "one of {}, or a table {{ heatmap = \"column\", x = \"axis\", y = \"axis\" }}",
+                    names.join(", ")
+                ),
+            };
+            return self.err(span, "output.plots", format!("unknown plot {}", echo::quoted(name)), hint);
+        };
+        Ok((kind, None))
     }
 
     /// `{ scatter = ["output", ...] }` or `{ lines = [...] }`: the outputs a scatter matrix or
@@ -555,42 +581,7 @@ impl Validator<'_> {
                 );
             }
         };
-        let feasible = match table.get("feasible") {
-            None => Vec::new(),
-            Some(toml::Value::Array(a)) => {
-                let mut out = Vec::new();
-                for v in a {
-                    let Some(s) = v.as_str() else {
-                        return self.err(
-                            span,
-                            key,
-                            "heatmap `feasible` holds a non-string",
-                            "give constraints as strings, e.g. feasible = [\"dlc <= 0.3\"]",
-                        );
-                    };
-                    match Constraint::parse(s) {
-                        Ok(c) => out.push(c),
-                        Err(e) => {
-                            return self.err(
-                                span,
-                                key,
-                                format!("feasible expression {}: {e}", echo::quoted(s)),
-                                "write `column <= number` or `column >= number`",
-                            );
-                        }
-                    }
-                }
-                out
-            }
-            Some(_) => {
-                return self.err(
-                    span,
-                    key,
-                    "heatmap `feasible` is not a list",
-                    "give constraints as strings, e.g. feasible = [\"dlc <= 0.3\"]",
-                );
-            }
-        };
+        let feasible = self.heatmap_feasible(span.clone(), table.get("feasible"))?;
         let best = match text("best")?.as_deref() {
             None | Some("min") => Best::Min,
             Some("max") => Best::Max,
@@ -607,30 +598,57 @@ impl Validator<'_> {
         Ok(HeatmapSpec { column, x: text("x")?, y: text("y")?, levels, feasible, best })
     }
 
-    /// Every plot asked for suits the study (its model, its axes, its columns, its tables).
-    pub(super) fn check_plots(
+    /// A heatmap's `feasible`: the bounds it draws.
+    fn heatmap_feasible(
         &self,
-        study: &Study,
-        spans: &[(bool, std::ops::Range<usize>)],
-    ) -> Result<(), StudyError> {
-        let named = spans.iter().filter(|s| !s.0).map(|s| s.1.clone());
-        for (plot, span) in study.output.plots.iter().zip(named) {
-            if let Err((why, fix)) = plot.suits(study) {
-                return self.err(span, "output.plots", format!("`{plot}` cannot be drawn: {why}"), fix);
+        span: std::ops::Range<usize>,
+        value: Option<&toml::Value>,
+    ) -> Result<Vec<Constraint>, StudyError> {
+        let key = "output.plots";
+        let hint = "give constraints as strings, e.g. feasible = [\"dlc <= 0.3\"]";
+        let list = match value {
+            None => return Ok(Vec::new()),
+            Some(toml::Value::Array(a)) => a,
+            Some(_) => return self.err(span, key, "heatmap `feasible` is not a list", hint),
+        };
+        let mut out = Vec::new();
+        for v in list {
+            let Some(s) = v.as_str() else {
+                return self.err(span, key, "heatmap `feasible` holds a non-string", hint);
+            };
+            match Constraint::parse(s) {
+                Ok(c) => out.push(c),
+                Err(e) => {
+                    return self.err(
+                        span,
+                        key,
+                        format!("feasible expression {}: {e}", echo::quoted(s)),
+                        "write `column <= number` or `column >= number`",
+                    );
+                }
             }
         }
-        let tables = spans.iter().filter(|s| s.0).map(|s| s.1.clone());
-        for (heatmap, span) in study.output.heatmaps.iter().zip(tables) {
+        Ok(out)
+    }
+
+    /// Every plot asked for suits the study (its model, its axes, its columns, its tables),
+    /// each refused at its line.
+    pub(super) fn check_plots(&self, study: &Study, spans: &PlotSpans) {
+        for (plot, span) in study.output.plots.iter().zip(&spans.named) {
+            if let Err((why, fix)) = plot.suits(study) {
+                self.keep(self.err(span.clone(), "output.plots", format!("`{plot}` cannot be drawn: {why}"), fix));
+            }
+        }
+        for (heatmap, span) in study.output.heatmaps.iter().zip(&spans.heatmaps) {
             if let Err((why, fix)) = heatmap.suits(study) {
-                return self.err(
-                    span,
+                self.keep(self.err(
+                    span.clone(),
                     "output.plots",
                     format!("the heatmap of `{}` cannot be drawn: {why}", echo::short(&heatmap.column)),
                     fix,
-                );
+                ));
             }
         }
-        Ok(())
     }
 }
 

@@ -26,76 +26,92 @@ pub(super) fn road_range(name: &str) -> Option<Range> {
 }
 
 impl Validator<'_> {
+    /// `[road]`: its inputs (each refused at its line, the others read on), the band, the
+    /// quadrature, the method and its tolerance (each its default when refused); `None` when
+    /// the model takes no road.
     pub(super) fn road(
         &self,
         model: ModelKind,
         road: &Spanned<RawRoad>,
         inputs: &mut [Option<Source>],
         spans: &mut [std::ops::Range<usize>],
-    ) -> Result<Road, StudyError> {
+    ) -> Option<Road> {
         if let Err((why, fix)) = model.spec().road {
-            return self.err(road.span(), "road", why, fix);
+            self.keep(self.err(road.span(), "road", why, fix));
+            return None;
         }
         let r = road.get_ref();
         for (name, value) in [("class", &r.class), ("B", &r.B), ("w", &r.w), ("u", &r.u)] {
             if let Some(value) = value {
                 let i = model.input_index(name).expect("road inputs are in every road model");
                 let key = Spanned::new(value.span(), name.to_string());
-                self.claim(inputs, spans, i, &key, "road")?;
-                inputs[i] = Some(Source::Fixed(self.scalar(model, i, value, &format!("road.{name}"))?));
+                if self.keep(self.claim(inputs, spans, i, &key, "road")) {
+                    let x = self.kept_input(self.scalar(model, i, value, &format!("road.{name}")));
+                    inputs[i] = x.map(Source::Fixed);
+                }
             }
         }
         if let Some(value) = &r.coherence {
-            self.coherence(model, value, inputs, spans)?;
+            self.kept_input(self.coherence(model, value, inputs, spans));
         }
-        let band = match &r.band {
-            None => Band::Hz(DEFAULT_BAND.0, DEFAULT_BAND.1),
-            Some(b) => self.band(b)?,
-        };
-        let points = match &r.points {
-            None => DEFAULT_ROAD_POINTS,
-            Some(p) if (8..=MAX_FREQUENCIES).contains(p.get_ref()) => *p.get_ref() as usize,
-            Some(p) => {
-                return self.err(
-                    p.span(),
-                    "road.points",
-                    format!("{} quadrature frequencies", p.get_ref()),
-                    format!("an integer from 8 to {MAX_FREQUENCIES} (default {DEFAULT_ROAD_POINTS})"),
-                );
-            }
-        };
-        let method = match r.method.as_ref().map(|m| (m.get_ref().as_str(), m.span())) {
-            None | Some(("auto", _)) => Method::Auto,
-            Some(("exact", _)) => Method::Exact,
-            Some(("quadrature", _)) => Method::Quadrature,
-            Some((other, span)) => {
-                return self.err(
-                    span,
-                    "road.method",
-                    format!("unknown method {}", echo::quoted(other)),
-                    "\"auto\" (certified: exact where it applies, adaptive quadrature elsewhere), \"exact\" or \"quadrature\" (the fixed grid of `points`)",
-                );
-            }
-        };
-        let rtol = match &r.rtol {
-            None => crate::road::DEFAULT_RTOL,
-            Some(t) if (crate::road::MIN_RTOL..=0.1).contains(t.get_ref()) => *t.get_ref(),
-            Some(t) => {
-                return self.err(
-                    t.span(),
-                    "road.rtol",
-                    format!("a relative tolerance of {}", t.get_ref()),
-                    format!(
-                        "a number from {:e} to 0.1 (default {:e}): the accuracy every variance is certified to",
-                        crate::road::MIN_RTOL,
-                        crate::road::DEFAULT_RTOL
-                    ),
-                );
-            }
-        };
-        let road = Road { band, points, method, rtol };
-        self.check_method(model, road, inputs, road_span(r))?;
-        Ok(road)
+        let default_band = Band::Hz(DEFAULT_BAND.0, DEFAULT_BAND.1);
+        let band = r.band.as_ref().map_or(Some(default_band), |b| self.kept(self.band(b)));
+        let points = self.kept(self.road_points(r)).unwrap_or(DEFAULT_ROAD_POINTS);
+        let method = self.kept(self.road_method(r)).unwrap_or(Method::Auto);
+        let rtol = self.kept(self.road_rtol(r)).unwrap_or(crate::road::DEFAULT_RTOL);
+        let road = Road { band: band.unwrap_or(default_band), points, method, rtol };
+        // a band refused says nothing of the full band's w
+        if band.is_some() {
+            self.keep(self.check_method(model, road, inputs, road_span(r)));
+        }
+        Some(road)
+    }
+
+    /// `[road] points`.
+    fn road_points(&self, r: &RawRoad) -> Result<usize, StudyError> {
+        match &r.points {
+            None => Ok(DEFAULT_ROAD_POINTS),
+            Some(p) if (8..=MAX_FREQUENCIES).contains(p.get_ref()) => Ok(*p.get_ref() as usize),
+            Some(p) => self.err(
+                p.span(),
+                "road.points",
+                format!("{} quadrature frequencies", p.get_ref()),
+                format!("an integer from 8 to {MAX_FREQUENCIES} (default {DEFAULT_ROAD_POINTS})"),
+            ),
+        }
+    }
+
+    /// `[road] method`.
+    fn road_method(&self, r: &RawRoad) -> Result<Method, StudyError> {
+        match r.method.as_ref().map(|m| (m.get_ref().as_str(), m.span())) {
+            None | Some(("auto", _)) => Ok(Method::Auto),
+            Some(("exact", _)) => Ok(Method::Exact),
+            Some(("quadrature", _)) => Ok(Method::Quadrature),
+            Some((other, span)) => self.err(
+                span,
+                "road.method",
+                format!("unknown method {}", echo::quoted(other)),
+                "\"auto\" (certified: exact where it applies, adaptive quadrature elsewhere), \"exact\" or \"quadrature\" (the fixed grid of `points`)",
+            ),
+        }
+    }
+
+    /// `[road] rtol`.
+    fn road_rtol(&self, r: &RawRoad) -> Result<f64, StudyError> {
+        match &r.rtol {
+            None => Ok(crate::road::DEFAULT_RTOL),
+            Some(t) if (crate::road::MIN_RTOL..=0.1).contains(t.get_ref()) => Ok(*t.get_ref()),
+            Some(t) => self.err(
+                t.span(),
+                "road.rtol",
+                format!("a relative tolerance of {}", t.get_ref()),
+                format!(
+                    "a number from {:e} to 0.1 (default {:e}): the accuracy every variance is certified to",
+                    crate::road::MIN_RTOL,
+                    crate::road::DEFAULT_RTOL
+                ),
+            ),
+        }
     }
 
     /// `[road] coherence`: a label of the two-track models, or a table `{ model = "…" }`

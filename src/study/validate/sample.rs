@@ -92,7 +92,9 @@ impl Validator<'_> {
         }))
     }
 
-    /// The sample group: `[sample]` with the distribution axes, and `[sensitivity]`.
+    /// The sample group: `[sample]` with the distribution axes, and `[sensitivity]`, every
+    /// error kept; `None` without a group (or when it is refused: the study's inputs are then
+    /// incomplete).
     pub(super) fn sample(
         &self,
         model: ModelKind,
@@ -100,59 +102,121 @@ impl Validator<'_> {
         sampled: SampledAxes,
         dims: &[Vec<usize>],
         road: bool,
-    ) -> Result<Option<Sample>, StudyError> {
+    ) -> Option<Sample> {
         let SampledAxes { inputs, spans, after_axes } = sampled;
         let Some(table) = &raw.sample else {
-            if let Some(sensitivity) = &raw.sensitivity {
-                return self.err(
-                    sensitivity.span(),
-                    "sensitivity",
-                    "[sensitivity] needs a Sobol' sample of the inputs and the study has no [sample]",
-                    "make the inputs distributions, k = { uniform = [2e4, 6e4] }, and add [sample] with method = \"sobol\" and n = 1024",
-                );
-            }
-            if let (Some(first), Some(span)) = (inputs.first(), spans.first()) {
-                return self.err(
-                    span.clone(),
-                    &format!("axes.{}", first.name),
-                    "a distribution axis needs [sample], which says how many samples to draw and how",
-                    "add [sample] with method = \"sobol\", n = 1024 (a power of two) and seed = 1",
-                );
-            }
-            return Ok(None);
+            self.keep(self.no_sample(raw, &inputs, &spans));
+            return None;
         };
         let s = table.get_ref();
+        let refuse = |result: Result<(), StudyError>| {
+            self.kept_input(result);
+            None
+        };
         if inputs.is_empty() {
-            return self.err(
-                table.span(),
-                "sample",
-                "[sample] is given but no axis is a distribution",
-                "make the inputs to sample distributions in [axes], e.g. k = { uniform = [2e4, 6e4] }, c = { log_uniform = [500.0, 5000.0] }",
-            );
+            // distribution axes refused already leave the group empty
+            if !self.incomplete.get() {
+                return refuse(self.err(
+                    table.span(),
+                    "sample",
+                    "[sample] is given but no axis is a distribution",
+                    "make the inputs to sample distributions in [axes], e.g. k = { uniform = [2e4, 6e4] }, c = { log_uniform = [500.0, 5000.0] }",
+                ));
+            }
+            return None;
         }
         if raw.optimize.is_some() {
-            return self.err(
+            return refuse(self.err(
                 table.span(),
                 "sample",
                 "a study cannot both sample designs and optimise them",
                 "sample in one study and optimise in another (an optimisation runs at each point of list axes)",
+            ));
+        }
+        let method = self.kept_input(self.sample_method(s));
+        let n = method.and_then(|method| self.kept_input(self.sample_count(s, method)));
+        let seed = self.kept(self.sample_seed(s)).unwrap_or(1);
+        let (Some(method), Some(n)) = (method, n) else { return None };
+        let sensitivity = match &raw.sensitivity {
+            None => None,
+            Some(_) if method != SampleMethod::Sobol => {
+                let span = s.method.as_ref().map(|m| m.span()).unwrap_or_else(|| table.span());
+                self.keep(self.err(
+                    span,
+                    "sample.method",
+                    "[sensitivity] estimates Sobol' indices from a Sobol' sample (the Saltelli design)",
+                    "set method = \"sobol\" with n a power of two, or remove [sensitivity]",
+                ));
+                None
+            }
+            Some(table) => self.sensitivity(model, table, road, n),
+        };
+        self.kept_input(self.check_group(&inputs, &spans, sensitivity.is_some()))?;
+        let place = dims.iter().filter(|d| d[0] < after_axes).count();
+        let blocks: Vec<&'static str> = BLOCKS.iter().copied().chain(inputs.iter().map(|s| s.name)).collect();
+        Some(Sample {
+            method,
+            n: n as u64,
+            seed,
+            inputs,
+            place,
+            sensitivity,
+            blocks: Box::leak(blocks.into_boxed_slice()),
+        })
+    }
+
+    /// The error of a study without `[sample]` that needs one (none when `[sample]` was
+    /// refused: it was reported).
+    fn no_sample(
+        &self,
+        raw: &RawStudy,
+        inputs: &[Sampled],
+        spans: &[std::ops::Range<usize>],
+    ) -> Result<(), StudyError> {
+        if self.refused("sample") {
+            self.incomplete.set(true);
+            return Ok(());
+        }
+        if let Some(sensitivity) = &raw.sensitivity {
+            return self.err(
+                sensitivity.span(),
+                "sensitivity",
+                "[sensitivity] needs a Sobol' sample of the inputs and the study has no [sample]",
+                "make the inputs distributions, k = { uniform = [2e4, 6e4] }, and add [sample] with method = \"sobol\" and n = 1024",
             );
         }
-        let method = match s.method.as_ref().map(|m| m.get_ref().as_str()) {
-            None | Some("sobol") => SampleMethod::Sobol,
-            Some("lhs") => SampleMethod::Lhs,
-            Some("random") => SampleMethod::Random,
+        if let (Some(first), Some(span)) = (inputs.first(), spans.first()) {
+            return self.err(
+                span.clone(),
+                &format!("axes.{}", first.name),
+                "a distribution axis needs [sample], which says how many samples to draw and how",
+                "add [sample] with method = \"sobol\", n = 1024 (a power of two) and seed = 1",
+            );
+        }
+        Ok(())
+    }
+
+    /// `[sample] method`.
+    fn sample_method(&self, s: &raw::RawSample) -> Result<SampleMethod, StudyError> {
+        match s.method.as_ref().map(|m| m.get_ref().as_str()) {
+            None | Some("sobol") => Ok(SampleMethod::Sobol),
+            Some("lhs") => Ok(SampleMethod::Lhs),
+            Some("random") => Ok(SampleMethod::Random),
             Some(other) => {
                 let close = did_you_mean(other, &METHODS).map(|c| format!("did you mean `{c}`? ")).unwrap_or_default();
                 let span = s.method.as_ref().expect("a method").span();
-                return self.err(
+                self.err(
                     span,
                     "sample.method",
                     format!("unknown sampling method {}", echo::quoted(other)),
                     format!("{close}one of \"sobol\" (scrambled Sobol', n a power of two), \"lhs\" (Latin hypercube), \"random\""),
-                );
+                )
             }
-        };
+        }
+    }
+
+    /// `[sample] n`, for `method`.
+    fn sample_count(&self, s: &raw::RawSample, method: SampleMethod) -> Result<i64, StudyError> {
         let n = *s.n.get_ref();
         let most = if method == SampleMethod::Sobol { MAX_SAMPLES } else { MAX_SAMPLES - 1 };
         if !(1..=most).contains(&n) {
@@ -167,28 +231,27 @@ impl Validator<'_> {
                 format!("use n = {below} or {}, or method = \"lhs\" for any n", below * 2),
             );
         }
-        let seed = match &s.seed {
-            None => 1,
-            Some(seed) if *seed.get_ref() >= 0 => *seed.get_ref() as u64,
-            Some(seed) => {
-                return self.err(seed.span(), "sample.seed", format!("seed = {}", seed.get_ref()), "a seed >= 0");
-            }
-        };
-        let sensitivity = match &raw.sensitivity {
-            None => None,
-            Some(_) if method != SampleMethod::Sobol => {
-                let span = s.method.as_ref().map(|m| m.span()).unwrap_or_else(|| table.span());
-                return self.err(
-                    span,
-                    "sample.method",
-                    "[sensitivity] estimates Sobol' indices from a Sobol' sample (the Saltelli design)",
-                    "set method = \"sobol\" with n a power of two, or remove [sensitivity]",
-                );
-            }
-            Some(table) => Some(self.sensitivity(model, table, road, n)?),
-        };
-        // the Saltelli design draws A and B from one sequence of 2d dimensions
-        let needed = inputs.len() * if sensitivity.is_some() { 2 } else { 1 };
+        Ok(n)
+    }
+
+    /// `[sample] seed`.
+    fn sample_seed(&self, s: &raw::RawSample) -> Result<u64, StudyError> {
+        match &s.seed {
+            None => Ok(1),
+            Some(seed) if *seed.get_ref() >= 0 => Ok(*seed.get_ref() as u64),
+            Some(seed) => self.err(seed.span(), "sample.seed", format!("seed = {}", seed.get_ref()), "a seed >= 0"),
+        }
+    }
+
+    /// The sampled inputs fit the sequence (the Saltelli design draws A and B from one
+    /// sequence of 2d dimensions) and, with `[sensitivity]`, none is a block's name.
+    fn check_group(
+        &self,
+        inputs: &[Sampled],
+        spans: &[std::ops::Range<usize>],
+        sensitivity: bool,
+    ) -> Result<(), StudyError> {
+        let needed = inputs.len() * if sensitivity { 2 } else { 1 };
         if needed > crate::numeric::sample::MAX_DIMS {
             return self.err(
                 spans[0].clone(),
@@ -201,9 +264,7 @@ impl Validator<'_> {
                 ),
             );
         }
-        if sensitivity.is_some()
-            && let Some(k) = inputs.iter().position(|s| BLOCKS.contains(&s.name))
-        {
+        if sensitivity && let Some(k) = inputs.iter().position(|s| BLOCKS.contains(&s.name)) {
             return self.err(
                 spans[k].clone(),
                 &format!("axes.{}", inputs[k].name),
@@ -211,96 +272,96 @@ impl Validator<'_> {
                 "sample the road's roughness through `class` as a list axis, or drop [sensitivity]",
             );
         }
-        let place = dims.iter().filter(|d| d[0] < after_axes).count();
-        let blocks: Vec<&'static str> = BLOCKS.iter().copied().chain(inputs.iter().map(|s| s.name)).collect();
-        Ok(Some(Sample {
-            method,
-            n: n as u64,
-            seed,
-            inputs,
-            place,
-            sensitivity,
-            blocks: Box::leak(blocks.into_boxed_slice()),
-        }))
+        Ok(())
     }
 
+    /// `[sensitivity]`: its outputs (each refused at its line, the others read on) and the
+    /// bootstrap; `None` when it is refused.
     fn sensitivity(
         &self,
         model: ModelKind,
         table: &Spanned<raw::RawSensitivity>,
         road: bool,
         n: i64,
-    ) -> Result<Sensitivity, StudyError> {
+    ) -> Option<Sensitivity> {
         let t = table.get_ref();
         if t.outputs.get_ref().is_empty() {
-            return self.err(
+            self.keep(self.err(
                 t.outputs.span(),
                 "sensitivity.outputs",
                 "no outputs",
                 "name the outputs whose indices to estimate, e.g. outputs = [\"rms_body_acc_wk\", \"dlc\"]",
-            );
+            ));
+            return None;
         }
         if n < MIN_SENSITIVITY_SAMPLES {
-            return self.err(
+            self.keep(self.err(
                 table.span(),
                 "sensitivity",
                 format!("n = {n} samples are too few for indices and their bootstrap"),
                 format!("at least n = {MIN_SENSITIVITY_SAMPLES} in [sample] (better 1024 or more)"),
-            );
+            ));
         }
         let mut outputs = Vec::new();
         for name in t.outputs.get_ref() {
-            let names: Vec<&str> = model.outputs().iter().map(|o| o.name).collect();
-            let Some(c) = model.output_index(name.get_ref()) else {
-                let close =
-                    did_you_mean(name.get_ref(), &names).map(|c| format!("did you mean `{c}`? ")).unwrap_or_default();
-                return self.err(
-                    name.span(),
-                    "sensitivity.outputs",
-                    format!("`{}` is not an output of {model}", echo::short(name.get_ref())),
-                    format!("{close}name one of {}", names.join(", ")),
-                );
-            };
-            let output = &model.outputs()[c];
-            if output.kind != Kind::F64 {
-                return self.err(
-                    name.span(),
-                    "sensitivity.outputs",
-                    format!("`{}` is not a number", output.name),
-                    "name numeric outputs (for comfort, rms_body_acc_wk)",
-                );
+            if let Some(c) = self.kept(self.sensitivity_output(model, name, road, &outputs)) {
+                outputs.push(c);
             }
-            if output.needs_road && !road {
-                return self.err(
-                    name.span(),
-                    "sensitivity.outputs",
-                    format!("`{}` is a road statistic and the study has no road", output.name),
-                    "add a [road] table",
-                );
-            }
-            if outputs.contains(&c) {
-                return self.err(
-                    name.span(),
-                    "sensitivity.outputs",
-                    format!("`{}` twice", output.name),
-                    "name each once",
-                );
-            }
-            outputs.push(c);
         }
         let bootstrap = match &t.bootstrap {
-            None => DEFAULT_BOOTSTRAP,
-            Some(b) if (2..=MAX_BOOTSTRAP).contains(b.get_ref()) => *b.get_ref() as u64,
-            Some(b) => {
-                return self.err(
-                    b.span(),
-                    "sensitivity.bootstrap",
-                    format!("bootstrap = {}", b.get_ref()),
-                    format!("2 to {MAX_BOOTSTRAP} resamples (default {DEFAULT_BOOTSTRAP}): a spread needs two"),
-                );
-            }
+            None => Some(DEFAULT_BOOTSTRAP),
+            Some(b) if (2..=MAX_BOOTSTRAP).contains(b.get_ref()) => Some(*b.get_ref() as u64),
+            Some(b) => self.kept(self.err(
+                b.span(),
+                "sensitivity.bootstrap",
+                format!("bootstrap = {}", b.get_ref()),
+                format!("2 to {MAX_BOOTSTRAP} resamples (default {DEFAULT_BOOTSTRAP}): a spread needs two"),
+            )),
         };
-        Ok(Sensitivity { outputs, bootstrap })
+        let valid = n >= MIN_SENSITIVITY_SAMPLES && outputs.len() == t.outputs.get_ref().len();
+        valid.then_some(Sensitivity { outputs, bootstrap: bootstrap? })
+    }
+
+    /// One output of `[sensitivity] outputs` (`chosen`: those before it).
+    fn sensitivity_output(
+        &self,
+        model: ModelKind,
+        name: &Spanned<String>,
+        road: bool,
+        chosen: &[usize],
+    ) -> Result<usize, StudyError> {
+        let names: Vec<&str> = model.outputs().iter().map(|o| o.name).collect();
+        let Some(c) = model.output_index(name.get_ref()) else {
+            let close =
+                did_you_mean(name.get_ref(), &names).map(|c| format!("did you mean `{c}`? ")).unwrap_or_default();
+            return self.err(
+                name.span(),
+                "sensitivity.outputs",
+                format!("`{}` is not an output of {model}", echo::short(name.get_ref())),
+                format!("{close}name one of {}", names.join(", ")),
+            );
+        };
+        let output = &model.outputs()[c];
+        if output.kind != Kind::F64 {
+            return self.err(
+                name.span(),
+                "sensitivity.outputs",
+                format!("`{}` is not a number", output.name),
+                "name numeric outputs (for comfort, rms_body_acc_wk)",
+            );
+        }
+        if output.needs_road && !road {
+            return self.err(
+                name.span(),
+                "sensitivity.outputs",
+                format!("`{}` is a road statistic and the study has no road", output.name),
+                "add a [road] table",
+            );
+        }
+        if chosen.contains(&c) {
+            return self.err(name.span(), "sensitivity.outputs", format!("`{}` twice", output.name), "name each once");
+        }
+        Ok(c)
     }
 
     /// Both ends of every sampled input make a valid car, with the study's list axes at their

@@ -23,34 +23,29 @@ fn number(v: &toml::Value) -> Option<f64> {
 }
 
 impl Validator<'_> {
-    /// Refuses the time domain's keys in a study without `[time]`.
-    pub(super) fn refuse_time_keys(&self, raw: &RawStudy) -> Result<(), StudyError> {
-        if let Some(d) = &raw.dampers {
-            return self.err(d.span(), "dampers", "[dampers] curves are used only in the time domain", NEEDS_TIME);
-        }
-        if let Some(road) = &raw.road {
-            let r = road.get_ref();
-            if let Some(p) = &r.profile {
-                return self.err(
-                    p.span(),
-                    "road.profile",
-                    "a road profile is driven only in the time domain",
-                    NEEDS_TIME,
-                );
+    /// Refuses the time domain's keys in a study without `[time]`, each at its line.
+    pub(super) fn refuse_time_keys(&self, raw: &RawStudy) {
+        let road = raw.road.as_ref().map(|r| r.get_ref());
+        let history = raw.output.as_ref().and_then(|o| o.get_ref().history.as_ref()).map(|h| h.span());
+        let keys = [
+            (raw.dampers.as_ref().map(|d| d.span()), "dampers", "[dampers] curves are used only in the time domain"),
+            (
+                road.and_then(|r| r.profile.as_ref()).map(|p| p.span()),
+                "road.profile",
+                "a road profile is driven only in the time domain",
+            ),
+            (
+                road.and_then(|r| r.events.as_ref()).map(|e| e.span()),
+                "road.events",
+                "bumps, potholes and steps are driven only in the time domain",
+            ),
+            (history, "output.history", "histories are written only in the time domain"),
+        ];
+        for (span, key, problem) in keys {
+            if let Some(span) = span {
+                self.keep(self.err(span, key, problem, NEEDS_TIME));
             }
-            if let Some(e) = &r.events {
-                return self.err(
-                    e.span(),
-                    "road.events",
-                    "bumps, potholes and steps are driven only in the time domain",
-                    NEEDS_TIME,
-                );
-            }
         }
-        if let Some(h) = raw.output.as_ref().and_then(|o| o.get_ref().history.as_ref()) {
-            return self.err(h.span(), "output.history", "histories are written only in the time domain", NEEDS_TIME);
-        }
-        Ok(())
     }
 
     /// The error for a nonlinear input in a frequency-domain study, when `name` is one.
@@ -61,6 +56,8 @@ impl Validator<'_> {
             && time.input_index(name).is_some()
             && model.input_index(name).is_none()
         {
+            // the car it belongs to is not missing a linear element
+            self.incomplete.set(true);
             return self.err(
                 key.span(),
                 &format!("{table}.{name}"),
@@ -72,54 +69,62 @@ impl Validator<'_> {
     }
 
     /// `[dampers]`: the curves, by name, each checked at its line.
-    pub(super) fn dampers(&self, raw: &RawStudy) -> Result<Vec<Curve>, StudyError> {
-        let Some(table) = &raw.dampers else { return Ok(Vec::new()) };
-        let mut curves = Vec::new();
-        for (name, curve) in table.get_ref() {
-            let key = format!("dampers.{}", echo::short(name.get_ref()));
-            let c = curve.get_ref();
-            let (v, f) = (c.v.get_ref().clone(), c.f.get_ref().clone());
-            let hint = "{ v = [-1.0, -0.1, 0.0, 0.1, 1.0], f = [-4000.0, -1500.0, 0.0, 800.0, 2000.0] }: compression velocity v [m/s] increasing, force f [N] increasing with f >= 0 for v >= 0";
-            if v.len() > MAX_CURVE_POINTS {
-                return self.err(
-                    curve.span(),
-                    &key,
-                    format!("{} points: at most {MAX_CURVE_POINTS}", v.len()),
-                    "each point is a kink the integration lands on (four wheels of curves must fit its 64 switching functions): resample the curve",
-                );
+    pub(super) fn dampers(&self, raw: &RawStudy) -> Vec<Curve> {
+        let Some(table) = &raw.dampers else { return Vec::new() };
+        let curve = |(name, curve): (&Spanned<String>, &Spanned<raw::RawCurve>)| {
+            let read = self.kept(self.curve(name, curve));
+            if read.is_none() {
+                self.refused_curves.borrow_mut().push(name.get_ref().clone());
             }
-            if v.len() < 2 || v.len() != f.len() {
-                return self.err(curve.span(), &key, format!("{} velocities and {} forces", v.len(), f.len()), hint);
-            }
-            if let Some(x) = v.iter().chain(&f).find(|x| !x.is_finite()) {
-                return self.err(curve.span(), &key, format!("{x} is not a finite number"), hint);
-            }
-            if let Some(w) = v.windows(2).find(|w| w[1] <= w[0]) {
-                return self.err(c.v.span(), &key, format!("v is not increasing: {} then {}", w[0], w[1]), hint);
-            }
-            if let Some(w) = f.windows(2).find(|w| w[1] < w[0]) {
-                return self.err(
-                    c.f.span(),
-                    &key,
-                    format!("the force falls from {} to {} N as v grows: a damper absorbs energy", w[0], w[1]),
-                    hint,
-                );
-            }
-            let curve_value = Curve { name: name.get_ref().clone(), v: v.clone(), f: f.clone() };
-            let scale = f.iter().fold(0f64, |m, x| m.max(x.abs())).max(1.0);
-            let wrong = v.iter().zip(&f).find(|(v, f)| **v * **f < 0.0);
-            if wrong.is_some() || curve_value.force(0.0).abs() > 1e-9 * scale {
-                let (v0, f0) = wrong.map_or((0.0, curve_value.force(0.0)), |(v, f)| (*v, *f));
-                return self.err(
-                    c.f.span(),
-                    &key,
-                    format!("the force has the wrong sign: F({v0}) = {f0} N (compression v > 0 needs F >= 0, rebound F <= 0, F(0) = 0)"),
-                    hint,
-                );
-            }
-            curves.push(curve_value);
+            read
+        };
+        table.get_ref().iter().filter_map(curve).collect()
+    }
+
+    /// One curve of `[dampers]`.
+    fn curve(&self, name: &Spanned<String>, curve: &Spanned<raw::RawCurve>) -> Result<Curve, StudyError> {
+        let key = format!("dampers.{}", echo::short(name.get_ref()));
+        let c = curve.get_ref();
+        let (v, f) = (c.v.get_ref().clone(), c.f.get_ref().clone());
+        let hint = "{ v = [-1.0, -0.1, 0.0, 0.1, 1.0], f = [-4000.0, -1500.0, 0.0, 800.0, 2000.0] }: compression velocity v [m/s] increasing, force f [N] increasing with f >= 0 for v >= 0";
+        if v.len() > MAX_CURVE_POINTS {
+            return self.err(
+                curve.span(),
+                &key,
+                format!("{} points: at most {MAX_CURVE_POINTS}", v.len()),
+                "each point is a kink the integration lands on (four wheels of curves must fit its 64 switching functions): resample the curve",
+            );
         }
-        Ok(curves)
+        if v.len() < 2 || v.len() != f.len() {
+            return self.err(curve.span(), &key, format!("{} velocities and {} forces", v.len(), f.len()), hint);
+        }
+        if let Some(x) = v.iter().chain(&f).find(|x| !x.is_finite()) {
+            return self.err(curve.span(), &key, format!("{x} is not a finite number"), hint);
+        }
+        if let Some(w) = v.windows(2).find(|w| w[1] <= w[0]) {
+            return self.err(c.v.span(), &key, format!("v is not increasing: {} then {}", w[0], w[1]), hint);
+        }
+        if let Some(w) = f.windows(2).find(|w| w[1] < w[0]) {
+            return self.err(
+                c.f.span(),
+                &key,
+                format!("the force falls from {} to {} N as v grows: a damper absorbs energy", w[0], w[1]),
+                hint,
+            );
+        }
+        let curve_value = Curve { name: name.get_ref().clone(), v: v.clone(), f: f.clone() };
+        let scale = f.iter().fold(0f64, |m, x| m.max(x.abs())).max(1.0);
+        let wrong = v.iter().zip(&f).find(|(v, f)| **v * **f < 0.0);
+        if wrong.is_some() || curve_value.force(0.0).abs() > 1e-9 * scale {
+            let (v0, f0) = wrong.map_or((0.0, curve_value.force(0.0)), |(v, f)| (*v, *f));
+            return self.err(
+                c.f.span(),
+                &key,
+                format!("the force has the wrong sign: F({v0}) = {f0} N (compression v > 0 needs F >= 0, rebound F <= 0, F(0) = 0)"),
+                hint,
+            );
+        }
+        Ok(curve_value)
     }
 
     /// `[road] events`.
@@ -182,6 +187,9 @@ impl Validator<'_> {
         let time = raw.time.as_ref().expect("a [time] study");
         let t = time.get_ref();
         let Some(road) = &raw.road else {
+            if self.refused("road") {
+                return Err(already_reported());
+            }
             return self.err(
                 time.span(),
                 "road",
@@ -190,7 +198,10 @@ impl Validator<'_> {
             );
         };
         let r = road.get_ref();
-        let (duration, settle, rtol, lift_off) = self.time_settings(t)?;
+        let (duration, settle, rtol, lift_off) = self.time_settings(t);
+        if t.duration.is_some() && duration.is_none() {
+            return Err(already_reported()); // the road's checks need the duration refused
+        }
         let spanned = self.events(r)?;
         let events: Vec<Event> = spanned.iter().map(|(e, _)| *e).collect();
         let two_tracks = model.input_index("coherence").is_some();
@@ -226,19 +237,7 @@ impl Validator<'_> {
                 "move `at` inside the stretch driven in `duration` at the speed `u`",
             );
         }
-        let band = match road.get_ref().band.as_ref().map(|b| self.band(b)).transpose()? {
-            None => DEFAULT_BAND,
-            Some(Band::Hz(lo, hi)) => (lo, hi),
-            Some(Band::Full) if matches!(profile, ProfileSource::Given { .. }) => DEFAULT_BAND,
-            Some(Band::Full) => {
-                return self.err(
-                    road.span(),
-                    "road.band",
-                    "a synthesised profile needs a finite band of lines",
-                    "give band = [f_lo, f_hi] in Hz (default [0.5, 80])",
-                );
-            }
-        };
+        let band = self.time_band(road, &profile)?;
         let history = self.history(raw)?;
         Ok(TimeConfig {
             duration,
@@ -251,6 +250,22 @@ impl Validator<'_> {
             history: history.0,
             history_dt: history.1,
         })
+    }
+
+    /// The band of a time-domain road: its synthesised profile's lines (a file's profile
+    /// takes the default for a full band).
+    fn time_band(&self, road: &Spanned<RawRoad>, profile: &ProfileSource) -> Result<(f64, f64), StudyError> {
+        match road.get_ref().band.as_ref().map(|b| self.band(b)).transpose()? {
+            None => Ok(DEFAULT_BAND),
+            Some(Band::Hz(lo, hi)) => Ok((lo, hi)),
+            Some(Band::Full) if matches!(profile, ProfileSource::Given { .. }) => Ok(DEFAULT_BAND),
+            Some(Band::Full) => self.err(
+                road.span(),
+                "road.band",
+                "a synthesised profile needs a finite band of lines",
+                "give band = [f_lo, f_hi] in Hz (default [0.5, 80])",
+            ),
+        }
     }
 
     /// The least and largest speed of the study (its fixed value or an axis's extremes; a
@@ -573,33 +588,33 @@ impl Validator<'_> {
 }
 
 impl Validator<'_> {
-    /// `[time]`'s own keys: (duration if given, settle, rtol, tyre_lift_off).
-    fn time_settings(&self, t: &raw::RawTime) -> Result<(Option<f64>, f64, f64, bool), StudyError> {
-        let seconds = |v: &Option<Spanned<toml::Value>>, key: &str| -> Result<Option<f64>, StudyError> {
-            match v {
-                None => Ok(None),
-                Some(v) => match number(v.get_ref()).filter(|x| x.is_finite() && *x >= 0.0) {
-                    Some(x) => Ok(Some(x)),
-                    None => self.err(v.span(), key, "expected a time in seconds >= 0", "a number such as 10.0"),
-                },
+    /// `[time]`'s own keys: (duration if given, settle, rtol, tyre_lift_off), each refused
+    /// at its line (and then its default).
+    fn time_settings(&self, t: &raw::RawTime) -> (Option<f64>, f64, f64, bool) {
+        let seconds = |v: &Option<Spanned<toml::Value>>, key: &str| -> Option<f64> {
+            let v = v.as_ref()?;
+            match number(v.get_ref()).filter(|x| x.is_finite() && *x >= 0.0) {
+                Some(x) => Some(x),
+                None => self.kept(self.err(v.span(), key, "expected a time in seconds >= 0", "a number such as 10.0")),
             }
         };
-        let duration = seconds(&t.duration, "time.duration")?;
-        let settle = seconds(&t.settle, "time.settle")?.unwrap_or(0.0);
+        let duration = seconds(&t.duration, "time.duration");
+        let settle = seconds(&t.settle, "time.settle").unwrap_or(0.0);
         let rtol = match &t.rtol {
             None => DEFAULT_RTOL,
             // a synthesised road is its line sum to about 1e-9: no tighter
             Some(x) if (1e-8..=1e-2).contains(x.get_ref()) => *x.get_ref(),
             Some(x) => {
-                return self.err(
+                self.keep(self.err(
                     x.span(),
                     "time.rtol",
                     format!("a relative tolerance of {}", x.get_ref()),
                     format!("a number from 1e-8 to 1e-2 (default {DEFAULT_RTOL:e}): the accuracy of every RMS and VDV"),
-                );
+                ));
+                DEFAULT_RTOL
             }
         };
         let lift_off = t.tyre_lift_off.as_ref().is_none_or(|l| *l.get_ref());
-        Ok((duration, settle, rtol, lift_off))
+        (duration, settle, rtol, lift_off)
     }
 }
