@@ -144,3 +144,27 @@ fn a_single_mistake_is_reported_alone() {
     let e = errors(text);
     assert!(e.contains("line 12") && e.contains("points") && !e.contains("errors, in file order"), "{e}");
 }
+
+/// A misspelt table holds what the study lacks: the checks that need it (the road of the road
+/// columns, the speed) are skipped, the others run.
+#[test]
+fn a_misspelt_table_is_not_also_missing() {
+    let text = "name = \"x\"
+model = \"quarter_car\"
+[fixed]
+m_s = 1000.0
+k = 70000.0
+p_k = 8.0
+mn_ms = 0.1
+c_copt = 1.0
+[raod]
+B = 1e-6
+u = 20.0
+[output]
+columns = [\"rms_body_acc_wk\", \"f_u3\"]
+";
+    let e = errors(text);
+    in_order(&e, &["line 9", "did you mean `road`?", "s.toml:13: `output.columns`"]);
+    assert!(e.starts_with("2 errors, in file order"), "{e}");
+    assert!(!e.contains("needs a random road") && !e.contains("`u`"), "{e}");
+}
