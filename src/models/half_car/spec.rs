@@ -4,7 +4,7 @@
 use crate::models::two_axle::inputs as two_axle;
 use crate::road::inputs as road;
 use crate::road::iso2631::COMFORT_LABELS;
-use crate::table::{Column, Field, InputSpec, Kind};
+use crate::table::{Column, Field, InputSpec, Kind, Written};
 
 crate::slots! {
     /// The inputs of the half car, in table order (the results' input columns).
@@ -28,9 +28,11 @@ crate::slots! {
         eta = two_axle::ETA,
         l = two_axle::L,
         chi = two_axle::CHI,
-        beta = two_axle::BETA,
+        // written only when given: a car given by c1, c2 (or p1, p2) in other ratios has no
+        // beta (or p_k), and the column would hold NaN in ok rows
+        beta = two_axle::BETA.written(Written::WhenGiven),
         mn_ms = InputSpec::new("1", "total unsprung / sprung mass, split between the axles as the sprung mass is (10.9)"),
-        p_k = InputSpec::new("1", "tyre / suspension stiffness, per axle"),
+        p_k = InputSpec::new("1", "tyre / suspension stiffness, per axle").written(Written::WhenGiven),
         u = road::U,
         B = road::B,
         w = road::W,
