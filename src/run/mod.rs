@@ -311,6 +311,7 @@ pub fn run_study(study: &Study, opts: &RunOptions, observer: &mut dyn RunObserve
         if let Some(s) = m.shards.get_mut(&opts.shard.to_string()) {
             s.state = state.into();
             s.finished_unix = now_unix();
+            s.threads = executor.threads();
         }
         Ok(())
     });
@@ -453,6 +454,7 @@ fn mark_shard(dir: &OutputDir, shard: Shard, state: &str) -> Result<(), SinkErro
                 pid: std::process::id(),
                 started_unix: now_unix(),
                 finished_unix: 0,
+                threads: 0,
             },
         );
         Ok(())

@@ -6,6 +6,7 @@
 //!   frf/            the frequency-response table, same rule
 //!   plots/          PNG and SVG
 //!   manifest.json   study hash, version, point count, parts and shards done, status counts
+//!   report.html     the page of the results, built from the files above (`crate::report`)
 //!   rejected/       files `run --resume` moved out of the tables (foreign, stray, damaged)
 //!   .ridestudy/     locks and files being written (hidden from every reader)
 //! ```
@@ -77,6 +78,11 @@ impl OutputDir {
     /// `manifest.json`.
     pub fn manifest(&self) -> PathBuf {
         self.root.join("manifest.json")
+    }
+
+    /// `report.html`, the page of the study's results (`crate::report`).
+    pub fn report(&self) -> PathBuf {
+        self.root.join("report.html")
     }
 
     /// `.ridestudy/`, for locks and temporary files.
@@ -171,7 +177,7 @@ impl OutputDir {
     }
 
     /// Removes everything a previous run wrote (parts, frequency responses, plots, the
-    /// manifest) and nothing else, for `--force`.
+    /// report, the manifest) and nothing else, for `--force`.
     pub fn clear(&self) -> Result<(), SinkError> {
         for table in [self.results(), self.frf(), self.history(), self.plots(), self.sensitivity()] {
             let Ok(entries) = std::fs::read_dir(&table) else { continue };
@@ -187,12 +193,15 @@ impl OutputDir {
                 }
             }
         }
-        match std::fs::remove_file(self.manifest()) {
-            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
-                Err(SinkError::io("cannot remove", self.manifest())(e))
+        for file in [self.report(), self.manifest()] {
+            match std::fs::remove_file(&file) {
+                Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                    return Err(SinkError::io("cannot remove", &file)(e));
+                }
+                _ => {}
             }
-            _ => Ok(()),
         }
+        Ok(())
     }
 
     /// Part numbers present at their final name in a table folder.

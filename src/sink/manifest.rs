@@ -68,6 +68,10 @@ pub struct ShardRecord {
     pub started_unix: u64,
     /// End, seconds since the Unix epoch (0 while running).
     pub finished_unix: u64,
+    /// Worker threads of its evaluation, recorded when it ends (0: not recorded, as by the
+    /// versions before it, or a shard that had nothing left to evaluate).
+    #[serde(default)]
+    pub threads: usize,
 }
 
 /// The manifest.
