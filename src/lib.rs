@@ -8,7 +8,8 @@
 //! ([`models`]); a study file ([`study`]) names a model and the values of its inputs, its
 //! points come from a point source ([`points`]), they are evaluated in parallel ([`eval`])
 //! into rows that stream into Parquet tables ([`sink`]); [`run`] plans and drives a run,
-//! [`plot`] draws the results and [`slurm`] writes job arrays.
+//! [`plot`] draws the results, [`report`] writes the page of a study's folder and
+//! [`slurm`] writes job arrays.
 #![deny(clippy::float_cmp)]
 
 pub mod eval;
@@ -16,6 +17,7 @@ pub mod models;
 pub mod numeric;
 pub mod plot;
 pub mod points;
+pub mod report;
 pub mod road;
 pub mod run;
 pub mod sink;
