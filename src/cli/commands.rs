@@ -118,9 +118,12 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
     }
     super::signals::install();
     let (mut failed, mut ran) = (Vec::new(), 0);
+    // what became of each study, for the index of a folder run
+    let mut outcomes: Vec<String> = vec![String::new(); studies.len()];
     for (n, study) in studies.iter().enumerate() {
         if folder && study.manual {
             eprintln!("{}: skipped (manual = true: run it by naming the file)", study.name);
+            outcomes[n] = "skipped (manual: run it by naming the file)".into();
             continue;
         }
         if let Some(signal) = ridestudy::eval::stop::requested() {
@@ -140,6 +143,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
             }
             eprintln!("{}: refused, skipped (the reason is repeated at the end)", study.name);
             invalid.push(refusal);
+            outcomes[n] = "skipped (too large without --yes)".into();
             continue;
         }
         for note in &study.notes {
@@ -158,6 +162,9 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
             Ok(summary) => {
                 print_summary(study, &summary);
                 draw_plots(study, &summary);
+                write_report(study, &summary);
+                let counts: Vec<String> = summary.status_counts.iter().map(|(k, v)| format!("{k}: {v}")).collect();
+                outcomes[n] = counts.join(", ");
                 let complete = summary.points_done == summary.points && summary.points > 0;
                 if complete && !summary.status_counts.keys().any(|s| run::holds_a_result(s)) {
                     let first = preview.as_ref().and_then(|p| p.first.clone());
@@ -180,12 +187,30 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
             Err(e) if folder => {
                 eprintln!("error: {}: {e}", study.name);
                 failed.push(study.name.clone());
+                outcomes[n] = "failed (the error is in the run's output)".into();
             }
             // a folder that needs --resume, --force or another --out: the command line's to fix
             Err(RunFailure::Refused(why)) => {
                 return Err(anyhow::Error::new(UsageError(why))).with_context(|| format!("running {}", study.name));
             }
             Err(e) => return Err(e).with_context(|| format!("running {}", study.name)),
+        }
+    }
+    if folder {
+        let entries: Vec<ridestudy::report::IndexEntry> = studies
+            .iter()
+            .zip(outcomes)
+            .map(|(s, outcome)| ridestudy::report::IndexEntry {
+                name: s.name.clone(),
+                model: s.model.name().to_string(),
+                description: s.description.clone(),
+                points: s.points(),
+                outcome,
+            })
+            .collect();
+        match ridestudy::report::write_index(&args.out, &entries, &invalid) {
+            Ok(path) => println!("reports: {}", path.display()),
+            Err(e) => eprintln!("index of the reports: not written: {e}"),
         }
     }
     for error in &invalid {
@@ -303,6 +328,18 @@ fn draw_plots(study: &Study, s: &RunSummary) {
             println!("  plots (PNG and SVG) in {}/: {shown}", s.dir.plots().display());
         }
         Err(e) => eprintln!("  plots: not drawn: {e}"),
+    }
+}
+
+/// Writes the study's report page once its dataset is complete, after its plots; a failure
+/// is reported, not fatal.
+fn write_report(study: &Study, s: &RunSummary) {
+    if s.points_done != s.points {
+        return;
+    }
+    match ridestudy::report::write_report(study, &s.dir) {
+        Ok(path) => println!("  report: {}", path.display()),
+        Err(e) => eprintln!("  report: not written: {e}"),
     }
 }
 
@@ -717,18 +754,23 @@ pub fn analyze(dir: &Path, study_file: Option<&Path>) -> Result<ExitCode> {
     for file in ridestudy::plot::draw(&study, &out)? {
         println!("{}", file.display());
     }
+    println!("{}", ridestudy::report::write_report(&study, &out)?.display());
     Ok(ExitCode::SUCCESS)
 }
 
 /// `ridestudy plot`.
 pub fn plot(dir: &Path) -> Result<ExitCode> {
-    let written = ridestudy::plot::redraw(dir)?;
+    let study = ridestudy::plot::study_of(dir)?;
+    let out = ridestudy::sink::OutputDir::existing(dir);
+    let written = ridestudy::plot::draw(&study, &out)?;
     if written.is_empty() {
         println!("{}: the study asks for no plots (name some in `[output] plots`)", dir.display());
     }
     for file in written {
         println!("{}", file.display());
     }
+    // the page, after the plots it shows
+    println!("{}", ridestudy::report::write_report(&study, &out)?.display());
     Ok(ExitCode::SUCCESS)
 }
 

@@ -40,7 +40,7 @@ Examples:
   ridestudy run studies/overnight.toml --threads 2 --resume
   ridestudy run my-study.toml --shard 0/4 --out /scratch/runs
   ridestudy status outputs/damper-map     is the dataset complete?
-  ridestudy plot outputs/damper-map       redraw the plots from the Parquet files
+  ridestudy plot outputs/damper-map       redraw the plots and the report page from the Parquet files
   ridestudy analyze outputs/damper-map    after the last shard: the `pareto` column (and Sobol' indices)
 
 Results: outputs/<name>/results/*.parquet, read with
@@ -111,7 +111,7 @@ enum Command {
         #[arg(long, value_name = "FILE")]
         study: Option<PathBuf>,
     },
-    /// Redraw a study's plots from its Parquet files alone.
+    /// Redraw a study's plots from its Parquet files alone, then its report page (report.html).
     Plot {
         /// The study's output folder, e.g. outputs/damper-map.
         dir: PathBuf,
