@@ -105,24 +105,37 @@ fn page(study: &Study, dir: &OutputDir, m: &Manifest) -> Result<String, SinkErro
     let front = rows::front(study, dir, m)?;
     let indices = rows::indices(study, dir)?;
     let figures = plots::figures(dir);
-    let mut nav = vec![("status", "Status"), ("summary", "Summary")];
+    let mut nav = vec![("status", "Status"), ("plots", "Plots"), ("summary", "Summary")];
     if front.is_some() {
         nav.push(("front", "Pareto front"));
     }
     if indices.is_some() {
         nav.push(("indices", "Sobol' indices"));
     }
-    nav.extend([("plots", "Plots"), ("data", "Data"), ("provenance", "Provenance"), ("study", "Study file")]);
+    nav.extend([("data", "Data"), ("provenance", "Provenance"), ("study", "Study file")]);
     let links: Vec<String> = nav.iter().map(|(id, name)| format!("<a href=\"#{id}\">{name}</a>")).collect();
     let _ = writeln!(out, "<nav>{}</nav>", links.join(" · "));
 
-    // the status counts and the summary table, as `run` prints them
+    // the status counts, as `run` prints them
     let _ = writeln!(out, "<section id=\"status\">\n<h2>Status</h2>");
     let _ = writeln!(out, "<p>{} of {} points in {} parts.</p>", m.points_done, m.points, m.parts);
     let counts: Vec<(String, String)> = m.status_counts.iter().map(|(k, v)| (k.clone(), v.to_string())).collect();
     out.push_str(&html::pairs("pairs status", &counts));
     out.push_str("</section>\n");
 
+    // the plots before the tables: an engineer looks at them first
+    let _ = writeln!(out, "<section id=\"plots\">\n<h2>Plots</h2>");
+    if figures.is_empty() {
+        out.push_str(
+            "<p class=\"note\">No plot in plots/ (the study names none in <code>[output] plots</code>).</p>\n",
+        );
+    }
+    for figure in &figures {
+        out.push_str(&plots::render(study, figure)?);
+    }
+    out.push_str("</section>\n");
+
+    // the summary table, as `run` prints it
     let _ = writeln!(out, "<section id=\"summary\">\n<h2>Summary</h2>");
     let summary = summary_table(study, dir, SUMMARY_ROWS)?;
     let which = match &study.output.summary_sort {
@@ -148,17 +161,6 @@ fn page(study: &Study, dir: &OutputDir, m: &Manifest) -> Result<String, SinkErro
         }
         let _ = writeln!(out, "<div class=\"scroll tall\">\n{}</div>\n</section>", html::table(id, &rows.table));
     }
-
-    let _ = writeln!(out, "<section id=\"plots\">\n<h2>Plots</h2>");
-    if figures.is_empty() {
-        out.push_str(
-            "<p class=\"note\">No plot in plots/ (the study names none in <code>[output] plots</code>).</p>\n",
-        );
-    }
-    for figure in &figures {
-        out.push_str(&plots::render(study, figure)?);
-    }
-    out.push_str("</section>\n");
 
     out.push_str(&data_links(dir, m));
     out.push_str(&provenance(study, m));
