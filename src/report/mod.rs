@@ -118,7 +118,8 @@ fn page(study: &Study, dir: &OutputDir, m: &Manifest) -> Result<String, SinkErro
 
     // the status counts, as `run` prints them
     let _ = writeln!(out, "<section id=\"status\">\n<h2>Status</h2>");
-    let _ = writeln!(out, "<p>{} of {} points in {} parts.</p>", m.points_done, m.points, m.parts);
+    let parts = if m.parts == 1 { "1 part".to_string() } else { format!("{} parts", m.parts) };
+    let _ = writeln!(out, "<p>{} of {} points in {parts}.</p>", m.points_done, m.points);
     let counts: Vec<(String, String)> = m.status_counts.iter().map(|(k, v)| (k.clone(), v.to_string())).collect();
     out.push_str(&html::pairs("pairs status", &counts));
     out.push_str("</section>\n");
