@@ -88,7 +88,8 @@ fn run_and_redraw(study: &str, stems: &[&str], labels: &[&str]) -> (tempfile::Te
     std::fs::remove_dir_all(dir.join("plots")).unwrap();
     let o = ridestudy(tmp.path()).arg("plot").arg(&dir).output().unwrap();
     assert!(o.status.success(), "{study}: {}", String::from_utf8_lossy(&o.stderr));
-    assert_eq!(String::from_utf8_lossy(&o.stdout).lines().count(), 2 * stems.len(), "{study}: one line per file");
+    let lines = String::from_utf8_lossy(&o.stdout).lines().count();
+    assert_eq!(lines, 2 * stems.len() + 1, "{study}: one line per file, then the report page's");
     check_plots(&dir, stems, labels);
     let plots = dir.join("plots");
     (tmp, plots)

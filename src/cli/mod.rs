@@ -45,6 +45,8 @@ Examples:
 
 Results: outputs/<name>/results/*.parquet, read with
   pl.read_parquet(\"outputs/<name>/results/*.parquet\")   or   pd.read_parquet(\"outputs/<name>/results\")
+The page of a study's results, plots and provenance: outputs/<name>/report.html (a folder
+run also writes outputs/index.html, linking every study's page).
 
 Ctrl-C or SIGTERM (Slurm's pre-emption) stops a run cleanly: completed parts are kept, the
 manifest says `interrupted`, the command that resumes it is printed; a second signal stops at once.
