@@ -357,3 +357,223 @@ fn a_plot_cut_short_leaves_no_partial_file_and_no_temporary() {
     check_plots(&dir, &["frf_body_acc"], &["frequency f [Hz]"]);
     assert!(!leftover.exists(), "a crashed draw's temporary file is left");
 }
+
+/// Writes `text` as `<name>.toml` in `dir`, runs it there and returns the study's folder and
+/// the run's stdout.
+fn run_text(dir: &Path, name: &str, text: &str) -> (PathBuf, String) {
+    write_study(dir, &format!("{name}.toml"), text);
+    let o = ridestudy(dir).args(["run", &format!("{name}.toml"), "--out", "."]).output().unwrap();
+    let stdout = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(o.status.success(), "{name}: {}\n{stdout}", String::from_utf8_lossy(&o.stderr));
+    (dir.join(name), stdout)
+}
+
+/// The text of a study's SVG plot.
+fn svg_text(dir: &Path, stem: &str) -> String {
+    std::fs::read_to_string(dir.join("plots").join(format!("{stem}.svg")))
+        .unwrap_or_else(|e| panic!("{}/plots/{stem}.svg: {e}", dir.display()))
+}
+
+/// The code of a file before its test module, line comments removed.
+fn code_of(path: &Path) -> String {
+    let text = std::fs::read_to_string(path).unwrap();
+    let code = text.split("#[cfg(test)]").next().unwrap_or("");
+    code.lines().map(|l| l.split("//").next().unwrap_or("")).collect::<Vec<_>>().join("\n")
+}
+
+/// A plot kind depends on what a study has, never on which model it names: no code of
+/// `src/plot/` or of `src/study/plots.rs` names `ModelKind` (what a plot needs of a model
+/// is the model's `geometry`).
+#[test]
+fn no_plot_code_names_a_model() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(root.join("plot")).unwrap().flatten().map(|e| e.path()).collect();
+    files.push(root.join("study/plots.rs"));
+    assert!(files.len() > 10);
+    for file in files {
+        assert!(!code_of(&file).contains("ModelKind"), "{} names ModelKind", file.display());
+    }
+}
+
+const HALF_CAR: &str = r#"
+model = "half_car"
+[fixed]
+m_s = 1000.0
+J_y = 1620.0
+a1 = 1.2
+a2 = 1.5
+k2 = 28000.0
+beta = 0.0936
+mn_ms = 0.1
+p_k = 8.0
+x_seat = 0.3
+[road]
+class = "C"
+u = 20.0
+band = [0.5, 80.0]
+"#;
+
+const FULL_CAR: &str = r#"
+model = "full_car"
+[fixed]
+m_s = 1400.0
+r_x = 0.6
+rho = 1.0
+a1 = 1.215
+a2 = 1.485
+t1 = 1.55
+t2 = 1.53
+k_arb1 = 20000.0
+k_arb2 = 8000.0
+mn_ms = 0.11
+p1 = 220000.0
+p2 = 220000.0
+x_seat = 0.1
+y_seat = 0.37
+k2 = 25000.0
+beta = 0.08
+[road]
+class = "C"
+u = 25.0
+band = [0.5, 80.0]
+coherence = "isotropic"
+"#;
+
+/// The half and the full car draw their frequency responses (seat acceleration, each
+/// axle's tyre load), their undamped modes and comfort against road holding (the worst
+/// axle), which were refused as quarter-car or pitch-plane plots.
+#[test]
+fn half_and_full_cars_draw_frequency_responses_modes_and_pareto() {
+    let tmp = tempfile::tempdir().unwrap();
+    let plots = r#"[output]
+frf = true
+frf_points = 120
+plots = ["frf_body_acc", "frf_tyre_load", "modes", "pareto"]
+"#;
+    let half = format!("name = \"half\"\n{HALF_CAR}[axes]\nk1 = [25000.0, 31500.0, 40000.0]\n{plots}");
+    let (dir, _) = run_text(tmp.path(), "half", &half);
+    check_plots(&dir, &["frf_body_acc", "frf_tyre_load", "modes", "pareto"], &[]);
+    let frf = svg_text(&dir, "frf_tyre_load");
+    assert!(frf.contains("k1 = 25000 N/m, front") && frf.contains("k1 = 40000 N/m, rear"), "one curve per axle");
+    assert!(svg_text(&dir, "frf_body_acc").contains("seat acceleration"));
+    let modes = svg_text(&dir, "modes");
+    assert!(modes.contains("the four undamped modes"), "half-car modes");
+    assert!(modes.contains("bounce") && modes.contains("pitch") && modes.contains("front axle hop"));
+    assert!(modes.contains("rear axle hop"));
+    assert!(svg_text(&dir, "pareto").contains("max(dlc_1, dlc_2) [-] (road holding)"));
+
+    let full = format!("name = \"full\"\n{FULL_CAR}[axes]\nk1 = [22000.0, 30000.0]\n{plots}");
+    let (dir, _) = run_text(tmp.path(), "full", &full);
+    check_plots(&dir, &["frf_body_acc", "frf_tyre_load", "modes", "pareto"], &[]);
+    assert!(svg_text(&dir, "modes").contains("the seven undamped modes"));
+    assert!(svg_text(&dir, "frf_tyre_load").contains("k1 = 30000 N/m, rear"));
+    assert!(svg_text(&dir, "pareto").contains("max(dlc_fl, dlc_rl) [-] (road holding)"));
+}
+
+/// `pareto` and `optimum` of a half-car `[optimize]` study with a trade-off curve, and
+/// `pareto` of a half-car Sobol' sample (refused before: "it is a quarter_car plot").
+#[test]
+fn half_car_optimisations_and_samples_draw_pareto() {
+    let tmp = tempfile::tempdir().unwrap();
+    let opt = format!(
+        "name = \"half-opt\"\n{}[axes]\nk1 = [25000.0, 35000.0]\n[optimize]\nvary = {{ beta = [0.03, 0.3] }}\n\
+         minimize = \"rms_seat_acc_wk\"\npareto = {{ against = \"dlc_1\", points = 4 }}\n\
+         [output]\ncolumns = [\"rms_seat_acc_wk\", \"dlc_1\", \"dlc_2\"]\nplots = [\"pareto\", \"optimum\"]\n",
+        HALF_CAR.replace("beta = 0.0936\n", "")
+    );
+    let (dir, _) = run_text(tmp.path(), "half-opt", &opt);
+    check_plots(&dir, &["optimum", "pareto"], &["rms_seat_acc_wk"]);
+    assert!(svg_text(&dir, "pareto").contains("exact trade-off of rms_seat_acc_wk against dlc_1"));
+
+    let sampled = format!(
+        "name = \"half-sobol\"\n{}[axes]\nk1 = {{ uniform = [20000.0, 45000.0] }}\nc2 = {{ log_uniform = [1000.0, 6000.0] }}\n\
+         [sample]\nmethod = \"sobol\"\nn = 64\nseed = 1\n[output]\ncolumns = [\"rms_seat_acc_wk\", \"dlc_1\", \"dlc_2\"]\n\
+         plots = [\"pareto\"]\n",
+        HALF_CAR.replace("beta = 0.0936\n", "c1 = 2500.0\n").replace("k2 = 28000.0\n", "k2 = 28000.0\n")
+    );
+    let (dir, _) = run_text(tmp.path(), "half-sobol", &sampled);
+    check_plots(&dir, &["pareto"], &["rms_seat_acc_wk [m/s²] (comfort)"]);
+}
+
+const QUARTER_CAR: &str = r#"
+model = "quarter_car"
+[fixed]
+m_s = 1000.0
+k = 70000.0
+p_k = 8.0
+[road]
+class = "C"
+band = [0.5, 80.0]
+"#;
+
+/// A study whose plots are all chosen heatmaps draws them: `check` names them and `run`
+/// writes them (it drew nothing, silently); a chosen heatmap of a headline column beside
+/// `"heatmap"` writes a file of its own (they wrote the same name, one lost).
+#[test]
+fn chosen_heatmaps_alone_are_drawn_and_keep_their_own_files() {
+    let tmp = tempfile::tempdir().unwrap();
+    let axes = "[axes]\nmn_ms = [0.08, 0.16]\nc_copt = [0.5, 1.0, 2.0]\n";
+    let text = format!(
+        "name = \"chosen\"\n{QUARTER_CAR}u = 20.0\n{axes}[output]\nplots = [{{ heatmap = \"dlc\" }}, {{ heatmap = \"rms_travel\", levels = [0.01] }}]\n"
+    );
+    write_study(tmp.path(), "chosen.toml", &text);
+    let o = ridestudy(tmp.path()).args(["check", "chosen.toml"]).output().unwrap();
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(stdout.contains("plots: heatmap of dlc, heatmap of rms_travel"), "{stdout}");
+    let (dir, stdout) = run_text(tmp.path(), "chosen", &text);
+    assert!(stdout.contains("plots (PNG and SVG) in"), "{stdout}");
+    check_plots(&dir, &["heatmap-dlc-c_copt-mn_ms", "heatmap-rms_travel-c_copt-mn_ms"], &["c/c_opt"]);
+
+    let both = text.replace("plots = [", "plots = [\"heatmap\", ").replace("name = \"chosen\"", "name = \"both\"");
+    let (dir, _) = run_text(tmp.path(), "both", &both);
+    let files = plot_files(&dir);
+    for stem in
+        ["heatmap-dlc", "heatmap-rms_body_acc_wk", "heatmap-dlc-c_copt-mn_ms", "heatmap-rms_travel-c_copt-mn_ms"]
+    {
+        assert!(files.contains(&format!("{stem}.png")), "no {stem}: {files:?}");
+    }
+}
+
+/// The Pareto plot of a grid draws one front per group of `[output] pareto.by` (it drew one
+/// front across every speed), and a study without a description has no subtitle starting
+/// with ". ".
+#[test]
+fn pareto_fronts_follow_the_pareto_groups() {
+    let tmp = tempfile::tempdir().unwrap();
+    let text = format!(
+        "name = \"groups\"\n{QUARTER_CAR}[axes]\nmn_ms = [0.08, 0.16]\nu = [10.0, 30.0]\nc_copt = [0.3, 0.5, 0.7, 1.0, 1.4, 2.0]\n\
+         [output]\npareto = {{ columns = [\"rms_body_acc_wk\", \"dlc\"], by = [\"mn_ms\", \"u\"] }}\nplots = [\"pareto\"]\n"
+    );
+    let (dir, _) = run_text(tmp.path(), "groups", &text);
+    let svg = svg_text(&dir, "pareto");
+    assert_eq!(svg.matches("Pareto front, ").count(), 4, "a front per (m_n/m_s, u)");
+    assert!(svg.contains("Pareto front, m_n/m_s = 0.16, u = 30 m/s"));
+    assert!(!svg.contains(">. "), "a subtitle starting with \". \"");
+}
+
+/// The default half-car heatmap over the seat position and a spring draws only the columns
+/// that depend on both (it drew the damped frequency f_d1, which no seat changes).
+#[test]
+fn default_heatmaps_draw_columns_that_depend_on_both_axes() {
+    let tmp = tempfile::tempdir().unwrap();
+    let text = format!("name = \"seat\"\n{HALF_CAR}[axes]\nk1 = [25000.0, 31500.0, 40000.0]\nx_seat = [-0.5, 0.0, 0.5, 1.0]\n[output]\nplots = [\"heatmap\"]\n")
+        .replace("x_seat = 0.3\n", "");
+    let (dir, _) = run_text(tmp.path(), "seat", &text);
+    check_plots(&dir, &["heatmap-rms_seat_acc_wk"], &["x_seat [m]"]);
+}
+
+/// The scatter matrix of a Saltelli design says how many samples the study asked for (n),
+/// not its A and B rows as if they were n.
+#[test]
+fn the_scatter_subtitle_counts_the_samples() {
+    let tmp = tempfile::tempdir().unwrap();
+    let text = format!(
+        "name = \"saltelli\"\n{QUARTER_CAR}u = 20.0\n[axes]\nmn_ms = {{ uniform = [0.08, 0.16] }}\nc_copt = {{ uniform = [0.4, 1.5] }}\n\
+         [sample]\nmethod = \"sobol\"\nn = 64\nseed = 3\n[sensitivity]\noutputs = [\"rms_body_acc_wk\"]\n[output]\nplots = [\"scatter\"]\n"
+    );
+    let (dir, _) = run_text(tmp.path(), "saltelli", &text);
+    let svg = svg_text(&dir, "scatter");
+    let line = svg.lines().find(|l| l.contains("designs")).unwrap_or_default();
+    assert!(line.contains("n = 64 scrambled Sobol") && line.contains("A and B rows: 128 ok designs"), "{line}");
+}

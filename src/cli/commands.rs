@@ -285,7 +285,7 @@ fn print_indices(study: &Study, rows: &[run::analyze::sensitivity::IndexRow]) {
 
 /// Draws the study's plots once its dataset is complete; a failure is reported, not fatal.
 fn draw_plots(study: &Study, s: &RunSummary) {
-    if study.output.plots.is_empty() || s.points_done != s.points {
+    if study.plot_names().is_empty() || s.points_done != s.points {
         return;
     }
     match ridestudy::plot::draw(study, &s.dir) {
@@ -337,8 +337,17 @@ pub fn check(path: &Path) -> Result<ExitCode> {
     if let Some((lo, hi, n)) = study.output.frf {
         println!("frequency responses: {n} frequencies over {lo}-{hi} Hz (frf/)");
     }
-    if !study.output.plots.is_empty() {
-        println!("plots: {}", study.output.plots.iter().map(|p| p.name()).collect::<Vec<_>>().join(", "));
+    let plots = study.plot_names();
+    if !plots.is_empty() {
+        println!("plots: {}", plots.join(", "));
+    }
+    let more: Vec<&str> = ridestudy::study::PlotKind::suited(&study)
+        .into_iter()
+        .filter(|k| !study.output.plots.contains(k))
+        .map(|k| k.name())
+        .collect();
+    if !more.is_empty() {
+        println!("  it could also draw: {}", more.join(", "));
     }
     let grid = Grid::new(&study);
     let centre = study.first_point();

@@ -10,6 +10,7 @@
 
 pub mod dense;
 pub mod full_car;
+pub mod geometry;
 pub mod half_car;
 pub mod network;
 pub mod pitch_plane;

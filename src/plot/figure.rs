@@ -168,11 +168,27 @@ where
     root.draw_text(title, &text(26.0), (20, 10))?;
     let style = text(NOTE).color(&RGBColor(70, 70, 70));
     let lines = wrap(subtitle, |s| root.estimate_text_size(s, &style).map(|(w, _)| w as i32 <= width).unwrap_or(true));
-    for (k, line) in lines.iter().take(2).enumerate() {
+    let lines = shown(lines);
+    for (k, line) in lines.iter().enumerate() {
         root.draw_text(line, &style, (20, 44 + 22 * k as i32))?;
     }
-    let used = 44 + 22 * lines.len().clamp(1, 2) as u32 + 6;
+    let used = 44 + 22 * lines.len().max(1) as u32 + 6;
     Ok(root.split_vertically(used).1)
+}
+
+/// At most this many lines of subtitle.
+const SUBTITLE_LINES: usize = 4;
+
+/// The subtitle's lines drawn: every one up to [`SUBTITLE_LINES`]; beyond, the last shown
+/// ends with "…" so that a cut is never silent.
+fn shown(mut lines: Vec<String>) -> Vec<String> {
+    if lines.len() > SUBTITLE_LINES {
+        lines.truncate(SUBTITLE_LINES);
+        if let Some(last) = lines.last_mut() {
+            last.push_str(" …");
+        }
+    }
+    lines
 }
 
 /// Splits `s` into lines at spaces so that each line `fits`.
@@ -254,6 +270,20 @@ mod tests {
         assert_relative_eq!(runs[1][0].1, -4.0);
         assert_eq!(runs[1].len(), 3);
         assert!(clip(&[(0.0, f64::INFINITY), (1.0, 1.0)], -4.0, 4.0).is_empty());
+    }
+
+    /// A subtitle of three lines is drawn whole (it was cut after two, "coherence ="), and
+    /// a longer one says where it is cut.
+    #[test]
+    fn subtitles_are_not_cut_silently() {
+        let lines: Vec<String> = (0..3).map(|k| format!("line {k}")).collect();
+        assert_eq!(shown(lines.clone()), lines);
+        let many: Vec<String> = (0..6).map(|k| format!("line {k}")).collect();
+        let cut = shown(many);
+        assert_eq!(cut.len(), SUBTITLE_LINES);
+        assert!(cut.last().unwrap().ends_with('…'));
+        let words = wrap("a study of the full car. Road: class C, coherence = 0.5", |s| s.len() <= 20);
+        assert_eq!(words.join(" "), "a study of the full car. Road: class C, coherence = 0.5");
     }
 
     #[test]

@@ -11,7 +11,6 @@ use super::figure::{
     AXIS, DrawResult, Figure, NOTE, SAMPLE, TICK, clip, colour, header, legend, sample_line, save, text,
 };
 use super::{PlotError, Plots, label};
-use crate::models::ModelKind;
 use crate::models::TwoAxle;
 use crate::models::pitch_plane::{FreeOscillation, InitialConditions, PitchPlane};
 use plotters::coord::Shift;
@@ -52,7 +51,6 @@ struct FreePlot {
 
 /// Draws `free_oscillation`: one image per point.
 pub(crate) fn draw(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
-    p.require_model("free_oscillation", ModelKind::PitchPlane)?;
     let t = p.results(&[&["status"][..], &INPUTS].concat())?;
     let get = |name: &str, i: usize| t.num(name).map_or(0.0, |v| v[i]);
     let mut written = Vec::new();

@@ -1,16 +1,19 @@
-//! Frequency responses of the quarter car (Figs. 10.7–10.13): the body acceleration
-//! Ω²|Z/H| [1/s²] or the tyre load N/(pH) [-] over a log frequency axis, one curve per point,
-//! with the fixed points O, A, B, C (comfort) or O, Â, B̂ (road holding) when the points
-//! differ only in c, since every curve then passes through them.
+//! Frequency responses (Figs. 10.7–10.13 for the quarter car): the curves the model's
+//! geometry names for comfort (the body's or the seat's acceleration) or road holding (the
+//! tyre load, one curve per axle where there are two, the rear dashed) over a log frequency
+//! axis, one colour per point; for a single corner, the fixed points O, A, B, C (comfort) or
+//! O, Â, B̂ (road holding) when the points differ only in c, since every curve then passes
+//! through them.
 
 use super::axis::AxisCoord;
 use super::figure::{
-    AXIS, DrawResult, Figure, TICK, clip, colour, header, legend, quiet_corner, sample_line, save, text,
+    AXIS, DrawResult, Figure, SAMPLE, TICK, clip, colour, header, legend, quiet_corner, sample_line, save, text,
 };
-use super::label::{point_label, varying};
+use super::label::{self, point_label, varying};
 use super::read::Table;
 use super::sweep::Sweep;
 use super::{PlotError, Plots};
+use crate::models::geometry::Body;
 use crate::models::quarter_car::QuarterCar;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -29,6 +32,8 @@ struct Curve {
     points: Vec<(f64, f64)>,
     /// c = 0 or c = ∞: drawn dashed, as the limits they are.
     limit: bool,
+    /// Which column of the model's family (0 front or the only one, 1 rear: dashed).
+    member: usize,
 }
 
 struct FrfPlot {
@@ -39,6 +44,8 @@ struct FrfPlot {
     top: f64,
     curves: Vec<Curve>,
     fixed: Vec<(Mark, f64, f64)>,
+    /// Columns per point (a curve's colour is its point's).
+    members: usize,
 }
 
 /// The name of a fixed point: a letter, with a hat for the road-holding ones (drawn apart:
@@ -51,44 +58,59 @@ struct Mark {
     left: bool,
 }
 
-/// Draws `frf_body_acc` or `frf_tyre_load`.
+/// Draws `frf_body_acc` or `frf_tyre_load`: the model's curves of the plot (its geometry's
+/// family, one column per axle where it has two), for each chosen point.
 pub(crate) fn draw(p: &Plots, plot: &'static str) -> Result<Vec<PathBuf>, PlotError> {
-    let column = if plot == "frf_body_acc" { "body_acc" } else { "tyre_load" };
-    p.require_model(plot, crate::models::ModelKind::QuarterCar)?;
-    let frf = p.frf(plot, &["f", column])?;
-    let gain = frf.require(plot, column, "it is written whenever `[output] frf = true`")?;
+    let geometry = p.study.model.geometry();
+    let spec = geometry.frf(plot).ok_or_else(|| p.unsuitable(plot, "the model has no such curves".into()))?;
+    let columns: Vec<&str> = spec.columns.iter().map(|c| c.0).collect();
+    let frf = p.frf(plot, &[&["f"][..], &columns].concat())?;
     let f = frf.require(plot, "f", "it is written whenever `[output] frf = true`")?;
-    let results = p.results(&["status", "m_s", "m_n", "k", "c", "b", "p", "c_copt", "mn_ms", "p_k"])?;
-    let (rows, held) = curves_by_axes(p, &results);
+    let gains = columns
+        .iter()
+        .map(|c| frf.require(plot, c, "it is written whenever `[output] frf = true`"))
+        .collect::<Result<Vec<_>, _>>()?;
+    let axes: Vec<&str> = p.study.axes.iter().map(|a| a.name).collect();
+    let corner = geometry.body == Body::Corner;
+    let car: &[&str] = if corner { &["m_s", "m_n", "k", "c", "b", "p"] } else { &[] };
+    let results = p.results(&[&["status"][..], car, &axes].concat())?;
+    let (rows, held) = curves_by_axes(p, &results, MAX_CURVES / columns.len());
     let names = varying(p.study, &results, &rows);
     let frf_points = frf.points();
     let curves: Vec<Curve> = rows
         .iter()
-        .map(|&i| {
+        .flat_map(|&i| {
             let point = results.num("point").map_or(0, |v| v[i] as u64);
             let c = results.num("c").map_or(f64::NAN, |v| v[i]);
-            let points = (0..frf.rows).filter(|&r| frf_points[r] == point).map(|r| (f[r], gain[r])).collect();
-            Curve { label: point_label(&results, &names, i), points, limit: c == 0.0 || c.is_infinite() }
+            let label = point_label(&results, &names, i);
+            let (frf, f, frf_points) = (&frf, f, &frf_points);
+            gains.iter().zip(spec.columns).enumerate().map(move |(member, (gain, (_, part)))| {
+                let points = (0..frf.rows).filter(|&r| frf_points[r] == point).map(|r| (f[r], gain[r])).collect();
+                let label = match (label.is_empty(), part.is_empty()) {
+                    (_, true) => label.clone(),
+                    (true, false) => part.to_string(),
+                    (false, false) => format!("{label}, {part}"),
+                };
+                Curve { label, points, limit: c == 0.0 || c.is_infinite(), member }
+            })
         })
         .collect();
     let f_range = (f.iter().copied().fold(f64::INFINITY, f64::min), f.iter().copied().fold(0.0, f64::max));
-    let fixed =
-        if names.iter().all(|n| *n == "c" || *n == "c_copt") { fixed_points(&results, &rows, column) } else { vec![] };
-    let y_desc =
-        if column == "body_acc" { "body acceleration Ω²|Z/H| [1/s²]" } else { "dynamic tyre load N/(pH) [-]" };
-    let what = if column == "body_acc" {
-        "comfort, body acceleration per unit road amplitude"
+    let fixed = if corner && names.iter().all(|n| *n == "c" || *n == "c_copt") {
+        fixed_points(&results, &rows, plot == "frf_body_acc")
     } else {
-        "road holding, dynamic tyre load per unit road amplitude"
+        vec![]
     };
+    let family = if columns.len() > 1 { "Dashed: the rear axle." } else { "" };
     let fig = FrfPlot {
-        title: format!("{}: {what}{held}", p.study.name),
-        subtitle: p.study.description.clone(),
-        y_desc,
+        title: format!("{}: {}{held}", p.study.name, spec.what),
+        subtitle: format!("{}{family}", label::lead(&p.study.description)).trim_end().to_string(),
+        y_desc: spec.y_desc,
         f: f_range,
         top: top(&curves),
         curves,
         fixed,
+        members: columns.len(),
     };
     save(&fig, &p.plots_dir()?, plot)
 }
@@ -96,7 +118,7 @@ pub(crate) fn draw(p: &Plots, plot: &'static str) -> Result<Vec<PathBuf>, PlotEr
 /// The rows drawn: one curve per value of one swept dimension (the damping's when it is
 /// swept, else the last swept one; at most [`MAX_CURVES`], evenly chosen), the other swept
 /// dimensions held at their first value, which the returned title suffix names.
-fn curves_by_axes(p: &Plots, results: &Table) -> (Vec<usize>, String) {
+fn curves_by_axes(p: &Plots, results: &Table, max: usize) -> (Vec<usize>, String) {
     let study = p.study;
     let len = |d: usize| study.axes[study.dims[d][0]].values.len();
     let swept: Vec<usize> = (0..study.dims.len()).filter(|&d| len(d) > 1).collect();
@@ -113,7 +135,7 @@ fn curves_by_axes(p: &Plots, results: &Table) -> (Vec<usize>, String) {
             by_value[idx[varied]].get_or_insert(i);
         }
     }
-    let rows = evenly(by_value.into_iter().flatten().collect(), MAX_CURVES);
+    let rows = evenly(by_value.into_iter().flatten().collect(), max);
     let held: Vec<String> = swept
         .iter()
         .filter(|&&d| d != varied)
@@ -156,7 +178,7 @@ fn top(curves: &[Curve]) -> f64 {
 }
 
 /// The fixed points of the car all `rows` share (they differ only in c): name, f [Hz], gain.
-fn fixed_points(t: &Table, rows: &[usize], column: &str) -> Vec<(Mark, f64, f64)> {
+fn fixed_points(t: &Table, rows: &[usize], comfort: bool) -> Vec<(Mark, f64, f64)> {
     let get = |name: &str, i: usize| t.num(name).map_or(f64::NAN, |v| v[i]);
     let i = rows[0];
     let Ok(car) = QuarterCar::new(get("m_s", i), get("m_n", i), get("k", i), 0.0, get("b", i), get("p", i)) else {
@@ -164,7 +186,7 @@ fn fixed_points(t: &Table, rows: &[usize], column: &str) -> Vec<(Mark, f64, f64)
     };
     let hz = |fp: crate::models::quarter_car::FixedPoint| (fp.omega / TAU, fp.gain);
     let mark = |letter, hat, left| Mark { letter, hat, left };
-    let named = if column == "body_acc" {
+    let named = if comfort {
         let fp = car.comfort_fixed_points();
         let (o, a, b, c) =
             (mark("O", false, false), mark("A", false, true), mark("B", false, true), mark("C", false, false));
@@ -202,19 +224,28 @@ impl Figure for FrfPlot {
             .light_line_style(RGBColor(238, 238, 238))
             .y_max_light_lines(1)
             .draw()?;
+        let points = self.curves.len() / self.members.max(1);
         for (i, curve) in self.curves.iter().enumerate() {
-            let style = curve_colour(i, self.curves.len()).stroke_width(if curve.limit { 2 } else { 3 });
+            let dashed = curve.limit || curve.member > 0;
+            let style = curve_colour(i / self.members.max(1), points).stroke_width(if dashed { 2 } else { 3 });
             for run in clip(&curve.points, 0.0, self.top) {
-                if curve.limit {
+                if dashed {
                     chart.draw_series(DashedLineSeries::new(run, 10, 6, style))?;
                 } else {
                     chart.draw_series(LineSeries::new(run, style))?;
                 }
             }
-            chart
-                .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())?
-                .label(curve.label.clone())
-                .legend(sample_line(style));
+            let entry = chart.draw_series(std::iter::empty::<PathElement<(f64, f64)>>())?.label(curve.label.clone());
+            if dashed {
+                let dash = SAMPLE * 2 / 5;
+                entry.legend(move |(x, y)| {
+                    EmptyElement::at((x, y))
+                        + PathElement::new(vec![(0, 0), (dash, 0)], style)
+                        + PathElement::new(vec![(SAMPLE - dash, 0), (SAMPLE, 0)], style)
+                });
+            } else {
+                entry.legend(sample_line(style));
+            }
         }
         let fixed = self.fixed.iter().filter(|p| p.2 <= self.top).map(|&(mark, f, g)| {
             let hat = if mark.hat { "^" } else { "" };

@@ -1,6 +1,7 @@
-//! The full car's seven undamped modes (K φ = ω² M φ of the assembled M and K) at one point
+//! The undamped modes of a car on tyres (K φ = ω² M φ of the assembled M and K, as the
+//! model's geometry gives them: the full car's seven, the half car's four) at one point
 //! of the study: a panel per mode, by increasing frequency, with the body's bounce z_s, its
-//! front lift a1·θ and left lift (t1/2)·φ, and the four wheel hops as bars, the largest
+//! front lift a1·θ (and left lift (t1/2)·φ), and the wheel hops as bars, the largest
 //! scaled to 1, and the mode named after its dominant motion (roll, an axle's hop or tramp,
 //! or in the plane of bounce and pitch, bounce for the mode whose node is farther from G_s
 //! and pitch for the other, as in section 10.7). Damping couples the modes; the damped frequencies and ratios of the
@@ -10,51 +11,54 @@ use super::axis::AxisCoord;
 use super::figure::{DrawResult, Figure, NOTE, TICK, colour, header, save, text};
 use super::label::{point_label, varying};
 use super::{PlotError, Plots};
-use crate::models::full_car::FullCar;
 use crate::table::MAX_INPUTS;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::PathBuf;
 
-/// The bars of a panel.
-const PARTS: [&str; 7] = ["z_s", "pitch", "roll", "fl", "fr", "rl", "rr"];
-
 struct Panel {
     title: String,
-    bars: [f64; 7],
+    bars: Vec<f64>,
 }
 
 struct FullModesPlot {
     title: String,
     subtitle: String,
+    /// The bars' names, the body's first.
+    parts: &'static [&'static str],
+    /// How many of `parts` are the body's.
+    body: usize,
     panels: Vec<Panel>,
 }
 
-/// What a mode mostly is, from its displacements (body parts 0–2, wheels 3–6): `roll`, an
-/// axle's `hop` (its wheels together) or `tramp` (in opposition), or `None` for a body mode
-/// in the plane of bounce and pitch, which [`in_plane`] names by its node.
-fn name(d: &[f64; 7]) -> Option<String> {
-    let body = d[..3].iter().map(|v| v.abs()).fold(0.0, f64::max);
-    let wheels = d[3..].iter().map(|v| v.abs()).fold(0.0, f64::max);
-    if body >= wheels {
-        return (d[2].abs() > d[0].abs().max(d[1].abs())).then(|| "roll".to_string());
+/// What a mode mostly is, from its displacements (the body's `body` parts first, then the
+/// wheels, an axle's two together on four corners): `roll`, an axle's `hop` (its wheels
+/// together) or `tramp` (in opposition), or `None` for a body mode in the plane of bounce
+/// and pitch, which [`in_plane`] names by its node.
+fn name(d: &[f64], body: usize) -> Option<String> {
+    let big = |v: &[f64]| v.iter().map(|v| v.abs()).fold(0.0, f64::max);
+    let (parts, wheels) = d.split_at(body);
+    if big(parts) >= big(wheels) {
+        let roll = body > 2 && parts[2].abs() > parts[0].abs().max(parts[1].abs());
+        return roll.then(|| "roll".to_string());
     }
-    let (front, rear) = (d[3].abs().max(d[4].abs()), d[5].abs().max(d[6].abs()));
-    let (axle, l, r) = if front >= rear { ("front", d[3], d[4]) } else { ("rear", d[5], d[6]) };
-    let kind = if l * r >= 0.0 { "hop" } else { "tramp" };
-    Some(format!("{axle} axle {kind}"))
+    let per_axle = wheels.len() / 2;
+    let (front, rear) = wheels.split_at(per_axle);
+    let (axle, wheels) = if big(front) >= big(rear) { ("front", front) } else { ("rear", rear) };
+    match wheels {
+        [l, r] => Some(format!("{axle} axle {}", if l * r >= 0.0 { "hop" } else { "tramp" })),
+        _ => Some(format!("{axle} axle hop")),
+    }
 }
 
 /// The body modes in the plane of bounce and pitch, named as the chapter does (section
 /// 10.7): each has a node d = z_s/θ from G_s (positive rearward), and the mode whose node is
-/// farther from G_s is bounce, the other pitch. `modes` holds (index, z_s, θ).
-fn in_plane(modes: &[(usize, f64, f64)]) -> Vec<(usize, String)> {
-    let node = |z: f64, theta: f64| z / theta;
-    let farthest = modes.iter().max_by(|a, b| node(a.1, a.2).abs().total_cmp(&node(b.1, b.2).abs())).map(|m| m.0);
+/// farther from G_s is bounce, the other pitch. `modes` holds (index, node).
+fn in_plane(modes: &[(usize, f64)]) -> Vec<(usize, String)> {
+    let farthest = modes.iter().max_by(|a, b| a.1.abs().total_cmp(&b.1.abs())).map(|m| m.0);
     modes
         .iter()
-        .map(|&(i, z, theta)| {
-            let d = node(z, theta);
+        .map(|&(i, d)| {
             let kind = if Some(i) == farthest { "bounce" } else { "pitch" };
             let at = if d.is_finite() { format!(", node {d:+.2} m") } else { String::new() };
             (i, format!("{kind}{at}"))
@@ -62,8 +66,11 @@ fn in_plane(modes: &[(usize, f64, f64)]) -> Vec<(usize, String)> {
         .collect()
 }
 
-/// Draws `modes` for a full-car study: the first ok point's modes.
+/// Draws `modes` for a model whose geometry gives its undamped modes: the first ok point's.
 pub(crate) fn draw(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
+    let Some(spec) = &p.study.model.geometry().modes else {
+        return Err(p.unsuitable("modes", "the model has no undamped modes to draw as bars".into()));
+    };
     let inputs = p.study.model.inputs();
     let mut wanted: Vec<&str> = inputs.iter().map(|i| i.name).collect();
     wanted.push("status");
@@ -77,34 +84,31 @@ pub(crate) fn draw(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
             values[k] = v[row];
         }
     }
-    let car = FullCar::from_values(&values)
-        .map_err(|e| p.unsuitable("modes", format!("the first ok point is not a valid car: {e}")))?;
-    let modes = car.undamped_modes().ok_or_else(|| p.unsuitable("modes", "the mass matrix is singular".into()))?;
-    let shapes: Vec<[f64; 7]> = modes.iter().map(|(_, shape)| car.mode_displacements(shape)).collect();
-    let mut names: Vec<Option<String>> = shapes.iter().map(name).collect();
-    let plane: Vec<(usize, f64, f64)> =
-        (0..7).filter(|&i| names[i].is_none()).map(|i| (i, modes[i].1[0], modes[i].1[1])).collect();
+    let modes =
+        (spec.of)(&values).map_err(|e| p.unsuitable("modes", format!("the first ok point is not a valid car: {e}")))?;
+    let mut names: Vec<Option<String>> = modes.iter().map(|m| name(&m.bars, spec.body)).collect();
+    let plane: Vec<(usize, f64)> =
+        (0..modes.len()).filter(|&i| names[i].is_none()).map(|i| (i, modes[i].node)).collect();
     for (i, n) in in_plane(&plane) {
         names[i] = Some(n);
     }
     let panels = modes
-        .iter()
-        .zip(shapes)
+        .into_iter()
         .zip(names)
         .enumerate()
-        .map(|(k, (((f, _), bars), n))| Panel {
-            title: format!("{}: {:.2} Hz, {}", k + 1, f, n.unwrap_or_default()),
-            bars,
+        .map(|(k, (m, n))| Panel {
+            title: format!("{}: {:.2} Hz, {}", k + 1, m.f, n.unwrap_or_default()),
+            bars: m.bars,
         })
-        .collect();
+        .collect::<Vec<_>>();
     let swept = varying(p.study, &t, &(0..t.rows).collect::<Vec<_>>());
     let at = if swept.is_empty() { String::new() } else { format!(" at {}", point_label(&t, &swept, row)) };
+    let count = ["", "one", "two", "three", "four", "five", "six", "seven", "eight"];
     let fig = FullModesPlot {
-        title: format!("{}: the seven undamped modes{at}", p.study.name),
-        subtitle: "Each mode's body bounce z_s, pitch as the front axle's lift a1·θ, roll as the left side's lift \
-                   (t1/2)·φ, and wheel hops, the largest scaled to 1. Nodes from G_s, positive rearward; tramp: an \
-                   axle's wheels in opposition."
-            .to_string(),
+        title: format!("{}: the {} undamped modes{at}", p.study.name, count.get(panels.len()).unwrap_or(&"")),
+        subtitle: spec.note.to_string(),
+        parts: spec.parts,
+        body: spec.body,
         panels,
     };
     save(&fig, &p.plots_dir()?, "modes")
@@ -116,37 +120,40 @@ impl Figure for FullModesPlot {
         DB::ErrorType: 'static,
     {
         let area = header(root, &self.title, &self.subtitle)?;
-        let cells = area.split_evenly((2, 4));
+        let cols = if self.panels.len() > 4 { 4 } else { 3 };
+        let cells = area.split_evenly((2, cols));
+        let n = self.parts.len();
         for (k, (panel, cell)) in self.panels.iter().zip(&cells).enumerate() {
-            let x = AxisCoord::categories(PARTS.iter().map(|s| s.to_string()).collect());
+            let x = AxisCoord::categories(self.parts.iter().map(|s| s.to_string()).collect());
             let mut chart = ChartBuilder::on(cell)
                 .margin(10)
                 .caption(&panel.title, text(NOTE))
                 .x_label_area_size(30)
-                .y_label_area_size(if k % 4 == 0 { 44 } else { 30 })
+                .y_label_area_size(if k % cols == 0 { 44 } else { 30 })
                 .build_cartesian_2d(x, AxisCoord::linear(-1.15, 1.15))?;
             chart
                 .configure_mesh()
                 .disable_x_mesh()
-                .x_labels(PARTS.len())
+                .x_labels(n)
                 .y_labels(5)
                 .label_style(text(TICK - 4.0))
                 .bold_line_style(RGBColor(215, 215, 215))
                 .light_line_style(RGBColor(243, 243, 243))
                 .draw()?;
-            chart
-                .draw_series(std::iter::once(PathElement::new(vec![(-0.5, 0.0), (6.5, 0.0)], BLACK.stroke_width(1))))?;
+            chart.draw_series(std::iter::once(PathElement::new(
+                vec![(-0.5, 0.0), (n as f64 - 0.5, 0.0)],
+                BLACK.stroke_width(1),
+            )))?;
             let bars = panel.bars.iter().enumerate().map(|(j, &v)| {
-                let c = colour(if j < 3 { 0 } else { 1 });
+                let c = colour(if j < self.body { 0 } else { 1 });
                 Rectangle::new([(j as f64 - 0.35, 0.0), (j as f64 + 0.35, v)], c.mix(0.85).filled())
             });
             chart.draw_series(bars)?;
         }
-        if let Some(cell) = cells.get(7) {
+        if let Some(cell) = cells.get(self.panels.len()) {
             let style = text(NOTE).color(&RGBColor(70, 70, 70));
-            for (k, line) in
-                ["blue: the body (at G_s,", "the front axle, the left side)", "orange: the wheels"].iter().enumerate()
-            {
+            let side = if self.body > 2 { "the front axle, the left side)" } else { "the front axle)" };
+            for (k, line) in ["blue: the body (at G_s,", side, "orange: the wheels"].iter().enumerate() {
                 cell.draw_text(line, &style, (20, 60 + 26 * k as i32))?;
             }
         }
@@ -160,12 +167,15 @@ mod tests {
 
     #[test]
     fn modes_are_named_after_their_dominant_motion() {
-        assert_eq!(name(&[1.0, 0.2, 0.0, 0.1, 0.1, 0.1, 0.1]), None);
-        assert_eq!(name(&[0.1, 0.2, -1.0, 0.1, -0.1, 0.1, -0.1]).as_deref(), Some("roll"));
-        assert_eq!(name(&[0.0, 0.0, 0.01, 0.3, -0.3, 1.0, -1.0]).as_deref(), Some("rear axle tramp"));
-        assert_eq!(name(&[0.0, 0.01, 0.0, 1.0, 0.98, 0.02, 0.02]).as_deref(), Some("front axle hop"));
+        assert_eq!(name(&[1.0, 0.2, 0.0, 0.1, 0.1, 0.1, 0.1], 3), None);
+        assert_eq!(name(&[0.1, 0.2, -1.0, 0.1, -0.1, 0.1, -0.1], 3).as_deref(), Some("roll"));
+        assert_eq!(name(&[0.0, 0.0, 0.01, 0.3, -0.3, 1.0, -1.0], 3).as_deref(), Some("rear axle tramp"));
+        assert_eq!(name(&[0.0, 0.01, 0.0, 1.0, 0.98, 0.02, 0.02], 3).as_deref(), Some("front axle hop"));
+        // the half car: two body parts, a wheel per axle
+        assert_eq!(name(&[1.0, 0.3, 0.1, 0.1], 2), None);
+        assert_eq!(name(&[0.0, 0.01, 0.02, 1.0], 2).as_deref(), Some("rear axle hop"));
         // the node farther from G_s is bounce's (d = z_s/θ, positive rearward)
-        let named = in_plane(&[(0, 1.0, 0.675), (1, 1.0, -0.823)]);
+        let named = in_plane(&[(0, 1.0 / 0.675), (1, -1.0 / 0.823)]);
         assert_eq!(named[0].1, "bounce, node +1.48 m");
         assert_eq!(named[1].1, "pitch, node -1.22 m");
     }

@@ -96,6 +96,24 @@ fn layout(p: &Plots, x: Option<&str>, y: Option<&str>) -> Result<(usize, usize, 
     Ok((xdim, ydim, swept.into_iter().filter(|&d| d != xdim && d != ydim).collect()))
 }
 
+/// Whether `values` (one per row, at the rows' dimension `indices`) change along dimension
+/// `d` somewhere: two rows alike in every other index whose values differ.
+fn varies_along(values: &[f64], indices: &[Vec<usize>], d: usize) -> bool {
+    let mut first: std::collections::HashMap<Vec<usize>, f64> = Default::default();
+    for (v, idx) in values.iter().zip(indices) {
+        if !v.is_finite() {
+            continue;
+        }
+        let mut rest = idx.clone();
+        rest[d] = 0;
+        let seen = *first.entry(rest).or_insert(*v);
+        if (v - seen).abs() > 1e-9 * seen.abs().max(v.abs()) {
+            return true;
+        }
+    }
+    false
+}
+
 /// One column's values in the (x, y) grid of one slice; NaN where a point failed.
 struct Slice<'a> {
     values: &'a [f64],
@@ -119,14 +137,19 @@ impl Slice<'_> {
 pub(crate) fn draw(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
     let names = p.study.model.spec().headline;
     let t = p.results(&[&["status"], names].concat())?;
-    let varies = |v: &[f64]| v.iter().any(|x| x.is_finite() && (x - v[0]).abs() > 1e-12 * v[0].abs());
+    let (xdim, ydim, rest) = layout(p, None, None)?;
+    let indices: Vec<Vec<usize>> = t.points().into_iter().map(|pt| p.dim_indices(pt)).collect();
+    // a map of a column that does not depend on one of its axes says nothing (the half
+    // car's f_d1 over the seat position)
+    let varies = |v: &[f64]| varies_along(v, &indices, xdim) && varies_along(v, &indices, ydim);
     let columns: Vec<&str> = names.iter().copied().filter(|c| t.num(c).is_some_and(varies)).take(2).collect();
     if columns.is_empty() {
-        let reason =
-            format!("none of {} is in the results and varies; add one to `[output] columns`", names.join(", "));
+        let reason = format!(
+            "none of {} is in the results and varies along both axes; add one to `[output] columns`",
+            names.join(", ")
+        );
         return Err(p.unsuitable("heatmap", reason));
     }
-    let (xdim, ydim, rest) = layout(p, None, None)?;
     let mut written = Vec::new();
     for column in columns {
         let wk = column.ends_with("_wk");
@@ -148,7 +171,13 @@ pub(crate) fn draw_chosen(p: &Plots, spec: &HeatmapSpec) -> Result<Vec<PathBuf>,
         }
     }
     let (xdim, ydim, rest) = layout(p, spec.x.as_deref(), spec.y.as_deref())?;
-    let extras = Extras { levels: &spec.levels, feasible: &spec.feasible, best: spec.best, stem: spec.stem() };
+    // the axes always in the name, so that a chosen map never takes the file of a headline
+    // one (`{ heatmap = "dlc" }` beside `"heatmap"`)
+    let name = |given: &Option<String>, d: usize| {
+        given.clone().unwrap_or_else(|| p.study.axes[p.study.dims[d][0]].name.into())
+    };
+    let stem = format!("heatmap-{}-{}-{}", spec.column, name(&spec.x, xdim), name(&spec.y, ydim));
+    let extras = Extras { levels: &spec.levels, feasible: &spec.feasible, best: spec.best, stem };
     draw_column(p, &t, &spec.column, (xdim, ydim, &rest), &extras)
 }
 
@@ -214,10 +243,11 @@ fn draw_column(
             );
             ((c, r), words)
         });
-        let mut subtitle = label::sentence(&study.description);
+        let mut subtitle = label::lead(&study.description);
         for n in notes.iter().chain(best.as_ref().map(|b| &b.1)) {
-            subtitle = format!("{subtitle} {}", label::sentence(n));
+            subtitle = format!("{subtitle}{} ", label::sentence(n));
         }
+        let subtitle = subtitle.trim_end().to_string();
         let fig = Heatmap {
             title: format!("{}: {column} over {} and {}{at}", study.name, label::symbol(y.name), label::symbol(x.name)),
             subtitle,

@@ -47,7 +47,7 @@ pub(crate) fn draw(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
     let names: Vec<&str> = fields.iter().map(|f| f.name).collect();
     let wanted = [&["t"][..], &names].concat();
     let wheels = names.iter().filter(|n| n.starts_with("road")).count();
-    let body = if study.model == crate::models::ModelKind::QuarterCarTime { "body" } else { "seat" };
+    let body = if study.model.geometry().body == crate::models::geometry::Body::Corner { "body" } else { "seat" };
     let gaps: Vec<&str> = match wheels {
         1 => vec!["bump_stop_gap", "rebound_stop_gap"],
         _ => vec!["bump_stop_gap1", "rebound_stop_gap1", "bump_stop_gap2", "rebound_stop_gap2"],

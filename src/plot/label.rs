@@ -49,7 +49,13 @@ fn trim(s: &str) -> &str {
 /// Text ending with a full stop, to be followed by another sentence.
 pub(crate) fn sentence(s: &str) -> String {
     let s = s.trim_end();
-    if s.ends_with(['.', '!', '?']) { s.to_string() } else { format!("{s}.") }
+    if s.is_empty() || s.ends_with(['.', '!', '?']) { s.to_string() } else { format!("{s}.") }
+}
+
+/// A study's description as the lead sentence of a subtitle, with the space before what
+/// follows; nothing when there is no description (never a bare ". ").
+pub(crate) fn lead(description: &str) -> String {
+    if description.trim().is_empty() { String::new() } else { format!("{} ", sentence(description)) }
 }
 
 /// A unit as printed: superscript powers, "-" for dimensionless.

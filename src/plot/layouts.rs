@@ -8,7 +8,6 @@ use super::axis::AxisCoord;
 use super::figure::{AXIS, DrawResult, Figure, NOTE, TICK, colour, header, legend, quiet_corner, save, text};
 use super::place::Placer;
 use super::{PlotError, Plots, label};
-use crate::models::ModelKind;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::PathBuf;
@@ -24,7 +23,6 @@ struct LayoutPlot {
 
 /// Draws `layouts`.
 pub(crate) fn draw(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
-    p.require_model("layouts", ModelKind::QuarterCar)?;
     let t = p.results(&["status", "layout", "best_rms_body_acc_wk", "best_rms_tyre_load"])?;
     let hint = "name best_rms_body_acc_wk and best_rms_tyre_load in `[output] columns` and sweep `layout` as an axis";
     let comfort = t.require("layouts", "best_rms_body_acc_wk", hint)?;
@@ -61,8 +59,8 @@ pub(crate) fn draw(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
     let fig = LayoutPlot {
         title: format!("{}: what each suspension layout can reach", p.study.name),
         subtitle: format!(
-            "{} Each layout's elements optimised (k fixed), per cent of the `{reference}` layout's best; lower left is better.",
-            label::sentence(&p.study.description)
+            "{}Each layout's elements optimised (k fixed), per cent of the `{reference}` layout's best; lower left is better.",
+            label::lead(&p.study.description)
         ),
         groups,
     };

@@ -82,7 +82,6 @@ mod sweep;
 
 pub use error::PlotError;
 
-use crate::models::ModelKind;
 use crate::sink::OutputDir;
 use crate::study::{PlotKind, Study};
 use read::Table;
@@ -106,14 +105,6 @@ impl Plots<'_> {
             return Err(PlotError::NoFrf { dir: self.dir.root().to_path_buf(), plot });
         }
         Table::read(&self.dir.frf(), wanted)
-    }
-
-    /// Refuses a plot drawn for another model.
-    fn require_model(&self, plot: &'static str, model: ModelKind) -> Result<(), PlotError> {
-        if self.study.model == model {
-            return Ok(());
-        }
-        Err(self.unsuitable(plot, format!("it is a {model} plot and the study's model is {}", self.study.model)))
     }
 
     fn unsuitable(&self, plot: &'static str, reason: String) -> PlotError {
@@ -159,6 +150,8 @@ pub fn draw(study: &Study, dir: &OutputDir) -> Result<Vec<PathBuf>, PlotError> {
     let p = Plots { study, dir };
     let mut written = Vec::new();
     for plot in &study.output.plots {
+        // what `check` refused, refused here too (a folder's study read back, say)
+        plot.suits(study).map_err(|(why, _)| p.unsuitable(plot.name(), why))?;
         written.extend(match plot {
             PlotKind::FrfBodyAcc => frf::draw(&p, "frf_body_acc")?,
             PlotKind::FrfTyreLoad => frf::draw(&p, "frf_tyre_load")?,
@@ -169,7 +162,7 @@ pub fn draw(study: &Study, dir: &OutputDir) -> Result<Vec<PathBuf>, PlotError> {
             PlotKind::Optimum => optimum::draw(&p)?,
             PlotKind::FreeOscillation => free::draw(&p)?,
             PlotKind::Layouts => layouts::draw(&p)?,
-            PlotKind::Modes if study.model == ModelKind::FullCar => full_modes::draw(&p)?,
+            PlotKind::Modes if study.model.geometry().modes.is_some() => full_modes::draw(&p)?,
             PlotKind::Modes => modes::draw(&p)?,
             PlotKind::Sensitivity => sensitivity::draw(&p)?,
             PlotKind::Scatter => scatter::draw(&p)?,

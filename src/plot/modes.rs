@@ -11,7 +11,6 @@ use super::figure::{AXIS, DrawResult, Figure, NOTE, TICK, colour, header, legend
 use super::frf::evenly;
 use super::label::{point_label, varying};
 use super::{PlotError, Plots, label};
-use crate::models::ModelKind;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -40,7 +39,6 @@ struct ModesPlot {
 
 /// Draws `modes`.
 pub(crate) fn draw(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
-    p.require_model("modes", ModelKind::PitchPlane)?;
     let t = p.results(&["status", "a1", "a2", "f_1", "f_2", "d_1", "d_2", "bounce_mode", "J_y", "rho", "eta"])?;
     let need = |name: &'static str| t.require("modes", name, "add it to [output] columns");
     let (a1, a2, f1, f2, d1, d2) = (need("a1")?, need("a2")?, need("f_1")?, need("f_2")?, need("d_1")?, need("d_2")?);
@@ -68,8 +66,8 @@ pub(crate) fn draw(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
     let fig = ModesPlot {
         title: format!("{}: the two modes of bounce and pitch, side view", p.study.name),
         subtitle: format!(
-            "{} Front on the left; x from G_s, positive rearward. Each mode's body line turns about its node (circle).",
-            label::sentence(&p.study.description)
+            "{}Front on the left; x from G_s, positive rearward. Each mode's body line turns about its node (circle).",
+            label::lead(&p.study.description)
         ),
         panels,
     };

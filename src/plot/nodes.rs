@@ -11,7 +11,6 @@ use super::figure::{
 };
 use super::frf::evenly;
 use super::{PlotError, Plots, label};
-use crate::models::ModelKind;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -90,7 +89,6 @@ fn curves(rows: &[usize], x: &[f64], g: Option<&[f64]>) -> Vec<(f64, Vec<usize>)
 /// Draws `nodes`.
 pub(crate) fn draw(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
     let study = p.study;
-    p.require_model("nodes", ModelKind::PitchPlane)?;
     let (x_axis, group_axis) = choose_axes(p)?;
     let (x_name, group_name) = (study.axes[x_axis].name, group_axis.map(|g| study.axes[g].name));
     let mut wanted = vec!["status", "a1", "a2", "d_rear", "d_front", "d_1", "d_2", x_name];
@@ -121,7 +119,7 @@ pub(crate) fn draw(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
     let fixed = if study.dims.len() > used.len() { " Other swept axes at their first value." } else { "" };
     let fig = NodesPlot {
         title: format!("{}: nodes of the two modes versus {}", study.name, label::symbol(x_name)),
-        subtitle: format!("{}{fixed}", label::sentence(&study.description)),
+        subtitle: format!("{}{}", label::lead(&study.description), fixed.trim_start()),
         x_desc: label::titled(x_name, t.unit(x_name)),
         x: (lo - pad, hi + pad),
         split_at_one: x_name == "eta",

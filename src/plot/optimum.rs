@@ -126,8 +126,8 @@ pub(crate) fn draw(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
     let fig = OptimumPlot {
         title: format!("{}: {sense} of {} per {}", study.name, opt.objective_name, label::symbol(sweep.name)),
         subtitle: format!(
-            "{} Dashed: the bounds (a line on one is an active constraint); hollow: not converged (the best feasible design found); red rings: other rows not ok.",
-            label::sentence(&study.description)
+            "{}Dashed: the bounds (a line on one is an active constraint); hollow: not converged (the best feasible design found); red rings: other rows not ok.",
+            label::lead(&study.description)
         ),
         sweep,
         groups,
@@ -302,8 +302,8 @@ pub(crate) fn draw_curves(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
     let fig = CurvePlot {
         title: format!("{}: exact trade-off of {xc} against {yc}", study.name),
         subtitle: format!(
-            "{} Each point is an optimum with {yc} ≤ ε (hollow: not converged, the best feasible design found); lower left is better.{cloud_note}",
-            label::sentence(&study.description)
+            "{}Each point is an optimum with {yc} ≤ ε (hollow: not converged, the best feasible design found); lower left is better.{cloud_note}",
+            label::lead(&study.description)
         ),
         x_desc: label::titled(xc, t.unit(xc)),
         y_desc: label::titled(yc, t.unit(yc)),

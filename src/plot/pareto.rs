@@ -5,16 +5,15 @@
 use super::axis::AxisCoord;
 use super::figure::{DrawResult, Figure, SAMPLE, colour, header, legend, quiet_corner, save, xy_chart};
 use super::{PlotError, Plots, label};
-use crate::models::ModelKind;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::PathBuf;
 
-/// The columns tried for x (comfort) and y (road holding), best first.
-const X_COLUMNS: [&str; 2] = ["rms_body_acc_wk", "rms_body_acc"];
-const Y_COLUMNS: [&str; 2] = ["dlc", "rms_tyre_load"];
-/// The front is split by this axis when it is swept.
+/// The front is split by this axis when it is swept and `[output] pareto` names no `by`.
 const GROUP_BY: &str = "mn_ms";
+
+/// At most this many fronts (the first groups, in point order).
+const MAX_FRONTS: usize = 8;
 
 struct ParetoPlot {
     title: String,
@@ -30,23 +29,51 @@ struct ParetoPlot {
 
 use crate::run::analyze::front;
 
-fn pick<'a>(t: &super::read::Table, names: &[&'a str]) -> Option<&'a str> {
-    names.iter().copied().find(|n| t.has(n))
+/// The columns drawn and the axes that split the fronts: `[output] pareto`'s when it is
+/// given, else the model's first comfort column and road-holding family the results hold
+/// (the worst member of the family, a wheel's or an axle's), split by m_n/m_s when swept.
+fn choose<'a>(p: &Plots<'a>, t: &super::read::Table) -> Result<(&'a str, Vec<&'a str>, Vec<&'a str>), PlotError> {
+    let study = p.study;
+    if let Some(pc) = &study.output.pareto {
+        let name = |c: usize| study.model.outputs()[c].name;
+        let by = pc.by.iter().map(|&i| study.model.inputs()[i].name).collect();
+        return Ok((name(pc.columns[0]), vec![name(pc.columns[1])], by));
+    }
+    let geometry = study.model.geometry();
+    let missing = |what: String| PlotError::MissingColumn {
+        plot: "pareto",
+        column: what,
+        dir: t.dir.clone(),
+        hint: "give the study a `[road]` table and name the column in `[output] columns`",
+    };
+    let xc = geometry.comfort.iter().copied().find(|n| t.has(n));
+    let xc = xc.ok_or_else(|| missing(format!("`{}`", geometry.comfort.join("` or `"))))?;
+    let family = geometry.road_holding.iter().find(|f| f.iter().all(|n| t.has(n)));
+    let family = family.ok_or_else(|| {
+        let names: Vec<String> = geometry.road_holding.iter().map(|f| format!("`{}`", f.join("`, `"))).collect();
+        missing(names.join(" or "))
+    })?;
+    let swept = study.axes.iter().any(|a| a.name == GROUP_BY && a.values.len() > 1);
+    Ok((xc, family.to_vec(), if swept { vec![GROUP_BY] } else { vec![] }))
 }
 
 /// Draws `pareto`.
 pub(crate) fn draw(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
-    p.require_model("pareto", ModelKind::QuarterCar)?;
-    let t = p.results(&[&["status", GROUP_BY][..], &X_COLUMNS, &Y_COLUMNS].concat())?;
-    let missing = |names: [&str; 2]| PlotError::MissingColumn {
-        plot: "pareto",
-        column: format!("`{}` or `{}`", names[0], names[1]),
-        dir: t.dir.clone(),
-        hint: "give the study a `[road]` table and name the column in `[output] columns`",
-    };
-    let xc = pick(&t, &X_COLUMNS).ok_or_else(|| missing(X_COLUMNS))?;
-    let yc = pick(&t, &Y_COLUMNS).ok_or_else(|| missing(Y_COLUMNS))?;
-    let (x, y) = (t.num(xc).unwrap_or_default(), t.num(yc).unwrap_or_default());
+    let geometry = p.study.model.geometry();
+    let axes: Vec<&str> = p.study.axes.iter().map(|a| a.name).collect();
+    let families = geometry.road_holding.iter().flat_map(|f| f.iter().copied());
+    let mut wanted: Vec<&str> =
+        ["status"].into_iter().chain(geometry.comfort.iter().copied()).chain(families).collect();
+    wanted.extend(&axes);
+    if let Some(pc) = &p.study.output.pareto {
+        wanted.extend(pc.columns.iter().map(|&c| p.study.model.outputs()[c].name));
+    }
+    let t = p.results(&wanted)?;
+    let (xc, family, by) = choose(p, &t)?;
+    let x = t.num(xc).unwrap_or_default();
+    let members: Vec<&[f64]> = family.iter().map(|n| t.num(n).unwrap_or_default()).collect();
+    // the worst wheel or axle
+    let y: Vec<f64> = (0..t.rows).map(|i| members.iter().map(|m| m[i]).fold(f64::NEG_INFINITY, f64::max)).collect();
     let rows: Vec<usize> = (0..t.rows).filter(|&i| t.ok(i) && x[i].is_finite() && y[i].is_finite()).collect();
     let points: Vec<(f64, f64)> = rows.iter().map(|&i| (x[i], y[i])).collect();
     let status = t.text("status");
@@ -55,22 +82,32 @@ pub(crate) fn draw(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
         .filter(|&i| x[i].is_finite() && y[i].is_finite())
         .map(|i| (x[i], y[i]))
         .collect();
-    let swept = p.study.axes.iter().any(|a| a.name == GROUP_BY && a.values.len() > 1);
-    let fronts = match t.num(GROUP_BY).filter(|_| swept) {
-        Some(g) => {
-            let mut values: Vec<f64> = rows.iter().map(|&i| g[i]).collect();
-            values.sort_by(f64::total_cmp);
-            values.dedup();
-            let member = |v: f64| rows.iter().filter(move |&&i| g[i].total_cmp(&v).is_eq()).map(|&i| (x[i], y[i]));
-            values.iter().map(|&v| (format!("Pareto front, m_n/m_s = {}", label::value(v)), front(member(v)))).collect()
+    let mut groups: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
+    for &i in &rows {
+        let key = label::point_label(&t, &by, i);
+        match groups.iter_mut().find(|g| g.0 == key) {
+            Some(g) => g.1.push((x[i], y[i])),
+            None => groups.push((key, vec![(x[i], y[i])])),
         }
-        None => vec![("Pareto front".to_string(), front(points.iter().copied()))],
-    };
+    }
+    let shown = groups.len().min(MAX_FRONTS);
+    let more =
+        if groups.len() > shown { format!(" The first {shown} of {} fronts.", groups.len()) } else { String::new() };
+    let fronts = groups
+        .into_iter()
+        .take(MAX_FRONTS)
+        .map(|(key, members)| {
+            let name = if key.is_empty() { "Pareto front".to_string() } else { format!("Pareto front, {key}") };
+            (name, front(members.into_iter()))
+        })
+        .collect();
+    let yc = if family.len() > 1 { format!("max({})", family.join(", ")) } else { family[0].to_string() };
+    let worst = if family.len() > 1 { " Road holding: the worst axle or wheel." } else { "" };
     let fig = ParetoPlot {
         title: format!("{}: comfort against road holding", p.study.name),
-        subtitle: format!("{} Grey: every point; lower left is better.", label::sentence(&p.study.description)),
+        subtitle: format!("{}Grey: every point; lower left is better.{worst}{more}", label::lead(&p.study.description)),
         x_desc: format!("{xc} [{}] (comfort)", label::unit(t.unit(xc))),
-        y_desc: format!("{yc} [{}] (road holding)", label::unit(t.unit(yc))),
+        y_desc: format!("{yc} [{}] (road holding)", label::unit(t.unit(family[0]))),
         points,
         unsure,
         fronts,

@@ -109,11 +109,16 @@ pub(crate) fn draw(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
         crate::numeric::sample::Method::Lhs => "Latin hypercube",
         crate::numeric::sample::Method::Random => "random",
     };
+    // n is the study's: a Saltelli design's A and B rows are 2n designs
+    let designs = match sample.sensitivity {
+        Some(_) => format!("n = {} {method} samples, their A and B rows: {usable} ok designs", sample.n),
+        None => format!("n = {} {method} samples: {usable} ok designs", sample.n),
+    };
     let fig = ScatterPlot {
         title: format!("{}: sampled inputs against outputs", p.study.name),
         subtitle: format!(
-            "{} {usable} ok {method} designs ({} drawn). A trend is what the input does; an even band, an input that does not matter.",
-            label::sentence(&p.study.description),
+            "{}{designs} ({} drawn). A trend is what the input does; an even band, an input that does not matter.",
+            label::lead(&p.study.description),
             group.len()
         ),
         inputs,

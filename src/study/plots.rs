@@ -3,7 +3,7 @@
 
 use super::Study;
 use super::expr::Constraint;
-use crate::models::ModelKind;
+use crate::models::geometry::Body;
 use std::fmt;
 
 /// A plot of `[output] plots`.
@@ -83,145 +83,199 @@ impl PlotKind {
         Self::ALL.into_iter().find(|p| p.name() == name)
     }
 
-    /// The model the plot draws, when it draws one model's geometry or responses.
-    pub fn model(self) -> Option<ModelKind> {
+    /// What the plot needs of a study, in the order they are checked: the first one the
+    /// study lacks is the reason it is refused. The plot's module in `src/plot/` draws
+    /// what these promise; neither names a model (a model's body, families of columns and
+    /// curves are its [`Geometry`](crate::models::geometry::Geometry)).
+    pub fn needs(self, study: &Study) -> Vec<Need> {
+        use Need::*;
         match self {
-            PlotKind::FrfBodyAcc | PlotKind::FrfTyreLoad | PlotKind::Pareto | PlotKind::Layouts => {
-                Some(ModelKind::QuarterCar)
+            PlotKind::FrfBodyAcc | PlotKind::FrfTyreLoad => vec![FrfCurves(self.name()), FrfTable],
+            PlotKind::Heatmap => vec![Grid, Swept(2), Headline],
+            PlotKind::Lines if study.output.lines.is_empty() => vec![Grid, Swept(1), Headline],
+            PlotKind::Lines => vec![Grid, Swept(1)],
+            PlotKind::Nodes => vec![Curves, Car(Body::RigidAxles), Swept(1)],
+            // an optimisation's trade-off curve, or comfort against road holding of the rows
+            PlotKind::Pareto if study.optimize.is_some() => vec![TradeOff],
+            PlotKind::Pareto => vec![Road, Comfort, RoadHolding],
+            PlotKind::FreeOscillation => vec![Car(Body::RigidAxles)],
+            PlotKind::Layouts => {
+                vec![Curves, Axis("layout"), AnyColumn(&["best_rms_body_acc_wk"]), AnyColumn(&["best_rms_tyre_load"])]
             }
-            PlotKind::Nodes | PlotKind::FreeOscillation => Some(ModelKind::PitchPlane),
-            // the pitch plane's or the full car's: checked in `suits`
-            PlotKind::Modes => None,
-            PlotKind::Heatmap
-            | PlotKind::Optimum
-            | PlotKind::Sensitivity
-            | PlotKind::Scatter
-            | PlotKind::Lines
-            | PlotKind::History => None,
+            // the bars of the model's undamped modes, or the rigid axles' side view from
+            // their columns
+            PlotKind::Modes if study.model.geometry().modes.is_some() => vec![],
+            PlotKind::Modes => vec![ModeShapes, AnyColumn(&["d_1"]), AnyColumn(&["f_1"])],
+            PlotKind::Optimum => vec![Optimize, Swept(1)],
+            PlotKind::Sensitivity => vec![Sensitivity],
+            PlotKind::Scatter => vec![Sample],
+            PlotKind::History => vec![Histories],
         }
     }
 
     /// Whether `study` can draw the plot: `Err((why not, what to do))` when it cannot. What
     /// only the results can tell (a column that does not vary) is left to drawing.
     pub fn suits(self, study: &Study) -> Result<(), (String, String)> {
-        if let Some(model) = self.model().filter(|m| *m != study.model) {
-            return Err((
-                format!("it is a {model} plot and the study's model is {}", study.model),
-                format!("remove `{}` from [output] plots", self.name()),
-            ));
-        }
+        self.needs(study).into_iter().try_for_each(|need| need.met(study))
+    }
+
+    /// Every plot `study` can draw (`check` lists those it does not ask for).
+    pub fn suited(study: &Study) -> Vec<PlotKind> {
+        Self::ALL.into_iter().filter(|p| p.suits(study).is_ok()).collect()
+    }
+}
+
+/// What a plot kind can need of a study.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Need {
+    /// A grid: list axes, no sampled inputs.
+    Grid,
+    /// Curves along list axes: no sampled inputs.
+    Curves,
+    /// Sampled inputs (`[sample]`).
+    Sample,
+    /// `[sensitivity]`.
+    Sensitivity,
+    /// `[optimize]`.
+    Optimize,
+    /// `[optimize] pareto`, the trade-off curve.
+    TradeOff,
+    /// This many swept axes (of two or more values each).
+    Swept(usize),
+    /// The frequency-response table (`[output] frf = true`).
+    FrfTable,
+    /// The model's curves of the named frequency-response plot.
+    FrfCurves(&'static str),
+    /// A `[road]`.
+    Road,
+    /// One of these columns, computed.
+    AnyColumn(&'static [&'static str]),
+    /// One of the model's headline columns, computed.
+    Headline,
+    /// One of the model's comfort columns, computed.
+    Comfort,
+    /// Every column of one of the model's road-holding families, computed.
+    RoadHolding,
+    /// The model's body.
+    Car(Body),
+    /// Mode shapes: the model's undamped modes as bars, or two rigid axles.
+    ModeShapes,
+    /// An axis of that name.
+    Axis(&'static str),
+    /// Time histories (`[output] history` of a `[time]` study).
+    Histories,
+}
+
+impl Need {
+    /// `Err((why not, what to do))` when `study` lacks it.
+    pub fn met(self, study: &Study) -> Result<(), (String, String)> {
+        let geometry = study.model.geometry();
         let requested = |name: &str| study.output.columns.iter().any(|&c| study.model.outputs()[c].name == name);
         let swept = (0..study.dims.len()).filter(|&d| study.axes[study.dims[d][0]].values.len() > 1).count();
         let missing = |names: &[&str]| -> Result<(), (String, String)> {
-            if names.iter().any(|n| requested(n)) {
-                Ok(())
-            } else {
-                Err((
+            match names.first() {
+                _ if names.iter().any(|n| requested(n)) => Ok(()),
+                Some(first) => Err((
                     format!("it draws {} and the study computes none of them", names.join(" or ")),
-                    format!("add {} to [output] columns", names[0]),
-                ))
+                    format!("add {first} to [output] columns"),
+                )),
+                None => Err((
+                    format!("it draws columns the study's model ({}) does not have", study.model),
+                    "remove it from [output] plots".into(),
+                )),
             }
         };
-        match (self, &study.sample) {
-            (PlotKind::Heatmap | PlotKind::Lines, Some(_)) => return Err(not_a_grid()),
-            (PlotKind::Nodes | PlotKind::Layouts, Some(_)) => {
-                return Err((
-                    format!("it draws curves along list axes and the study's {} are sampled", sampled_names(study)),
-                    "draw `scatter` (the sampled inputs against the outputs) or `pareto` instead".into(),
-                ));
-            }
-            (PlotKind::Sensitivity, s) if s.as_ref().is_none_or(|s| s.sensitivity.is_none()) => {
-                return Err((
-                    "it draws Sobol' indices and the study has no [sensitivity]".into(),
-                    "add [sensitivity] with outputs = [...] to a Sobol'-sampled study".into(),
-                ));
-            }
-            (PlotKind::Scatter, None) => {
-                return Err((
-                    "it draws sampled inputs against outputs and the study samples nothing".into(),
-                    "make inputs distributions in [axes] with a [sample] table, or draw a `heatmap` of the grid".into(),
-                ));
-            }
-            (PlotKind::Sensitivity | PlotKind::Scatter, Some(_)) => return Ok(()),
-            _ => {}
-        }
-        match (self, &study.optimize) {
-            (PlotKind::Optimum, None) => {
-                return Err((
-                    "it draws the optima of an [optimize] study".into(),
-                    "add an [optimize] table, or remove `optimum`".into(),
-                ));
-            }
-            (PlotKind::Optimum, Some(_)) if swept == 0 => {
-                return Err((
-                    "it draws the optimum against a swept axis and the study sweeps none".into(),
-                    "sweep an input in [axes] (the optimisation runs at each of its values)".into(),
-                ));
-            }
-            (PlotKind::Optimum, Some(_)) => return Ok(()),
-            (PlotKind::Pareto, Some(o)) if o.pareto.is_none() => {
-                return Err((
-                    "in an [optimize] study it draws the trade-off curve, which the study does not ask for".into(),
-                    "add pareto = { against = \"dlc\", points = 20 } to [optimize]".into(),
-                ));
-            }
-            (PlotKind::Pareto, Some(_)) => return Ok(()),
-            _ => {}
-        }
+        let fail = |why: &str, fix: &str| Err((why.to_string(), fix.to_string()));
         match self {
-            PlotKind::FrfBodyAcc | PlotKind::FrfTyreLoad if study.output.frf.is_none() => Err((
-                "it draws the frequency-response table, which the study does not write".into(),
-                "set `frf = true` in [output]".into(),
+            Need::Grid if study.sample.is_some() => Err(not_a_grid()),
+            Need::Curves if study.sample.is_some() => Err((
+                format!("it draws curves along list axes and the study's {} are sampled", sampled_names(study)),
+                "draw `scatter` (the sampled inputs against the outputs) or `pareto` instead".into(),
             )),
-            PlotKind::Heatmap if swept < 2 => {
-                Err(("it needs two swept axes of two or more values each".into(), "sweep two inputs in [axes]".into()))
+            Need::Sample if study.sample.is_none() => fail(
+                "it draws sampled inputs against outputs and the study samples nothing",
+                "make inputs distributions in [axes] with a [sample] table, or draw a `heatmap` of the grid",
+            ),
+            Need::Sensitivity if study.sample.as_ref().is_none_or(|s| s.sensitivity.is_none()) => fail(
+                "it draws Sobol' indices and the study has no [sensitivity]",
+                "add [sensitivity] with outputs = [...] to a Sobol'-sampled study",
+            ),
+            Need::Optimize if study.optimize.is_none() => {
+                fail("it draws the optima of an [optimize] study", "add an [optimize] table, or remove `optimum`")
             }
-            PlotKind::Heatmap => missing(study.model.spec().headline),
-            PlotKind::Lines if swept == 0 => Err((
-                "it draws columns against a swept axis and the study sweeps none".into(),
-                "sweep an input in [axes]".into(),
-            )),
-            PlotKind::Lines if study.output.lines.is_empty() => missing(study.model.spec().headline),
-            PlotKind::History if study.time.as_ref().is_none_or(|t| t.history.is_empty()) => Err((
-                "it draws the histories of a time-domain study, which this study does not write".into(),
-                "add [output] history = { points = [0] } to a [time] study".into(),
-            )),
-            PlotKind::Modes if study.model == ModelKind::FullCar => Ok(()),
-            PlotKind::Modes if study.model != ModelKind::PitchPlane => Err((
-                format!(
-                    "it draws the modes of the pitch plane or the full car and the study's model is {}",
-                    study.model
+            Need::TradeOff if study.optimize.as_ref().is_none_or(|o| o.pareto.is_none()) => fail(
+                "in an [optimize] study it draws the trade-off curve, which the study does not ask for",
+                "add pareto = { against = \"dlc\", points = 20 } to [optimize]",
+            ),
+            Need::Swept(n) if swept < n => Err(match n {
+                1 => (
+                    "it draws columns against a swept axis and the study sweeps none".into(),
+                    "sweep an input in [axes]".into(),
                 ),
+                _ => ("it needs two swept axes of two or more values each".into(), "sweep two inputs in [axes]".into()),
+            }),
+            Need::FrfTable if study.output.frf.is_none() => fail(
+                "it draws the frequency-response table, which the study does not write",
+                "set `frf = true` in [output]",
+            ),
+            Need::FrfCurves(plot) if geometry.frf(plot).is_none() || study.model.spec().frf.is_empty() => Err((
+                format!("the study's model ({}) writes no frequency-response table to draw it from", study.model),
+                format!("remove `{plot}` from [output] plots"),
+            )),
+            Need::Road if study.road.is_none() => {
+                fail("it draws road statistics and the study has no road", "add a [road] table")
+            }
+            Need::AnyColumn(names) => missing(names),
+            Need::Headline => missing(study.model.spec().headline),
+            Need::Comfort => missing(geometry.comfort),
+            Need::RoadHolding => match geometry.road_holding.iter().find(|f| f.iter().all(|n| requested(n))) {
+                Some(_) => Ok(()),
+                None if geometry.road_holding.is_empty() => missing(&[]),
+                None => {
+                    let families: Vec<String> = geometry.road_holding.iter().map(|f| f.join(" and ")).collect();
+                    Err((
+                        format!("it draws road holding ({}) and the study computes it not", families.join(", or ")),
+                        format!("add {} to [output] columns", geometry.road_holding[0].join(", ")),
+                    ))
+                }
+            },
+            Need::Car(body) if geometry.body != body => Err((
+                format!(
+                    "it draws {} and the study's model ({}) is {}",
+                    body.describe(),
+                    study.model,
+                    geometry.body.describe()
+                ),
+                "remove it from [output] plots".into(),
+            )),
+            Need::ModeShapes if geometry.modes.is_none() && geometry.body != Body::RigidAxles => Err((
+                format!("it draws mode shapes and the study's model ({}) has none to draw", study.model),
                 "remove `modes` from [output] plots".into(),
             )),
-            PlotKind::Modes => {
-                missing(&["d_1"])?;
-                missing(&["f_1"])
+            Need::Axis(name) if !study.axes.iter().any(|a| a.name == name) => {
+                Err((format!("it compares {name}s and `{name}` is not an axis"), format!("sweep `{name}` in [axes]")))
             }
-            PlotKind::Nodes if swept == 0 => {
-                Err(("it needs a swept axis".into(), "sweep `eta` or `rho` (best) in [axes]".into()))
-            }
-            PlotKind::Pareto if study.road.is_none() => {
-                Err(("it draws road statistics and the study has no road".into(), "add a [road] table".into()))
-            }
-            PlotKind::Pareto => {
-                missing(&["rms_body_acc_wk", "rms_body_acc"])?;
-                missing(&["dlc", "rms_tyre_load"])
-            }
-            PlotKind::Layouts => {
-                let layout_axis = study.axes.iter().any(|a| a.name == "layout");
-                if !layout_axis {
-                    return Err((
-                        "it compares layouts and `layout` is not an axis".into(),
-                        "sweep `layout` in [axes]".into(),
-                    ));
-                }
-                for column in ["best_rms_body_acc_wk", "best_rms_tyre_load"] {
-                    missing(&[column])?;
-                }
-                Ok(())
-            }
+            Need::Histories if study.time.as_ref().is_none_or(|t| t.history.is_empty()) => fail(
+                "it draws the histories of a time-domain study, which this study does not write",
+                "add [output] history = { points = [0] } to a [time] study",
+            ),
             _ => Ok(()),
+        }
+    }
+}
+
+/// How a message names a body.
+trait Describe {
+    fn describe(self) -> &'static str;
+}
+
+impl Describe for Body {
+    fn describe(self) -> &'static str {
+        match self {
+            Body::Corner => "one corner",
+            Body::RigidAxles => "two axles on rigid tyres",
+            Body::TwoAxles => "two axles on tyres",
+            Body::FourCorners => "four corners",
         }
     }
 }
@@ -258,15 +312,6 @@ pub enum Best {
 impl HeatmapSpec {
     /// The keys of the table form, for the did-you-mean of an unknown key.
     pub const KEYS: [&'static str; 6] = super::keys::names(super::keys::HEATMAP);
-
-    /// The file stem of its images (before any slice suffix).
-    pub fn stem(&self) -> String {
-        let mut stem = format!("heatmap-{}", self.column);
-        for axis in [&self.x, &self.y].into_iter().flatten() {
-            stem = format!("{stem}-{axis}");
-        }
-        stem
-    }
 
     /// Whether `study` can draw it: `Err((why not, what to do))` when it cannot.
     pub fn suits(&self, study: &Study) -> Result<(), (String, String)> {
@@ -350,6 +395,15 @@ fn sampled_names(study: &Study) -> String {
     study.sample.iter().flat_map(|s| &s.inputs).map(|s| s.name).collect::<Vec<_>>().join(", ")
 }
 
+impl Study {
+    /// The plots the study asks for, named as `check` lists them: the kinds, then each
+    /// chosen heatmap (`heatmap of rms_travel`). Empty when it asks for none.
+    pub fn plot_names(&self) -> Vec<String> {
+        let kinds = self.output.plots.iter().map(|p| p.name().to_string());
+        kinds.chain(self.output.heatmaps.iter().map(|h| format!("heatmap of {}", h.column))).collect()
+    }
+}
+
 impl fmt::Display for PlotKind {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.name())
@@ -373,7 +427,7 @@ mod tests {
         let road = "[road]\nclass = \"C\"\nu = 20.0\n";
         let two_axes = "[axes]\nk = [2e4, 4e4]\nc_copt = [0.5, 1.0]\n";
         let cases = [
-            (format!("{QC}k = 7e4\nc_copt = 1.0\n[output]\nplots = [\"nodes\"]\n"), Some("pitch_plane plot")),
+            (format!("{QC}k = 7e4\nc_copt = 1.0\n[output]\nplots = [\"nodes\"]\n"), Some("two axles on rigid tyres")),
             (
                 format!("{QC}c_copt = 1.0\n[axes]\nk = [2e4, 4e4]\n[output]\nplots = [\"heatmap\"]\n"),
                 Some("two swept axes"),
