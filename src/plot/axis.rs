@@ -52,7 +52,8 @@ impl AxisCoord {
 }
 
 /// Tick values 1, 2, 5 (or 1 … 9, or only 1) times powers of ten within [lo, hi]: the
-/// densest set with at most `max` values.
+/// densest set with at most `max` values, none two closer than half an even spacing of
+/// `max` (8, 9 and 10 × 10⁴ pile up on an axis of one decade).
 pub(crate) fn log_ticks(lo: f64, hi: f64, max: usize) -> Vec<f64> {
     let sets: [&[f64]; 4] = [&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0], &[1.0, 2.0, 5.0], &[1.0, 3.0], &[1.0]];
     let (first, last) = (lo.log10().floor() as i32, hi.log10().ceil() as i32);
@@ -62,9 +63,11 @@ pub(crate) fn log_ticks(lo: f64, hi: f64, max: usize) -> Vec<f64> {
             .filter(|v| *v >= lo * (1.0 - 1e-9) && *v <= hi * (1.0 + 1e-9))
             .collect()
     };
+    let span = (hi / lo).ln();
+    let spread = |t: &[f64]| t.windows(2).all(|w| (w[1] / w[0]).ln() >= 0.5 * span / max as f64);
     for set in sets {
         let ticks = within(set);
-        if ticks.len() <= max {
+        if ticks.len() <= max && spread(&ticks) {
             return ticks;
         }
     }
@@ -107,6 +110,9 @@ impl ValueFormatter<f64> for AxisCoord {
                 if i >= 0.0 && (i as usize) < labels.len() { labels[i as usize].clone() } else { String::new() }
             }
             _ if self.lo.abs().max(self.hi.abs()) >= 1e6 => super::label::tick_sci(*value),
+            // as many decimals as the finest ticks the axis can have need, so that two
+            // ticks never read alike (0.2349, 0.23495, 0.235)
+            Scale::Linear => super::label::tick_to(*value, (self.hi - self.lo) / 12.0),
             _ => super::label::tick(*value),
         }
     }
@@ -122,6 +128,38 @@ mod tests {
         let t = log_ticks(500.0, 30000.0, 8);
         assert_eq!(t.len(), 6, "{t:?}");
         assert!((t[0] - 500.0).abs() < 1e-9 && (t[5] - 20000.0).abs() < 1e-6, "{t:?}");
+    }
+
+    /// The labels of an axis with at most `max` ticks.
+    fn labels(axis: &AxisCoord, max: usize) -> Vec<String> {
+        axis.key_points(max).iter().map(|v| axis.format_ext(v)).collect()
+    }
+
+    /// Tick labels are distinct on a narrow linear axis (an active bound: 0.235 four times)
+    /// and spread on a log axis of one decade (100000 90000 80000 … piled up).
+    #[test]
+    fn tick_labels_are_distinct_and_spread() {
+        for (lo, hi) in [(0.23490, 0.23512), (0.26488, 0.26511), (0.0115, 0.0151), (0.999999, 1.000001), (-3.0, 3.0)] {
+            for max in [3, 5, 8, 10] {
+                let l = labels(&AxisCoord::linear(lo, hi), max);
+                let unique: std::collections::HashSet<&String> = l.iter().collect();
+                assert!(l.len() >= 2 && unique.len() == l.len(), "[{lo}, {hi}] at most {max}: {l:?}");
+            }
+        }
+        for (lo, hi) in [(10000.0, 100000.0), (9000.0, 110000.0), (0.03, 0.2), (1.0, 1000.0)] {
+            for max in [4, 6, 10] {
+                let axis = AxisCoord::log(lo, hi);
+                let ticks = axis.key_points(max);
+                let l = labels(&axis, max);
+                let unique: std::collections::HashSet<&String> = l.iter().collect();
+                assert!(l.len() >= 2 && unique.len() == l.len(), "log [{lo}, {hi}]: {l:?}");
+                // no two closer than half an even spacing of `max` ticks
+                for w in ticks.windows(2) {
+                    let gap = axis.fraction(w[1]) - axis.fraction(w[0]);
+                    assert!(gap >= 0.5 / max as f64, "log [{lo}, {hi}] at most {max}: {l:?}");
+                }
+            }
+        }
     }
 
     #[test]

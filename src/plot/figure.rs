@@ -37,6 +37,10 @@ pub(crate) const PALETTE: [RGBColor; 8] = [
     RGBColor(23, 190, 207),
 ];
 
+/// The colour of a bound (dashed) and of the rings of rows not ok: none of the curves'
+/// (the palette's red was both the u = 40 curve and the bounds).
+pub(crate) const BOUND: RGBColor = RGBColor(25, 25, 25);
+
 /// The colour of curve i.
 pub(crate) fn colour(i: usize) -> RGBColor {
     PALETTE[i % PALETTE.len()]
@@ -284,6 +288,18 @@ mod tests {
         assert!(cut.last().unwrap().ends_with('…'));
         let words = wrap("a study of the full car. Road: class C, coherence = 0.5", |s| s.len() <= 20);
         assert_eq!(words.join(" "), "a study of the full car. Road: class C, coherence = 0.5");
+    }
+
+    /// The bounds' colour is far from every curve's.
+    #[test]
+    fn bounds_and_curves_have_distinct_colours() {
+        let d = |a: RGBColor, b: RGBColor| {
+            let c = |x: u8, y: u8| (f64::from(x) - f64::from(y)).powi(2);
+            (c(a.0, b.0) + c(a.1, b.1) + c(a.2, b.2)).sqrt()
+        };
+        for c in PALETTE {
+            assert!(d(c, BOUND) > 120.0, "{c:?}");
+        }
     }
 
     #[test]

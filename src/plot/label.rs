@@ -11,6 +11,19 @@ pub(crate) fn tick(v: f64) -> String {
     number(v, 4, 1e7)
 }
 
+/// A tick label of an axis whose ticks are at least `step` apart: [`tick`], with the
+/// decimals that tell such ticks apart.
+pub(crate) fn tick_to(v: f64, step: f64) -> String {
+    let a = v.abs();
+    if !(1e-3..1e7).contains(&a) || !step.is_finite() || step <= 0.0 {
+        return tick(v);
+    }
+    let default = if a >= 1000.0 { 0 } else { (3 - a.log10().floor() as i32).clamp(0, 9) };
+    let needed = (-step.log10()).ceil() as i32;
+    let decimals = default.max(needed).clamp(0, 9) as usize;
+    trim(&format!("{v:.decimals$}")).replace('-', "−")
+}
+
 /// A tick label in powers of ten (9e5, 1e6, 1.1e6), for axes that reach 10⁶.
 pub(crate) fn tick_sci(v: f64) -> String {
     number(v, 4, 0.0)

@@ -62,7 +62,7 @@ pub(crate) fn draw(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
     let description = label::sentence(&study.description);
     let fig = OptimumPlot {
         title: format!("{}: against {}", study.name, label::symbol(sweep.name)),
-        subtitle: format!("{description}{}Red rings: rows not ok.", if description.is_empty() { "" } else { " " }),
+        subtitle: format!("{description}{}Black rings: rows not ok.", if description.is_empty() { "" } else { " " }),
         sweep,
         groups,
         panels,

@@ -7,7 +7,7 @@
 
 use super::axis::AxisCoord;
 use super::figure::{
-    AXIS, DrawResult, Figure, NOTE, SAMPLE, TICK, colour, header, legend, quiet_corner, save, text, xy_chart,
+    AXIS, BOUND, DrawResult, Figure, NOTE, SAMPLE, TICK, colour, header, legend, quiet_corner, save, text, xy_chart,
 };
 use super::read::{self, Table};
 use super::sweep::Sweep;
@@ -22,7 +22,7 @@ pub(crate) struct Panel {
     pub name: String,
     pub unit: String,
     pub lines: Vec<Vec<(f64, f64)>>,
-    /// Rows that are not ok (infeasible, an evaluation that failed), drawn as red rings.
+    /// Rows that are not ok (infeasible, an evaluation that failed), drawn as black rings.
     pub failed: Vec<(f64, f64)>,
     /// Rows `not converged` (the best feasible design found), on their group's line and
     /// drawn as hollow markers of its colour: (group, point).
@@ -126,7 +126,7 @@ pub(crate) fn draw(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
     let fig = OptimumPlot {
         title: format!("{}: {sense} of {} per {}", study.name, opt.objective_name, label::symbol(sweep.name)),
         subtitle: format!(
-            "{}Dashed: the bounds (a line on one is an active constraint); hollow: not converged (the best feasible design found); red rings: other rows not ok.",
+            "{}Dashed black: the bounds (a line on one is an active constraint); hollow: not converged (the best feasible design found); black rings: other rows not ok.",
             label::lead(&study.description)
         ),
         sweep,
@@ -180,6 +180,9 @@ impl Figure for OptimumPlot {
             let (y0, y1) = range(all.chain(panel.bound.map(|b| b.0)));
             let y = panel.span.clone().unwrap_or(AxisCoord::linear(y0, y1));
             let bottom = k + cols >= n;
+            // a tick label every 36 pixels at most, so that labels never pile up
+            let height = cell.dim_in_pixel().1 as usize;
+            let y_labels = (height.saturating_sub(if bottom { 60 } else { 36 }) / 36).clamp(2, 10);
             let mut chart = ChartBuilder::on(cell)
                 .margin(8)
                 .margin_right(24)
@@ -191,6 +194,7 @@ impl Figure for OptimumPlot {
                 .configure_mesh()
                 .x_desc(x_desc)
                 .y_desc(label::titled(&panel.name, &panel.unit))
+                .y_labels(y_labels)
                 .label_style(text(TICK))
                 .axis_desc_style(text(AXIS * 0.8))
                 .bold_line_style(RGBColor(215, 215, 215))
@@ -198,11 +202,15 @@ impl Figure for OptimumPlot {
                 .draw()?;
             if let Some((b, sign)) = panel.bound {
                 let (x0, x1) = (self.sweep.edges(0).0, self.sweep.edges(self.sweep.values.len() - 1).1);
-                let red = RGBColor(200, 30, 30);
+                let style = BOUND.stroke_width(2);
                 chart
-                    .draw_series(DashedLineSeries::new([(x0, b), (x1, b)], 8, 6, red.stroke_width(2)))?
+                    .draw_series(DashedLineSeries::new([(x0, b), (x1, b)], 8, 6, style))?
                     .label(format!("{} {sign} {}", panel.name, label::value(b)))
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + SAMPLE, y)], red.stroke_width(2)));
+                    .legend(move |(x, y)| {
+                        EmptyElement::at((x, y))
+                            + PathElement::new(vec![(0, 0), (SAMPLE * 2 / 5, 0)], style)
+                            + PathElement::new(vec![(SAMPLE * 3 / 5, 0), (SAMPLE, 0)], style)
+                    });
             }
             for (g, line) in panel.lines.iter().enumerate() {
                 let c = colour(g);
@@ -223,11 +231,10 @@ impl Figure for OptimumPlot {
                     .legend(|(x, y)| Circle::new((x + SAMPLE / 2, y), 5, BLACK.stroke_width(2)));
             }
             if !panel.failed.is_empty() {
-                let red = RGBColor(200, 30, 30);
                 chart
-                    .draw_series(panel.failed.iter().map(|&p| Circle::new(p, 6, red.stroke_width(2))))?
+                    .draw_series(panel.failed.iter().map(|&p| Circle::new(p, 6, BOUND.stroke_width(2))))?
                     .label("not ok")
-                    .legend(move |(x, y)| Circle::new((x + SAMPLE / 2, y), 5, red.stroke_width(2)));
+                    .legend(move |(x, y)| Circle::new((x + SAMPLE / 2, y), 5, BOUND.stroke_width(2)));
             }
             let has_labels = panel.bound.is_some()
                 || (k == 0 && self.groups.len() > 1)
