@@ -5,16 +5,19 @@
 //! temporary name in `.ridestudy/tmp/` and renamed into place once whole (`output`), so a
 //! crash or a full disk never leaves a partial plot under its name.
 //!
-//! | plot | model | files |
+//! What each plot needs of a study is `study::PlotKind::needs`; what it needs of a model,
+//! the model's `geometry` (no plot names a model).
+//!
+//! | plot | needs | files |
 //! | --- | --- | --- |
-//! | `frf_body_acc`, `frf_tyre_load` | quarter car, `frf = true` | `frf_body_acc.*`, `frf_tyre_load.*` |
-//! | `heatmap` | any, two swept axes | `heatmap-<column>[-<axis>-<value>…].*` |
-//! | `{ heatmap = "column", x, y, levels, feasible, best }` | any, two swept axes | `heatmap-<column>[-<x>][-<y>][-<axis>-<value>…].*` |
-//! | `nodes` | pitch plane | `nodes.*` |
-//! | `pareto` | quarter car with a road | `pareto.*` |
-//! | `free_oscillation` | pitch plane | `free_oscillation-<point>.*` |
-//! | `layouts` | quarter car sweeping `layout` | `layouts.*` |
-//! | `modes` | pitch plane; full car | `modes.*` |
+//! | `frf_body_acc`, `frf_tyre_load` | `frf = true`, the model's frf curves | `frf_body_acc.*`, `frf_tyre_load.*` |
+//! | `heatmap` | two swept axes | `heatmap-<column>[-<axis>-<value>…].*` |
+//! | `{ heatmap = "column", x, y, levels, feasible, best }` | two swept axes | `heatmap-<column>-<x>-<y>[-<axis>-<value>…].*` |
+//! | `nodes` | two axles on rigid tyres | `nodes.*` |
+//! | `pareto` | a road and the model's comfort and road-holding columns, or an `[optimize]` curve | `pareto.*` |
+//! | `free_oscillation` | two axles on rigid tyres | `free_oscillation-<point>.*` |
+//! | `layouts` | a `layout` axis | `layouts.*` |
+//! | `modes` | the model's modes as bars (half, full car), or rigid axles (side view) | `modes.*` |
 //! | `sensitivity` | a `[sensitivity]` study (drawn whatever `plots` says) | `sensitivity[-<axis>-<value>…].*` |
 //! | `scatter` | a sampled study | `scatter.*` |
 //!
@@ -39,7 +42,8 @@
 //!   most 5), other axes at their first value; y within ±8 m; the exercise tables' d_rear,
 //!   d_front with markers for a few points, the modes' d_1, d_2 as curves otherwise.
 //! - Pareto: every point grey, the non-dominated points (minimising both) joined, one front
-//!   per m_n/m_s when it is swept.
+//!   per group of `[output] pareto`'s `by` (else per m_n/m_s when it is swept); road holding
+//!   the worst of the model's family (an axle's or a wheel's).
 //! - modes: up to 4 points, one panel each: the body at rest and displaced in each mode, its
 //!   line through the node (marked, or an arrow with its value beyond ±6 m), with f and
 //!   whether the mode is bounce or pitch.
