@@ -507,14 +507,15 @@ band = [0.5, 80.0]
 "#;
 
 /// A study whose plots are all chosen heatmaps draws them: `check` names them and `run`
-/// writes them (it drew nothing, silently); a chosen heatmap of a headline column beside
+/// writes them (it drew nothing, silently), saying which contour levels lie outside the
+/// values (they were dropped silently); a chosen heatmap of a headline column beside
 /// `"heatmap"` writes a file of its own (they wrote the same name, one lost).
 #[test]
 fn chosen_heatmaps_alone_are_drawn_and_keep_their_own_files() {
     let tmp = tempfile::tempdir().unwrap();
     let axes = "[axes]\nmn_ms = [0.08, 0.16]\nc_copt = [0.5, 1.0, 2.0]\n";
     let text = format!(
-        "name = \"chosen\"\n{QUARTER_CAR}u = 20.0\n{axes}[output]\nplots = [{{ heatmap = \"dlc\" }}, {{ heatmap = \"rms_travel\", levels = [0.01] }}]\n"
+        "name = \"chosen\"\n{QUARTER_CAR}u = 20.0\n{axes}[output]\nplots = [{{ heatmap = \"dlc\" }}, {{ heatmap = \"rms_travel\", levels = [0.01, 5.0] }}]\n"
     );
     write_study(tmp.path(), "chosen.toml", &text);
     let o = ridestudy(tmp.path()).args(["check", "chosen.toml"]).output().unwrap();
@@ -524,6 +525,10 @@ fn chosen_heatmaps_alone_are_drawn_and_keep_their_own_files() {
     let (dir, stdout) = run_text(tmp.path(), "chosen", &text);
     assert!(stdout.contains("plots (PNG and SVG) in"), "{stdout}");
     check_plots(&dir, &["heatmap-dlc-c_copt-mn_ms", "heatmap-rms_travel-c_copt-mn_ms"], &["c/c_opt"]);
+    // a level outside the values is said, in the run's output and in the plot
+    let note = "heatmap-rms_travel-c_copt-mn_ms: Level 5 m lies outside the values (";
+    assert!(stdout.contains(&format!("plot note: {note}")), "{stdout}");
+    assert!(svg_text(&dir, "heatmap-rms_travel-c_copt-mn_ms").contains("Level 5 m lies outside the values"));
 
     let both = text.replace("plots = [", "plots = [\"heatmap\", ").replace("name = \"chosen\"", "name = \"both\"");
     let (dir, _) = run_text(tmp.path(), "both", &both);

@@ -288,8 +288,8 @@ fn draw_plots(study: &Study, s: &RunSummary) {
     if study.plot_names().is_empty() || s.points_done != s.points {
         return;
     }
-    match ridestudy::plot::draw(study, &s.dir) {
-        Ok(files) => {
+    match ridestudy::plot::draw_noted(study, &s.dir) {
+        Ok((files, notes)) => {
             let stems: Vec<String> = files
                 .iter()
                 .filter(|f| f.extension().is_some_and(|e| e == "png"))
@@ -301,6 +301,9 @@ fn draw_plots(study: &Study, s: &RunSummary) {
                 stems.join(", ")
             };
             println!("  plots (PNG and SVG) in {}/: {shown}", s.dir.plots().display());
+            for note in notes {
+                println!("  plot note: {note}");
+            }
         }
         Err(e) => eprintln!("  plots: not drawn: {e}"),
     }

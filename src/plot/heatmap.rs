@@ -243,8 +243,26 @@ fn draw_column(
             );
             ((c, r), words)
         });
+        // levels the values never cross are said, not dropped silently (the ISO limits
+        // are the default's, drawn where they fall)
+        let (contours, outside): (Vec<f64>, Vec<f64>) = extras.levels.iter().partition(|l| in_range(&z, **l));
+        let outside_note = (!outside.is_empty() && extras.levels != ISO_LIMITS).then(|| {
+            let finite = z.iter().flatten().copied().filter(|v| v.is_finite());
+            let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+            let list: Vec<String> = outside.iter().map(|&l| label::value(l)).collect();
+            let (s, verb) = if outside.len() > 1 { ("s", "lie") } else { ("", "lies") };
+            format!(
+                "Level{s} {} {unit} {verb} outside the values ({} to {} {unit}), not drawn.",
+                list.join(", "),
+                label::value(lo),
+                label::value(hi)
+            )
+        });
+        if let Some(note) = &outside_note {
+            p.note(format!("{stem}: {note}"));
+        }
         let mut subtitle = label::lead(&study.description);
-        for n in notes.iter().chain(best.as_ref().map(|b| &b.1)) {
+        for n in notes.iter().chain(outside_note.as_ref()).chain(best.as_ref().map(|b| &b.1)) {
             subtitle = format!("{subtitle}{} ", label::sentence(n));
         }
         let subtitle = subtitle.trim_end().to_string();
@@ -253,7 +271,7 @@ fn draw_column(
             subtitle,
             x: x.clone(),
             y: y.clone(),
-            contours: extras.levels.iter().copied().filter(|l| in_range(&z, *l)).collect(),
+            contours,
             unit: unit.clone(),
             boundaries: extras.feasible.iter().zip(grids).map(|(c, g)| (g, c.value)).collect(),
             infeasible,

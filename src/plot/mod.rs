@@ -91,13 +91,21 @@ use crate::study::{PlotKind, Study};
 use read::Table;
 use std::path::{Path, PathBuf};
 
-/// What a plot needs: the study and its output folder.
+/// What a plot needs: the study and its output folder; and what the plots have to say
+/// beside their files.
 pub(crate) struct Plots<'a> {
     study: &'a Study,
     dir: &'a OutputDir,
+    notes: std::cell::RefCell<Vec<String>>,
 }
 
 impl Plots<'_> {
+    /// Something a plot could not show as asked (levels outside the data), for the run's
+    /// output; the plot says it too.
+    fn note(&self, note: String) {
+        self.notes.borrow_mut().push(note);
+    }
+
     /// Columns of the results table (those it has among `wanted`, and `point`).
     fn results(&self, wanted: &[&str]) -> Result<Table, PlotError> {
         Table::read(&self.dir.results(), wanted)
@@ -144,6 +152,12 @@ impl Plots<'_> {
 /// Draws every plot `study` asks for (`[output] plots`) from the Parquet files in `dir`
 /// (results/ and frf/) into `dir.plots()`; returns the files written.
 pub fn draw(study: &Study, dir: &OutputDir) -> Result<Vec<PathBuf>, PlotError> {
+    draw_noted(study, dir).map(|(files, _)| files)
+}
+
+/// [`draw`], with the notes of what a plot could not show as asked (a contour level outside
+/// the values, `heatmap-rms_travel-c-k: Level 0.5 m lies outside …`), each also in its plot.
+pub fn draw_noted(study: &Study, dir: &OutputDir) -> Result<(Vec<PathBuf>, Vec<String>), PlotError> {
     font::register()?;
     if !dir.manifest().exists() {
         return Err(PlotError::NoResults { dir: dir.root().to_path_buf() });
@@ -151,7 +165,7 @@ pub fn draw(study: &Study, dir: &OutputDir) -> Result<Vec<PathBuf>, PlotError> {
     // every part recorded, each the file written, nothing else in the tables
     crate::sink::verify::complete_dataset(dir).map_err(PlotError::Dataset)?;
     output::remove_leftovers(dir)?;
-    let p = Plots { study, dir };
+    let p = Plots { study, dir, notes: Default::default() };
     let mut written = Vec::new();
     for plot in &study.output.plots {
         // what `check` refused, refused here too (a folder's study read back, say)
@@ -177,7 +191,7 @@ pub fn draw(study: &Study, dir: &OutputDir) -> Result<Vec<PathBuf>, PlotError> {
     for spec in &study.output.heatmaps {
         written.extend(heatmap::draw_chosen(&p, spec)?);
     }
-    Ok(written)
+    Ok((written, p.notes.into_inner()))
 }
 
 /// Redraws the plots of an output folder (`ridestudy plot DIR`): reads the study text the
