@@ -260,6 +260,100 @@ pub(crate) fn clip(points: &[(f64, f64)], lo: f64, hi: f64) -> Vec<Vec<(f64, f64
     runs
 }
 
+/// A backend that draws nothing and records the box of every text, for the tests that no
+/// two texts of a figure overlap.
+#[cfg(test)]
+pub(crate) mod record {
+    use super::Figure;
+    use plotters::backend::DrawingBackend;
+    use plotters::prelude::IntoDrawingArea;
+    use plotters::style::text_anchor::{HPos, VPos};
+    use plotters_backend::{BackendColor, BackendCoord, BackendTextStyle, DrawingErrorKind};
+
+    /// A text and its box (left, top, right, bottom) in pixels.
+    pub(crate) type TextBox = (String, super::super::place::Rect);
+
+    struct Recorder(std::rc::Rc<std::cell::RefCell<Vec<TextBox>>>);
+
+    impl DrawingBackend for Recorder {
+        type ErrorType = std::io::Error;
+
+        fn get_size(&self) -> (u32, u32) {
+            (1200, 800)
+        }
+
+        fn ensure_prepared(&mut self) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+            Ok(())
+        }
+
+        fn present(&mut self) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+            Ok(())
+        }
+
+        fn draw_pixel(&mut self, _: BackendCoord, _: BackendColor) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+            Ok(())
+        }
+
+        fn draw_text<S: BackendTextStyle>(
+            &mut self,
+            text: &str,
+            style: &S,
+            pos: BackendCoord,
+        ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+            if text.trim().is_empty() || style.color().alpha == 0.0 {
+                return Ok(());
+            }
+            let ((x0, y0), (x1, y1)) = style.layout_box(text).map_err(|e| DrawingErrorKind::FontError(Box::new(e)))?;
+            let (w, h) = (x1 - x0, y1 - y0);
+            let dx = match style.anchor().h_pos {
+                HPos::Left => 0,
+                HPos::Right => -w,
+                HPos::Center => -w / 2,
+            };
+            let dy = match style.anchor().v_pos {
+                VPos::Top => 0,
+                VPos::Center => -h / 2,
+                VPos::Bottom => -h,
+            };
+            let t = style.transform();
+            let corners = [(0, 0), (w, 0), (0, h), (w, h)].map(|(x, y)| t.transform(x + dx, y + dy));
+            let xs = corners.map(|c| c.0 + pos.0);
+            let ys = corners.map(|c| c.1 + pos.1);
+            let (l, r) = (*xs.iter().min().unwrap_or(&0), *xs.iter().max().unwrap_or(&0));
+            let (top, b) = (*ys.iter().min().unwrap_or(&0), *ys.iter().max().unwrap_or(&0));
+            self.0.borrow_mut().push((text.to_string(), (l, top, r, b)));
+            Ok(())
+        }
+    }
+
+    /// The text boxes of `fig` drawn at 1200×800.
+    pub(crate) fn texts(fig: &impl Figure) -> Vec<TextBox> {
+        super::super::font::register().unwrap();
+        let boxes = std::rc::Rc::new(std::cell::RefCell::new(Vec::new()));
+        {
+            let root = Recorder(boxes.clone()).into_drawing_area();
+            fig.draw(&root).unwrap();
+        }
+        boxes.take()
+    }
+
+    /// The pairs of texts of `fig` whose boxes intersect or touch (less than 2 pixels apart
+    /// both ways: two texts that touch read as one).
+    pub(crate) fn overlapping(fig: &impl Figure) -> Vec<(TextBox, TextBox)> {
+        let boxes = texts(fig);
+        let mut out = Vec::new();
+        for (i, a) in boxes.iter().enumerate() {
+            for b in &boxes[i + 1..] {
+                let (p, q) = (a.1, b.1);
+                if p.0 < q.2 + 2 && q.0 < p.2 + 2 && p.1 < q.3 + 2 && q.1 < p.3 + 2 {
+                    out.push((a.clone(), b.clone()));
+                }
+            }
+        }
+        out
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -129,6 +129,14 @@ pub(crate) fn draw(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
     save(&fig, &p.plots_dir()?, "scatter")
 }
 
+/// The size of a row's title (drawn upright beside the row): the notes' size, smaller when
+/// the title would run into the next row's.
+fn desc_size<DB: DrawingBackend>(cell: &DrawingArea<DB, Shift>, title: &str) -> f64 {
+    let room = cell.dim_in_pixel().1 as i32 - 24;
+    let fits = |size: f64| cell.estimate_text_size(title, &text(size)).map_or(true, |(w, _)| (w as i32) <= room);
+    [NOTE, NOTE - 1.0, NOTE - 2.0, NOTE - 3.0, NOTE - 4.0].into_iter().find(|&s| fits(s)).unwrap_or(NOTE - 5.0)
+}
+
 impl Figure for ScatterPlot {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult
     where
@@ -142,6 +150,8 @@ impl Figure for ScatterPlot {
                 let cell = &cells[r * cols + c];
                 let mut chart = ChartBuilder::on(cell)
                     .margin(6)
+                    // room for the last column's rightmost tick label
+                    .margin_right(if c + 1 == cols { 22 } else { 6 })
                     .x_label_area_size(if r + 1 == rows { 48 } else { 22 })
                     .y_label_area_size(if c == 0 { 86 } else { 46 })
                     .build_cartesian_2d(x_axis.clone(), y_axis.clone())?;
@@ -152,7 +162,7 @@ impl Figure for ScatterPlot {
                     .x_desc(if r + 1 == rows { x_name.as_str() } else { "" })
                     .y_desc(if c == 0 { y_name.as_str() } else { "" })
                     .label_style(text(13.0))
-                    .axis_desc_style(text(NOTE))
+                    .axis_desc_style(text(desc_size(cell, y_name)))
                     .bold_line_style(RGBColor(225, 225, 225))
                     .light_line_style(RGBColor(246, 246, 246))
                     .draw()?;
@@ -175,5 +185,45 @@ impl Figure for ScatterPlot {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The scatter matrix of the full-car study's shape (five inputs, four outputs with long
+    /// names and units): no two texts overlap (the rows' y titles ran into each other).
+    #[test]
+    fn no_two_texts_overlap() {
+        let input = |name: &str, lo: f64, hi: f64| {
+            let v: Vec<f64> = (0..200).map(|i| lo + (hi - lo) * f64::from(i) / 199.0).collect();
+            (name.to_string(), AxisCoord::linear(lo, hi), v)
+        };
+        let fig = ScatterPlot {
+            title: "full-car-sensitivity: sampled inputs against outputs".into(),
+            subtitle: "Which of the springs, dampers and anti-roll bars drives seat comfort, roll and each corner's \
+                       road holding: Sobol' indices of the full car on isotropic class C tracks. n = 256 scrambled \
+                       Sobol' samples, their A and B rows: 512 ok designs (512 drawn). A trend is what the input \
+                       does; an even band, an input that does not matter."
+                .into(),
+            inputs: vec![
+                input("k1 [N/m]", 18000.0, 32000.0),
+                input("k2 [N/m]", 16000.0, 30000.0),
+                input("β [s]", 0.035, 0.135),
+                input("k_arb1 [N/m]", 0.0, 40000.0),
+                input("k_arb2 [N/m]", 0.0, 20000.0),
+            ],
+            outputs: vec![
+                input("rms_seat_acc_wk [m/s²]", 0.75, 1.25),
+                input("rms_roll_acc [rad/s²]", 1.3, 2.1),
+                input("dlc_fl [-]", 0.215, 0.29),
+                input("dlc_rl [-]", 0.245, 0.35),
+            ],
+            group: vec![0; 200],
+            groups: Vec::new(),
+        };
+        let clashes = crate::plot::figure::record::overlapping(&fig);
+        assert!(clashes.is_empty(), "{clashes:?}");
     }
 }

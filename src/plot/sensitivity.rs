@@ -122,14 +122,22 @@ impl Figure for SensitivityPlot {
         let ends = self.panels.iter().flat_map(|p| &p.bars).flat_map(|b| [b[0] - b[1], b[2] + b[3]]);
         let lo = ends.clone().filter(|v| v.is_finite()).fold(0.0f64, f64::min).max(-0.5);
         let hi = ends.filter(|v| v.is_finite()).fold(0.1f64, f64::max).min(1.5) * 1.22; // room for the legend
+        let names: Vec<String> = self.inputs.iter().map(|n| super::label::symbol(n).to_string()).collect();
         for (k, (panel, area)) in self.panels.iter().zip(&panels).enumerate() {
-            let x = AxisCoord::categories(self.inputs.clone());
+            // the input names at the largest size at which they do not run together
+            let y_area = if k == 0 { 80 } else { 50 };
+            let slot = (area.dim_in_pixel().0 as i32 - 32 - y_area) / names.len().max(1) as i32 - 6;
+            let fits = |size: f64| {
+                names.iter().all(|n| area.estimate_text_size(n, &text(size)).map_or(true, |(w, _)| w as i32 <= slot))
+            };
+            let size = [TICK, TICK - 2.0, TICK - 4.0, TICK - 6.0].into_iter().find(|&s| fits(s)).unwrap_or(TICK - 7.0);
+            let x = AxisCoord::categories(names.clone());
             let y = AxisCoord::linear(lo, hi);
             let mut chart = ChartBuilder::on(area)
                 .margin(16)
                 .caption(&panel.output, text(AXIS))
                 .x_label_area_size(44)
-                .y_label_area_size(if k == 0 { 80 } else { 50 })
+                .y_label_area_size(y_area)
                 .build_cartesian_2d(x, y)?;
             chart
                 .configure_mesh()
@@ -137,6 +145,7 @@ impl Figure for SensitivityPlot {
                 .x_labels(self.inputs.len())
                 .y_desc(if k == 0 { "index (share of the variance)" } else { "" })
                 .label_style(text(TICK))
+                .x_label_style(text(size))
                 .axis_desc_style(text(AXIS))
                 .bold_line_style(RGBColor(215, 215, 215))
                 .light_line_style(RGBColor(243, 243, 243))
@@ -174,5 +183,35 @@ impl Figure for SensitivityPlot {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Four panels of five inputs with the full car's names: no two texts overlap (`beta`,
+    /// `k_arb1` and `k_arb2` ran together under the bars).
+    #[test]
+    fn no_two_texts_overlap() {
+        let bars = vec![
+            [0.2, 0.05, 0.3, 0.05],
+            [0.1, 0.02, 0.2, 0.03],
+            [0.8, 0.1, 0.9, 0.1],
+            [0.0, 0.01, 0.0, 0.01],
+            [0.05, 0.02, 0.1, 0.02],
+        ];
+        let panels = ["rms_seat_acc_wk", "rms_roll_acc", "dlc_fl", "dlc_rl"]
+            .iter()
+            .map(|o| Panel { output: o.to_string(), bars: bars.clone() })
+            .collect();
+        let fig = SensitivityPlot {
+            title: "full-car-sensitivity: Sobol' sensitivity indices".into(),
+            subtitle: "S1: the input alone; ST: with its interactions.".into(),
+            inputs: ["k1", "k2", "beta", "k_arb1", "k_arb2"].iter().map(|s| s.to_string()).collect(),
+            panels,
+        };
+        let clashes = crate::plot::figure::record::overlapping(&fig);
+        assert!(clashes.is_empty(), "{clashes:?}");
     }
 }
