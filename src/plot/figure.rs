@@ -213,6 +213,31 @@ fn wrap(s: &str, fits: impl Fn(&str) -> bool) -> Vec<String> {
     lines
 }
 
+/// A polyline thinned to vertices at least `min` pixels apart (`at` maps a point to its
+/// pixel), the ends and every local extreme of y kept: a thick line through vertices a pixel
+/// or two apart, each rounded to the pixel grid, is drawn jagged where the curve is smooth.
+pub(crate) fn thin(points: Vec<(f64, f64)>, at: impl Fn(&(f64, f64)) -> (i32, i32), min: i32) -> Vec<(f64, f64)> {
+    if points.len() < 3 {
+        return points;
+    }
+    let extreme = |i: usize| {
+        let (a, b, c) = (points[i - 1].1, points[i].1, points[i + 1].1);
+        (b > a && b >= c) || (b < a && b <= c)
+    };
+    let mut kept = vec![points[0]];
+    let mut last = at(&points[0]);
+    for i in 1..points.len() - 1 {
+        let here = at(&points[i]);
+        let far = (here.0 - last.0).abs().max((here.1 - last.1).abs()) >= min;
+        if far || extreme(i) {
+            kept.push(points[i]);
+            last = here;
+        }
+    }
+    kept.push(points[points.len() - 1]);
+    kept
+}
+
 /// The parts of a polyline inside lo ≤ y ≤ hi, each cut exactly at the bound it crosses.
 /// A segment with both ends outside (or an end not finite) is dropped: that is where a curve
 /// passes through infinity.
@@ -394,6 +419,22 @@ mod tests {
         for c in PALETTE {
             assert!(d(c, BOUND) > 120.0, "{c:?}");
         }
+    }
+
+    /// Thinning keeps the ends and the peak and leaves no two vertices closer than asked
+    /// but at an extreme.
+    #[test]
+    fn thinning_keeps_ends_and_extremes() {
+        let points: Vec<(f64, f64)> = (0..=600).map(|i| (f64::from(i), -(f64::from(i) - 301.0).powi(2))).collect();
+        let px = |p: &(f64, f64)| ((p.0 * 1.5) as i32, 0);
+        let thinned = thin(points.clone(), px, 4);
+        assert_eq!(thinned.first(), points.first());
+        assert_eq!(thinned.last(), points.last());
+        assert!(thinned.contains(&(301.0, 0.0)), "the peak");
+        // 900 px at 4 px a vertex
+        assert!(thinned.len() < 240 && thinned.len() > 200, "{}", thinned.len());
+        let close = thinned.windows(2).filter(|w| px(&w[1]).0 - px(&w[0]).0 < 4).count();
+        assert!(close <= 2, "{close} pairs closer than 4 px");
     }
 
     #[test]

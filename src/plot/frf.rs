@@ -7,7 +7,7 @@
 
 use super::axis::AxisCoord;
 use super::figure::{
-    AXIS, DrawResult, Figure, SAMPLE, TICK, clip, colour, header, legend, quiet_corner, sample_line, save, text,
+    AXIS, DrawResult, Figure, SAMPLE, TICK, clip, colour, header, legend, quiet_corner, sample_line, save, text, thin,
 };
 use super::label::{self, point_label, varying};
 use super::read::Table;
@@ -229,6 +229,7 @@ impl Figure for FrfPlot {
             let dashed = curve.limit || curve.member > 0;
             let style = curve_colour(i / self.members.max(1), points).stroke_width(if dashed { 2 } else { 3 });
             for run in clip(&curve.points, 0.0, self.top) {
+                let run = thin(run, |p| chart.backend_coord(p), 3);
                 if dashed {
                     chart.draw_series(DashedLineSeries::new(run, 10, 6, style))?;
                 } else {

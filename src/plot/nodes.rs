@@ -267,6 +267,7 @@ impl NodesPlot {
     {
         let width = if self.marked { 2 } else { 3 };
         for run in self.pieces(series) {
+            let run = super::figure::thin(run, |p| chart.backend_coord(p), 3);
             if dashed {
                 chart.draw_series(DashedLineSeries::new(run, 10, 6, c.stroke_width(width)))?;
             } else {
