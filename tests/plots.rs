@@ -489,7 +489,7 @@ fn half_car_optimisations_and_samples_draw_pareto() {
         "name = \"half-sobol\"\n{}[axes]\nk1 = {{ uniform = [20000.0, 45000.0] }}\nc2 = {{ log_uniform = [1000.0, 6000.0] }}\n\
          [sample]\nmethod = \"sobol\"\nn = 64\nseed = 1\n[output]\ncolumns = [\"rms_seat_acc_wk\", \"dlc_1\", \"dlc_2\"]\n\
          plots = [\"pareto\"]\n",
-        HALF_CAR.replace("beta = 0.0936\n", "c1 = 2500.0\n").replace("k2 = 28000.0\n", "k2 = 28000.0\n")
+        HALF_CAR.replace("beta = 0.0936\n", "c1 = 2500.0\n")
     );
     let (dir, _) = run_text(tmp.path(), "half-sobol", &sampled);
     check_plots(&dir, &["pareto"], &["rms_seat_acc_wk [m/s²] (comfort)"]);

@@ -226,11 +226,11 @@ pub(crate) fn thin(points: Vec<(f64, f64)>, at: impl Fn(&(f64, f64)) -> (i32, i3
     };
     let mut kept = vec![points[0]];
     let mut last = at(&points[0]);
-    for i in 1..points.len() - 1 {
-        let here = at(&points[i]);
+    for (i, p) in points.iter().enumerate().take(points.len() - 1).skip(1) {
+        let here = at(p);
         let far = (here.0 - last.0).abs().max((here.1 - last.1).abs()) >= min;
         if far || extreme(i) {
-            kept.push(points[i]);
+            kept.push(*p);
             last = here;
         }
     }

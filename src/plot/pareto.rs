@@ -98,7 +98,7 @@ pub(crate) fn draw(p: &Plots) -> Result<Vec<PathBuf>, PlotError> {
         .take(MAX_FRONTS)
         .map(|(key, members)| {
             let name = if key.is_empty() { "Pareto front".to_string() } else { format!("Pareto front, {key}") };
-            (name, front(members.into_iter()))
+            (name, front(members))
         })
         .collect();
     let yc = if family.len() > 1 { format!("max({})", family.join(", ")) } else { family[0].to_string() };
