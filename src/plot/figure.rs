@@ -37,6 +37,10 @@ pub(crate) const PALETTE: [RGBColor; 8] = [
     RGBColor(23, 190, 207),
 ];
 
+/// The colour of a bound (dashed) and of the rings of rows not ok: none of the curves'
+/// (the palette's red was both the u = 40 curve and the bounds).
+pub(crate) const BOUND: RGBColor = RGBColor(25, 25, 25);
+
 /// The colour of curve i.
 pub(crate) fn colour(i: usize) -> RGBColor {
     PALETTE[i % PALETTE.len()]
@@ -168,11 +172,27 @@ where
     root.draw_text(title, &text(26.0), (20, 10))?;
     let style = text(NOTE).color(&RGBColor(70, 70, 70));
     let lines = wrap(subtitle, |s| root.estimate_text_size(s, &style).map(|(w, _)| w as i32 <= width).unwrap_or(true));
-    for (k, line) in lines.iter().take(2).enumerate() {
+    let lines = shown(lines);
+    for (k, line) in lines.iter().enumerate() {
         root.draw_text(line, &style, (20, 44 + 22 * k as i32))?;
     }
-    let used = 44 + 22 * lines.len().clamp(1, 2) as u32 + 6;
+    let used = 44 + 22 * lines.len().max(1) as u32 + 6;
     Ok(root.split_vertically(used).1)
+}
+
+/// At most this many lines of subtitle.
+const SUBTITLE_LINES: usize = 4;
+
+/// The subtitle's lines drawn: every one up to [`SUBTITLE_LINES`]; beyond, the last shown
+/// ends with "…" so that a cut is never silent.
+fn shown(mut lines: Vec<String>) -> Vec<String> {
+    if lines.len() > SUBTITLE_LINES {
+        lines.truncate(SUBTITLE_LINES);
+        if let Some(last) = lines.last_mut() {
+            last.push_str(" …");
+        }
+    }
+    lines
 }
 
 /// Splits `s` into lines at spaces so that each line `fits`.
@@ -191,6 +211,31 @@ fn wrap(s: &str, fits: impl Fn(&str) -> bool) -> Vec<String> {
         lines.push(line);
     }
     lines
+}
+
+/// A polyline thinned to vertices at least `min` pixels apart (`at` maps a point to its
+/// pixel), the ends and every local extreme of y kept: a thick line through vertices a pixel
+/// or two apart, each rounded to the pixel grid, is drawn jagged where the curve is smooth.
+pub(crate) fn thin(points: Vec<(f64, f64)>, at: impl Fn(&(f64, f64)) -> (i32, i32), min: i32) -> Vec<(f64, f64)> {
+    if points.len() < 3 {
+        return points;
+    }
+    let extreme = |i: usize| {
+        let (a, b, c) = (points[i - 1].1, points[i].1, points[i + 1].1);
+        (b > a && b >= c) || (b < a && b <= c)
+    };
+    let mut kept = vec![points[0]];
+    let mut last = at(&points[0]);
+    for (i, p) in points.iter().enumerate().take(points.len() - 1).skip(1) {
+        let here = at(p);
+        let far = (here.0 - last.0).abs().max((here.1 - last.1).abs()) >= min;
+        if far || extreme(i) {
+            kept.push(*p);
+            last = here;
+        }
+    }
+    kept.push(points[points.len() - 1]);
+    kept
 }
 
 /// The parts of a polyline inside lo ≤ y ≤ hi, each cut exactly at the bound it crosses.
@@ -240,6 +285,100 @@ pub(crate) fn clip(points: &[(f64, f64)], lo: f64, hi: f64) -> Vec<Vec<(f64, f64
     runs
 }
 
+/// A backend that draws nothing and records the box of every text, for the tests that no
+/// two texts of a figure overlap.
+#[cfg(test)]
+pub(crate) mod record {
+    use super::Figure;
+    use plotters::backend::DrawingBackend;
+    use plotters::prelude::IntoDrawingArea;
+    use plotters::style::text_anchor::{HPos, VPos};
+    use plotters_backend::{BackendColor, BackendCoord, BackendTextStyle, DrawingErrorKind};
+
+    /// A text and its box (left, top, right, bottom) in pixels.
+    pub(crate) type TextBox = (String, super::super::place::Rect);
+
+    struct Recorder(std::rc::Rc<std::cell::RefCell<Vec<TextBox>>>);
+
+    impl DrawingBackend for Recorder {
+        type ErrorType = std::io::Error;
+
+        fn get_size(&self) -> (u32, u32) {
+            (1200, 800)
+        }
+
+        fn ensure_prepared(&mut self) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+            Ok(())
+        }
+
+        fn present(&mut self) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+            Ok(())
+        }
+
+        fn draw_pixel(&mut self, _: BackendCoord, _: BackendColor) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+            Ok(())
+        }
+
+        fn draw_text<S: BackendTextStyle>(
+            &mut self,
+            text: &str,
+            style: &S,
+            pos: BackendCoord,
+        ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+            if text.trim().is_empty() || style.color().alpha == 0.0 {
+                return Ok(());
+            }
+            let ((x0, y0), (x1, y1)) = style.layout_box(text).map_err(|e| DrawingErrorKind::FontError(Box::new(e)))?;
+            let (w, h) = (x1 - x0, y1 - y0);
+            let dx = match style.anchor().h_pos {
+                HPos::Left => 0,
+                HPos::Right => -w,
+                HPos::Center => -w / 2,
+            };
+            let dy = match style.anchor().v_pos {
+                VPos::Top => 0,
+                VPos::Center => -h / 2,
+                VPos::Bottom => -h,
+            };
+            let t = style.transform();
+            let corners = [(0, 0), (w, 0), (0, h), (w, h)].map(|(x, y)| t.transform(x + dx, y + dy));
+            let xs = corners.map(|c| c.0 + pos.0);
+            let ys = corners.map(|c| c.1 + pos.1);
+            let (l, r) = (*xs.iter().min().unwrap_or(&0), *xs.iter().max().unwrap_or(&0));
+            let (top, b) = (*ys.iter().min().unwrap_or(&0), *ys.iter().max().unwrap_or(&0));
+            self.0.borrow_mut().push((text.to_string(), (l, top, r, b)));
+            Ok(())
+        }
+    }
+
+    /// The text boxes of `fig` drawn at 1200×800.
+    pub(crate) fn texts(fig: &impl Figure) -> Vec<TextBox> {
+        super::super::font::register().unwrap();
+        let boxes = std::rc::Rc::new(std::cell::RefCell::new(Vec::new()));
+        {
+            let root = Recorder(boxes.clone()).into_drawing_area();
+            fig.draw(&root).unwrap();
+        }
+        boxes.take()
+    }
+
+    /// The pairs of texts of `fig` whose boxes intersect or touch (less than 2 pixels apart
+    /// both ways: two texts that touch read as one).
+    pub(crate) fn overlapping(fig: &impl Figure) -> Vec<(TextBox, TextBox)> {
+        let boxes = texts(fig);
+        let mut out = Vec::new();
+        for (i, a) in boxes.iter().enumerate() {
+            for b in &boxes[i + 1..] {
+                let (p, q) = (a.1, b.1);
+                if p.0 < q.2 + 2 && q.0 < p.2 + 2 && p.1 < q.3 + 2 && q.1 < p.3 + 2 {
+                    out.push((a.clone(), b.clone()));
+                }
+            }
+        }
+        out
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -254,6 +393,48 @@ mod tests {
         assert_relative_eq!(runs[1][0].1, -4.0);
         assert_eq!(runs[1].len(), 3);
         assert!(clip(&[(0.0, f64::INFINITY), (1.0, 1.0)], -4.0, 4.0).is_empty());
+    }
+
+    /// A subtitle of three lines is drawn whole (it was cut after two, "coherence ="), and
+    /// a longer one says where it is cut.
+    #[test]
+    fn subtitles_are_not_cut_silently() {
+        let lines: Vec<String> = (0..3).map(|k| format!("line {k}")).collect();
+        assert_eq!(shown(lines.clone()), lines);
+        let many: Vec<String> = (0..6).map(|k| format!("line {k}")).collect();
+        let cut = shown(many);
+        assert_eq!(cut.len(), SUBTITLE_LINES);
+        assert!(cut.last().unwrap().ends_with('…'));
+        let words = wrap("a study of the full car. Road: class C, coherence = 0.5", |s| s.len() <= 20);
+        assert_eq!(words.join(" "), "a study of the full car. Road: class C, coherence = 0.5");
+    }
+
+    /// The bounds' colour is far from every curve's.
+    #[test]
+    fn bounds_and_curves_have_distinct_colours() {
+        let d = |a: RGBColor, b: RGBColor| {
+            let c = |x: u8, y: u8| (f64::from(x) - f64::from(y)).powi(2);
+            (c(a.0, b.0) + c(a.1, b.1) + c(a.2, b.2)).sqrt()
+        };
+        for c in PALETTE {
+            assert!(d(c, BOUND) > 120.0, "{c:?}");
+        }
+    }
+
+    /// Thinning keeps the ends and the peak and leaves no two vertices closer than asked
+    /// but at an extreme.
+    #[test]
+    fn thinning_keeps_ends_and_extremes() {
+        let points: Vec<(f64, f64)> = (0..=600).map(|i| (f64::from(i), -(f64::from(i) - 301.0).powi(2))).collect();
+        let px = |p: &(f64, f64)| ((p.0 * 1.5) as i32, 0);
+        let thinned = thin(points.clone(), px, 4);
+        assert_eq!(thinned.first(), points.first());
+        assert_eq!(thinned.last(), points.last());
+        assert!(thinned.contains(&(301.0, 0.0)), "the peak");
+        // 900 px at 4 px a vertex
+        assert!(thinned.len() < 240 && thinned.len() > 200, "{}", thinned.len());
+        let close = thinned.windows(2).filter(|w| px(&w[1]).0 - px(&w[0]).0 < 4).count();
+        assert!(close <= 2, "{close} pairs closer than 4 px");
     }
 
     #[test]

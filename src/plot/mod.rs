@@ -5,16 +5,19 @@
 //! temporary name in `.ridestudy/tmp/` and renamed into place once whole (`output`), so a
 //! crash or a full disk never leaves a partial plot under its name.
 //!
-//! | plot | model | files |
+//! What each plot needs of a study is `study::PlotKind::needs`; what it needs of a model,
+//! the model's `geometry` (no plot names a model).
+//!
+//! | plot | needs | files |
 //! | --- | --- | --- |
-//! | `frf_body_acc`, `frf_tyre_load` | quarter car, `frf = true` | `frf_body_acc.*`, `frf_tyre_load.*` |
-//! | `heatmap` | any, two swept axes | `heatmap-<column>[-<axis>-<value>…].*` |
-//! | `{ heatmap = "column", x, y, levels, feasible, best }` | any, two swept axes | `heatmap-<column>[-<x>][-<y>][-<axis>-<value>…].*` |
-//! | `nodes` | pitch plane | `nodes.*` |
-//! | `pareto` | quarter car with a road | `pareto.*` |
-//! | `free_oscillation` | pitch plane | `free_oscillation-<point>.*` |
-//! | `layouts` | quarter car sweeping `layout` | `layouts.*` |
-//! | `modes` | pitch plane; full car | `modes.*` |
+//! | `frf_body_acc`, `frf_tyre_load` | `frf = true`, the model's frf curves | `frf_body_acc.*`, `frf_tyre_load.*` |
+//! | `heatmap` | two swept axes | `heatmap-<column>[-<axis>-<value>…].*` |
+//! | `{ heatmap = "column", x, y, levels, feasible, best }` | two swept axes | `heatmap-<column>-<x>-<y>[-<axis>-<value>…].*` |
+//! | `nodes` | two axles on rigid tyres | `nodes.*` |
+//! | `pareto` | a road and the model's comfort and road-holding columns, or an `[optimize]` curve | `pareto.*` |
+//! | `free_oscillation` | two axles on rigid tyres | `free_oscillation-<point>.*` |
+//! | `layouts` | a `layout` axis | `layouts.*` |
+//! | `modes` | the model's modes as bars (half, full car), or rigid axles (side view) | `modes.*` |
 //! | `sensitivity` | a `[sensitivity]` study (drawn whatever `plots` says) | `sensitivity[-<axis>-<value>…].*` |
 //! | `scatter` | a sampled study | `scatter.*` |
 //!
@@ -39,7 +42,8 @@
 //!   most 5), other axes at their first value; y within ±8 m; the exercise tables' d_rear,
 //!   d_front with markers for a few points, the modes' d_1, d_2 as curves otherwise.
 //! - Pareto: every point grey, the non-dominated points (minimising both) joined, one front
-//!   per m_n/m_s when it is swept.
+//!   per group of `[output] pareto`'s `by` (else per m_n/m_s when it is swept); road holding
+//!   the worst of the model's family (an axle's or a wheel's).
 //! - modes: up to 4 points, one panel each: the body at rest and displaced in each mode, its
 //!   line through the node (marked, or an arrow with its value beyond ±6 m), with f and
 //!   whether the mode is bounce or pitch.
@@ -82,19 +86,26 @@ mod sweep;
 
 pub use error::PlotError;
 
-use crate::models::ModelKind;
 use crate::sink::OutputDir;
 use crate::study::{PlotKind, Study};
 use read::Table;
 use std::path::{Path, PathBuf};
 
-/// What a plot needs: the study and its output folder.
+/// What a plot needs: the study and its output folder; and what the plots have to say
+/// beside their files.
 pub(crate) struct Plots<'a> {
     study: &'a Study,
     dir: &'a OutputDir,
+    notes: std::cell::RefCell<Vec<String>>,
 }
 
 impl Plots<'_> {
+    /// Something a plot could not show as asked (levels outside the data), for the run's
+    /// output; the plot says it too.
+    fn note(&self, note: String) {
+        self.notes.borrow_mut().push(note);
+    }
+
     /// Columns of the results table (those it has among `wanted`, and `point`).
     fn results(&self, wanted: &[&str]) -> Result<Table, PlotError> {
         Table::read(&self.dir.results(), wanted)
@@ -106,14 +117,6 @@ impl Plots<'_> {
             return Err(PlotError::NoFrf { dir: self.dir.root().to_path_buf(), plot });
         }
         Table::read(&self.dir.frf(), wanted)
-    }
-
-    /// Refuses a plot drawn for another model.
-    fn require_model(&self, plot: &'static str, model: ModelKind) -> Result<(), PlotError> {
-        if self.study.model == model {
-            return Ok(());
-        }
-        Err(self.unsuitable(plot, format!("it is a {model} plot and the study's model is {}", self.study.model)))
     }
 
     fn unsuitable(&self, plot: &'static str, reason: String) -> PlotError {
@@ -149,6 +152,12 @@ impl Plots<'_> {
 /// Draws every plot `study` asks for (`[output] plots`) from the Parquet files in `dir`
 /// (results/ and frf/) into `dir.plots()`; returns the files written.
 pub fn draw(study: &Study, dir: &OutputDir) -> Result<Vec<PathBuf>, PlotError> {
+    draw_noted(study, dir).map(|(files, _)| files)
+}
+
+/// [`draw`], with the notes of what a plot could not show as asked (a contour level outside
+/// the values, `heatmap-rms_travel-c-k: Level 0.5 m lies outside …`), each also in its plot.
+pub fn draw_noted(study: &Study, dir: &OutputDir) -> Result<(Vec<PathBuf>, Vec<String>), PlotError> {
     font::register()?;
     if !dir.manifest().exists() {
         return Err(PlotError::NoResults { dir: dir.root().to_path_buf() });
@@ -156,9 +165,11 @@ pub fn draw(study: &Study, dir: &OutputDir) -> Result<Vec<PathBuf>, PlotError> {
     // every part recorded, each the file written, nothing else in the tables
     crate::sink::verify::complete_dataset(dir).map_err(PlotError::Dataset)?;
     output::remove_leftovers(dir)?;
-    let p = Plots { study, dir };
+    let p = Plots { study, dir, notes: Default::default() };
     let mut written = Vec::new();
     for plot in &study.output.plots {
+        // what `check` refused, refused here too (a folder's study read back, say)
+        plot.suits(study).map_err(|(why, _)| p.unsuitable(plot.name(), why))?;
         written.extend(match plot {
             PlotKind::FrfBodyAcc => frf::draw(&p, "frf_body_acc")?,
             PlotKind::FrfTyreLoad => frf::draw(&p, "frf_tyre_load")?,
@@ -169,7 +180,7 @@ pub fn draw(study: &Study, dir: &OutputDir) -> Result<Vec<PathBuf>, PlotError> {
             PlotKind::Optimum => optimum::draw(&p)?,
             PlotKind::FreeOscillation => free::draw(&p)?,
             PlotKind::Layouts => layouts::draw(&p)?,
-            PlotKind::Modes if study.model == ModelKind::FullCar => full_modes::draw(&p)?,
+            PlotKind::Modes if study.model.geometry().modes.is_some() => full_modes::draw(&p)?,
             PlotKind::Modes => modes::draw(&p)?,
             PlotKind::Sensitivity => sensitivity::draw(&p)?,
             PlotKind::Scatter => scatter::draw(&p)?,
@@ -180,7 +191,7 @@ pub fn draw(study: &Study, dir: &OutputDir) -> Result<Vec<PathBuf>, PlotError> {
     for spec in &study.output.heatmaps {
         written.extend(heatmap::draw_chosen(&p, spec)?);
     }
-    Ok(written)
+    Ok((written, p.notes.into_inner()))
 }
 
 /// Redraws the plots of an output folder (`ridestudy plot DIR`): reads the study text the
