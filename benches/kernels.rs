@@ -2,6 +2,7 @@
 //! `cargo bench --bench kernels`. The whole-run workloads W1–W8 are in `benches/README.md`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use ridestudy::models::Solved;
 use ridestudy::models::full_car::FullCar;
 use ridestudy::models::half_car::{Axle, HalfCar};
 use ridestudy::models::pitch_plane::PitchPlane;
@@ -106,7 +107,9 @@ fn half_car(c: &mut Criterion) {
         ("RMS on the fixed grid, 513 frequencies", Method::Quadrature),
     ] {
         let setup = road_setup(Band::Hz(0.5, 80.0), method, 2.0);
-        g.bench_function(label, |b| b.iter(|| setup.half_car(black_box(&car), ROAD, &mut eig, &mut ws).unwrap()));
+        g.bench_function(label, |b| {
+            b.iter(|| setup.half_car(black_box(&car), ROAD, Solved::No, &mut eig, &mut ws).unwrap())
+        });
     }
     g.bench_function("damped modes (faer, 8x8 state space)", |b| {
         b.iter(|| black_box(&car).damped_modes(&mut eig).unwrap())
@@ -145,7 +148,7 @@ fn full_car(c: &mut Criterion) {
         ("certified RMS, independent tracks (adaptive)", Coherence::Independent),
     ] {
         g.bench_function(label, |b| {
-            b.iter(|| setup.full_car(black_box(&car), road, coherence, &mut eig, &mut ws).unwrap())
+            b.iter(|| setup.full_car(black_box(&car), road, coherence, Solved::No, &mut eig, &mut ws).unwrap())
         });
     }
     g.bench_function("damped modes (faer, 14x14 state space)", |b| {

@@ -244,6 +244,16 @@ pub struct ModelSpec {
     pub check_car: fn(&Values, &[&str]) -> Result<(), ModelError>,
 }
 
+/// Whether an eigen workspace already holds the damped modes of the car at hand: a point
+/// that writes its modes and its road statistics decomposes the car once, not twice.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Solved {
+    /// The workspace holds this car's modes.
+    Yes,
+    /// It does not: decompose the car first.
+    No,
+}
+
 /// What a model's adapter takes from a study: the requested outputs, the road, the peak
 /// band, the frequency-response grid and the layouts.
 #[derive(Clone, Debug)]

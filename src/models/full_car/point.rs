@@ -4,7 +4,7 @@
 use super::FullCar;
 use super::spec::{In, Out, ROAD};
 use crate::models::half_car::Axle;
-use crate::models::{FrfGrid, ModelConfig, ModelError, PointModel, note_accuracy};
+use crate::models::{FrfGrid, ModelConfig, ModelError, PointModel, Solved, note_accuracy};
 use crate::numeric::eig::EigenWorkspace;
 use crate::road::coherence::Coherence;
 use crate::road::iso2631::comfort_label;
@@ -84,13 +84,14 @@ impl FullCarPoints {
         road: &RoadSetup,
         car: &FullCar,
         v: &Values,
+        solved: Solved,
         ws: &mut Workspace,
         out: &mut [f64; MAX_OUTPUTS],
     ) -> Status {
         let coherence =
             Coherence::from_index(v[In::coherence]).ok_or(Cow::Borrowed("the full car needs [road] coherence"))?;
         let r = road
-            .full_car(car, ROAD.point(v), coherence, &mut ws.eig, &mut ws.road)
+            .full_car(car, ROAD.point(v), coherence, solved, &mut ws.eig, &mut ws.road)
             .map_err(|e| Cow::Owned(e.status()))?;
         out[Out::rms_seat_acc] = r.seat_acc;
         out[Out::rms_seat_acc_wk] = r.seat_acc_wk;
@@ -128,6 +129,7 @@ impl PointModel for FullCarPoints {
         super::resolve::resolve(v, Mode::Point).map_err(|e| Cow::Owned(e.status))?;
         let car = car(v).map_err(|e| Cow::Owned(e.status()))?;
         let mut status: Status = Ok(());
+        let mut solved = Solved::No;
         if self.want.any(&F_D) || self.want.any(&ZETA) {
             match car.damped_modes(&mut ws.eig) {
                 Ok(modes) => {
@@ -135,6 +137,7 @@ impl PointModel for FullCarPoints {
                         out[F_D[j]] = m.f_d();
                         out[ZETA[j]] = m.zeta;
                     }
+                    solved = Solved::Yes;
                 }
                 Err(e) => status = Err(Cow::Owned(e.status())),
             }
@@ -142,7 +145,7 @@ impl PointModel for FullCarPoints {
         if let Some(road) = &self.road
             && self.want.any(&RMS)
         {
-            let road_status = self.road_statistics(road, &car, v, ws, out);
+            let road_status = self.road_statistics(road, &car, v, solved, ws, out);
             if status.is_ok() {
                 status = road_status;
             }

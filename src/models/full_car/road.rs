@@ -15,7 +15,7 @@
 //! h S hᴴ of a dense 7-DOF model.
 
 use super::{FullCar, FullCarFrf};
-use crate::models::ModelError;
+use crate::models::{ModelError, Solved};
 use crate::numeric::eig::EigenWorkspace;
 use crate::road::certified::{Poles, Request, RoadWorkspace, Spectrum};
 use crate::road::coherence::{Coherence, CoherenceKernel};
@@ -113,19 +113,23 @@ impl Spectrum<N> for FullCarSpectrum<'_> {
 impl RoadSetup {
     /// RMS responses of a full car on the two-track road of one point with the tracks'
     /// `coherence`, each certified to the study's `rtol` by adaptive quadrature around its
-    /// modes. The modes must be in `eig` ([`FullCar::damped_modes`]).
+    /// modes: those in `eig` when `modes` is [`Solved::Yes`] ([`FullCar::damped_modes`]),
+    /// else decomposed here.
     pub fn full_car(
         &self,
         car: &FullCar,
         road: RoadPoint,
         coherence: Coherence,
+        modes: Solved,
         eig: &mut EigenWorkspace,
         ws: &mut RoadWorkspace,
     ) -> Result<FullCarRms, ModelError> {
         if coherence == Coherence::Isotropic && (road.w <= 0.0 || road.w.is_nan()) {
             return Err(ModelError::Undefined("the isotropic coherence needs w > 0"));
         }
-        car.damped_modes(eig)?;
+        if modes == Solved::No {
+            car.damped_modes(eig)?;
+        }
         let mut poles = [Complex::new(0.0, 0.0); 14];
         for (i, p) in poles.iter_mut().enumerate() {
             *p = eig.value(i);

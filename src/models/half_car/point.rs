@@ -4,7 +4,7 @@
 use super::spec::{In, Out, ROAD};
 use crate::models::TwoAxle;
 use crate::models::half_car::{Axle, HalfCar};
-use crate::models::{FrfGrid, G, ModelConfig, ModelError, PointModel, note_accuracy};
+use crate::models::{FrfGrid, G, ModelConfig, ModelError, PointModel, Solved, note_accuracy};
 use crate::numeric::eig::EigenWorkspace;
 use crate::road::iso2631::comfort_label;
 use crate::road::{RoadSetup, RoadWorkspace};
@@ -68,6 +68,7 @@ impl PointModel for HalfCarPoints {
         super::resolve::resolve(v, Mode::Point).map_err(|e| Cow::Owned(e.status))?;
         let car = car(v).map_err(|e| Cow::Owned(e.status()))?;
         let mut status: Status = Ok(());
+        let mut solved = Solved::No;
         if self.want.any(&F_D) || self.want.any(&ZETA) {
             match car.damped_modes(&mut ws.eig) {
                 Ok(modes) => {
@@ -75,6 +76,7 @@ impl PointModel for HalfCarPoints {
                         out[F_D[j]] = m.f_d();
                         out[ZETA[j]] = m.zeta;
                     }
+                    solved = Solved::Yes;
                 }
                 Err(e) => status = Err(Cow::Owned(e.status())),
             }
@@ -82,7 +84,7 @@ impl PointModel for HalfCarPoints {
         if let Some(road) = &self.road
             && (self.want.any(&RMS) || self.want.any(&[Out::comfort, Out::rms_error]))
         {
-            match road.half_car(&car, ROAD.point(v), &mut ws.eig, &mut ws.road) {
+            match road.half_car(&car, ROAD.point(v), solved, &mut ws.eig, &mut ws.road) {
                 Ok(r) => {
                     let l = car.l();
                     let static_load = [(car.m_s * car.a2 / l + car.m_n1) * G, (car.m_s * car.a1 / l + car.m_n2) * G];

@@ -4,9 +4,9 @@
 //! certified service integrates them adaptively, its first panels cut around the car's four
 //! damped modes (the roots of 10.32 from the 8×8 state space).
 
-use crate::models::ModelError;
 use crate::models::TwoAxle;
 use crate::models::half_car::{HalfCar, HalfCarFrf};
+use crate::models::{ModelError, Solved};
 use crate::numeric::eig::EigenWorkspace;
 use crate::road::certified::{Poles, Request, RoadWorkspace, Spectrum};
 use crate::road::{RoadPoint, RoadSetup};
@@ -82,10 +82,13 @@ impl RoadSetup {
         &self,
         car: &HalfCar,
         road: RoadPoint,
+        modes: Solved,
         eig: &mut EigenWorkspace,
         ws: &mut RoadWorkspace,
     ) -> Result<HalfCarRms, ModelError> {
-        car.damped_modes(eig)?;
+        if modes == Solved::No {
+            car.damped_modes(eig)?;
+        }
         let mut poles = [Complex::new(0.0, 0.0); 8];
         for (i, p) in poles.iter_mut().enumerate() {
             *p = eig.value(i);

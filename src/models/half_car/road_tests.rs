@@ -5,7 +5,7 @@
 
 use super::dense_tests::dense_half_car;
 use super::{Axle, HalfCar};
-use crate::models::TwoAxle;
+use crate::models::{Solved, TwoAxle};
 use crate::road::quadrature;
 use crate::road::{Band, Method, Road, RoadPoint, RoadSetup, RoadWorkspace};
 
@@ -33,7 +33,12 @@ fn half_car_certified() {
         let modes = car.damped_modes(&mut eig).unwrap();
         let zeta = modes.iter().map(|m| m.zeta).fold(1.0, f64::min);
         let s = setup(Band::Hz(0.5, 80.0), 512, Method::Auto);
-        let r = s.half_car(&car, road, &mut eig, &mut RoadWorkspace::default()).unwrap();
+        // the modes just decomposed in `eig` serve the statistics, which decompose the car
+        // themselves when told the workspace holds none: the same numbers either way
+        let r = s.half_car(&car, road, Solved::Yes, &mut eig, &mut RoadWorkspace::default()).unwrap();
+        let mut fresh = HalfCar::eigen_workspace();
+        let again = s.half_car(&car, road, Solved::No, &mut fresh, &mut RoadWorkspace::default()).unwrap();
+        assert_eq!(format!("{r:?}"), format!("{again:?}"), "c×{c_scale}, u = {u}: solved and not");
         let tau = car.l() / u;
         let front = (car.m_n1, car.k1, car.c1, car.b1, car.p1);
         let rear = (car.m_n2, car.k2, car.c2, car.b2, car.p2);
