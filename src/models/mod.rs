@@ -281,8 +281,8 @@ impl ModelConfig<'_> {
     }
 }
 
-/// A model as the engine sees it: one call per point (argmin's `CostFunction` shape: `Sync`,
-/// a reusable workspace, no allocation).
+/// A model as the engine sees it: one call per point, `Sync`, with a reusable per-thread
+/// workspace and no allocation.
 pub trait PointModel: Sync {
     /// Per-thread scratch storage, allocated once per worker.
     type Workspace: Send;
