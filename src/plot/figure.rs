@@ -362,6 +362,44 @@ pub(crate) mod record {
         boxes.take()
     }
 
+    /// The pixels of `fig` drawn at 1200×800 as the PNG is, in RGB rows from the top.
+    pub(crate) fn pixels(fig: &impl Figure) -> Vec<u8> {
+        super::super::font::register().unwrap();
+        let (w, h) = super::SIZE;
+        let mut buffer = vec![0u8; (w * h * 3) as usize];
+        {
+            let root = plotters::prelude::BitMapBackend::with_buffer(&mut buffer, super::SIZE).into_drawing_area();
+            super::render(fig, &root).unwrap();
+        }
+        buffer
+    }
+
+    /// The colour of pixel (x, y) of `pixels`.
+    pub(crate) fn at(pixels: &[u8], (x, y): (i32, i32)) -> [u8; 3] {
+        let i = 3 * (y as usize * super::SIZE.0 as usize + x as usize);
+        [pixels[i], pixels[i + 1], pixels[i + 2]]
+    }
+
+    /// The maps from value to pixel of a chart's x and y axes (linear), read off the tick
+    /// labels of `fig`: x labels are centred below their tick, y labels centred beside theirs.
+    /// `fig` must have a single linear chart whose tick labels are plain numbers.
+    pub(crate) fn linear_axes(fig: &impl Figure) -> (impl Fn(f64) -> f64, impl Fn(f64) -> f64) {
+        let numbers: Vec<(f64, super::super::place::Rect)> =
+            texts(fig).into_iter().filter_map(|(t, r)| t.parse::<f64>().ok().map(|v| (v, r))).collect();
+        let bottom = numbers.iter().map(|n| n.1.1).max().unwrap();
+        let (xs, ys): (Vec<_>, Vec<_>) = numbers.into_iter().partition(|n| n.1.1 == bottom);
+        let fit = |ticks: Vec<(f64, f64)>| {
+            assert!(ticks.len() >= 2, "{ticks:?}");
+            let (a, b) = (ticks[0], ticks[ticks.len() - 1]);
+            move |v: f64| a.1 + (v - a.0) * (b.1 - a.1) / (b.0 - a.0)
+        };
+        let centre = |lo: i32, hi: i32| f64::from(lo + hi) / 2.0;
+        (
+            fit(xs.into_iter().map(|(v, r)| (v, centre(r.0, r.2))).collect()),
+            fit(ys.into_iter().map(|(v, r)| (v, centre(r.1, r.3))).collect()),
+        )
+    }
+
     /// The pairs of texts of `fig` whose boxes intersect or touch (less than 2 pixels apart
     /// both ways: two texts that touch read as one).
     pub(crate) fn overlapping(fig: &impl Figure) -> Vec<(TextBox, TextBox)> {

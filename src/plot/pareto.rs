@@ -132,7 +132,7 @@ impl Figure for ParetoPlot {
         let (x0, x1) = padded(all().map(|p| p.0));
         let (y0, y1) = padded(all().map(|p| p.1));
         let (x, y) = (AxisCoord::linear(x0, x1), AxisCoord::linear(y0, y1));
-        let corner = quiet_corner(self.points.iter().map(|p| (x.fraction(p.0), y.fraction(p.1))));
+        let corner = quiet_corner(all().map(|p| (x.fraction(p.0), y.fraction(p.1))));
         let mut chart = xy_chart(&area, (x, y), (&self.x_desc, &self.y_desc))?;
         let grey = RGBColor(175, 175, 175);
         chart
@@ -161,5 +161,56 @@ impl Figure for ParetoPlot {
         }
         legend(&mut chart.configure_series_labels(), corner).draw()?;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plot::figure::record::{at, linear_axes, pixels};
+
+    /// A plot of known points: a front of three at (1, 4), (2, 2), (4, 1), a dominated point
+    /// at (2.5, 3), and a not-converged row at (1, 1) (the legend covered it: it was placed
+    /// by the converged points only).
+    fn known() -> ParetoPlot {
+        let front = vec![(1.0, 4.0), (2.0, 2.0), (4.0, 1.0)];
+        ParetoPlot {
+            title: "known".into(),
+            subtitle: "known points".into(),
+            x_desc: "comfort".into(),
+            y_desc: "road holding".into(),
+            points: [front.clone(), vec![(2.5, 3.0)]].concat(),
+            unsure: vec![(1.0, 1.0)],
+            fronts: vec![("Pareto front".into(), front)],
+        }
+    }
+
+    /// The pixels where the known points must be drawn carry their colours (the front's
+    /// markers, the grey of a dominated point, the dark ring of a row not converged) and the
+    /// empty parts of the chart are background.
+    #[test]
+    fn known_points_are_drawn_where_they_lie() {
+        let fig = known();
+        let (px, py) = linear_axes(&fig);
+        let image = pixels(&fig);
+        let pixel = |x: f64, y: f64| at(&image, (px(x).round() as i32, py(y).round() as i32));
+        let near = |got: [u8; 3], want: RGBColor| {
+            got.iter().zip([want.0, want.1, want.2]).all(|(&g, w)| (i32::from(g) - i32::from(w)).abs() <= 12)
+        };
+        for (x, y) in [(1.0, 4.0), (2.0, 2.0), (4.0, 1.0)] {
+            assert!(near(pixel(x, y), colour(0)), "front marker at ({x}, {y}): {:?}", pixel(x, y));
+        }
+        // the front's line between two markers
+        assert!(near(pixel(3.0, 1.5), colour(0)), "front line at (3, 1.5): {:?}", pixel(3.0, 1.5));
+        assert!(near(pixel(2.5, 3.0), RGBColor(175, 175, 175)), "grey point: {:?}", pixel(2.5, 3.0));
+        // the ring of the row not converged: dark on its circle, its centre left open
+        let (cx, cy) = (px(1.0).round() as i32, py(1.0).round() as i32);
+        assert!(near(at(&image, (cx + 4, cy)), RGBColor(110, 110, 110)), "{:?}", at(&image, (cx + 4, cy)));
+        assert!(!near(at(&image, (cx, cy)), RGBColor(110, 110, 110)), "the ring is filled");
+        // where no data is: white, or a grid line's grey
+        for (x, y) in [(3.0, 2.2), (1.4, 2.0), (1.5, 1.1), (3.8, 1.8)] {
+            let got = pixel(x, y);
+            assert!(got.iter().all(|&c| c >= 210) && got[0] == got[1] && got[1] == got[2], "({x}, {y}): {got:?}");
+        }
     }
 }
