@@ -170,21 +170,19 @@ impl Need {
     /// `Err((why not, what to do))` when `study` lacks it.
     pub fn met(self, study: &Study) -> Result<(), (String, String)> {
         let geometry = study.model.geometry();
-        let requested = |name: &str| study.output.columns.iter().any(|&c| study.model.outputs()[c].name == name);
+        match self {
+            Need::AnyColumn(names) => computes_one(study, names),
+            Need::Headline => computes_one(study, study.model.spec().headline),
+            Need::Comfort => computes_one(study, geometry.comfort),
+            Need::RoadHolding => computes_road_holding(study),
+            Need::FrfCurves(_) | Need::Car(_) | Need::ModeShapes => self.met_by_model(study),
+            _ => self.met_by_study(study),
+        }
+    }
+
+    /// The needs of the study file's tables: `Err((why not, what to do))` when it lacks one.
+    fn met_by_study(self, study: &Study) -> Result<(), (String, String)> {
         let swept = (0..study.dims.len()).filter(|&d| study.axes[study.dims[d][0]].values.len() > 1).count();
-        let missing = |names: &[&str]| -> Result<(), (String, String)> {
-            match names.first() {
-                _ if names.iter().any(|n| requested(n)) => Ok(()),
-                Some(first) => Err((
-                    format!("it draws {} and the study computes none of them", names.join(" or ")),
-                    format!("add {first} to [output] columns"),
-                )),
-                None => Err((
-                    format!("it draws columns the study's model ({}) does not have", study.model),
-                    "remove it from [output] plots".into(),
-                )),
-            }
-        };
         let fail = |why: &str, fix: &str| Err((why.to_string(), fix.to_string()));
         match self {
             Need::Grid if study.sample.is_some() => Err(not_a_grid()),
@@ -218,27 +216,28 @@ impl Need {
                 "it draws the frequency-response table, which the study does not write",
                 "set `frf = true` in [output]",
             ),
+            Need::Road if study.road.is_none() => {
+                fail("it draws road statistics and the study has no road", "add a [road] table")
+            }
+            Need::Axis(name) if !study.axes.iter().any(|a| a.name == name) => {
+                Err((format!("it compares {name}s and `{name}` is not an axis"), format!("sweep `{name}` in [axes]")))
+            }
+            Need::Histories if study.time.as_ref().is_none_or(|t| t.history.is_empty()) => fail(
+                "it draws the histories of a time-domain study, which this study does not write",
+                "add [output] history = { points = [0] } to a [time] study",
+            ),
+            _ => Ok(()),
+        }
+    }
+
+    /// The needs of the model's geometry: `Err((why not, what to do))` when it lacks one.
+    fn met_by_model(self, study: &Study) -> Result<(), (String, String)> {
+        let geometry = study.model.geometry();
+        match self {
             Need::FrfCurves(plot) if geometry.frf(plot).is_none() || study.model.spec().frf.is_empty() => Err((
                 format!("the study's model ({}) writes no frequency-response table to draw it from", study.model),
                 format!("remove `{plot}` from [output] plots"),
             )),
-            Need::Road if study.road.is_none() => {
-                fail("it draws road statistics and the study has no road", "add a [road] table")
-            }
-            Need::AnyColumn(names) => missing(names),
-            Need::Headline => missing(study.model.spec().headline),
-            Need::Comfort => missing(geometry.comfort),
-            Need::RoadHolding => match geometry.road_holding.iter().find(|f| f.iter().all(|n| requested(n))) {
-                Some(_) => Ok(()),
-                None if geometry.road_holding.is_empty() => missing(&[]),
-                None => {
-                    let families: Vec<String> = geometry.road_holding.iter().map(|f| f.join(" and ")).collect();
-                    Err((
-                        format!("it draws road holding ({}) and the study computes it not", families.join(", or ")),
-                        format!("add {} to [output] columns", geometry.road_holding[0].join(", ")),
-                    ))
-                }
-            },
             Need::Car(body) if geometry.body != body => Err((
                 format!(
                     "it draws {} and the study's model ({}) is {}",
@@ -252,14 +251,45 @@ impl Need {
                 format!("it draws mode shapes and the study's model ({}) has none to draw", study.model),
                 "remove `modes` from [output] plots".into(),
             )),
-            Need::Axis(name) if !study.axes.iter().any(|a| a.name == name) => {
-                Err((format!("it compares {name}s and `{name}` is not an axis"), format!("sweep `{name}` in [axes]")))
-            }
-            Need::Histories if study.time.as_ref().is_none_or(|t| t.history.is_empty()) => fail(
-                "it draws the histories of a time-domain study, which this study does not write",
-                "add [output] history = { points = [0] } to a [time] study",
-            ),
             _ => Ok(()),
+        }
+    }
+}
+
+/// Whether the study computes a column of that name (`[output] columns`).
+fn computes(study: &Study, name: &str) -> bool {
+    study.output.columns.iter().any(|&c| study.model.outputs()[c].name == name)
+}
+
+/// `Err((why not, what to do))` unless the study computes one of `names` (an empty list: the
+/// model has none of the columns the plot draws).
+fn computes_one(study: &Study, names: &[&str]) -> Result<(), (String, String)> {
+    match names.first() {
+        _ if names.iter().any(|n| computes(study, n)) => Ok(()),
+        Some(first) => Err((
+            format!("it draws {} and the study computes none of them", names.join(" or ")),
+            format!("add {first} to [output] columns"),
+        )),
+        None => Err((
+            format!("it draws columns the study's model ({}) does not have", study.model),
+            "remove it from [output] plots".into(),
+        )),
+    }
+}
+
+/// `Err((why not, what to do))` unless the study computes every column of one of the model's
+/// road-holding families.
+fn computes_road_holding(study: &Study) -> Result<(), (String, String)> {
+    let geometry = study.model.geometry();
+    match geometry.road_holding.iter().find(|f| f.iter().all(|n| computes(study, n))) {
+        Some(_) => Ok(()),
+        None if geometry.road_holding.is_empty() => computes_one(study, &[]),
+        None => {
+            let families: Vec<String> = geometry.road_holding.iter().map(|f| f.join(" and ")).collect();
+            Err((
+                format!("it draws road holding ({}) and the study computes it not", families.join(", or ")),
+                format!("add {} to [output] columns", geometry.road_holding[0].join(", ")),
+            ))
         }
     }
 }
