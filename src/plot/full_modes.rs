@@ -120,8 +120,17 @@ impl Figure for FullModesPlot {
         DB::ErrorType: 'static,
     {
         let area = header(root, &self.title, &self.subtitle)?;
-        let cols = if self.panels.len() > 4 { 4 } else { 3 };
-        let cells = area.split_evenly((2, cols));
+        // two rows without an empty cell: the key in a cell of its own when the panels leave
+        // one (the full car's seven), else on a line below them (the half car's four)
+        let key_cell = self.panels.len() % 2 == 1;
+        let cols = (self.panels.len() + usize::from(key_cell)).div_ceil(2);
+        let (grid, strip) = if key_cell {
+            (area, None)
+        } else {
+            let (grid, strip) = area.split_vertically(area.dim_in_pixel().1 as i32 - 40);
+            (grid, Some(strip))
+        };
+        let cells = grid.split_evenly((2, cols));
         let n = self.parts.len();
         for (k, (panel, cell)) in self.panels.iter().zip(&cells).enumerate() {
             let x = AxisCoord::categories(self.parts.iter().map(|s| s.to_string()).collect());
@@ -150,12 +159,17 @@ impl Figure for FullModesPlot {
             });
             chart.draw_series(bars)?;
         }
-        if let Some(cell) = cells.get(self.panels.len()) {
-            let style = text(NOTE).color(&RGBColor(70, 70, 70));
-            let side = if self.body > 2 { "the front axle, the left side)" } else { "the front axle)" };
-            for (k, line) in ["blue: the body (at G_s,", side, "orange: the wheels"].iter().enumerate() {
-                cell.draw_text(line, &style, (20, 60 + 26 * k as i32))?;
+        let style = text(NOTE).color(&RGBColor(70, 70, 70));
+        let side = if self.body > 2 { "the front axle, the left side)" } else { "the front axle)" };
+        let key = ["blue: the body (at G_s,", side, "orange: the wheels"];
+        match (strip, cells.get(self.panels.len())) {
+            (Some(strip), _) => strip.draw_text(&format!("{} {}; {}", key[0], key[1], key[2]), &style, (20, 10))?,
+            (None, Some(cell)) => {
+                for (k, line) in key.iter().enumerate() {
+                    cell.draw_text(line, &style, (20, 60 + 26 * k as i32))?;
+                }
             }
+            (None, None) => {}
         }
         Ok(())
     }
@@ -178,5 +192,43 @@ mod tests {
         let named = in_plane(&[(0, 1.0 / 0.675), (1, -1.0 / 0.823)]);
         assert_eq!(named[0].1, "bounce, node +1.48 m");
         assert_eq!(named[1].1, "pitch, node -1.22 m");
+    }
+
+    fn known(n: usize, parts: &'static [&'static str], body: usize) -> FullModesPlot {
+        let panels = (0..n)
+            .map(|k| Panel {
+                title: format!("{}: {} Hz", k + 1, k + 1),
+                bars: (0..parts.len()).map(|j| if j == k % parts.len() { 1.0 } else { -0.4 }).collect(),
+            })
+            .collect();
+        FullModesPlot { title: "modes".into(), subtitle: "known".into(), parts, body, panels }
+    }
+
+    /// The half car's four modes and the full car's seven fill their two rows: each cell of a
+    /// grid of 2 × 2 (2 × 4) holds a panel's bars but the full car's key (the half car's grid
+    /// of three columns left two cells of six empty), and no texts overlap.
+    #[test]
+    fn modes_leave_no_cell_empty() {
+        use crate::plot::figure::record::{at, overlapping, pixels};
+        let half: &'static [&'static str] = &["z_s", "pitch", "front", "rear"];
+        let full: &'static [&'static str] = &["z_s", "pitch", "roll", "fl", "fr", "rl", "rr"];
+        for (fig, cols) in [(known(4, half, 2), 2), (known(7, full, 3), 4)] {
+            let image = pixels(&fig);
+            // the bars' blue in every cell of the two rows, but the key's
+            let blue = |c: [u8; 3]| c[2] > 150 && c[0] < 120 && c[1] > 90 && c[1] < 160;
+            let (top, bottom) = (100, 760);
+            let mut filled = 0;
+            for row in 0..2 {
+                for col in 0..cols {
+                    let (x0, x1) = (col * 1200 / cols, (col + 1) * 1200 / cols);
+                    let (y0, y1) = (top + row * (bottom - top) / 2, top + (row + 1) * (bottom - top) / 2);
+                    let ink =
+                        (x0..x1).flat_map(|x| (y0..y1).map(move |y| (x, y))).filter(|&p| blue(at(&image, p))).count();
+                    filled += usize::from(ink > 500);
+                }
+            }
+            assert_eq!(filled, fig.panels.len(), "{} panels: {filled} cells hold bars", fig.panels.len());
+            assert!(overlapping(&fig).is_empty(), "{:?}", overlapping(&fig));
+        }
     }
 }
