@@ -267,3 +267,31 @@ fn the_checker_reads_a_whole_model() {
     let modules = modules();
     assert!(imports(&without_test_items(&strip(&planted)), &modules).contains("run"));
 }
+
+/// The names of the quarter car's layout vocabulary (`models::network`) a generic layer
+/// uses in its code (comments and strings aside).
+fn layout_vocabulary(path: &Path) -> Vec<&'static str> {
+    let words = ["network", "Network", "DEFAULT_LAYOUT", "ELEMENTS", "used_elements"];
+    let code = code(path);
+    let found: BTreeSet<&str> = code.split(|c: char| !c.is_alphanumeric() && c != '_').collect();
+    words.into_iter().filter(|w| found.contains(w)).collect()
+}
+
+/// A label input's vocabulary is its model's (the quarter car parses and checks its
+/// layouts through `ModelSpec::labels`): the study, the points, the executor, the run and
+/// the table know no layout. The check finds the vocabulary where it lives.
+#[test]
+fn the_generic_layers_know_no_layout() {
+    let mut named = Vec::new();
+    for module in ["table", "study", "points", "eval", "run"] {
+        for file in files(module) {
+            let words = layout_vocabulary(&file);
+            if !words.is_empty() {
+                named.push(format!("{} names {words:?}", file.strip_prefix(root()).unwrap().display()));
+            }
+        }
+    }
+    assert!(named.is_empty(), "layout vocabulary outside the quarter car:\n{}", named.join("\n"));
+    let home = layout_vocabulary(&root().join("src/models/quarter_car/labels.rs"));
+    assert_eq!(home, ["network", "Network", "DEFAULT_LAYOUT", "ELEMENTS", "used_elements"]);
+}

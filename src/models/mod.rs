@@ -228,8 +228,9 @@ pub struct ModelSpec {
     pub road: Result<(), (&'static str, &'static str)>,
     /// Whether `[road] method = "exact"` applies: `Err(why not)` when it never does.
     pub exact: Result<(), &'static str>,
-    /// Whether the model takes suspension layouts (`layout` and the elements k_s … b_n).
-    pub layouts: bool,
+    /// The label input the model parses and checks itself (the quarter car's `layout`);
+    /// `None` when it has none.
+    pub labels: Option<LabelInput>,
     /// Outputs that exist for the chapter's `k | c | b` only, not for a general layout.
     pub plain_only: &'static [&'static str],
     /// Largest points per part without on-request outputs or frequency responses (about ten
@@ -242,6 +243,46 @@ pub struct ModelSpec {
     pub resolve: fn(&mut Values, Mode) -> Result<(), ResolveError>,
     /// Checks the car of a resolved point (with the study's layouts).
     pub check_car: fn(&Values, &[&str]) -> Result<(), ModelError>,
+}
+
+/// A label input whose texts the model itself parses and checks (the quarter car's
+/// suspension layouts, an input of kind `Kind::Layout`): the validator keeps a study's texts
+/// in order of appearance, the input's values index them, and the generic layers know them
+/// only through these functions.
+pub struct LabelInput {
+    /// The problem of a value that is not a string.
+    pub not_a_string: &'static str,
+    /// What a value looks like (the hint of an error about one).
+    pub hint: &'static str,
+    /// Checks one text, `echoed` as errors show it: `Err((problem, hint))`.
+    pub parse: ParseLabel,
+    /// Whether a study's texts keep the model's plain form (every output of `plain_only`
+    /// defined); the texts all parse.
+    pub plain: fn(&[String]) -> bool,
+    /// The inputs none of a study's texts uses (not written as columns).
+    pub unused: fn(&[String]) -> Vec<&'static str>,
+    /// The problems of the given inputs (`given(name)`) with a study's texts.
+    pub check_given: CheckLabels,
+}
+
+/// [`LabelInput::parse`]: a text and the text as errors show it, to `Err((problem, hint))`.
+pub type ParseLabel = fn(&str, &str) -> Result<(), (String, String)>;
+
+/// [`LabelInput::check_given`]: a study's texts and whether a key is given, to the problems.
+pub type CheckLabels = fn(&[String], &dyn Fn(&str) -> bool) -> Vec<LabelProblem>;
+
+/// A problem of the given inputs with a study's labels ([`LabelInput::check_given`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct LabelProblem {
+    /// The key it is about.
+    pub key: &'static str,
+    /// Where it points: at the label input when it is given (else where `key` belongs), or
+    /// at `key`.
+    pub at_labels: bool,
+    /// What is wrong.
+    pub message: String,
+    /// What to do.
+    pub hint: String,
 }
 
 /// What a model's adapter takes from a study: the requested outputs, the road, the peak
@@ -457,7 +498,7 @@ mod tests {
                 assert_eq!(model.input_index(road).is_some(), spec.road.is_ok(), "{model}: {road}");
             }
             let layout = spec.inputs.iter().any(|i| matches!(i.kind, Kind::Layout));
-            assert_eq!(layout, spec.layouts, "{model}");
+            assert_eq!(layout, spec.labels.is_some(), "{model}");
             for name in spec.plain_only.iter().chain(spec.headline) {
                 assert!(model.output_index(name).is_some(), "{model}: {name}");
             }

@@ -343,19 +343,13 @@ impl Study {
         TableSchema { inputs, outputs, fields, frf, second, feasible, pareto }
     }
 
-    /// The suspension elements (and their ratios: `c_copt` for `c`) that none of the study's
-    /// layouts uses, so that they are not written as columns of NaN or of a default.
+    /// The inputs that none of the study's labels uses (the suspension elements no layout
+    /// has), as the model says, so that they are not written as columns of NaN or of a
+    /// default.
     fn unused_elements(&self) -> Vec<&'static str> {
-        use crate::models::network::{ELEMENTS, used_elements};
-        if !self.model.spec().layouts {
-            return Vec::new();
-        }
-        let used = used_elements(self.layouts);
-        let mut unused: Vec<&'static str> = ELEMENTS.iter().zip(used).filter(|(_, u)| !u).map(|(n, _)| *n).collect();
-        if unused.contains(&"c") {
-            unused.push("c_copt");
-        }
-        unused
+        let Some(labels) = &self.model.spec().labels else { return Vec::new() };
+        let texts: Vec<String> = self.layouts.iter().map(|l| l.to_string()).collect();
+        (labels.unused)(&texts)
     }
 
     /// What the model's adapter takes from the study.

@@ -236,7 +236,8 @@ impl Car {
         let get = |k: &str| study.model.input_index(k).map(|i| v[i]).filter(|x| x.is_finite());
         let m_s = get("m_s")?;
         if get("m_n").is_some() {
-            if !study.layouts.iter().all(|l| crate::models::network::Network::parse(l).is_ok_and(|n| n.is_default())) {
+            let texts: Vec<String> = study.layouts.iter().map(|l| l.to_string()).collect();
+            if study.model.spec().labels.as_ref().is_some_and(|l| !(l.plain)(&texts)) {
                 return None;
             }
             return Some(Car::Quarter { m_s, m_n: get("m_n")?, k: get("k")?, p: get("p")? });

@@ -43,7 +43,7 @@ pub const SPEC: super::ModelSpec = super::ModelSpec {
         "remove [road], or use model = \"half_car\"",
     )),
     exact: Err("the pitch plane has no road"),
-    layouts: false,
+    labels: None,
     plain_only: &[],
     part_points: 1 << 20,
     headline: &["d_front", "d_rear"],

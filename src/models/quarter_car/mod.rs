@@ -20,6 +20,7 @@
 mod dense_tests;
 mod exact;
 pub mod kernel;
+pub(crate) mod labels;
 mod layout;
 mod modes;
 mod peaks;
@@ -51,7 +52,7 @@ pub const SPEC: super::ModelSpec = super::ModelSpec {
     frf: spec::FRF,
     road: Ok(()),
     exact: Ok(()),
-    layouts: true,
+    labels: Some(labels::LAYOUTS),
     plain_only: &[
         "f_u1",
         "f_u2",

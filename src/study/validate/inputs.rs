@@ -1,6 +1,6 @@
 //! The inputs of a study: each key placed (`[fixed]`, `[axes]`, `[road]`) once, its values
-//! checked (scalars, lists, linspace/logspace, layouts), the layout's elements against the
-//! given keys, and the values every point shares against the model.
+//! checked (scalars, lists, linspace/logspace, the model's own labels), the given keys
+//! against those labels, and the values every point shares against the model.
 
 use super::road::road_range;
 use super::*;
@@ -77,71 +77,47 @@ impl Validator<'_> {
         self.err(spans[i].clone(), key, problem, "every point has this value: correct it")
     }
 
-    /// Parses a layout value; returns its index in the study's list of layouts.
-    pub(super) fn layout(&self, text: &str, span: std::ops::Range<usize>, key: &str) -> Result<f64, StudyError> {
-        let net = match Network::parse(text) {
-            Ok(net) => net,
-            Err(e) => return self.err(span, key, e.problem, LAYOUT_HINT),
-        };
-        if !net.elements().contains(&0) {
-            return self.err(
-                span,
-                key,
-                format!("layout {} has no main spring `k`", echo::quoted(text)),
-                "every layout keeps the main spring k (it sets c_opt and p/k); add `k |`",
-            );
+    /// Checks a value of the model's own label input (a layout) through the model; returns
+    /// its index in the study's list of them.
+    pub(super) fn own_label(
+        &self,
+        labels: &LabelInput,
+        text: &str,
+        span: std::ops::Range<usize>,
+        key: &str,
+    ) -> Result<f64, StudyError> {
+        if let Err((problem, hint)) = (labels.parse)(text, &echo::quoted(text)) {
+            return self.err(span, key, problem, hint);
         }
-        let mut layouts = self.layouts.borrow_mut();
-        let index = layouts.iter().position(|l| l == text).unwrap_or_else(|| {
-            layouts.push(text.to_string());
-            layouts.len() - 1
+        let mut texts = self.labels.borrow_mut();
+        let index = texts.iter().position(|l| l == text).unwrap_or_else(|| {
+            texts.push(text.to_string());
+            texts.len() - 1
         });
         Ok(index as f64)
     }
 
-    /// Every element the layouts use is given, and every element given is used (each error
+    /// The given inputs against the study's labels, as the model checks them (each error
     /// kept).
-    pub(super) fn check_layout_elements(
+    pub(super) fn check_labels(
         &self,
         model: ModelKind,
-        layouts: &[String],
+        labels: &[String],
         given: &[bool],
         spans: &[std::ops::Range<usize>],
         missing: &dyn Fn(&str) -> std::ops::Range<usize>,
     ) -> Result<(), StudyError> {
-        if !model.spec().layouts {
-            return Ok(());
-        }
-        let used = used_elements(layouts);
-        let default = [DEFAULT_LAYOUT.to_string()];
-        let layouts = if layouts.is_empty() { &default[..] } else { layouts };
+        let Some(hook) = &model.spec().labels else { return Ok(()) };
         let given = |name: &str| model.input_index(name).is_some_and(|i| given[i]);
         let span = |name: &str| model.input_index(name).map(|i| spans[i].clone()).unwrap_or(0..0);
-        for (e, name) in ELEMENTS.iter().enumerate() {
-            let is_given = match *name {
-                "c" => given("c") || given("c_copt"),
-                "b" => true, // defaults to 0
-                _ => given(name),
+        let label_input = model.inputs().iter().find(|i| matches!(i.kind, Kind::Layout)).map_or("", |i| i.name);
+        for problem in (hook.check_given)(labels, &given) {
+            let at = match problem.at_labels {
+                true if given(label_input) => span(label_input),
+                true => missing(problem.key),
+                false => span(problem.key),
             };
-            if used[e] && !is_given {
-                let at = if given("layout") { span("layout") } else { missing(name) };
-                self.keep(self.err(
-                    at,
-                    name,
-                    format!("the layout uses element `{name}` but no value is given"),
-                    format!("give `{name}` in [fixed] or [axes]"),
-                ));
-            }
-            let explicitly = if *name == "c" { given("c") || given("c_copt") } else { given(name) };
-            if !used[e] && explicitly {
-                let key = if *name == "c" && !given("c") { "c_copt" } else { name };
-                self.keep(self.err(
-                    span(key),
-                    key,
-                    format!("`{name}` is not in any of the study's layouts"),
-                    format!("remove it, or use it in the layout (layouts: {})", layouts.join("; ")),
-                ));
-            }
+            self.keep(self.err(at, problem.key, problem.message, problem.hint));
         }
         Ok(())
     }
@@ -254,8 +230,13 @@ impl Validator<'_> {
             (Kind::Label(labels), _) => {
                 self.err(value.span(), key, "expected a string", format!("one of {}", labels.join(", ")))
             }
-            (Kind::Layout, toml::Value::String(s)) => self.layout(s, value.span(), key),
-            (Kind::Layout, _) => self.err(value.span(), key, "expected a layout string", LAYOUT_HINT),
+            (Kind::Layout, text) => {
+                let labels = model.spec().labels.as_ref().expect("a model with a label input has its hook");
+                match text {
+                    toml::Value::String(s) => self.own_label(labels, s, value.span(), key),
+                    _ => self.err(value.span(), key, labels.not_a_string, labels.hint),
+                }
+            }
             (Kind::Curve, toml::Value::String(s)) => match self.curves.borrow().iter().position(|c| c == s) {
                 Some(p) => Ok(p as f64),
                 // a curve refused: reported at its own line

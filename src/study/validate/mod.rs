@@ -14,12 +14,9 @@ mod time;
 use super::echo;
 use super::raw::{self, RawOutput, RawRoad, RawStudy};
 use super::{Axis, AxisValues, Band, Method, Output, PlotKind, Road, Source, Study, StudyError};
-use crate::models::ModelKind;
-use crate::models::network::{DEFAULT_LAYOUT, ELEMENTS, Network, used_elements};
+use crate::models::{LabelInput, ModelKind};
 use crate::table::Kind;
 
-/// What a layout looks like, for errors.
-const LAYOUT_HINT: &str = "a layout such as \"k | c | b\" or \"k | (c_s - b_s)\": `|` parallel, `-` series (tighter), parentheses; elements k, c, b, k_s, c_s, b_s, k_n, c_n, b_n (first letter: k spring, c damper, b inerter)";
 use std::path::Path;
 use toml::Spanned;
 
@@ -54,7 +51,7 @@ pub fn from_text(path: &Path, text: &str) -> Result<Study, StudyError> {
             path,
             text,
             refused: raw.refused.clone(),
-            layouts: Default::default(),
+            labels: Default::default(),
             curves: Default::default(),
             notes: Default::default(),
             errors: Default::default(),
@@ -109,8 +106,8 @@ struct Validator<'a> {
     text: &'a str,
     /// The entries of the file that could not be read ([`RawStudy::refused`]).
     refused: Vec<String>,
-    /// The layout expressions met so far (the `layout` input's values index this list).
-    layouts: std::cell::RefCell<Vec<String>>,
+    /// The texts of the model's own label input met so far (its values index this list).
+    labels: std::cell::RefCell<Vec<String>>,
     /// The names of the `[dampers]` curves (the `damper` inputs' values index this list).
     curves: std::cell::RefCell<Vec<String>>,
     /// Notes for `check` and `run`.
@@ -263,8 +260,8 @@ impl Validator<'_> {
             }
         }
         let points = self.kept(self.count_points(&axes, &dims, &raw, sample.as_ref(), optimize.as_ref())).unwrap_or(0);
-        let layouts: Vec<String> = self.layouts.borrow().clone();
-        let general = layouts.iter().any(|l| !Network::parse(l).is_ok_and(|n| n.is_default()));
+        let layouts: Vec<String> = self.labels.borrow().clone();
+        let general = model.spec().labels.as_ref().is_some_and(|l| !(l.plain)(&layouts));
         self.keep(self.check_sensitivity_layouts(model, &raw, sample.as_ref(), general));
         let varied = |i: usize| optimize.as_ref().is_some_and(|o| o.vary.iter().any(|v| v.input == i));
         let given: Vec<bool> = inputs.iter().enumerate().map(|(i, s)| s.is_some() || varied(i)).collect();
@@ -272,7 +269,7 @@ impl Validator<'_> {
             !self.incomplete.get() && !["fixed", "axes", "road", "optimize.vary"].iter().any(|t| self.refused(t));
         let missing = |key: &str| missing_span(&raw, model, key);
         if complete {
-            self.keep(self.check_layout_elements(model, &layouts, &given, &spans, &missing));
+            self.keep(self.check_labels(model, &layouts, &given, &spans, &missing));
         }
         // the optimisation's objective and constrained outputs are computed whatever [output] asks
         let mut required = optimize.as_ref().map(|o| o.searched_outputs(model)).unwrap_or_default();
