@@ -196,6 +196,11 @@ impl ModelKind {
         (self.spec().resolve)(values, Mode::Point)
     }
 
+    /// The outputs that exist for the model's plain form only ([`LabelInput::plain_only`]).
+    pub fn plain_only(self) -> &'static [&'static str] {
+        self.spec().labels.as_ref().map_or(&[], |l| l.plain_only)
+    }
+
     /// Checks that a resolved point describes a valid car (the model's own validation);
     /// `layouts` are the study's suspension layouts.
     pub fn check_car(self, values: &Values, layouts: &[&str]) -> Result<(), ModelError> {
@@ -231,8 +236,6 @@ pub struct ModelSpec {
     /// The label input the model parses and checks itself (the quarter car's `layout`);
     /// `None` when it has none.
     pub labels: Option<LabelInput>,
-    /// Outputs that exist for the chapter's `k | c | b` only, not for a general layout.
-    pub plain_only: &'static [&'static str],
     /// Largest points per part without on-request outputs or frequency responses (about ten
     /// seconds of single-core work).
     pub part_points: u64,
@@ -250,6 +253,8 @@ pub struct ModelSpec {
 /// in order of appearance, the input's values index them, and the generic layers know them
 /// only through these functions.
 pub struct LabelInput {
+    /// Outputs that exist for the model's plain form only (the chapter's `k | c | b`).
+    pub plain_only: &'static [&'static str],
     /// The problem of a value that is not a string.
     pub not_a_string: &'static str,
     /// What a value looks like (the hint of an error about one).
@@ -499,7 +504,7 @@ mod tests {
             }
             let layout = spec.inputs.iter().any(|i| matches!(i.kind, Kind::Layout));
             assert_eq!(layout, spec.labels.is_some(), "{model}");
-            for name in spec.plain_only.iter().chain(spec.headline) {
+            for name in model.plain_only().iter().chain(spec.headline) {
                 assert!(model.output_index(name).is_some(), "{model}: {name}");
             }
             assert!(spec.frf.iter().all(|f| !f.name.is_empty()));

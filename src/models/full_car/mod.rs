@@ -55,7 +55,6 @@ pub const SPEC: super::ModelSpec = super::ModelSpec {
     road: Ok(()),
     exact: Err("the exact path does not apply to the full car: the wheelbase delay l/u has no finite state space"),
     labels: None,
-    plain_only: &[],
     part_points: 1 << 13,
     headline: &["rms_seat_acc_wk", "rms_roll_acc", "dlc_fl", "dlc_rl"],
     resolve: resolve::resolve,

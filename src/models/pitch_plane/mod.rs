@@ -44,7 +44,6 @@ pub const SPEC: super::ModelSpec = super::ModelSpec {
     )),
     exact: Err("the pitch plane has no road"),
     labels: None,
-    plain_only: &[],
     part_points: 1 << 20,
     headline: &["d_front", "d_rear"],
     resolve: resolve::resolve,

@@ -9,12 +9,35 @@ use crate::models::{LabelInput, LabelProblem};
 const HINT: &str = "a layout such as \"k | c | b\" or \"k | (c_s - b_s)\": `|` parallel, `-` series (tighter), parentheses; elements k, c, b, k_s, c_s, b_s, k_n, c_n, b_n (first letter: k spring, c damper, b inerter)";
 
 /// The quarter car's label input.
-pub(crate) const LAYOUTS: LabelInput =
-    LabelInput { not_a_string: "expected a layout string", hint: HINT, parse, plain, unused, check_given };
+pub(crate) const LAYOUTS: LabelInput = LabelInput {
+    plain_only: &[
+        "f_u1",
+        "f_u2",
+        "f_u1_approx",
+        "f_u2_approx",
+        "f_c",
+        "c_tangent",
+        "c_road_holding",
+        "peak_tyre_load_min",
+        "c_min_rms_body_acc",
+        "c_min_rms_body_acc_wk",
+        "c_min_rms_tyre_load",
+        "rms_body_acc_min",
+        "rms_body_acc_wk_min",
+        "rms_tyre_load_min",
+    ],
+    not_a_string: "expected a layout string",
+    hint: HINT,
+    parse,
+    plain,
+    unused,
+    check_given,
+};
 
 /// The time-domain quarter car's: its texts parsed as the frequency domain's (the `[time]`
 /// validation refuses a layout at its key), nothing checked or left out against them.
-pub(crate) const IN_TIME: LabelInput = LabelInput { unused: |_| Vec::new(), check_given: |_, _| Vec::new(), ..LAYOUTS };
+pub(crate) const IN_TIME: LabelInput =
+    LabelInput { plain_only: &[], unused: |_| Vec::new(), check_given: |_, _| Vec::new(), ..LAYOUTS };
 
 /// A layout that parses and keeps the main spring `k`.
 fn parse(text: &str, echoed: &str) -> Result<(), (String, String)> {

@@ -372,7 +372,7 @@ impl Validator<'_> {
     ) -> Result<(), StudyError> {
         if let (Some(spec), Some(table)) = (sample.and_then(|s| s.sensitivity.as_ref()), &raw.sensitivity)
             && general
-            && let Some(&c) = spec.outputs.iter().find(|&&c| model.spec().plain_only.contains(&model.outputs()[c].name))
+            && let Some(&c) = spec.outputs.iter().find(|&&c| model.plain_only().contains(&model.outputs()[c].name))
         {
             return self.err(
                 table.get_ref().outputs.span(),

@@ -88,7 +88,7 @@ impl Validator<'_> {
     /// The columns of a study that names none: every one that is not on request (and that
     /// the study can compute).
     fn default_columns(&self, model: ModelKind, cx: OutputContext<'_>) -> Vec<usize> {
-        let plain_only = |c: usize| cx.general_layout && model.spec().plain_only.contains(&model.outputs()[c].name);
+        let plain_only = |c: usize| cx.general_layout && model.plain_only().contains(&model.outputs()[c].name);
         (0..model.outputs().len())
             .filter(|&c| {
                 !model.outputs()[c].on_request && (cx.road || !model.outputs()[c].needs_road) && !plain_only(c)
@@ -116,7 +116,7 @@ impl Validator<'_> {
                 "add a [road] table (class or B, and u)",
             );
         }
-        if cx.general_layout && model.spec().plain_only.contains(&model.outputs()[c].name) {
+        if cx.general_layout && model.plain_only().contains(&model.outputs()[c].name) {
             return self.err(
                 name.span(),
                 "output.columns",
