@@ -20,6 +20,7 @@
 mod dense_tests;
 mod exact;
 pub mod kernel;
+pub(crate) mod labels;
 mod layout;
 mod modes;
 mod peaks;
@@ -51,23 +52,7 @@ pub const SPEC: super::ModelSpec = super::ModelSpec {
     frf: spec::FRF,
     road: Ok(()),
     exact: Ok(()),
-    layouts: true,
-    plain_only: &[
-        "f_u1",
-        "f_u2",
-        "f_u1_approx",
-        "f_u2_approx",
-        "f_c",
-        "c_tangent",
-        "c_road_holding",
-        "peak_tyre_load_min",
-        "c_min_rms_body_acc",
-        "c_min_rms_body_acc_wk",
-        "c_min_rms_tyre_load",
-        "rms_body_acc_min",
-        "rms_body_acc_wk_min",
-        "rms_tyre_load_min",
-    ],
+    labels: Some(labels::LAYOUTS),
     part_points: 1 << 20,
     headline: &["rms_body_acc_wk", "dlc", "peak_tyre_load"],
     resolve: resolve::resolve,
