@@ -103,6 +103,12 @@ const LAST: i32 = 6;
 /// the two differ by its rounding noise, up to 4.4e-15 measured for ν = 1).
 const TABLE_ATOL: f64 = 1e-14;
 
+/// 2^e exactly, from its exponent bits (for the normal range |e| ≤ 1022), without the
+/// multiplications of `powi`: the table reads it at every frequency.
+const fn power_of_two(e: i32) -> f64 {
+    f64::from_bits(((e + 1023) as u64) << 52)
+}
+
 /// The isotropic coherence of one order ν tabulated once per study: a Chebyshev interpolant
 /// of degree 23 on each octave of x from 2^-8 to 2^6 (γ is analytic there, its nearest
 /// singularity at x = 0 three half-widths from an octave's centre, so the interpolants
@@ -153,13 +159,13 @@ impl IsotropicTable {
 
     /// γ at x from the octave's interpolant; `None` outside the tabulated octaves.
     pub fn eval(&self, x: f64) -> Option<f64> {
-        if !(x >= 2f64.powi(FIRST) && x <= 2f64.powi(LAST)) {
+        if !(x >= power_of_two(FIRST) && x <= power_of_two(LAST)) {
             return None;
         }
         // the octave from the exponent bits: x = m 2^e, 1 ≤ m < 2
         let e = ((x.to_bits() >> 52) & 0x7ff) as i32 - 1023;
         let octave = e.min(LAST - 1);
-        let a = 2f64.powi(octave);
+        let a = power_of_two(octave);
         let t = (x - 1.5 * a) / (0.5 * a);
         let c = &self.coeffs[(octave - FIRST) as usize];
         // Clenshaw
@@ -262,6 +268,14 @@ fn gamma(nu: f64) -> f64 {
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+
+    /// The exponent-bit power of two is `powi`'s.
+    #[test]
+    fn powers_of_two_from_the_bits() {
+        for e in FIRST - 2..=LAST + 2 {
+            assert_eq!(power_of_two(e).to_bits(), 2f64.powi(e).to_bits(), "2^{e}");
+        }
+    }
 
     /// The table against the direct sum over its whole range, at 20 000 points spread in
     /// log x, to the direct sum's accuracy (absolute, so 1 − γ, which weights the
