@@ -253,7 +253,7 @@ pub fn time_description(study: &Study) -> String {
         ProfileSource::Synth { events, .. } => events.events().len(),
     };
     format!(
-        "{} s on {road} with {events} event(s), statistics over [{}, {}] s; Dormand-Prince 5(4) landing on every road kink and force switch, each point integrated twice a decade of tolerance apart and ok when the two agree to rtol {:e} (RMS, VDV), 1e-3 (extremes, MTVV, crest factors) and 1 ms (times); tyre lift-off {}",
+        "{} s on {road} with {events} event(s), statistics over [{}, {}] s; Dormand-Prince 5(4) landing on every road kink and force switch, each point integrated twice a decade of tolerance apart (three times when two disagree) and ok when the last two agree to rtol {:e} (RMS, VDV), 1e-3 (extremes, MTVV, crest factors) and 1 ms (times); tyre lift-off {}",
         t.duration,
         t.settle,
         t.duration,

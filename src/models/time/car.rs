@@ -1,7 +1,7 @@
 //! One car in the time domain: a body of one to three coordinates on one to four wheels,
 //! its linear elements assembled into constant matrices, its dampers, stops and tyres
-//! evaluated as forces, and the equations of motion with the Wk filter and the statistics'
-//! integrals as a [`System`] for the integrator.
+//! evaluated as forces, and the equations of motion as a [`System`] for the integrator (the
+//! Wk filter and the statistics follow the accepted steps outside it: [`super::stats`]).
 //!
 //! Coordinates q = (body: z_s, θ, φ as the car has them; wheels y_i), from static
 //! equilibrium, positive up. Corner i at (x_i, y_i) on the body moves by g_iᵀq_body with
@@ -13,7 +13,6 @@
 
 use super::config::Curve;
 use crate::numeric::ode::System;
-use crate::road::iso2631::SECTIONS;
 use crate::road::profile::Profile;
 use nalgebra::{SMatrix, SVector};
 
@@ -23,8 +22,6 @@ pub const MAX_BODY: usize = 3;
 pub const MAX_WHEELS: usize = 4;
 /// Most coordinates.
 pub const MAX_DOF: usize = MAX_BODY + MAX_WHEELS;
-/// States of the Wk cascade (four second-order sections).
-pub const WK_STATES: usize = 8;
 
 type Mat = SMatrix<f64, MAX_DOF, MAX_DOF>;
 type Vct = SVector<f64, MAX_DOF>;
@@ -137,10 +134,9 @@ pub struct Signals {
     pub qdd: [f64; MAX_DOF],
     /// Seat (body) vertical acceleration [m/s²].
     pub seat_acc: f64,
-    /// Its Wk-weighted value [m/s²].
+    /// Its Wk-weighted value [m/s²] (set by the filter that follows the steps; 0 from
+    /// [`Drive::signals`]).
     pub seat_acc_wk: f64,
-    /// Derivatives of the Wk cascade's states.
-    pub wk_d: [f64; WK_STATES],
     /// Road height under each wheel [m].
     pub road: [f64; MAX_WHEELS],
     /// Travel z_corner − y [m].
@@ -259,8 +255,7 @@ impl Car<'_> {
     }
 }
 
-/// A car driven over a road: the system the integrator solves. States: q, q̇, the Wk
-/// cascade, then the integrals over [settle, ∞) of the statistics ([`body_integrals`]).
+/// A car driven over a road: the system the integrator solves. States: q, q̇.
 pub struct Drive<'a> {
     /// The car.
     pub car: &'a Car<'a>,
@@ -272,36 +267,15 @@ pub struct Drive<'a> {
     pub x0: f64,
     /// Start of the statistics [s].
     pub settle: f64,
-    /// Whether the statistics' integrals run: the integration before `settle` and the one
-    /// after it are two, so that no step meets the integrands switching on.
-    pub collect: std::cell::Cell<bool>,
     m_inv: Mat,
     k: Mat,
-}
-
-/// The integrals appended to the states are, in order, ∫a², ∫a_w², ∫a_w⁴, ∫θ̈², ∫φ̈² (as the
-/// car has pitch and roll), then per wheel ∫ΔN² and per wheel ∫δ²; this is how many of them
-/// the body's are, for `nb` body coordinates.
-pub fn body_integrals(nb: usize) -> usize {
-    3 + (nb - 1)
 }
 
 impl<'a> Drive<'a> {
     /// The system of `car` on `profile` at speed u from road coordinate x0.
     pub fn new(car: &'a Car<'a>, profile: &'a Profile, u: f64, x0: f64, settle: f64) -> Option<Self> {
         let m_inv = car.mass_matrix().try_inverse()?;
-        let collect = std::cell::Cell::new(false);
-        Some(Self { car, profile, u, x0, settle, collect, m_inv, k: car.spring_matrix() })
-    }
-
-    /// Position of the first Wk state.
-    pub fn wk_start(&self) -> usize {
-        2 * self.car.dof()
-    }
-
-    /// Position of the first integral.
-    pub fn integral_start(&self) -> usize {
-        self.wk_start() + WK_STATES
+        Some(Self { car, profile, u, x0, settle, m_inv, k: car.spring_matrix() })
     }
 
     /// The road coordinate of wheel i at time t [m].
@@ -394,39 +368,12 @@ impl<'a> Drive<'a> {
             s.qdd[r] = (0..n).map(|c| self.m_inv[(r, c)] * f[c]).sum();
         }
         s.seat_acc = (0..nb).map(|j| car.seat[j] * s.qdd[j]).sum();
-        // the Wk cascade in controllable canonical form, one section after the other
-        let w = &y[self.wk_start()..self.wk_start() + WK_STATES];
-        let mut input = s.seat_acc;
-        for (k, sec) in SECTIONS.iter().enumerate() {
-            let (x1, x2) = (w[2 * k], w[2 * k + 1]);
-            s.wk_d[2 * k] = x2;
-            s.wk_d[2 * k + 1] = input - sec.a[0] * x1 - sec.a[1] * x2;
-            input = (sec.b[0] - sec.b[2] * sec.a[0]) * x1 + (sec.b[1] - sec.b[2] * sec.a[1]) * x2 + sec.b[2] * input;
-        }
-        s.seat_acc_wk = input;
+        s.seat_acc_wk = 0.0;
     }
 
     /// Number of states.
     pub fn states(&self) -> usize {
-        self.integral_start() + body_integrals(self.car.nb) + 2 * self.car.nw
-    }
-
-    /// The integrands of the statistics at a state whose signals are `s`.
-    fn integrands(&self, s: &Signals, out: &mut [f64]) {
-        let (nb, nw) = (self.car.nb, self.car.nw);
-        let aw2 = s.seat_acc_wk * s.seat_acc_wk;
-        out[0] = s.seat_acc * s.seat_acc;
-        out[1] = aw2;
-        out[2] = aw2 * aw2;
-        for j in 1..nb {
-            out[2 + j] = s.qdd[j] * s.qdd[j];
-        }
-        let b = body_integrals(nb);
-        for i in 0..nw {
-            let dn = s.tyre_load[i] - self.car.corners[i].n0;
-            out[b + i] = dn * dn;
-            out[b + nw + i] = s.travel[i] * s.travel[i];
-        }
+        2 * self.car.dof()
     }
 }
 
@@ -481,13 +428,5 @@ impl System for Drive<'_> {
         self.signals(t, y, &mut s);
         dy[..n].copy_from_slice(&y[n..2 * n]);
         dy[n..2 * n].copy_from_slice(&s.qdd[..n]);
-        let wk = self.wk_start();
-        dy[wk..wk + WK_STATES].copy_from_slice(&s.wk_d);
-        let start = self.integral_start();
-        if self.collect.get() {
-            self.integrands(&s, &mut dy[start..]);
-        } else {
-            dy[start..].fill(0.0);
-        }
     }
 }

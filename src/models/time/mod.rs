@@ -8,11 +8,13 @@
 //! wheel under a corner at (x, y) of the body (x forward, y left: z_corner = z_s + xθ + yφ).
 //! The linear elements are assembled as in the frequency domain (springs, anti-roll bars and
 //! inerters, eqs. 10.5–10.8 element by element); the dampers, stops and tyres are forces
-//! evaluated per corner. The equations M q̈ = f(q, q̇, t), with the ISO 2631-1 Wk cascade of
-//! the seat acceleration and the integrals of the statistics appended as states, are
-//! integrated by [`crate::numeric::ode::Dopri5`] with its steps landing on every kink of the
-//! road. Each point is integrated twice, at two tolerances a decade apart, and a column is
-//! `ok` only when the two agree within its tolerance ([`simulate`]).
+//! evaluated per corner. The equations M q̈ = f(q, q̇, t) are integrated by
+//! [`crate::numeric::ode::Dopri5`] with its steps landing on every kink of the road and of the
+//! forces. The ISO 2631-1 Wk cascade of the seat acceleration is propagated exactly over each
+//! accepted step ([`wk`]) and the statistics are taken on the steps' dense output
+//! ([`stats`]). Each point is integrated twice (three times when two disagree), at
+//! tolerances a decade apart, and a column is `ok` only when the last two agree within its
+//! tolerance ([`simulate`]).
 
 pub mod car;
 pub mod cars;
@@ -23,6 +25,7 @@ mod reference_tests;
 pub mod simulate;
 pub(crate) mod spec;
 pub mod stats;
+pub mod wk;
 
 pub use car::{Car, Corner, DamperLaw, Stops};
 pub use config::{Curve, ProfileSource, TimeConfig};

@@ -3,20 +3,29 @@
 //! two runs agree within its tolerance (`[time] rtol` for the RMS and VDV columns, 10⁻³ for
 //! the extremes, MTVV and crest factors, 1 ms for the times): if tightening the tolerance
 //! tenfold at least halves the error, as it does for a method of order five away from
-//! round-off, the finer run's error is below the difference of the two.
+//! round-off, the finer run's error is below the difference of the two. When they disagree,
+//! a third run a decade finer still is compared with the second ([`MAX_RUNS`]): a lightly
+//! damped car, whose errors add up over its long memory, is certified at the cost of one more
+//! run instead of every point paying for it.
+//!
+//! The integrator controls the car's states only (q, q̇): the Wk filter and every statistic
+//! follow the accepted steps exactly ([`super::stats`], [`super::wk`]), so their errors are
+//! those of the states' and fall with them.
 
-use super::car::{Drive, Signals, body_integrals};
-use super::stats::{Stats, Summary};
+use super::car::{Drive, Signals};
+use super::stats::{Stats, Summary, Weighted};
 use crate::numeric::ode::{Dopri5, MAX_STATES, OdeError, Settings};
-use crate::road::iso2631::SECTIONS;
 use crate::table::Status;
 use std::borrow::Cow;
 use std::ops::ControlFlow;
 
 /// The coarse run's local tolerance, as a fraction of `rtol`.
-pub const COARSE: f64 = 1.0 / 3.0;
+pub const COARSE: f64 = 1.0;
 /// The fine run's local tolerance, a decade below the coarse one's.
 pub const FINE: f64 = COARSE / 10.0;
+/// Most integrations of a point: when two disagree, a third a decade finer is compared with
+/// the finer of them, and so on; a point whose last two disagree is uncertified.
+pub const MAX_RUNS: usize = 3;
 /// Tolerance of the extremes, MTVV and crest factors (relative).
 pub const EXTREME_RTOL: f64 = 1e-3;
 /// Tolerance of the times on a stop or off the ground [s].
@@ -26,6 +35,7 @@ pub const TIME_ATOL: f64 = 1e-3;
 pub struct Simulation {
     ode: Dopri5,
     stats: Stats,
+    weighted: Weighted,
     floor: [f64; MAX_STATES],
     y0: [f64; MAX_STATES],
 }
@@ -50,7 +60,13 @@ impl Default for Simulation {
 impl Simulation {
     /// Storage for any car.
     pub fn new() -> Self {
-        Self { ode: Dopri5::new(), stats: Stats::new(), floor: [0.0; MAX_STATES], y0: [0.0; MAX_STATES] }
+        Self {
+            ode: Dopri5::new(),
+            stats: Stats::new(),
+            weighted: Weighted::new(),
+            floor: [0.0; MAX_STATES],
+            y0: [0.0; MAX_STATES],
+        }
     }
 
     /// Simulates `drive` over [0, duration] at `rtol`, twice, and certifies the result.
@@ -62,17 +78,26 @@ impl Simulation {
             return failed("numerical: the car has no static equilibrium (its stiffness matrix is singular)".into());
         }
         self.floors(drive);
-        let coarse = match self.once(drive, duration, rtol * COARSE) {
-            Ok(s) => s,
-            Err(e) => return fail(e),
-        };
-        let fine = match self.once(drive, duration, rtol * FINE) {
-            Ok(s) => s,
-            Err(e) => return fail(e),
-        };
         let n0 = drive.car.corners[..drive.car.nw].iter().fold(0f64, |m, c| m.max(c.n0));
-        let (status, error) = certify(&fine, &coarse, drive.car.nw, n0, rtol);
-        Outcome { summary: fine, status, error }
+        let mut tol = rtol * COARSE;
+        let mut coarse = match self.once(drive, duration, tol) {
+            Ok(s) => s,
+            Err(e) => return fail(e),
+        };
+        let mut runs = 1;
+        loop {
+            runs += 1;
+            tol /= 10.0;
+            let fine = match self.once(drive, duration, tol) {
+                Ok(s) => s,
+                Err(e) => return fail(e),
+            };
+            let (status, error) = certify(&fine, &coarse, drive.car.nw, n0, rtol);
+            if status.is_ok() || runs >= MAX_RUNS {
+                return Outcome { summary: fine, status, error };
+            }
+            coarse = fine;
+        }
     }
 
     /// Integrates `drive` once more at the finer run's tolerance and hands `emit` the car's
@@ -90,13 +115,11 @@ impl Simulation {
             return Err(OdeError::NotFinite { t: 0.0 });
         }
         self.floors(drive);
-        drive.collect.set(false);
         let settings = settings(rtol * FINE, duration);
-        let mut s = Signals::default();
-        drive.signals(0.0, &self.y0[..n], &mut s);
-        emit(0.0, &s);
-        let mut k = 1u64;
+        let mut k = 0u64;
         let mut y = [0.0; MAX_STATES];
+        let weighted = &mut self.weighted;
+        weighted.reset();
         self.ode.integrate(
             drive,
             0.0,
@@ -107,13 +130,20 @@ impl Simulation {
             |t| drive.next_break(t),
             |step| {
                 let (t0, t1) = (step.t0(), step.t1());
-                while (k as f64) * dt <= t1 * (1.0 + 1e-15) && (k as f64) * dt <= duration * (1.0 + 1e-15) {
-                    let t = k as f64 * dt;
-                    step.at(((t - t0) / (t1 - t0)).clamp(0.0, 1.0), &mut y[..n]);
-                    drive.signals(t, &y[..n], &mut s);
-                    emit(t, &s);
-                    k += 1;
-                }
+                // the signals at the history's times in each piece of a_w, a_w from the piece
+                weighted.step(drive, step, |piece| {
+                    let end = (t0 + piece.to * (t1 - t0)).min(duration);
+                    while (k as f64) * dt <= end * (1.0 + 1e-15) {
+                        let t = k as f64 * dt;
+                        let theta = ((t - t0) / (t1 - t0)).clamp(0.0, 1.0);
+                        step.at(theta, &mut y[..n]);
+                        let mut s = Signals::default();
+                        drive.signals(t, &y[..n], &mut s);
+                        s.seat_acc_wk = piece.at(theta.clamp(piece.from, piece.to));
+                        emit(t, &s);
+                        k += 1;
+                    }
+                });
                 ControlFlow::Continue(())
             },
         )?;
@@ -122,29 +152,13 @@ impl Simulation {
 
     /// The states' absolute scales, below which their error is measured against the scale
     /// rather than their own running maximum: a thousandth of the road's largest height h
-    /// for the displacements (per metre for the angles), h·10/s for the rates, h·100/s² for
-    /// the accelerations that drive the Wk cascade (each section's states scaled by its
-    /// poles), and the squares and fourth powers of these for the statistics' integrals.
+    /// for the displacements (per metre for the angles), h·10/s for the rates.
     fn floors(&mut self, drive: &Drive) {
-        let (n, nb, nw) = (drive.car.dof(), drive.car.nb, drive.car.nw);
+        let n = drive.car.dof();
         let h = 1e-3 * drive.profile.max_abs().max(1e-3);
-        let (v, a) = (10.0 * h, 100.0 * h);
-        let p = drive.car.corners[..nw].iter().fold(f64::INFINITY, |m, c| m.min(c.p));
         let f = &mut self.floor[..drive.states()];
         f[..n].fill(h);
-        f[n..2 * n].fill(v);
-        let wk = drive.wk_start();
-        for (k, sec) in SECTIONS.iter().enumerate() {
-            f[wk + 2 * k] = a / sec.a[0];
-            f[wk + 2 * k + 1] = a / sec.a[0].sqrt();
-        }
-        let i = drive.integral_start();
-        let b = body_integrals(nb);
-        f[i..i + 2].fill(a * a);
-        f[i + 2] = a.powi(4);
-        f[i + 3..i + b].fill(a * a);
-        f[i + b..i + b + nw].fill((p * h) * (p * h));
-        f[i + b + nw..i + b + 2 * nw].fill(h * h);
+        f[n..2 * n].fill(10.0 * h);
     }
 
     fn once(&mut self, drive: &Drive, duration: f64, tol: f64) -> Result<Summary, OdeError> {
@@ -153,13 +167,12 @@ impl Simulation {
         self.stats.reset();
         let settle = drive.settle;
         let mut y = self.y0;
-        // before settle the statistics do not run; after it they do, from a fresh start of
-        // the integrator at the state reached
-        for (from, to, collect) in [(0.0, settle, false), (settle, duration, true)] {
+        // before settle only the Wk filter follows the steps; after it the statistics do too,
+        // from a fresh start of the integrator at the state reached, so that a step ends there
+        for (from, to) in [(0.0, settle), (settle, duration)] {
             if to <= from {
                 continue;
             }
-            drive.collect.set(collect);
             let stats = &mut self.stats;
             self.ode.integrate(
                 drive,
@@ -178,14 +191,15 @@ impl Simulation {
             // the statistics' start is no kink of the car's motion: its step size carries on
             settings.h_start = self.ode.step_size();
         }
-        Ok(self.stats.finish(drive, &y[..n], duration))
+        Ok(self.stats.finish(drive, duration))
     }
 }
 
-/// The integrator's settings at local tolerance `tol` for `duration` seconds (steps of at most
-/// 10 ms, so that a quiet stretch is still sampled).
+/// The integrator's settings at local tolerance `tol` for `duration` seconds: steps of at
+/// most 4 ms, so that a quiet stretch is still sampled (the Lobatto nodes of a step lie at
+/// most 1.3 ms apart).
 fn settings(tol: f64, duration: f64) -> Settings {
-    Settings { rtol: tol, h_max: 0.01, h_min: 1e-12 * duration.max(1.0), max_steps: 50_000_000, h_start: 0.0 }
+    Settings { rtol: tol, h_max: 4e-3, h_min: 1e-12 * duration.max(1.0), max_steps: 50_000_000, h_start: 0.0 }
 }
 
 /// Whether the two runs agree within every column's tolerance, and the largest relative

@@ -95,7 +95,7 @@ crate::slots! {
         f_d2 = Column::new("Hz", "damped frequency of the linear car's mode 2").on_request(),
         zeta_1 = Column::new("1", "damping ratio of the linear car's mode 1").on_request(),
         zeta_2 = Column::new("1", "damping ratio of the linear car's mode 2").on_request(),
-        time_error = Column::new("1", "largest relative difference of the RMS and VDV columns between the two integrations").with_road().on_request(),
+        time_error = Column::new("1", "largest relative difference of the RMS and VDV columns between the last two integrations").with_road().on_request(),
     }
 }
 
@@ -136,7 +136,7 @@ crate::slots! {
         zeta_2 = Column::new("1", "damping ratio of the linear car's mode 2").on_request(),
         zeta_3 = Column::new("1", "damping ratio of the linear car's mode 3").on_request(),
         zeta_4 = Column::new("1", "damping ratio of the linear car's mode 4").on_request(),
-        time_error = Column::new("1", "largest relative difference of the RMS and VDV columns between the two integrations").with_road().on_request(),
+        time_error = Column::new("1", "largest relative difference of the RMS and VDV columns between the last two integrations").with_road().on_request(),
     }
 }
 
@@ -202,7 +202,7 @@ crate::slots! {
         zeta_5 = Column::new("1", "damping ratio of the linear car's mode 5").on_request(),
         zeta_6 = Column::new("1", "damping ratio of the linear car's mode 6").on_request(),
         zeta_7 = Column::new("1", "damping ratio of the linear car's mode 7").on_request(),
-        time_error = Column::new("1", "largest relative difference of the RMS and VDV columns between the two integrations").with_road().on_request(),
+        time_error = Column::new("1", "largest relative difference of the RMS and VDV columns between the last two integrations").with_road().on_request(),
     }
 }
 

@@ -1,33 +1,36 @@
 //! The statistics of one simulation over [settle, duration], from the integrator's accepted
-//! steps: RMS and VDV from the integrals carried as states (so the step control bounds
-//! their error), and the extremes, the times on a stop or off the ground and the MTVV from
-//! the dense output sampled inside each step.
+//! steps. Each step is sampled at its five Gauss–Lobatto nodes ([`LOBATTO`], the first the
+//! previous step's last), where the car's signals follow from the dense output:
+//! - the seat acceleration's quartic through the five drives the Wk cascade, propagated
+//!   exactly ([`WkFilter`]), whose output a_w is a polynomial on each piece of the step: ∫a_w²
+//!   and ∫a_w⁴ by Gauss quadrature on it, exact to round-off;
+//! - the other integrals (∫a², ∫θ̈², ∫φ̈², per wheel ∫ΔN², ∫δ²) by the Lobatto rule on the
+//!   nodes, exact for degree 7 (the integrands are smooth within a step: steps end on the
+//!   road's kinks and the forces' switches);
+//! - the extremes from the samples at each step's middle and end, a sample larger than its two neighbours refined by the
+//!   parabola through the three when no kink lies between them; the times on a stop or off
+//!   the ground from the indicator of a positive margin between samples, the crossings
+//!   located linearly (they lie on step ends); MTVV (ISO 2631-1, 6.3.1) the largest 1 s
+//!   running RMS of a_w, from the exact ∫a_w² on a grid of [`MTVV_DT`], refined the same way.
 //!
-//! Extremes: every step is sampled at least every [`SAMPLE_DT`] (at its end when short), and
-//! a sample larger than its two neighbours is refined by the parabola through the three, when
-//! no kink lies between them (steps end on the road's kinks and the forces' switches, where a
-//! sample always lies; the solution is smooth between them). Times: the indicator of a positive margin (tyre load below zero, travel past a
-//! stop's gap) integrated between samples with the crossings located linearly. MTVV (ISO
-//! 2631-1, 6.3.1): the largest 1 s running RMS of a_w, from ∫a_w² on a grid of
-//! [`MTVV_DT`], refined the same way.
+//! So the integrator controls the car's states only, and every statistic's error follows
+//! from theirs: it falls with the step as theirs does, which is what the two runs'
+//! comparison relies on.
 
-use super::car::{Drive, MAX_WHEELS, Signals, body_integrals};
-use crate::numeric::ode::Step;
+use super::car::{Drive, MAX_WHEELS, Signals};
+use super::wk::{LOBATTO, LOBATTO_WEIGHTS, Piece, WkFilter, abs_max_above, quartic_through};
+use crate::numeric::ode::{MAX_STATES, Step};
 
-/// Longest interval between two samples of the dense output [s]: a step longer than
-/// [`SHORT_STEP`] is sampled at least at its middle too, and refined there.
-pub const SAMPLE_DT: f64 = 2e-3;
-/// A step this short is sampled at its end only: the raw maximum of samples this close is
-/// within 10⁻³ of the true one for content up to 28 Hz (faster content takes shorter steps:
-/// 50 Hz takes about 0.1 ms at the default tolerance), and the two runs' comparison flags
-/// it otherwise.
-pub const SHORT_STEP: f64 = 5e-4;
 /// Spacing of the running RMS's grid [s].
 pub const MTVV_DT: f64 = 1e-3;
 /// The running RMS's window (ISO 2631-1) [s].
 const MTVV_WINDOW: usize = 1000;
-/// Tracked maxima: a, −a, a_w, −a_w, then per wheel −N, δ, −δ, F_d, −F_d.
-const PEAKS: usize = 4 + 5 * MAX_WHEELS;
+/// The nodes of a step whose samples the extremes and times take (the middle and the end: at
+/// most 2 ms apart, the steps being at most 4 ms).
+const SAMPLED: [usize; 2] = [2, 4];
+/// Tracked maxima, per wheel: −N, δ, −δ, F_d, −F_d (|a| and |a_w| come from their
+/// polynomials).
+const PEAKS: usize = 5 * MAX_WHEELS;
 
 /// One wheel's statistics.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -106,8 +109,9 @@ impl Peaks {
                 *best = best.max(vertex);
             }
         }
-        self.prev[0] = self.prev[1];
-        self.prev[1] = *g;
+        let [older, old] = &mut self.prev;
+        older[..used].copy_from_slice(&old[..used]);
+        old[..used].copy_from_slice(&g[..used]);
         self.times = [self.times[1], t];
         self.in_step += 1;
     }
@@ -130,8 +134,91 @@ fn parabola_max(t: [f64; 3], g: [f64; 3]) -> f64 {
     if offset < -h1 || offset > h2 { f64::NEG_INFINITY } else { g[1] - slope * slope / (4.0 * a) }
 }
 
+/// The car's signals at a step's Lobatto nodes and the Wk filter that follows them: what the
+/// statistics and a history both sample.
+pub struct Weighted {
+    /// The signals at the nodes of the last step, a_w included.
+    pub nodes: [Signals; 5],
+    /// The seat acceleration's quartic on the last step (in the step's fraction θ).
+    pub input: [f64; 5],
+    filter: WkFilter,
+    started: bool,
+    y: [f64; MAX_STATES],
+}
+
+impl Default for Weighted {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Weighted {
+    /// At rest, before any step.
+    pub fn new() -> Self {
+        Self {
+            nodes: [Signals::default(); 5],
+            input: [0.0; 5],
+            filter: WkFilter::new(),
+            started: false,
+            y: [0.0; MAX_STATES],
+        }
+    }
+
+    /// Ready for a new integration from rest.
+    pub fn reset(&mut self) {
+        self.filter.reset();
+        self.started = false;
+    }
+
+    /// Samples the step at its nodes and advances the filter over it, handing `visit` a_w on
+    /// each piece of the step.
+    pub fn step(&mut self, drive: &Drive, step: &Step, mut visit: impl FnMut(&Piece)) {
+        let (t0, h) = (step.t0(), step.t1() - step.t0());
+        let n = drive.states();
+        if self.started {
+            self.nodes[0] = self.nodes[4];
+        } else {
+            drive.signals(t0, &step.y0()[..n], &mut self.nodes[0]);
+            self.started = true;
+        }
+        for (j, &theta) in LOBATTO.iter().enumerate().skip(1) {
+            if j == 4 {
+                self.y[..n].copy_from_slice(&step.y1()[..n]);
+            } else {
+                step.at(theta, &mut self.y[..n]);
+            }
+            let t = if j == 4 { step.t1() } else { t0 + theta * h };
+            drive.signals(t, &self.y[..n], &mut self.nodes[j]);
+        }
+        self.input = quartic_through(&std::array::from_fn(|j| self.nodes[j].seat_acc));
+        let nodes = &mut self.nodes;
+        self.filter.advance(h, &self.input, |piece| {
+            for (node, &theta) in nodes.iter_mut().zip(&LOBATTO) {
+                if piece.from <= theta && theta <= piece.to {
+                    node.seat_acc_wk = piece.at(theta);
+                }
+            }
+            visit(piece);
+        });
+    }
+}
+
+/// The integrals over [settle, t]: ∫a², ∫a_w², ∫a_w⁴, ∫θ̈², ∫φ̈², per wheel ∫ΔN² and ∫δ².
+#[derive(Clone, Copy, Debug, Default)]
+struct Integrals {
+    acc: f64,
+    acc_wk: f64,
+    acc_wk4: f64,
+    pitch: f64,
+    roll: f64,
+    load: [f64; MAX_WHEELS],
+    travel: [f64; MAX_WHEELS],
+}
+
 /// The statistics being gathered over one integration.
 pub struct Stats {
+    weighted: Weighted,
+    integrals: Integrals,
     peaks: Peaks,
     /// The last sample's time and margins (lift-off, stop) per wheel.
     last: Option<(f64, [f64; MAX_WHEELS], [f64; MAX_WHEELS])>,
@@ -144,13 +231,17 @@ pub struct Stats {
     mtvv: Peaks,
     /// Whether the last step ended on a kink.
     after_kink: bool,
-    y: [f64; crate::numeric::ode::MAX_STATES],
+    /// Largest |a| and |a_w| so far.
+    max_acc: f64,
+    max_acc_wk: f64,
 }
 
 impl Stats {
     /// Empty statistics (allocated once per worker, reset per simulation).
     pub fn new() -> Self {
         Self {
+            weighted: Weighted::new(),
+            integrals: Integrals::default(),
             peaks: Peaks::new(),
             last: None,
             lift_time: [0.0; MAX_WHEELS],
@@ -159,12 +250,15 @@ impl Stats {
             grid: 0,
             mtvv: Peaks::new(),
             after_kink: true,
-            y: [0.0; crate::numeric::ode::MAX_STATES],
+            max_acc: 0.0,
+            max_acc_wk: 0.0,
         }
     }
 
     /// Ready for a new simulation.
     pub fn reset(&mut self) {
+        self.weighted.reset();
+        self.integrals = Integrals::default();
         self.peaks = Peaks::new();
         self.mtvv = Peaks::new();
         self.last = None;
@@ -172,46 +266,74 @@ impl Stats {
         self.stop_time = [0.0; MAX_WHEELS];
         self.grid = 0;
         self.after_kink = true;
+        self.max_acc = 0.0;
+        self.max_acc_wk = 0.0;
     }
 
-    /// Takes one accepted step.
+    /// Takes one accepted step: before `settle` only the filter follows it.
     pub fn observe(&mut self, drive: &Drive, step: &Step) {
-        let (t0, t1) = (step.t0(), step.t1());
-        if t0 < drive.settle {
+        let (t0, h) = (step.t0(), step.t1() - step.t0());
+        let collect = t0 >= drive.settle;
+        let (integrals, ring, grid, mtvv) = (&mut self.integrals, &mut self.ring, &mut self.grid, &mut self.mtvv);
+        let max_acc_wk = &mut self.max_acc_wk;
+        self.weighted.step(drive, step, |piece| {
+            if collect {
+                let start = integrals.acc_wk;
+                running_rms(drive, t0 + piece.from * h, h * (piece.to - piece.from), piece, start, ring, grid, mtvv);
+                let (two, four, max) = piece.scan(*max_acc_wk);
+                let span = h * (piece.to - piece.from);
+                integrals.acc_wk += two * span;
+                integrals.acc_wk4 += four * span;
+                *max_acc_wk = max;
+            }
+        });
+        if !collect {
             return;
         }
-        let n = drive.states();
-        let mut s = Signals::default();
+        let nodes = &self.weighted.nodes;
+        let samples: [(f64, f64); 5] = std::array::from_fn(|j| (LOBATTO[j], nodes[j].seat_acc));
+        self.max_acc = abs_max_above(&self.weighted.input, &samples, self.max_acc);
+        self.lobatto(drive, h);
         if self.last.is_none() {
-            self.y[..n].copy_from_slice(&step.y0()[..n]);
-            drive.signals(t0, &self.y[..n], &mut s);
+            let s = self.weighted.nodes[0];
             self.sample(drive, t0, &s);
         }
         self.peaks.new_step(self.after_kink);
         self.after_kink = step.ends_on_kink();
-        let parts = if t1 - t0 <= SHORT_STEP { 1 } else { ((t1 - t0) / SAMPLE_DT).ceil().max(2.0) as usize };
-        for k in 1..=parts {
-            let theta = k as f64 / parts as f64;
-            let t = if k == parts { t1 } else { t0 + theta * (t1 - t0) };
-            if k == parts {
-                self.y[..n].copy_from_slice(&step.y1()[..n]);
-            } else {
-                step.at(theta, &mut self.y[..n]);
-            }
-            drive.signals(t, &self.y[..n], &mut s);
-            self.sample(drive, t, &s);
+        for j in SAMPLED {
+            let s = self.weighted.nodes[j];
+            self.sample(drive, t0 + LOBATTO[j] * h, &s);
         }
-        self.running_rms(drive, step);
+    }
+
+    /// The integrals' Lobatto sums over the step.
+    fn lobatto(&mut self, drive: &Drive, h: f64) {
+        let (nb, nw) = (drive.car.nb, drive.car.nw);
+        let i = &mut self.integrals;
+        for (s, &w) in self.weighted.nodes.iter().zip(&LOBATTO_WEIGHTS) {
+            let w = w * h;
+            i.acc += w * s.seat_acc * s.seat_acc;
+            if nb >= 2 {
+                i.pitch += w * s.qdd[1] * s.qdd[1];
+            }
+            if nb >= 3 {
+                i.roll += w * s.qdd[2] * s.qdd[2];
+            }
+            for k in 0..nw {
+                let dn = s.tyre_load[k] - drive.car.corners[k].n0;
+                i.load[k] += w * dn * dn;
+                i.travel[k] += w * s.travel[k] * s.travel[k];
+            }
+        }
     }
 
     fn sample(&mut self, drive: &Drive, t: f64, s: &Signals) {
         let mut g = [f64::NEG_INFINITY; PEAKS];
-        g[..4].copy_from_slice(&[s.seat_acc, -s.seat_acc, s.seat_acc_wk, -s.seat_acc_wk]);
         for i in 0..drive.car.nw {
-            let w = &mut g[4 + 5 * i..9 + 5 * i];
+            let w = &mut g[5 * i..5 * i + 5];
             w.copy_from_slice(&[-s.tyre_load[i], s.travel[i], -s.travel[i], s.damper[i], -s.damper[i]]);
         }
-        self.peaks.push(t, &g, 4 + 5 * drive.car.nw);
+        self.peaks.push(t, &g, 5 * drive.car.nw);
         if let Some((ta, lift, stop)) = self.last {
             for i in 0..drive.car.nw {
                 self.lift_time[i] += positive_time(ta, t, lift[i], s.lift[i]);
@@ -221,56 +343,33 @@ impl Stats {
         self.last = Some((t, s.lift, s.stop));
     }
 
-    /// The MTVV grid's points inside the step.
-    fn running_rms(&mut self, drive: &Drive, step: &Step) {
-        let (t0, t1) = (step.t0(), step.t1());
-        let i_aw2 = drive.integral_start() + 1;
-        loop {
-            let tg = drive.settle + self.grid as f64 * MTVV_DT;
-            if tg > t1 * (1.0 + 1e-15) {
-                break;
-            }
-            let theta = ((tg - t0) / (t1 - t0)).clamp(0.0, 1.0);
-            let value = step.component(i_aw2, theta);
-            self.ring[self.grid % (MTVV_WINDOW + 1)] = value;
-            if self.grid >= MTVV_WINDOW {
-                let old = self.ring[(self.grid - MTVV_WINDOW) % (MTVV_WINDOW + 1)];
-                let mut g = [f64::NEG_INFINITY; PEAKS];
-                g[0] = (value - old) / (MTVV_WINDOW as f64 * MTVV_DT);
-                self.mtvv.push(tg, &g, 1);
-            }
-            self.grid += 1;
-        }
-    }
-
-    /// The summary, from the final state `y` of an integration over [settle, end].
-    pub fn finish(&self, drive: &Drive, y: &[f64], end: f64) -> Summary {
+    /// The summary of an integration over [settle, end].
+    pub fn finish(&self, drive: &Drive, end: f64) -> Summary {
         let span = end - drive.settle;
-        let i = &y[drive.integral_start()..];
+        let i = &self.integrals;
         let rms = |v: f64| (v.max(0.0) / span).sqrt();
         let (nb, nw) = (drive.car.nb, drive.car.nw);
-        let b = body_integrals(nb);
         let p = &self.peaks.best;
         let mut s = Summary {
-            rms_acc: rms(i[0]),
-            rms_acc_wk: rms(i[1]),
-            vdv_wk: i[2].max(0.0).powf(0.25),
+            rms_acc: rms(i.acc),
+            rms_acc_wk: rms(i.acc_wk),
+            vdv_wk: i.acc_wk4.max(0.0).powf(0.25),
             mtvv_wk: if self.grid > MTVV_WINDOW { self.mtvv.best[0].max(0.0).sqrt() } else { f64::NAN },
             crest_wk: 0.0,
-            max_acc: p[0].max(p[1]),
-            rms_pitch_acc: if nb >= 2 { rms(i[3]) } else { f64::NAN },
-            rms_roll_acc: if nb >= 3 { rms(i[4]) } else { f64::NAN },
+            max_acc: self.max_acc,
+            rms_pitch_acc: if nb >= 2 { rms(i.pitch) } else { f64::NAN },
+            rms_roll_acc: if nb >= 3 { rms(i.roll) } else { f64::NAN },
             wheels: [WheelSummary::default(); MAX_WHEELS],
         };
-        s.crest_wk = p[2].max(p[3]) / s.rms_acc_wk;
+        s.crest_wk = self.max_acc_wk / s.rms_acc_wk;
         for w in 0..nw {
-            let q = &p[4 + 5 * w..9 + 5 * w];
+            let q = &p[5 * w..5 * w + 5];
             s.wheels[w] = WheelSummary {
-                rms_tyre_load: rms(i[b + w]),
+                rms_tyre_load: rms(i.load[w]),
                 // the clipped load cannot be below 0: a refined sample near lift-off can
                 min_tyre_load: if drive.car.lift_off { (-q[0]).max(0.0) } else { -q[0] },
                 lift_off_time: self.lift_time[w],
-                rms_travel: rms(i[b + nw + w]),
+                rms_travel: rms(i.travel[w]),
                 max_travel: q[1],
                 min_travel: -q[2],
                 stop_time: self.stop_time[w],
@@ -278,6 +377,37 @@ impl Stats {
             };
         }
         s
+    }
+}
+
+/// The MTVV grid's points inside a piece of a_w starting at time `from` and lasting `span`,
+/// with ∫a_w² = `start` at its start: each a 1 s running mean square, refined as a peak.
+#[allow(clippy::too_many_arguments)] // the disjoint parts of `Stats` the filter's visitor may borrow
+fn running_rms(
+    drive: &Drive,
+    from: f64,
+    span: f64,
+    piece: &Piece,
+    start: f64,
+    ring: &mut [f64; MTVV_WINDOW + 1],
+    grid: &mut usize,
+    mtvv: &mut Peaks,
+) {
+    loop {
+        let tg = drive.settle + *grid as f64 * MTVV_DT;
+        if tg > (from + span) * (1.0 + 1e-15) {
+            break;
+        }
+        let sigma = if span > 0.0 { ((tg - from) / span).clamp(0.0, 1.0) } else { 0.0 };
+        let value = start + span * piece.square(sigma);
+        ring[*grid % (MTVV_WINDOW + 1)] = value;
+        if *grid >= MTVV_WINDOW {
+            let old = ring[(*grid - MTVV_WINDOW) % (MTVV_WINDOW + 1)];
+            let mut g = [f64::NEG_INFINITY; PEAKS];
+            g[0] = (value - old) / (MTVV_WINDOW as f64 * MTVV_DT);
+            mtvv.push(tg, &g, 1);
+        }
+        *grid += 1;
     }
 }
 
