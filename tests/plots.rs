@@ -39,7 +39,7 @@ fn every_shipped_study_draws_a_plot() {
     for entry in std::fs::read_dir(studies()).unwrap().flatten() {
         let study = ridestudy::study::Study::load(&entry.path()).unwrap();
         if !study.manual {
-            let plots = study.output.plots.len() + study.output.heatmaps.len();
+            let plots = study.output.plots.len() + study.output.heatmaps.len() + study.output.line_plots.len();
             assert!(plots > 0, "{} draws no plot", study.name);
         }
     }
@@ -155,7 +155,12 @@ fn maps_of_the_other_studies() {
         run_and_redraw("road-classes", &["heatmap-dlc", "heatmap-rms_body_acc_wk"], &["ISO road class", "u [m/s]"]);
     check_svg(&plots.join("heatmap-rms_body_acc_wk.svg"), &iso);
     run_and_redraw("inerter-map", &["heatmap-dlc", "heatmap-rms_body_acc_wk"], &["b [kg]", "k [N/m]"]);
-    run_and_redraw("half-car-seat", &["heatmap-rms_seat_acc_wk"], &["x_seat [m]", "rms_seat_acc_wk [m/s²]"]);
+    let (_tmp, plots) = run_and_redraw(
+        "half-car-seat",
+        &["heatmap-rms_seat_acc_wk", "line-rms_seat_acc_wk-x_seat-by-u"],
+        &["x_seat [m]", "rms_seat_acc_wk [m/s²]"],
+    );
+    check_svg(&plots.join("line-rms_seat_acc_wk-x_seat-by-u.svg"), &["u = 10 m/s", "u = 30 m/s"]);
     run_and_redraw("layouts", &["layouts"], &["k | (c_s - b_s)", "m_s = 700 kg", "(road holding)"]);
 }
 
@@ -383,14 +388,15 @@ fn code_of(path: &Path) -> String {
 }
 
 /// A plot kind depends on what a study has, never on which model it names: no code of
-/// `src/plot/` or of `src/study/plots.rs` names `ModelKind` (what a plot needs of a model
-/// is the model's `geometry`).
+/// `src/plot/`, of `src/study/plots.rs` or of `src/study/plots/` names `ModelKind` (what a
+/// plot needs of a model is the model's `geometry`).
 #[test]
 fn no_plot_code_names_a_model() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
-    let mut files: Vec<PathBuf> = std::fs::read_dir(root.join("plot")).unwrap().flatten().map(|e| e.path()).collect();
+    let files_of = |dir: &str| std::fs::read_dir(root.join(dir)).unwrap().flatten().map(|e| e.path());
+    let mut files: Vec<PathBuf> = files_of("plot").chain(files_of("study/plots")).collect();
     files.push(root.join("study/plots.rs"));
-    assert!(files.len() > 10);
+    assert!(files.len() > 12);
     for file in files {
         assert!(!code_of(&file).contains("ModelKind"), "{} names ModelKind", file.display());
     }
@@ -582,4 +588,42 @@ fn the_scatter_subtitle_counts_the_samples() {
     let svg = svg_text(&dir, "scatter");
     let line = svg.lines().find(|l| l.contains("designs")).unwrap_or_default();
     assert!(line.contains("n = 64 scrambled Sobol") && line.contains("A and B rows: 128 ok designs"), "{line}");
+}
+
+/// Chosen line plots: `check` names each, `run` draws each in a file of its own with the
+/// column's unit, a curve per `by` value named in the key, a panel per `panels` value and the
+/// other swept axes held (named in the subtitle); the report page shows each with its
+/// caption, and `ridestudy plot DIR` draws them again.
+#[test]
+fn chosen_line_plots_are_drawn_in_files_of_their_own() {
+    let tmp = tempfile::tempdir().unwrap();
+    let text = format!(
+        "name = \"lines\"\n{QUARTER_CAR}[axes]\nmn_ms = [0.08, 0.16]\nu = [10.0, 20.0, 30.0, 40.0]\nc_copt = [0.5, 1.0, 2.0]\n[output]\n\
+         plots = [{{ line = \"rms_body_acc_wk\", x = \"u\", by = \"c_copt\", panels = \"mn_ms\" }}, {{ line = \"dlc\", x = \"u\" }}]\n"
+    );
+    write_study(tmp.path(), "lines.toml", &text);
+    let o = ridestudy(tmp.path()).args(["check", "lines.toml"]).output().unwrap();
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    let named = "plots: line of rms_body_acc_wk against u, by c_copt, in panels of mn_ms, line of dlc against u";
+    assert!(o.status.success() && stdout.contains(named), "{stdout}");
+    let (dir, _) = run_text(tmp.path(), "lines", &text);
+    let stems = ["line-dlc-u", "line-rms_body_acc_wk-u-by-c_copt-panels-mn_ms"];
+    check_plots(&dir, &stems, &["u [m/s]"]);
+    let chosen = svg_text(&dir, stems[1]);
+    for words in ["rms_body_acc_wk [m/s²]", "c/c_opt = 0.5", "c/c_opt = 2", "m_n/m_s = 0.08", "m_n/m_s = 0.16"] {
+        assert!(chosen.contains(words), "no {words:?}");
+    }
+    let held = svg_text(&dir, stems[0]);
+    assert!(held.contains("dlc [-]") && held.contains("at their first value: m_n/m_s = 0.08, c/c_opt = 0.5"));
+    let page = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    for (stem, caption) in
+        [(stems[0], "dlc against u"), (stems[1], "rms_body_acc_wk against u, a curve per c_copt, a panel per mn_ms")]
+    {
+        assert!(page.contains(&format!("data-stem=\"{stem}\"")), "no figure {stem} on the page");
+        assert!(page.contains(&format!("<figcaption>{caption} <span")), "no caption {caption:?}");
+    }
+    std::fs::remove_dir_all(dir.join("plots")).unwrap();
+    let o = ridestudy(tmp.path()).arg("plot").arg(&dir).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    check_plots(&dir, &stems, &["u [m/s]"]);
 }

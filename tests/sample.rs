@@ -266,7 +266,7 @@ fn sampled_studies_are_checked() {
                 "{base}[axes]\nk = {{ uniform = [2e4, 4e4] }}\nc = 1000.0\n{sample}[output]\nplots = [\"heatmap\"]\n"
             ),
             "output.plots",
-            "a heatmap needs a grid",
+            "it needs a grid",
         ),
         (
             format!(

@@ -13,6 +13,7 @@
 //! | `frf_body_acc`, `frf_tyre_load` | `frf = true`, the model's frf curves | `frf_body_acc.*`, `frf_tyre_load.*` |
 //! | `heatmap` | two swept axes | `heatmap-<column>[-<axis>-<value>…].*` |
 //! | `{ heatmap = "column", x, y, levels, feasible, best }` | two swept axes | `heatmap-<column>-<x>-<y>[-<axis>-<value>…].*` |
+//! | `{ line = "column", x, by, panels }` | a swept axis for x and one for each of `by`, `panels` | `line-<column>-<x>[-by-<by>][-panels-<panels>].*` |
 //! | `nodes` | two axles on rigid tyres | `nodes.*` |
 //! | `pareto` | a road and the model's comfort and road-holding columns, or an `[optimize]` curve | `pareto.*` |
 //! | `free_oscillation` | two axles on rigid tyres | `free_oscillation-<point>.*` |
@@ -72,6 +73,7 @@ mod heatmap;
 mod history;
 mod label;
 mod layouts;
+mod line;
 mod lines;
 mod modes;
 mod nodes;
@@ -190,6 +192,10 @@ pub fn draw_noted(study: &Study, dir: &OutputDir) -> Result<(Vec<PathBuf>, Vec<S
     }
     for spec in &study.output.heatmaps {
         written.extend(heatmap::draw_chosen(&p, spec)?);
+    }
+    for spec in &study.output.line_plots {
+        spec.suits(study).map_err(|(why, _)| p.unsuitable("line", why))?;
+        written.extend(line::draw(&p, spec)?);
     }
     Ok((written, p.notes.into_inner()))
 }

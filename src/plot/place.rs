@@ -10,6 +10,9 @@ fn overlaps(a: Rect, b: Rect) -> bool {
     a.0 < b.2 && b.0 < a.2 && a.1 < b.3 && b.1 < a.3
 }
 
+/// How many rings of candidates out from its point a label is tried at.
+const RINGS: i32 = 12;
+
 /// Places labels one after the other.
 pub(crate) struct Placer {
     bounds: Rect,
@@ -33,10 +36,22 @@ impl Placer {
     /// Places a label of `size` (w, h) near `anchor`; the nearest free candidate, or the
     /// least crowded one when none is free.
     pub fn place(&mut self, anchor: (i32, i32), size: (i32, i32)) -> Placed {
+        self.search(anchor, size, RINGS, true).unwrap_or(Placed { at: anchor, leader: false })
+    }
+
+    /// Places a label of `size` near `anchor` on a free spot at most `rings` rings out, or
+    /// nowhere (`None`, nothing taken): for a label the plot can do without.
+    pub fn place_free(&mut self, anchor: (i32, i32), size: (i32, i32), rings: i32) -> Option<Placed> {
+        self.search(anchor, size, rings.min(RINGS), false)
+    }
+
+    /// The nearest free candidate within `rings` rings, taken; else, when `crowded`, the
+    /// least crowded one.
+    fn search(&mut self, anchor: (i32, i32), size: (i32, i32), rings: i32, crowded: bool) -> Option<Placed> {
         let (w, h) = size;
         let gap = 10;
         let mut best: Option<(usize, Rect, bool)> = None;
-        for ring in 0..12 {
+        for ring in 0..rings {
             let d = ring * (h + 2);
             let candidates = [
                 (anchor.0 + gap + d / 2, anchor.1 - h / 2),
@@ -60,17 +75,20 @@ impl Placer {
                 let clashes = self.taken.iter().filter(|t| overlaps(**t, rect)).count();
                 if clashes == 0 {
                     self.taken.push(rect);
-                    return Placed { at: (x, y), leader: ring > 0 };
+                    return Some(Placed { at: (x, y), leader: ring > 0 });
                 }
                 if best.is_none_or(|b| clashes < b.0) {
                     best = Some((clashes, rect, ring > 0));
                 }
             }
         }
+        if !crowded {
+            return None;
+        }
         let (_, rect, leader) =
             best.unwrap_or((0, (anchor.0 + gap, anchor.1 - h / 2, anchor.0 + gap + w, anchor.1 + h / 2), false));
         self.taken.push(rect);
-        Placed { at: (rect.0, rect.1), leader }
+        Some(Placed { at: (rect.0, rect.1), leader })
     }
 }
 
@@ -102,6 +120,15 @@ mod tests {
                 assert!(!overlaps(*a, (m.0 - 7, m.1 - 7, m.0 + 7, m.1 + 7)), "label {i} covers marker {k}");
             }
         }
+    }
+
+    /// A label with no free spot near its point is left out, taking nothing.
+    #[test]
+    fn a_label_without_room_is_left_out() {
+        let mut placer = Placer::new((0, 0, 200, 40), [((100, 20), 7)]);
+        assert_eq!(placer.place_free((100, 20), (80, 18), 2), Some(Placed { at: (110, 11), leader: false }));
+        assert_eq!(placer.place_free((100, 20), (80, 18), 2), Some(Placed { at: (10, 11), leader: false }));
+        assert_eq!(placer.place_free((100, 20), (80, 18), 2), None);
     }
 
     #[test]

@@ -39,7 +39,13 @@ fn evenly_spaced(v: &[f64]) -> bool {
 impl Sweep {
     /// The dimension `dim` of a study.
     pub fn new(study: &Study, dim: usize) -> Self {
-        let axis = &study.axes[study.dims[dim][0]];
+        Self::of_axis(study, study.dims[dim][0])
+    }
+
+    /// The axis at position `axis` of the study's axes (a zip group's member by its own
+    /// values).
+    pub fn of_axis(study: &Study, axis: usize) -> Self {
+        let axis = &study.axes[axis];
         let input = &study.model.inputs()[axis.input];
         let values: Vec<f64> = (0..axis.values.len()).map(|i| axis.values.value(i)).collect();
         let spacing = match (&study.input_kind(axis.input), &axis.values) {

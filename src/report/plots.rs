@@ -62,7 +62,8 @@ fn what(kind: &str, study: &Study) -> Option<&'static str> {
         "modes" => "Mode shapes",
         "sensitivity" => "Sobol' indices S1 and ST with their 95 % bootstrap half-widths",
         "scatter" => "Scatter matrix of the sampled inputs against the outputs",
-        "lines" | "line" => "Outputs against the swept axis",
+        "lines" => "Outputs against the swept axis",
+        "line" => "Line plot",
         "history" => "Time history",
         _ => return None,
     })
@@ -75,6 +76,9 @@ pub fn caption(study: &Study, stem: &str) -> String {
     let words = words(stem);
     let Some(kind) = words.first() else { return stem.to_string() };
     let Some(what) = what(kind.as_str(), study) else { return format!("Plot {stem}") };
+    if let (true, Some(text)) = (kind == "line", line_caption(&words)) {
+        return text;
+    }
     let schema = study.table();
     let is_input = |w: &str| study.model.input_index(w).is_some();
     let is_output = |w: &str| schema.fields.iter().any(|f| f.name == w) && !is_input(w);
@@ -113,6 +117,21 @@ pub fn caption(study: &Study, stem: &str) -> String {
         text.push_str(&format!(", at {}", at.join(", ")));
     }
     text
+}
+
+/// The caption of a line plot, from `line-<column>-<x>[-by-<by>][-panels-<panels>]`: `dlc
+/// against u, a curve per c, a panel per k`.
+fn line_caption(words: &[String]) -> Option<String> {
+    let [_, column, x, rest @ ..] = words else { return None };
+    let mut text = format!("{column} against {x}");
+    for pair in rest.chunks(2) {
+        match pair {
+            [key, axis] if key == "by" => text.push_str(&format!(", a curve per {axis}")),
+            [key, axis] if key == "panels" => text.push_str(&format!(", a panel per {axis}")),
+            _ => return None,
+        }
+    }
+    Some(text)
 }
 
 /// The words of a file name: split at `-`, a `-` doubled giving its next word a minus sign
@@ -222,6 +241,9 @@ columns = ["rms_body_acc_wk", "dlc"]
         assert!(caption(&s, "free_oscillation-3").ends_with(", point 3"));
         assert_eq!(caption(&s, "mystery-plot"), "Plot mystery-plot");
         assert!(caption(&s, "sensitivity").starts_with("Sobol' indices"));
+        assert_eq!(caption(&s, "line-dlc-u-by-c-panels-k"), "dlc against u, a curve per c, a panel per k");
+        assert_eq!(caption(&s, "line-dlc-u"), "dlc against u");
+        assert_eq!(caption(&s, "line-dlc"), "Line plot: dlc");
     }
 
     #[test]

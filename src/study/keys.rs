@@ -380,6 +380,14 @@ pub const LINES: &[Key] = &[key(
     "one to six numeric outputs",
 )];
 
+/// A line plot among `[output] plots`.
+pub const LINE: &[Key] = &[
+    key("line", "string", "required", "", "{ line = \"rms_travel\" }", "the numeric column drawn"),
+    key("x", "string", "the first other swept axis", "", "x = \"u\"", "the axis across"),
+    key("by", "string", "— (one curve)", "", "by = \"c\"", "a curve per value of this axis (at most 8)"),
+    key("panels", "string", "— (one panel)", "", "panels = \"k\"", "a panel per value of this axis (at most 6)"),
+];
+
 /// `[optimize]`.
 pub const OPTIMIZE: &[Key] = &[
     key(
@@ -498,6 +506,7 @@ pub const TABLES: &[Table] = &[
     Table { name: "heatmap table", doc: "a heatmap among [output] plots", keys: HEATMAP },
     Table { name: "scatter table", doc: "a scatter matrix among [output] plots", keys: SCATTER },
     Table { name: "lines table", doc: "the lines plot among [output] plots", keys: LINES },
+    Table { name: "line table", doc: "a line plot among [output] plots", keys: LINE },
     Table { name: "[optimize]", doc: "a design optimisation per point of the axes", keys: OPTIMIZE },
     Table { name: "[optimize] pareto", doc: "the trade-off curve", keys: OPTIMIZE_PARETO },
     Table { name: "[sample]", doc: "how the distribution axes are drawn", keys: SAMPLE },

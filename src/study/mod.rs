@@ -20,7 +20,7 @@ use std::path::{Path, PathBuf};
 
 pub use crate::road::{Band, Method, Road};
 pub use optimize::{Optimize, Pareto, Vary};
-pub use plots::{Best, HeatmapSpec, PlotKind};
+pub use plots::{Best, HeatmapSpec, LineAxes, LineSpec, PlotKind};
 pub use sample::{Distribution, Sample, Sampled, Sensitivity};
 pub use validate::{from_text, is_valid_name};
 
@@ -155,6 +155,8 @@ pub struct Output {
     pub plots: Vec<PlotKind>,
     /// Heatmaps of chosen columns (the table entries of `plots`).
     pub heatmaps: Vec<HeatmapSpec>,
+    /// Line plots of chosen columns (`{ line = "column", x, by, panels }` among `plots`).
+    pub line_plots: Vec<LineSpec>,
     /// The outputs of the scatter matrix (`{ scatter = [...] }`; empty: the default ones),
     /// as positions in the model's output list.
     pub scatter: Vec<usize>,

@@ -2,9 +2,14 @@
 //! study is refused at check time, not after its run, for a plot it cannot draw.
 
 use super::Study;
-use super::expr::Constraint;
 use crate::models::geometry::Body;
 use std::fmt;
+
+mod heatmap;
+mod line;
+
+pub use heatmap::{Best, HeatmapSpec};
+pub use line::{LineAxes, LineSpec};
 
 /// A plot of `[output] plots`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -87,7 +92,7 @@ impl PlotKind {
     /// study lacks is the reason it is refused. The plot's module in `src/plot/` draws
     /// what these promise; neither names a model (a model's body, families of columns and
     /// curves are its [`Geometry`](crate::models::geometry::Geometry)).
-    pub fn needs(self, study: &Study) -> Vec<Need> {
+    pub fn needs(self, study: &Study) -> Vec<Need<'static>> {
         use Need::*;
         match self {
             PlotKind::FrfBodyAcc | PlotKind::FrfTyreLoad => vec![FrfCurves(self.name()), FrfTable],
@@ -125,9 +130,10 @@ impl PlotKind {
     }
 }
 
-/// What a plot kind can need of a study.
+/// What a plot kind, or a chosen plot of `[output] plots` (a heatmap, a line plot), can need
+/// of a study.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Need {
+pub enum Need<'a> {
     /// A grid: list axes, no sampled inputs.
     Grid,
     /// Curves along list axes: no sampled inputs.
@@ -164,13 +170,24 @@ pub enum Need {
     Axis(&'static str),
     /// Time histories (`[output] history` of a `[time]` study).
     Histories,
+    /// A numeric column of the study's table: an input, or an output the study computes.
+    Number(&'a str),
+    /// The axis a plot's key names (`x = "c"`), swept over two or more values.
+    SweptAxis(&'static str, &'a str),
+    /// The axes two keys name, advancing independently: not one axis, not one zip group.
+    Independent((&'static str, &'a str), (&'static str, &'a str)),
+    /// At most this many values along the axis a key names, and what they are drawn as:
+    /// (key, axis, most, `"curves"`).
+    AtMost(&'static str, &'a str, usize, &'static str),
 }
 
-impl Need {
+impl Need<'_> {
     /// `Err((why not, what to do))` when `study` lacks it.
     pub fn met(self, study: &Study) -> Result<(), (String, String)> {
         let geometry = study.model.geometry();
         match self {
+            Need::Number(name) => numeric(study, name),
+            Need::SweptAxis(..) | Need::Independent(..) | Need::AtMost(..) => self.met_by_axes(study),
             Need::AnyColumn(names) => computes_one(study, names),
             Need::Headline => computes_one(study, study.model.spec().headline),
             Need::Comfort => computes_one(study, geometry.comfort),
@@ -182,7 +199,7 @@ impl Need {
 
     /// The needs of the study file's tables: `Err((why not, what to do))` when it lacks one.
     fn met_by_study(self, study: &Study) -> Result<(), (String, String)> {
-        let swept = (0..study.dims.len()).filter(|&d| study.axes[study.dims[d][0]].values.len() > 1).count();
+        let swept = study.swept_dims().len();
         let fail = |why: &str, fix: &str| Err((why.to_string(), fix.to_string()));
         match self {
             Need::Grid if study.sample.is_some() => Err(not_a_grid()),
@@ -210,7 +227,13 @@ impl Need {
                     "it draws columns against a swept axis and the study sweeps none".into(),
                     "sweep an input in [axes]".into(),
                 ),
-                _ => ("it needs two swept axes of two or more values each".into(), "sweep two inputs in [axes]".into()),
+                _ => {
+                    let n = ["two", "three"].get(n - 2).map_or(n.to_string(), |w| w.to_string());
+                    (
+                        format!("it needs {n} swept axes of two or more values each"),
+                        format!("sweep {n} inputs in [axes]"),
+                    )
+                }
             }),
             Need::FrfTable if study.output.frf.is_none() => fail(
                 "it draws the frequency-response table, which the study does not write",
@@ -252,6 +275,61 @@ impl Need {
                 "remove `modes` from [output] plots".into(),
             )),
             _ => Ok(()),
+        }
+    }
+}
+
+impl Need<'_> {
+    /// The needs of the axes a chosen plot names: `Err((why not, what to do))` when it lacks
+    /// one.
+    fn met_by_axes(self, study: &Study) -> Result<(), (String, String)> {
+        let swept: Vec<&str> =
+            study.swept_dims().into_iter().flat_map(|d| study.dims[d].iter().map(|&a| study.axes[a].name)).collect();
+        match self {
+            Need::SweptAxis(key, axis) if !swept.contains(&axis) => Err((
+                format!("{key}: `{}` is not a swept axis", crate::study::echo::short(axis)),
+                format!("name one of {}", swept.join(", ")),
+            )),
+            Need::Independent((k, a), (l, b)) if a == b => {
+                Err((format!("{k} and {l} both name `{a}`"), "name two different swept axes".into()))
+            }
+            Need::Independent((k, a), (l, b)) if study.dim_of(a) == study.dim_of(b) => Err((
+                format!("`{a}` and `{b}` advance together (one zip group)"),
+                format!("put two independent axes on {k} and {l}"),
+            )),
+            Need::AtMost(key, axis, most, what) => match study.axes.iter().find(|a| a.name == axis) {
+                Some(a) if a.values.len() > most as u64 => Err((
+                    format!("{key}: `{axis}` has {} values and it draws at most {most} {what}", a.values.len()),
+                    format!("put `{axis}` on x, or sweep it over at most {most} values"),
+                )),
+                _ => Ok(()),
+            },
+            _ => Ok(()),
+        }
+    }
+}
+
+/// `Err((why not, what to do))` unless `name` is a numeric column of the study's table (an
+/// input, or an output it computes).
+fn numeric(study: &Study, name: &str) -> Result<(), (String, String)> {
+    use crate::table::Kind;
+    let schema = study.table();
+    match schema.fields.iter().find(|f| f.name == name) {
+        Some(f) if matches!(f.kind, Kind::F64 | Kind::U32 | Kind::Bool) => Ok(()),
+        Some(_) => Err(crate::study::validate::label_refusal(study.model, name)
+            .unwrap_or_else(|| (format!("`{name}` is a label column"), "draw a numeric column".into()))),
+        None if study.model.output_index(name).is_some() => {
+            Err((format!("the study does not compute `{name}`"), format!("add \"{name}\" to [output] columns")))
+        }
+        None => {
+            let names: Vec<&str> = schema.fields.iter().map(|f| f.name).collect();
+            let close = crate::study::validate::did_you_mean(name, &names)
+                .map(|c| format!("did you mean `{c}`? "))
+                .unwrap_or_default();
+            Err((
+                format!("`{}` is not a column of the study", crate::study::echo::short(name)),
+                format!("{close}name one of {}", names.join(", ")),
+            ))
         }
     }
 }
@@ -310,111 +388,10 @@ impl Describe for Body {
     }
 }
 
-/// A heatmap of a chosen column, `{ heatmap = "rms_travel", x = "c", y = "k", levels = [0.01],
-/// feasible = ["dlc <= 0.3"], best = "min" }` in `[output] plots`.
-#[derive(Clone, Debug, PartialEq)]
-pub struct HeatmapSpec {
-    /// The column coloured (an input or a computed output).
-    pub column: String,
-    /// The axis along x (default: the longer of the two longest swept, the later in file order).
-    pub x: Option<String>,
-    /// The axis along y.
-    pub y: Option<String>,
-    /// Contour levels of the column, labelled.
-    pub levels: Vec<f64>,
-    /// Constraints: the boundary of each drawn, the cells outside any of them shaded.
-    pub feasible: Vec<Constraint>,
-    /// Which point to mark as the best (within the feasible cells).
-    pub best: Best,
-}
-
-/// The point a heatmap marks.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Best {
-    /// The least value (the default).
-    Min,
-    /// The greatest value.
-    Max,
-    /// None.
-    None,
-}
-
-impl HeatmapSpec {
-    /// The keys of the table form, for the did-you-mean of an unknown key.
-    pub const KEYS: [&'static str; 6] = super::keys::names(super::keys::HEATMAP);
-
-    /// Whether `study` can draw it: `Err((why not, what to do))` when it cannot.
-    pub fn suits(&self, study: &Study) -> Result<(), (String, String)> {
-        if study.sample.is_some() {
-            return Err(not_a_grid());
-        }
-        let schema = study.table();
-        let numeric = |name: &str| -> Result<(), (String, String)> {
-            let field = schema.fields.iter().find(|f| f.name == name);
-            match field {
-                Some(f)
-                    if matches!(
-                        f.kind,
-                        crate::table::Kind::F64 | crate::table::Kind::U32 | crate::table::Kind::Bool
-                    ) =>
-                {
-                    Ok(())
-                }
-                Some(_) => Err(crate::study::validate::label_refusal(study.model, name)
-                    .unwrap_or_else(|| (format!("`{name}` is a label column"), "colour a numeric column".into()))),
-                None if study.model.output_index(name).is_some() => {
-                    Err((format!("the study does not compute `{name}`"), format!("add \"{name}\" to [output] columns")))
-                }
-                None => {
-                    let names: Vec<&str> = schema.fields.iter().map(|f| f.name).collect();
-                    let close = crate::study::validate::did_you_mean(name, &names)
-                        .map(|c| format!("did you mean `{c}`? "))
-                        .unwrap_or_default();
-                    Err((
-                        format!("`{}` is not a column of the study", crate::study::echo::short(name)),
-                        format!("{close}name one of {}", names.join(", ")),
-                    ))
-                }
-            }
-        };
-        numeric(&self.column)?;
-        for c in &self.feasible {
-            numeric(&c.column)?;
-        }
-        let swept: Vec<&str> = (0..study.dims.len())
-            .filter(|&d| study.axes[study.dims[d][0]].values.len() > 1)
-            .flat_map(|d| study.dims[d].iter().map(|&a| study.axes[a].name))
-            .collect();
-        if swept.len() < 2 {
-            return Err((
-                "it needs two swept axes of two or more values each".into(),
-                "sweep two inputs in [axes]".into(),
-            ));
-        }
-        let dim_of =
-            |name: &str| (0..study.dims.len()).find(|&d| study.dims[d].iter().any(|&a| study.axes[a].name == name));
-        for axis in [&self.x, &self.y].into_iter().flatten() {
-            if !swept.contains(&axis.as_str()) {
-                let axis = crate::study::echo::short(axis);
-                return Err((format!("`{axis}` is not a swept axis"), format!("name one of {}", swept.join(", "))));
-            }
-        }
-        if let (Some(x), Some(y)) = (&self.x, &self.y)
-            && dim_of(x) == dim_of(y)
-        {
-            return Err((
-                format!("`{x}` and `{y}` advance together (one zip group)"),
-                "put two independent axes on x and y".into(),
-            ));
-        }
-        Ok(())
-    }
-}
-
 /// Why a heatmap cannot draw a sampled study, and what to draw instead.
 fn not_a_grid() -> (String, String) {
     (
-        "a heatmap needs a grid and the study's sampled inputs are scattered points".into(),
+        "it needs a grid and the study's sampled inputs are scattered points".into(),
         "draw `scatter` (each sampled input against the outputs) or `pareto` instead, or sweep the inputs as list axes"
             .into(),
     )
@@ -427,10 +404,30 @@ fn sampled_names(study: &Study) -> String {
 
 impl Study {
     /// The plots the study asks for, named as `check` lists them: the kinds, then each
-    /// chosen heatmap (`heatmap of rms_travel`). Empty when it asks for none.
+    /// chosen heatmap (`heatmap of rms_travel`) and line plot (`line of dlc against u, by
+    /// c`). Empty when it asks for none.
     pub fn plot_names(&self) -> Vec<String> {
         let kinds = self.output.plots.iter().map(|p| p.name().to_string());
-        kinds.chain(self.output.heatmaps.iter().map(|h| format!("heatmap of {}", h.column))).collect()
+        let heatmaps = self.output.heatmaps.iter().map(|h| format!("heatmap of {}", h.column));
+        kinds.chain(heatmaps).chain(self.output.line_plots.iter().map(|l| l.describe(self))).collect()
+    }
+
+    /// The dimensions swept over two or more values, in file order.
+    pub fn swept_dims(&self) -> Vec<usize> {
+        (0..self.dims.len()).filter(|&d| self.axes[self.dims[d][0]].values.len() > 1).collect()
+    }
+
+    /// The dimension of the axis at position `axis` of [`Study::axes`].
+    ///
+    /// # Panics
+    /// When `axis` is not a position of `axes`.
+    pub fn dim_of_axis(&self, axis: usize) -> usize {
+        self.dims.iter().position(|d| d.contains(&axis)).expect("every axis is in a dimension")
+    }
+
+    /// The dimension of the axis named `name`, if it is one.
+    pub fn dim_of(&self, name: &str) -> Option<usize> {
+        self.axes.iter().position(|a| a.name == name).map(|a| self.dim_of_axis(a))
     }
 }
 
@@ -495,7 +492,7 @@ mod tests {
             (r#"{ heatmap = "rms_travle" }"#, Some("did you mean `rms_travel`?")),
             (r#"{ heatmap = "comfort" }"#, Some("`comfort` is a label, not a number")),
             (r#"{ heatmap = "rms_travel", x = "b" }"#, Some("`b` is not a swept axis")),
-            (r#"{ heatmap = "rms_travel", x = "c", y = "c" }"#, Some("advance together")),
+            (r#"{ heatmap = "rms_travel", x = "c", y = "c" }"#, Some("x and y both name `c`")),
             (r#"{ heatmap = "rms_travel", xaxis = "c" }"#, Some("unknown key `xaxis` in a heatmap")),
             (
                 r#"{ heatmap = "rms_travel", feasible = ["dlc < 0.3"] }"#,
@@ -525,5 +522,63 @@ mod tests {
         assert!(refusal(&sorted).is_some_and(|e| e.contains("did you mean `rms_travel`?")));
         let sorted = format!("{base}columns = [\"dlc\"]\nsummary_sort = \"rms_travel\"\n");
         assert!(refusal(&sorted).is_some_and(|e| e.contains("add \"rms_travel\" to [output] columns")));
+    }
+
+    /// A chosen line plot is refused at check time, at its line, for each key that would stop
+    /// it from being drawn, with what to write instead.
+    #[test]
+    fn chosen_line_plots_are_checked() {
+        let base = format!(
+            "{QC}[axes]\nk = [2e4, 4e4]\nc = {{ linspace = [500.0, 4500.0, 9] }}\nu = [10.0, 20.0]\n[road]\nclass = \"C\"\n[output]\n"
+        );
+        let plot = |entry: &str| format!("{base}plots = [\n  \"pareto\",\n  {entry},\n]\n");
+        let cases = [
+            (r#"{ line = "rms_travel", x = "c", by = "k", panels = "u" }"#, None),
+            (r#"{ line = "rms_travel" }"#, None),
+            (r#"{ line = "k", x = "u" }"#, None),
+            (r#"{ line = "rms_travle" }"#, Some("did you mean `rms_travel`?")),
+            (r#"{ line = "comfort" }"#, Some("`comfort` is a label, not a number")),
+            (r#"{ line = "rms_travel", x = "b" }"#, Some("x: `b` is not a swept axis")),
+            (r#"{ line = "rms_travel", by = "m_s" }"#, Some("by: `m_s` is not a swept axis")),
+            (r#"{ line = "rms_travel", x = "c", by = "c" }"#, Some("x and by both name `c`")),
+            (r#"{ line = "rms_travel", by = "k", panels = "k" }"#, Some("by and panels both name `k`")),
+            (r#"{ line = "rms_travel", by = "c" }"#, Some("by: `c` has 9 values and it draws at most 8 curves")),
+            (
+                r#"{ line = "rms_travel", panels = "c" }"#,
+                Some("panels: `c` has 9 values and it draws at most 6 panels"),
+            ),
+            (
+                r#"{ line = "rms_travel", bye = "k" }"#,
+                Some("did you mean `by`? (a line plot takes line, x, by, panels)"),
+            ),
+            (r#"{ line = "rms_travel", colour = "k" }"#, Some("unknown key `colour` in a line plot")),
+            (r#"{ line = 3 }"#, Some("line plot `line` is a integer")),
+            (r#"{ line = "rms_travel", x = ["c"] }"#, Some("line plot `x` is a array")),
+        ];
+        for (entry, refused) in cases {
+            let text = plot(entry);
+            match (refusal(&text), refused) {
+                (None, None) => {}
+                (Some(e), Some(why)) => {
+                    assert!(e.contains(why) && e.contains("output.plots") && e.contains("s.toml:16:"), "{e}\n{text}")
+                }
+                (got, want) => panic!("{got:?} instead of {want:?}\n{text}"),
+            }
+        }
+        // two axes of one zip group, three swept axes asked of two, one plot asked twice
+        let zipped = format!(
+            "{QC}[axes]\nk = [2e4, 4e4]\nc = [500.0, 1000.0]\n[grid]\nzip = [[\"k\", \"c\"]]\n[road]\nclass = \"C\"\nu = 20.0\n[output]\n"
+        );
+        let e =
+            refusal(&format!("{zipped}plots = [{{ line = \"dlc\", x = \"k\", by = \"c\" }}]\n")).unwrap_or_default();
+        assert!(e.contains("`k` and `c` advance together (one zip group)"), "{e}");
+        let e = refusal(&format!("{zipped}plots = [{{ line = \"dlc\", by = \"c\" }}]\n")).unwrap_or_default();
+        assert!(e.contains("it needs two swept axes"), "{e}");
+        let twice = format!("{base}plots = [{{ line = \"dlc\", x = \"c\" }}, {{ line = \"dlc\", x = \"c\" }}]\n");
+        assert!(refusal(&twice).is_some_and(|e| e.contains("the line plot of `dlc` against `c` is asked for twice")));
+        let sampled = format!(
+            "{QC}k = 3e4\n[axes]\nc = {{ uniform = [500.0, 1000.0] }}\n[sample]\nn = 8\n[road]\nclass = \"C\"\nu = 20.0\n[output]\nplots = [{{ line = \"dlc\" }}]\n"
+        );
+        assert!(refusal(&sampled).is_some_and(|e| e.contains("needs a grid")), "{:?}", refusal(&sampled));
     }
 }

@@ -3,11 +3,22 @@
 
 use super::*;
 use crate::study::expr::Constraint;
-use crate::study::{Best, HeatmapSpec};
+use crate::study::{Best, HeatmapSpec, LineSpec};
 
-/// The entries of `[output] plots`: the plots, the chosen heatmaps, the outputs of the
-/// scatter matrix and of the lines plot.
-type Plots = (Vec<PlotKind>, Vec<HeatmapSpec>, (Vec<usize>, Vec<usize>));
+/// The entries of `[output] plots`.
+#[derive(Default)]
+struct Plots {
+    /// The plots named.
+    kinds: Vec<PlotKind>,
+    /// The chosen heatmaps.
+    heatmaps: Vec<HeatmapSpec>,
+    /// The chosen line plots.
+    line_plots: Vec<LineSpec>,
+    /// The outputs of the scatter matrix.
+    scatter: Vec<usize>,
+    /// The outputs of the lines plot.
+    lines: Vec<usize>,
+}
 
 /// What `[output]` is checked against: the rest of the study.
 #[derive(Clone, Copy)]
@@ -32,6 +43,7 @@ pub(super) struct OutputContext<'a> {
 pub(super) struct PlotSpans {
     pub named: Vec<std::ops::Range<usize>>,
     pub heatmaps: Vec<std::ops::Range<usize>>,
+    pub line_plots: Vec<std::ops::Range<usize>>,
 }
 
 impl Validator<'_> {
@@ -54,6 +66,7 @@ impl Validator<'_> {
             columns,
             plots: Vec::new(),
             heatmaps: Vec::new(),
+            line_plots: Vec::new(),
             scatter: Vec::new(),
             lines: Vec::new(),
             summary_sort: None,
@@ -68,7 +81,7 @@ impl Validator<'_> {
         let Some(raw) = raw else { return (output, PlotSpans::default()) };
         let r = raw.get_ref();
         let columns = &output.columns;
-        let ((plots, heatmaps, (scatter, lines)), spans) = self.plots(model, r.plots.as_ref(), columns);
+        let (plots, spans) = self.plots(model, r.plots.as_ref(), columns);
         output.frf = self.kept(self.frf(r)).flatten();
         output.peak_band = self
             .kept(self.pair(r.peak_band.as_ref(), "output.peak_band", DEFAULT_PEAK_BAND))
@@ -80,8 +93,9 @@ impl Validator<'_> {
         output.feasible = self.feasible(model, r.feasible.as_ref(), columns);
         output.pareto =
             r.pareto.as_ref().and_then(|p| self.kept(self.pareto_column(model, p, columns, cx.axes, cx.optimizing)));
-        output.cloud = self.kept(self.cloud(r, cx.optimizing && plots.contains(&PlotKind::Pareto))).flatten();
-        (output.plots, output.heatmaps, output.scatter, output.lines) = (plots, heatmaps, scatter, lines);
+        output.cloud = self.kept(self.cloud(r, cx.optimizing && plots.kinds.contains(&PlotKind::Pareto))).flatten();
+        (output.plots, output.heatmaps, output.line_plots) = (plots.kinds, plots.heatmaps, plots.line_plots);
+        (output.scatter, output.lines) = (plots.scatter, plots.lines);
         (output, spans)
     }
 
@@ -409,16 +423,16 @@ impl Validator<'_> {
         }
     }
 
-    /// The entries of `[output] plots`: names of plots, and tables of chosen heatmaps, scatter
-    /// matrices and lines plots (each refused at its line, the others read on), with where
-    /// each accepted one is written.
+    /// The entries of `[output] plots`: names of plots, and tables of chosen heatmaps, line
+    /// plots, scatter matrices and lines plots (each refused at its line, the others read
+    /// on), with where each accepted one is written.
     fn plots(
         &self,
         model: ModelKind,
         raw: Option<&Spanned<Vec<Spanned<toml::Value>>>>,
         columns: &[usize],
     ) -> (Plots, PlotSpans) {
-        let (mut plots, mut heatmaps, mut scatter, mut lines) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        let mut plots = Plots::default();
         let mut spans = PlotSpans::default();
         for entry in raw.map(|l| l.get_ref().as_slice()).unwrap_or_default() {
             let span = entry.span();
@@ -430,9 +444,16 @@ impl Validator<'_> {
                 toml::Value::Table(table) if table.contains_key("lines") => self
                     .chosen_outputs(model, span.clone(), table, columns, "lines", 6)
                     .map(|c| (PlotKind::Lines, Some(c))),
+                toml::Value::Table(table) if table.contains_key("line") => {
+                    if let Some(line) = self.kept(self.line_plot(span.clone(), table)) {
+                        plots.line_plots.push(line);
+                        spans.line_plots.push(span);
+                    }
+                    continue;
+                }
                 toml::Value::Table(table) => {
                     if let Some(heatmap) = self.kept(self.heatmap(span.clone(), table)) {
-                        heatmaps.push(heatmap);
+                        plots.heatmaps.push(heatmap);
                         spans.heatmaps.push(span);
                     }
                     continue;
@@ -446,14 +467,14 @@ impl Validator<'_> {
             };
             let Some((kind, chosen)) = self.kept(plot) else { continue };
             match (kind, chosen) {
-                (PlotKind::Scatter, Some(c)) => scatter = c,
-                (PlotKind::Lines, Some(c)) => lines = c,
+                (PlotKind::Scatter, Some(c)) => plots.scatter = c,
+                (PlotKind::Lines, Some(c)) => plots.lines = c,
                 _ => {}
             }
-            plots.push(kind);
+            plots.kinds.push(kind);
             spans.named.push(span);
         }
-        ((plots, heatmaps, (scatter, lines)), spans)
+        (plots, spans)
     }
 
     /// A plot named in `[output] plots`.
@@ -531,38 +552,62 @@ impl Validator<'_> {
         Ok(chosen)
     }
 
+    /// The keys of a chosen plot's table (`what`: "heatmap", "line plot"), each one it takes.
+    fn plot_keys(
+        &self,
+        span: std::ops::Range<usize>,
+        table: &toml::Table,
+        what: &str,
+        keys: &[&str],
+    ) -> Result<(), StudyError> {
+        let Some(k) = table.keys().find(|k| !keys.contains(&k.as_str())) else { return Ok(()) };
+        let takes = format!("a {what} takes {}", keys.join(", "));
+        let hint = match did_you_mean(k, keys) {
+            Some(close) => format!("did you mean `{close}`? ({takes})"),
+            None => takes,
+        };
+        self.err(span, "output.plots", format!("unknown key `{}` in a {what}", echo::short(k)), hint)
+    }
+
+    /// The name a chosen plot's key gives (a column or an axis), if given.
+    fn plot_text(
+        &self,
+        span: std::ops::Range<usize>,
+        table: &toml::Table,
+        what: &str,
+        name: &str,
+    ) -> Result<Option<String>, StudyError> {
+        match table.get(name) {
+            None => Ok(None),
+            Some(toml::Value::String(s)) => Ok(Some(s.clone())),
+            Some(v) => self.err(
+                span,
+                "output.plots",
+                format!("{what} `{name}` is a {}", v.type_str()),
+                "give a column or axis name as a string",
+            ),
+        }
+    }
+
+    /// `{ line = "column", x = "axis", by = "axis", panels = "axis" }`.
+    fn line_plot(&self, span: std::ops::Range<usize>, table: &toml::Table) -> Result<LineSpec, StudyError> {
+        self.plot_keys(span.clone(), table, "line plot", &LineSpec::KEYS)?;
+        let text = |name: &str| self.plot_text(span.clone(), table, "line plot", name);
+        let column = text("line")?.unwrap_or_default();
+        Ok(LineSpec { column, x: text("x")?, by: text("by")?, panels: text("panels")? })
+    }
+
     /// `{ heatmap = "column", x = "axis", y = "axis", levels = [...], feasible = [...], best = "min" }`.
     fn heatmap(&self, span: std::ops::Range<usize>, table: &toml::Table) -> Result<HeatmapSpec, StudyError> {
         let key = "output.plots";
-        for k in table.keys() {
-            if !HeatmapSpec::KEYS.contains(&k.as_str()) {
-                let hint = match did_you_mean(k, &HeatmapSpec::KEYS) {
-                    Some(close) => {
-                        format!("did you mean `{close}`? (a heatmap takes {})", HeatmapSpec::KEYS.join(", "))
-                    }
-                    None => format!("a heatmap takes {}", HeatmapSpec::KEYS.join(", ")),
-                };
-                return self.err(span, key, format!("unknown key `{}` in a heatmap", echo::short(k)), hint);
-            }
-        }
-        let text = |name: &str| -> Result<Option<String>, StudyError> {
-            match table.get(name) {
-                None => Ok(None),
-                Some(toml::Value::String(s)) => Ok(Some(s.clone())),
-                Some(v) => self.err(
-                    span.clone(),
-                    key,
-                    format!("heatmap `{name}` is a {}", v.type_str()),
-                    "give a column or axis name as a string",
-                ),
-            }
-        };
+        self.plot_keys(span.clone(), table, "heatmap", &HeatmapSpec::KEYS)?;
+        let text = |name: &str| self.plot_text(span.clone(), table, "heatmap", name);
         let Some(column) = text("heatmap")? else {
             return self.err(
                 span,
                 key,
                 "a table among the plots without `heatmap`",
-                "give the column to colour: { heatmap = \"rms_travel\", x = \"c\", y = \"k\" }",
+                "give the column to colour: { heatmap = \"rms_travel\", x = \"c\", y = \"k\" }, or to draw: { line = \"rms_travel\", x = \"u\" }",
             );
         };
         let numbers =
@@ -648,6 +693,32 @@ impl Validator<'_> {
                     fix,
                 ));
             }
+        }
+        self.check_line_plots(study, &spans.line_plots);
+    }
+
+    /// Every line plot asked for suits the study and is asked for once (two alike would
+    /// write one file), each refused at its line.
+    fn check_line_plots(&self, study: &Study, spans: &[std::ops::Range<usize>]) {
+        let mut stems = Vec::new();
+        for (line, span) in study.output.line_plots.iter().zip(spans) {
+            let column = echo::short(&line.column);
+            if let Err((why, fix)) = line.suits(study) {
+                let problem = format!("the line plot of `{column}` cannot be drawn: {why}");
+                self.keep(self.err(span.clone(), "output.plots", problem, fix));
+                continue;
+            }
+            let stem = line.stem(study);
+            if stems.contains(&stem) {
+                let x = line.axes(study).map_or("", |a| study.axes[a.x].name);
+                self.keep(self.err(
+                    span.clone(),
+                    "output.plots",
+                    format!("the line plot of `{column}` against `{x}` is asked for twice"),
+                    "remove one, or give it another `by` or `panels`",
+                ));
+            }
+            stems.push(stem);
         }
     }
 }
