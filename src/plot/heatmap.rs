@@ -447,6 +447,100 @@ mod tests {
         assert_eq!(best_cell(&z, &vec![vec![true; 3]; 2], Best::Min), None);
     }
 
+    /// A heatmap of known values: z = 0 … 5 over x = 0, 1, 2 and y = 0, 1, one cell missing
+    /// and one outside the feasible set.
+    fn known() -> Heatmap {
+        use crate::plot::sweep::Spacing;
+        let sweep = |name: &'static str, n: usize| Sweep {
+            name,
+            unit: "m",
+            values: (0..n).map(|i| i as f64).collect(),
+            spacing: Spacing::Linear,
+        };
+        let mut infeasible = vec![vec![false; 3]; 2];
+        infeasible[0][2] = true;
+        Heatmap {
+            title: "known".into(),
+            subtitle: "known cells".into(),
+            x: sweep("x", 3),
+            y: sweep("y", 2),
+            z: vec![vec![0.0, 1.0, 2.0], vec![3.0, f64::NAN, 5.0]],
+            scale: ColourScale::new(0.0, 5.0),
+            bar: "z [m]".into(),
+            contours: Vec::new(),
+            unit: "m".into(),
+            boundaries: Vec::new(),
+            infeasible,
+            best: None,
+        }
+    }
+
+    /// The maps from value to pixel of the heatmap's x and y axes, read off its tick labels
+    /// (the colour bar's, right of x = 1000 px, left out).
+    fn axes(fig: &Heatmap) -> (impl Fn(f64) -> f64, impl Fn(f64) -> f64) {
+        use crate::plot::figure::record::texts;
+        let numbers: Vec<(f64, crate::plot::place::Rect)> = texts(fig)
+            .into_iter()
+            .filter(|(_, r)| r.2 < 1000)
+            .filter_map(|(t, r)| t.replace('−', "-").parse::<f64>().ok().map(|v| (v, r)))
+            .collect();
+        let bottom = numbers.iter().map(|n| n.1.3).max().unwrap();
+        let (xs, ys): (Vec<_>, Vec<_>) = numbers.into_iter().partition(|n| n.1.3 == bottom);
+        let fit = |ticks: Vec<(f64, f64)>| {
+            assert!(ticks.len() >= 2, "{ticks:?}");
+            let (a, b) = (ticks[0], ticks[ticks.len() - 1]);
+            move |v: f64| a.1 + (v - a.0) * (b.1 - a.1) / (b.0 - a.0)
+        };
+        let centre = |lo: i32, hi: i32| f64::from(lo + hi) / 2.0;
+        (
+            fit(xs.into_iter().map(|(v, r)| (v, centre(r.0, r.2))).collect()),
+            fit(ys.into_iter().map(|(v, r)| (v, centre(r.1, r.3))).collect()),
+        )
+    }
+
+    /// Each cell is filled with its value's colour (six values, six colours), the missing
+    /// cell grey, the infeasible cell its colour washed with white, and the margins around
+    /// the cells background.
+    #[test]
+    fn known_cells_have_their_colours() {
+        use crate::plot::colour::MISSING;
+        use crate::plot::figure::record::{at, pixels};
+        let fig = known();
+        let (px, py) = axes(&fig);
+        let image = pixels(&fig);
+        let pixel = |x: f64, y: f64| at(&image, (px(x).round() as i32, py(y).round() as i32));
+        let near = |got: [u8; 3], want: RGBColor| {
+            got.iter().zip([want.0, want.1, want.2]).all(|(&g, w)| (i32::from(g) - i32::from(w)).abs() <= 3)
+        };
+        let washed = |c: RGBColor| {
+            let w = |v: u8| (0.45 * f64::from(v) + 0.55 * 255.0).round() as u8;
+            RGBColor(w(c.0), w(c.1), w(c.2))
+        };
+        for (c, r, want) in [
+            (0, 0, fig.scale.colour(0.0)),
+            (1, 0, fig.scale.colour(1.0)),
+            (2, 0, washed(fig.scale.colour(2.0))),
+            (0, 1, fig.scale.colour(3.0)),
+            (1, 1, MISSING),
+            (2, 1, fig.scale.colour(5.0)),
+        ] {
+            // the centre of the cell and a point near its corner
+            for (dx, dy) in [(0.0, 0.0), (0.4, -0.4)] {
+                let got = pixel(c as f64 + dx, r as f64 + dy);
+                assert!(near(got, want), "cell ({c}, {r}) at +({dx}, {dy}): {got:?}, not {want:?}");
+            }
+        }
+        let colours: std::collections::HashSet<[u8; 3]> =
+            (0..3).flat_map(|c| (0..2).map(move |r| (c, r))).map(|(c, r)| pixel(c as f64, r as f64)).collect();
+        assert_eq!(colours.len(), 6, "a colour per value");
+        for (x, y) in [(-0.5, 1.5), (2.5, 1.5), (2.5, 0.5), (1.0, 1.5)] {
+            for (dx, dy) in [(0, -8), (8, 0)].into_iter().filter(|d| (d.0 > 0) == (x > 2.0)) {
+                let p = (px(x).round() as i32 + dx, py(y).round() as i32 + dy);
+                assert_eq!(at(&image, p), [255, 255, 255], "outside the cells at {p:?}");
+            }
+        }
+    }
+
     #[test]
     fn node_colours_are_clipped_to_their_quantiles() {
         let mut v: Vec<f64> = (0..100).map(|i| -0.1 - 0.02 * f64::from(i)).collect();
