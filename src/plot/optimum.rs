@@ -166,86 +166,103 @@ pub(crate) fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
+impl OptimumPlot {
+    /// The number of columns of panels.
+    fn columns(&self) -> usize {
+        if self.panels.len() > 3 { 2 } else { 1 }
+    }
+
+    /// Panel `k` in `cell`: its column against the sweep, its lines, bound and marked rows,
+    /// and the legend where they leave room; the x title on the bottom row only.
+    fn draw_panel<DB: DrawingBackend>(&self, k: usize, panel: &Panel, cell: &DrawingArea<DB, Shift>) -> DrawResult
+    where
+        DB::ErrorType: 'static,
+    {
+        let (n, cols) = (self.panels.len(), self.columns());
+        let all = panel.lines.iter().flatten().chain(&panel.failed).map(|p| p.1);
+        let (y0, y1) = range(all.chain(panel.bound.map(|b| b.0)));
+        let y = panel.span.clone().unwrap_or(AxisCoord::linear(y0, y1));
+        let bottom = k + cols >= n;
+        // a tick label every 36 pixels at most, so that labels never pile up
+        let height = cell.dim_in_pixel().1 as usize;
+        let y_labels = (height.saturating_sub(if bottom { 60 } else { 36 }) / 36).clamp(2, 10);
+        let mut chart = ChartBuilder::on(cell)
+            .margin(8)
+            .margin_right(24)
+            .x_label_area_size(if bottom { 52 } else { 28 })
+            .y_label_area_size(96)
+            .build_cartesian_2d(self.sweep.coord(), y.clone())?;
+        let x_desc = if bottom { self.sweep.title() } else { String::new() };
+        chart
+            .configure_mesh()
+            .x_desc(x_desc)
+            .y_desc(label::titled(&panel.name, &panel.unit))
+            .y_labels(y_labels)
+            .label_style(text(TICK))
+            .axis_desc_style(text(AXIS * 0.8))
+            .bold_line_style(RGBColor(215, 215, 215))
+            .light_line_style(RGBColor(243, 243, 243))
+            .draw()?;
+        if let Some((b, sign)) = panel.bound {
+            let (x0, x1) = (self.sweep.edges(0).0, self.sweep.edges(self.sweep.values.len() - 1).1);
+            let style = BOUND.stroke_width(2);
+            chart
+                .draw_series(DashedLineSeries::new([(x0, b), (x1, b)], 8, 6, style))?
+                .label(format!("{} {sign} {}", panel.name, label::value(b)))
+                .legend(move |(x, y)| {
+                    EmptyElement::at((x, y))
+                        + PathElement::new(vec![(0, 0), (SAMPLE * 2 / 5, 0)], style)
+                        + PathElement::new(vec![(SAMPLE * 3 / 5, 0), (SAMPLE, 0)], style)
+                });
+        }
+        for (g, line) in panel.lines.iter().enumerate() {
+            let c = colour(g);
+            let series = chart.draw_series(LineSeries::new(line.iter().copied(), c.stroke_width(3)))?;
+            if k == 0 && !self.groups[g].is_empty() {
+                let name = self.groups[g].clone();
+                series
+                    .label(name)
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + SAMPLE, y)], c.stroke_width(3)));
+            }
+            chart.draw_series(line.iter().map(|&p| Circle::new(p, 3, c.filled())))?;
+        }
+        if !panel.unconverged.is_empty() {
+            chart.draw_series(panel.unconverged.iter().map(|&(_, p)| Circle::new(p, 6, WHITE.filled())))?;
+            chart
+                .draw_series(panel.unconverged.iter().map(|&(g, p)| Circle::new(p, 6, colour(g).stroke_width(2))))?
+                .label(NOT_CONVERGED)
+                .legend(|(x, y)| Circle::new((x + SAMPLE / 2, y), 5, BLACK.stroke_width(2)));
+        }
+        if !panel.failed.is_empty() {
+            chart
+                .draw_series(panel.failed.iter().map(|&p| Circle::new(p, 6, BOUND.stroke_width(2))))?
+                .label("not ok")
+                .legend(move |(x, y)| Circle::new((x + SAMPLE / 2, y), 5, BOUND.stroke_width(2)));
+        }
+        let has_labels = panel.bound.is_some()
+            || (k == 0 && self.groups.len() > 1)
+            || !panel.unconverged.is_empty()
+            || !panel.failed.is_empty();
+        if has_labels {
+            let xs = self.sweep.coord();
+            let pts = panel.lines.iter().flatten().map(|p| (xs.fraction(p.0), y.fraction(p.1)));
+            legend(&mut chart.configure_series_labels(), quiet_corner(pts)).label_font(text(NOTE * 0.9)).draw()?;
+        }
+
+        Ok(())
+    }
+}
+
 impl Figure for OptimumPlot {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult
     where
         DB::ErrorType: 'static,
     {
         let area = header(root, &self.title, &self.subtitle)?;
-        let n = self.panels.len();
-        let cols = if n > 3 { 2 } else { 1 };
-        let rows = n.div_ceil(cols);
-        let cells = area.split_evenly((rows, cols));
+        let cols = self.columns();
+        let cells = area.split_evenly((self.panels.len().div_ceil(cols), cols));
         for (k, (panel, cell)) in self.panels.iter().zip(&cells).enumerate() {
-            let all = panel.lines.iter().flatten().chain(&panel.failed).map(|p| p.1);
-            let (y0, y1) = range(all.chain(panel.bound.map(|b| b.0)));
-            let y = panel.span.clone().unwrap_or(AxisCoord::linear(y0, y1));
-            let bottom = k + cols >= n;
-            // a tick label every 36 pixels at most, so that labels never pile up
-            let height = cell.dim_in_pixel().1 as usize;
-            let y_labels = (height.saturating_sub(if bottom { 60 } else { 36 }) / 36).clamp(2, 10);
-            let mut chart = ChartBuilder::on(cell)
-                .margin(8)
-                .margin_right(24)
-                .x_label_area_size(if bottom { 52 } else { 28 })
-                .y_label_area_size(96)
-                .build_cartesian_2d(self.sweep.coord(), y.clone())?;
-            let x_desc = if bottom { self.sweep.title() } else { String::new() };
-            chart
-                .configure_mesh()
-                .x_desc(x_desc)
-                .y_desc(label::titled(&panel.name, &panel.unit))
-                .y_labels(y_labels)
-                .label_style(text(TICK))
-                .axis_desc_style(text(AXIS * 0.8))
-                .bold_line_style(RGBColor(215, 215, 215))
-                .light_line_style(RGBColor(243, 243, 243))
-                .draw()?;
-            if let Some((b, sign)) = panel.bound {
-                let (x0, x1) = (self.sweep.edges(0).0, self.sweep.edges(self.sweep.values.len() - 1).1);
-                let style = BOUND.stroke_width(2);
-                chart
-                    .draw_series(DashedLineSeries::new([(x0, b), (x1, b)], 8, 6, style))?
-                    .label(format!("{} {sign} {}", panel.name, label::value(b)))
-                    .legend(move |(x, y)| {
-                        EmptyElement::at((x, y))
-                            + PathElement::new(vec![(0, 0), (SAMPLE * 2 / 5, 0)], style)
-                            + PathElement::new(vec![(SAMPLE * 3 / 5, 0), (SAMPLE, 0)], style)
-                    });
-            }
-            for (g, line) in panel.lines.iter().enumerate() {
-                let c = colour(g);
-                let series = chart.draw_series(LineSeries::new(line.iter().copied(), c.stroke_width(3)))?;
-                if k == 0 && !self.groups[g].is_empty() {
-                    let name = self.groups[g].clone();
-                    series
-                        .label(name)
-                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + SAMPLE, y)], c.stroke_width(3)));
-                }
-                chart.draw_series(line.iter().map(|&p| Circle::new(p, 3, c.filled())))?;
-            }
-            if !panel.unconverged.is_empty() {
-                chart.draw_series(panel.unconverged.iter().map(|&(_, p)| Circle::new(p, 6, WHITE.filled())))?;
-                chart
-                    .draw_series(panel.unconverged.iter().map(|&(g, p)| Circle::new(p, 6, colour(g).stroke_width(2))))?
-                    .label(NOT_CONVERGED)
-                    .legend(|(x, y)| Circle::new((x + SAMPLE / 2, y), 5, BLACK.stroke_width(2)));
-            }
-            if !panel.failed.is_empty() {
-                chart
-                    .draw_series(panel.failed.iter().map(|&p| Circle::new(p, 6, BOUND.stroke_width(2))))?
-                    .label("not ok")
-                    .legend(move |(x, y)| Circle::new((x + SAMPLE / 2, y), 5, BOUND.stroke_width(2)));
-            }
-            let has_labels = panel.bound.is_some()
-                || (k == 0 && self.groups.len() > 1)
-                || !panel.unconverged.is_empty()
-                || !panel.failed.is_empty();
-            if has_labels {
-                let xs = self.sweep.coord();
-                let pts = panel.lines.iter().flatten().map(|p| (xs.fraction(p.0), y.fraction(p.1)));
-                legend(&mut chart.configure_series_labels(), quiet_corner(pts)).label_font(text(NOTE * 0.9)).draw()?;
-            }
+            self.draw_panel(k, panel, cell)?;
         }
         Ok(())
     }
@@ -400,5 +417,96 @@ impl Figure for CurvePlot {
         }
         legend(&mut chart.configure_series_labels(), corner).draw()?;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plot::figure::record::{overlapping, texts};
+    use crate::plot::sweep::Spacing;
+
+    /// An optimum of five panels as a study of two design inputs and two bounds draws them:
+    /// the inputs over their log boxes (one decade and a half, three decades), an objective
+    /// that barely changes (0.2651 four times), a bound active at every point (0.015 five
+    /// times), and a second bound met with room.
+    fn known(sweep: Sweep) -> OptimumPlot {
+        let n = sweep.values.len();
+        let along = |f: &dyn Fn(f64) -> f64| -> Vec<Vec<(f64, f64)>> {
+            (0..2).map(|g| (0..n).map(|i| (sweep.centre(i), f(i as f64 + 0.3 * f64::from(g)))).collect()).collect()
+        };
+        let panel = |name: &str, lines, bound, span| Panel {
+            name: name.into(),
+            unit: "-".into(),
+            lines,
+            failed: Vec::new(),
+            unconverged: Vec::new(),
+            bound,
+            span,
+        };
+        let panels = vec![
+            panel("k", along(&|t| 12000.0 + 9000.0 * t), None, Some(AxisCoord::log(9000.0, 110000.0))),
+            panel("c", along(&|t| 400.0 * 2f64.powf(t)), None, Some(AxisCoord::log(300.0, 10000.0))),
+            panel("rms_body_acc_wk", along(&|t| 0.26488 + 2e-5 * t), None, None),
+            panel("dlc", along(&|_| 0.015), Some((0.015, "≤")), None),
+            panel("rms_travel", along(&|t| 0.006 + 1e-4 * t), Some((0.01, "≤")), None),
+        ];
+        let groups = vec!["m_n/m_s = 0.1".into(), "m_n/m_s = 0.2".into()];
+        OptimumPlot { title: "optimum".into(), subtitle: "known optima".into(), sweep, groups, panels }
+    }
+
+    /// The figure with panel `k` alone drawn, where the whole figure draws it.
+    struct Alone<'a>(&'a OptimumPlot, usize);
+
+    impl Figure for Alone<'_> {
+        fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult
+        where
+            DB::ErrorType: 'static,
+        {
+            let (fig, k) = (self.0, self.1);
+            let area = header(root, &fig.title, &fig.subtitle)?;
+            let cols = fig.columns();
+            let cells = area.split_evenly((fig.panels.len().div_ceil(cols), cols));
+            fig.draw_panel(k, &fig.panels[k], &cells[k])
+        }
+    }
+
+    /// The tick labels of a figure of one panel: those along x (the lowest row of numbers)
+    /// and those along y.
+    fn ticks(fig: &impl Figure) -> (Vec<String>, Vec<String>) {
+        let numbers: Vec<(String, i32)> = texts(fig)
+            .into_iter()
+            .filter(|(t, _)| t.replace('−', "-").parse::<f64>().is_ok())
+            .map(|(t, r)| (t, r.3))
+            .collect();
+        let bottom = numbers.iter().map(|n| n.1).max().unwrap_or(0);
+        let (xs, ys): (Vec<_>, Vec<_>) = numbers.into_iter().partition(|n| (n.1 - bottom).abs() <= 3);
+        (xs.into_iter().map(|n| n.0).collect(), ys.into_iter().map(|n| n.0).collect())
+    }
+
+    /// Every panel of the optimum plots, over a linear and a logarithmic sweep, labels its
+    /// ticks on both axes with distinct texts (they repeated 0.015 and 0.2651, and piled up
+    /// 100000 90000 80000 on a log axis), and no two texts of the figure touch.
+    #[test]
+    fn optimum_tick_labels_are_distinct_and_apart() {
+        let linear = Sweep { name: "u", unit: "m/s", values: vec![10.0, 20.0, 30.0, 40.0], spacing: Spacing::Linear };
+        let log = Sweep {
+            name: "k",
+            unit: "N/m",
+            values: (0..6).map(|i| 10000.0 * 10f64.powf(f64::from(i) / 5.0)).collect(),
+            spacing: Spacing::Log,
+        };
+        for sweep in [linear, log] {
+            let fig = known(sweep);
+            for k in 0..fig.panels.len() {
+                let (xs, ys) = ticks(&Alone(&fig, k));
+                for (axis, labels) in [("x", &xs), ("y", &ys)] {
+                    let distinct: std::collections::HashSet<&String> = labels.iter().collect();
+                    let what = format!("{}, panel {}, {axis}: {labels:?}", fig.sweep.name, fig.panels[k].name);
+                    assert!(labels.len() >= 2 && distinct.len() == labels.len(), "{what}");
+                }
+            }
+            assert!(overlapping(&fig).is_empty(), "{}: {:?}", fig.sweep.name, overlapping(&fig));
+        }
     }
 }
