@@ -88,7 +88,8 @@ fn run_and_redraw(study: &str, stems: &[&str], labels: &[&str]) -> (tempfile::Te
     std::fs::remove_dir_all(dir.join("plots")).unwrap();
     let o = ridestudy(tmp.path()).arg("plot").arg(&dir).output().unwrap();
     assert!(o.status.success(), "{study}: {}", String::from_utf8_lossy(&o.stderr));
-    let lines = String::from_utf8_lossy(&o.stdout).lines().count();
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    let lines = stdout.lines().filter(|l| !l.starts_with("plot note: ")).count();
     assert_eq!(lines, 2 * stems.len() + 1, "{study}: one line per file, then the report page's");
     check_plots(&dir, stems, labels);
     let plots = dir.join("plots");
@@ -536,6 +537,10 @@ fn chosen_heatmaps_alone_are_drawn_and_keep_their_own_files() {
     let note = "heatmap-rms_travel-c_copt-mn_ms: Level 5 m lies outside the values (";
     assert!(stdout.contains(&format!("plot note: {note}")), "{stdout}");
     assert!(svg_text(&dir, "heatmap-rms_travel-c_copt-mn_ms").contains("Level 5 m lies outside the values"));
+    // and in the output of `ridestudy plot`, as `run` says it
+    let o = ridestudy(tmp.path()).arg("plot").arg(&dir).output().unwrap();
+    let redrawn = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success() && redrawn.contains(&format!("plot note: {note}")), "{redrawn}");
 
     let both = text.replace("plots = [", "plots = [\"heatmap\", ").replace("name = \"chosen\"", "name = \"both\"");
     let (dir, _) = run_text(tmp.path(), "both", &both);

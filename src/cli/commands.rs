@@ -780,12 +780,16 @@ pub fn analyze(dir: &Path, study_file: Option<&Path>) -> Result<ExitCode> {
 pub fn plot(dir: &Path) -> Result<ExitCode> {
     let study = ridestudy::plot::study_of(dir)?;
     let out = ridestudy::sink::OutputDir::existing(dir);
-    let written = ridestudy::plot::draw(&study, &out)?;
+    let (written, notes) = ridestudy::plot::draw_noted(&study, &out)?;
     if written.is_empty() {
         println!("{}: the study asks for no plots (name some in `[output] plots`)", dir.display());
     }
     for file in written {
         println!("{}", file.display());
+    }
+    // what a plot could not show as asked, as `run` says it
+    for note in notes {
+        println!("plot note: {note}");
     }
     // the page, after the plots it shows
     println!("{}", ridestudy::report::write_report(&study, &out)?.display());
