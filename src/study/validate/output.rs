@@ -340,37 +340,8 @@ impl Validator<'_> {
                 "name two outputs, both minimised, e.g. columns = [\"rms_body_acc_wk\", \"dlc\"]",
             );
         }
-        let mut columns = [0; 2];
-        for (slot, name) in columns.iter_mut().zip(names) {
-            match model.output_index(name.get_ref()) {
-                Some(c) if computed.contains(&c) && model.outputs()[c].kind == Kind::F64 => *slot = c,
-                Some(c) if computed.contains(&c) => {
-                    return self.err(
-                        name.span(),
-                        "output.pareto.columns",
-                        format!("`{}` is not a number", echo::short(name.get_ref())),
-                        "name numeric outputs",
-                    );
-                }
-                Some(_) => {
-                    return self.err(
-                        name.span(),
-                        "output.pareto.columns",
-                        format!("the study does not compute `{}`", name.get_ref()),
-                        format!("add \"{}\" to [output] columns", name.get_ref()),
-                    );
-                }
-                None => {
-                    let hint = column_hint(model, name.get_ref());
-                    return self.err(
-                        name.span(),
-                        "output.pareto.columns",
-                        format!("`{}` is not an output of {model}", echo::short(name.get_ref())),
-                        hint,
-                    );
-                }
-            }
-        }
+        let columns =
+            [self.pareto_output(model, &names[0], computed)?, self.pareto_output(model, &names[1], computed)?];
         if columns[0] == columns[1] {
             return self.err(
                 r.columns.span(),
@@ -379,22 +350,48 @@ impl Validator<'_> {
                 "name two different outputs",
             );
         }
-        let mut by = Vec::new();
-        for name in r.by.as_ref().map(|b| b.get_ref().as_slice()).unwrap_or_default() {
-            match axes.iter().find(|a| a.name == name.get_ref()) {
-                Some(a) => by.push(a.input),
-                None => {
-                    let names: Vec<&str> = axes.iter().map(|a| a.name).collect();
-                    return self.err(
-                        name.span(),
-                        "output.pareto.by",
-                        format!("`{}` is not an axis of the study", echo::short(name.get_ref())),
-                        format!("name axes whose values make the groups (axes: {})", names.join(", ")),
-                    );
-                }
+        let by = r.by.as_ref().map(|b| b.get_ref().as_slice()).unwrap_or_default();
+        let by = by.iter().map(|name| self.pareto_group(name, axes)).collect::<Result<_, _>>()?;
+        Ok(crate::study::ParetoColumn { columns, by })
+    }
+
+    /// One of `[output] pareto`'s two columns: a numeric output the study computes.
+    fn pareto_output(&self, model: ModelKind, name: &Spanned<String>, computed: &[usize]) -> Result<usize, StudyError> {
+        let (text, key) = (name.get_ref(), "output.pareto.columns");
+        match model.output_index(text) {
+            Some(c) if computed.contains(&c) && model.outputs()[c].kind == Kind::F64 => Ok(c),
+            Some(c) if computed.contains(&c) => {
+                self.err(name.span(), key, format!("`{}` is not a number", echo::short(text)), "name numeric outputs")
+            }
+            Some(_) => self.err(
+                name.span(),
+                key,
+                format!("the study does not compute `{text}`"),
+                format!("add \"{text}\" to [output] columns"),
+            ),
+            None => self.err(
+                name.span(),
+                key,
+                format!("`{}` is not an output of {model}", echo::short(text)),
+                column_hint(model, text),
+            ),
+        }
+    }
+
+    /// One axis of `[output] pareto`'s `by`, as its input's position.
+    fn pareto_group(&self, name: &Spanned<String>, axes: &[Axis]) -> Result<usize, StudyError> {
+        match axes.iter().find(|a| a.name == name.get_ref()) {
+            Some(a) => Ok(a.input),
+            None => {
+                let names: Vec<&str> = axes.iter().map(|a| a.name).collect();
+                self.err(
+                    name.span(),
+                    "output.pareto.by",
+                    format!("`{}` is not an axis of the study", echo::short(name.get_ref())),
+                    format!("name axes whose values make the groups (axes: {})", names.join(", ")),
+                )
             }
         }
-        Ok(crate::study::ParetoColumn { columns, by })
     }
 
     pub(super) fn pair(
