@@ -141,9 +141,10 @@ impl Figure for LayoutPlot {
                 let style = text(NOTE).color(&c);
                 let (w, h) = root.estimate_text_size(&r.0, &style)?;
                 let anchor = pixel(r.1, r.2);
-                let placed = placer.place(anchor, (w as i32 + 4, h as i32 + 2));
+                let size = (w as i32 + 4, h as i32 + 2);
+                let placed = placer.place(anchor, size);
                 if placed.leader {
-                    let end = (placed.at.0.clamp(anchor.0 - 1, placed.at.0 + w as i32), placed.at.1 + h as i32 / 2);
+                    let end = placed.leader_end(anchor, size);
                     root.draw(&PathElement::new(vec![anchor, end], c.mix(0.6).stroke_width(1)))?;
                 }
                 root.draw(&Text::new(r.0.clone(), (placed.at.0 + 2, placed.at.1 + 1), style))?;

@@ -250,11 +250,10 @@ impl LinePlot {
         let style = text(NOTE * 0.9).color(&c);
         let (w, h) = root.estimate_text_size(name, &style)?;
         // the key names every curve: a label with no room near its curve's end is left out
-        let Some(placed) = placer.place_free(anchor, (w as i32 + 4, h as i32 + 2), END_RINGS) else { return Ok(()) };
+        let size = (w as i32 + 4, h as i32 + 2);
+        let Some(placed) = placer.place_free(anchor, size, END_RINGS) else { return Ok(()) };
         if placed.leader {
-            // to the side of the label's box nearest the point
-            let end = (anchor.0.clamp(placed.at.0, placed.at.0 + w as i32), placed.at.1 + h as i32 / 2);
-            root.draw(&PathElement::new(vec![anchor, end], c.mix(0.6).stroke_width(1)))?;
+            root.draw(&PathElement::new(vec![anchor, placed.leader_end(anchor, size)], c.mix(0.6).stroke_width(1)))?;
         }
         root.draw(&Text::new(name.to_string(), (placed.at.0 + 2, placed.at.1 + 1), style))?;
         Ok(())

@@ -10,6 +10,14 @@ fn overlaps(a: Rect, b: Rect) -> bool {
     a.0 < b.2 && b.0 < a.2 && a.1 < b.3 && b.1 < a.3
 }
 
+impl Placed {
+    /// Where the leader line from `anchor` meets the label's box of `size`: the side of the
+    /// box nearest the point, at the text's middle height.
+    pub fn leader_end(&self, anchor: (i32, i32), size: (i32, i32)) -> (i32, i32) {
+        (anchor.0.clamp(self.at.0, self.at.0 + size.0), self.at.1 + size.1 / 2)
+    }
+}
+
 /// How many rings of candidates out from its point a label is tried at.
 const RINGS: i32 = 12;
 
@@ -129,6 +137,17 @@ mod tests {
         assert_eq!(placer.place_free((100, 20), (80, 18), 2), Some(Placed { at: (110, 11), leader: false }));
         assert_eq!(placer.place_free((100, 20), (80, 18), 2), Some(Placed { at: (10, 11), leader: false }));
         assert_eq!(placer.place_free((100, 20), (80, 18), 2), None);
+    }
+
+    /// A leader line ends on the label's side nearest its point: the right side of a label
+    /// to the left, the left side of one to the right, the point's x below or above.
+    #[test]
+    fn leaders_end_on_the_near_side() {
+        let size = (80, 18);
+        let at = |x, y| Placed { at: (x, y), leader: true };
+        assert_eq!(at(300, 95).leader_end((500, 100), size), (380, 104));
+        assert_eq!(at(540, 95).leader_end((500, 100), size), (540, 104));
+        assert_eq!(at(460, 140).leader_end((500, 100), size), (500, 149));
     }
 
     #[test]
