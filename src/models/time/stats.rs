@@ -137,7 +137,7 @@ fn parabola_max(t: [f64; 3], g: [f64; 3]) -> f64 {
 /// The car's signals at a step's Lobatto nodes and the Wk filter that follows them: what the
 /// statistics and a history both sample.
 pub struct Weighted {
-    /// The signals at the nodes of the last step, a_w included.
+    /// The signals at the nodes of the last step (a_w is the pieces').
     pub nodes: [Signals; 5],
     /// The seat acceleration's quartic on the last step (in the step's fraction θ).
     pub input: [f64; 5],
@@ -172,7 +172,7 @@ impl Weighted {
 
     /// Samples the step at its nodes and advances the filter over it, handing `visit` a_w on
     /// each piece of the step.
-    pub fn step(&mut self, drive: &Drive, step: &Step, mut visit: impl FnMut(&Piece)) {
+    pub fn step(&mut self, drive: &Drive, step: &Step, visit: impl FnMut(&Piece)) {
         let (t0, h) = (step.t0(), step.t1() - step.t0());
         let n = drive.states();
         if self.started {
@@ -191,15 +191,7 @@ impl Weighted {
             drive.signals(t, &self.y[..n], &mut self.nodes[j]);
         }
         self.input = quartic_through(&std::array::from_fn(|j| self.nodes[j].seat_acc));
-        let nodes = &mut self.nodes;
-        self.filter.advance(h, &self.input, |piece| {
-            for (node, &theta) in nodes.iter_mut().zip(&LOBATTO) {
-                if piece.from <= theta && theta <= piece.to {
-                    node.seat_acc_wk = piece.at(theta);
-                }
-            }
-            visit(piece);
-        });
+        self.filter.advance(h, &self.input, visit);
     }
 }
 
