@@ -295,3 +295,37 @@ fn the_generic_layers_know_no_layout() {
     let home = layout_vocabulary(&root().join("src/models/quarter_car/labels.rs"));
     assert_eq!(home, ["network", "Network", "DEFAULT_LAYOUT", "ELEMENTS", "used_elements"]);
 }
+
+/// The calls that keep a value for the process's life: a study read twice would keep two.
+const LEAKS: [&str; 4] = ["Box::leak", ".leak()", "mem::forget", "ManuallyDrop"];
+
+/// The leaking calls a piece of code makes (comments and strings aside).
+fn leaks(code: &str) -> Vec<&'static str> {
+    let code: String = code.chars().filter(|c| !c.is_whitespace()).collect();
+    LEAKS.into_iter().filter(|l| code.contains(l)).collect()
+}
+
+/// Nothing in `src/`, test code included, keeps memory for the process's life: what a
+/// study owns (its label texts, its sample's blocks) is dropped with it.
+#[test]
+fn nothing_is_leaked() {
+    let mut found = Vec::new();
+    let mut stack = vec![root().join("src")];
+    while let Some(dir) = stack.pop() {
+        for e in fs::read_dir(&dir).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+            } else if p.extension().is_some_and(|x| x == "rs") {
+                let calls = leaks(&strip(&fs::read_to_string(&p).unwrap()));
+                if !calls.is_empty() {
+                    found.push(format!("{} calls {calls:?}", p.strip_prefix(root()).unwrap().display()));
+                }
+            }
+        }
+    }
+    assert!(found.is_empty(), "memory kept for the process's life:\n{}", found.join("\n"));
+    let planted = "fn f(s: String) -> &'static str { Box :: leak(s.into_boxed_str()) } // Box::leak";
+    assert_eq!(leaks(&strip(planted)), ["Box::leak"]);
+    assert!(leaks(&strip("// Box::leak\nlet _ = \"mem::forget\";")).is_empty());
+}

@@ -213,7 +213,7 @@ pub fn road_config<'a>(columns: &'a [usize], road: &'a crate::road::Road, w: f64
         w_values: vec![w],
         peak_band: (0.1, 100.0),
         frf: None,
-        layouts: &[],
+        labels: &[],
         time: None,
     }
 }

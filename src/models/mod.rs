@@ -201,10 +201,13 @@ impl ModelKind {
         self.spec().labels.as_ref().map_or(&[], |l| l.plain_only)
     }
 
-    /// Checks that a resolved point describes a valid car (the model's own validation);
-    /// `layouts` are the study's suspension layouts.
-    pub fn check_car(self, values: &Values, layouts: &[&str]) -> Result<(), ModelError> {
-        (self.spec().check_car)(values, layouts)
+    /// Checks that a resolved point describes a valid car (the model's own validation,
+    /// through its label input's when it has one: `texts` are the study's texts of it).
+    pub fn check_car(self, values: &Values, texts: &[String]) -> Result<(), ModelError> {
+        match &self.spec().labels {
+            Some(labels) => (labels.check_car)(values, texts),
+            None => (self.spec().check_car)(values),
+        }
     }
 }
 
@@ -244,8 +247,9 @@ pub struct ModelSpec {
     /// The model's resolution rules, written once: they resolve a point's inputs
     /// ([`Mode::Point`]) and check a study's structure on placeholders ([`Mode::Structure`]).
     pub resolve: fn(&mut Values, Mode) -> Result<(), ResolveError>,
-    /// Checks the car of a resolved point (with the study's layouts).
-    pub check_car: fn(&Values, &[&str]) -> Result<(), ModelError>,
+    /// Checks the car of a resolved point in the model's plain form (a model with a label
+    /// input checks its other forms through [`LabelInput::check_car`]).
+    pub check_car: fn(&Values) -> Result<(), ModelError>,
 }
 
 /// Whether an eigen workspace already holds the damped modes of the car at hand: a point
@@ -278,6 +282,22 @@ pub struct LabelInput {
     pub unused: fn(&[String]) -> Vec<&'static str>,
     /// The problems of the given inputs (`given(name)`) with a study's texts.
     pub check_given: CheckLabels,
+    /// Checks the car of a resolved point with a study's texts (the network of its layout).
+    pub check_car: fn(&Values, &[String]) -> Result<(), ModelError>,
+    /// Whether the model takes the input at all: `Err` where it has only its plain form
+    /// (the time domain's quarter car is `k | c | b`).
+    pub taken: Result<(), Refusal>,
+}
+
+/// A label input a model does not take ([`LabelInput::taken`]): refused at the first of its
+/// keys a study gives.
+pub struct Refusal {
+    /// The keys: the label input and the inputs only its texts use.
+    pub keys: &'static [&'static str],
+    /// What is wrong.
+    pub problem: &'static str,
+    /// What to do.
+    pub hint: &'static str,
 }
 
 /// [`LabelInput::parse`]: a text and the text as errors show it, to `Err((problem, hint))`.
@@ -301,7 +321,7 @@ pub struct LabelProblem {
 }
 
 /// What a model's adapter takes from a study: the requested outputs, the road, the peak
-/// band, the frequency-response grid and the layouts.
+/// band, the frequency-response grid and the texts of the model's label input.
 #[derive(Clone, Debug)]
 pub struct ModelConfig<'a> {
     /// The requested outputs, as positions in the model's output table.
@@ -314,8 +334,8 @@ pub struct ModelConfig<'a> {
     pub peak_band: (f64, f64),
     /// The frequency-response grid (lo, hi [Hz], count), when asked for.
     pub frf: Option<(f64, f64, usize)>,
-    /// The suspension layouts the `layout` input indexes.
-    pub layouts: &'a [&'a str],
+    /// The texts of the model's own label input ([`LabelInput`]), which its values index.
+    pub labels: &'a [String],
     /// The time domain's settings, road profile and damper curves (a `[time]` study).
     pub time: Option<std::sync::Arc<time::TimeConfig>>,
 }

@@ -43,9 +43,9 @@ impl Sweep {
         let input = &study.model.inputs()[axis.input];
         let values: Vec<f64> = (0..axis.values.len()).map(|i| axis.values.value(i)).collect();
         let spacing = match (&study.input_kind(axis.input), &axis.values) {
-            (Kind::Label(labels), _) => Spacing::Categories(
-                values.iter().map(|&v| labels.get(v as usize).unwrap_or(&"?").to_string()).collect(),
-            ),
+            (Kind::Label(labels), _) => {
+                Spacing::Categories(values.iter().map(|&v| labels.get(v as usize).unwrap_or("?").to_string()).collect())
+            }
             (_, AxisValues::Logspace { .. }) if values.len() > 1 => Spacing::Log,
             (_, AxisValues::Linspace { .. }) if values.len() > 1 => Spacing::Linear,
             _ if values.len() > 1 && evenly_spaced(&values) => Spacing::Linear,

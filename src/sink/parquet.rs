@@ -480,7 +480,7 @@ pub(crate) fn read_error(path: &Path, e: PolarsError) -> SinkError {
 fn column(field: &Field, values: Vec<f64>) -> Column {
     let name = PlSmallStr::from(field.name);
     let opt = |v: &f64| (!v.is_nan()).then_some(*v);
-    match field.kind {
+    match &field.kind {
         // a schema field is turned into a label by the schema of the study; as a fallback its
         // index is written
         Kind::F64 | Kind::Layout | Kind::Curve => Float64Chunked::from_vec(name, values).into_series().into_column(),
@@ -491,7 +491,7 @@ fn column(field: &Field, values: Vec<f64>) -> Column {
             UInt32Chunked::from_iter_options(name, values.iter().map(|v| opt(v).map(|v| v as u32))).into_column()
         }
         Kind::Label(labels) => {
-            StringChunked::from_iter_options(name, values.iter().map(|v| opt(v).map(|v| labels[v as usize])))
+            StringChunked::from_iter_options(name, values.iter().map(|v| opt(v).map(|v| &labels[v as usize])))
                 .into_column()
         }
     }

@@ -15,8 +15,9 @@ pub mod sample;
 mod validate;
 
 use crate::models::{ModelConfig, ModelKind};
-use crate::table::{Bounded, Field, Kind, MAX_INPUTS, SecondTable, TableSchema, Values, Written};
+use crate::table::{Bounded, Field, Kind, Labels, MAX_INPUTS, SecondTable, TableSchema, Values, Written};
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 pub use crate::road::{Band, Method, Road};
 pub use optimize::{Optimize, Pareto, Vary};
@@ -220,14 +221,14 @@ pub struct Study {
     pub optimize: Option<Optimize>,
     /// The sample group of the distribution axes (`[sample]`, `[sensitivity]`).
     pub sample: Option<Sample>,
-    /// The suspension layouts the study uses (quarter car), in order of appearance: the
-    /// `layout` input's values index this list. Empty when the study gives no layout (the
-    /// chapter's `k | c | b`).
-    pub layouts: &'static [&'static str],
+    /// The texts of the model's own label input ([`crate::models::LabelInput`]: the quarter
+    /// car's suspension layouts) the study gives, in order of appearance: the input's values
+    /// index this list. Empty when the study gives none (the model's plain form).
+    pub labels: Arc<[String]>,
     /// The time domain's settings, road and damper curves (a study with `[time]`).
     pub time: Option<std::sync::Arc<crate::models::time::TimeConfig>>,
     /// The names of the `[dampers]` curves, which the `damper` inputs' values index.
-    pub dampers: &'static [&'static str],
+    pub dampers: Arc<[String]>,
     /// What `check` and `run` say before they start: values that are allowed but may not be
     /// what the study means.
     pub notes: Vec<String>,
@@ -274,14 +275,15 @@ impl Study {
         self.inputs[i].is_some() || self.varied(i)
     }
 
-    /// How input `i` is stored: its schema kind, with a layout input as a label from the
-    /// study's own list of layouts.
-    pub fn input_kind(&self, i: usize) -> Kind {
-        match self.model.inputs()[i].kind {
-            Kind::Layout => Kind::Label(self.layouts),
-            Kind::Curve => Kind::Label(self.dampers),
-            kind => kind,
-        }
+    /// How input `i` is stored: its schema kind, with the model's own label input and a
+    /// damper curve as labels from the study's own lists of texts.
+    pub fn input_kind(&self, i: usize) -> Kind<Labels> {
+        let kind = self.model.inputs()[i].kind;
+        let texts = match kind {
+            Kind::Layout => &self.labels,
+            _ => &self.dampers,
+        };
+        kind.stored(Some(texts))
     }
 
     /// The columns of the study's tables: every input the model resolves (those a layout or
@@ -309,7 +311,7 @@ impl Study {
             .collect();
         fields.extend(outputs.iter().map(|&c| {
             let x = &self.model.outputs()[c];
-            Field { name: x.name, unit: x.unit, kind: x.kind }
+            Field { name: x.name, unit: x.unit, kind: x.kind.stored(None) }
         }));
         let mut outputs = outputs;
         if let Some(opt) = &self.optimize {
@@ -348,8 +350,7 @@ impl Study {
     /// default.
     fn unused_elements(&self) -> Vec<&'static str> {
         let Some(labels) = &self.model.spec().labels else { return Vec::new() };
-        let texts: Vec<String> = self.layouts.iter().map(|l| l.to_string()).collect();
-        (labels.unused)(&texts)
+        (labels.unused)(&self.labels)
     }
 
     /// What the model's adapter takes from the study.
@@ -360,7 +361,7 @@ impl Study {
             w_values: self.w_values(),
             peak_band: self.output.peak_band,
             frf: self.output.frf,
-            layouts: self.layouts,
+            labels: &self.labels,
             time: self.time.clone(),
         }
     }
@@ -411,7 +412,7 @@ impl Study {
             self.output.columns,
             self.output.frf,
             self.output.peak_band
-        ) + &format!("|{:?}", self.layouts);
+        ) + &format!("|{:?}", self.labels);
         let canonical = match &self.time {
             // the histories are written beside the rows and do not change them
             Some(t) => {

@@ -236,8 +236,7 @@ impl Car {
         let get = |k: &str| study.model.input_index(k).map(|i| v[i]).filter(|x| x.is_finite());
         let m_s = get("m_s")?;
         if get("m_n").is_some() {
-            let texts: Vec<String> = study.layouts.iter().map(|l| l.to_string()).collect();
-            if study.model.spec().labels.as_ref().is_some_and(|l| !(l.plain)(&texts)) {
+            if study.model.spec().labels.as_ref().is_some_and(|l| !(l.plain)(&study.labels)) {
                 return None;
             }
             return Some(Car::Quarter { m_s, m_n: get("m_n")?, k: get("k")?, p: get("p")? });

@@ -5,7 +5,8 @@
 
 use crate::models::ModelKind;
 use crate::numeric::sample::{self, Method};
-use crate::table::{Field, Kind};
+use crate::table::{Field, Kind, Labels};
+use std::sync::Arc;
 
 /// What a sampled input is drawn from.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -95,7 +96,7 @@ pub struct Sample {
     /// The Saltelli design, when sensitivity indices are wanted.
     pub sensitivity: Option<Sensitivity>,
     /// The `block` column's labels: `A`, `B`, then the sampled inputs' names.
-    pub blocks: &'static [&'static str],
+    pub blocks: Arc<[String]>,
 }
 
 impl Sample {
@@ -110,8 +111,8 @@ impl Sample {
     pub fn extra_fields(&self, model: ModelKind) -> Vec<(usize, Field)> {
         let mut fields = vec![(Self::extra_slot(model, 0), Field { name: EXTRA[0], unit: "1", kind: Kind::U32 })];
         if self.sensitivity.is_some() {
-            fields
-                .push((Self::extra_slot(model, 1), Field { name: EXTRA[1], unit: "", kind: Kind::Label(self.blocks) }));
+            let kind = Kind::Label(Labels::Owned(Arc::clone(&self.blocks)));
+            fields.push((Self::extra_slot(model, 1), Field { name: EXTRA[1], unit: "", kind }));
         }
         fields
     }

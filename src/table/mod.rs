@@ -15,4 +15,4 @@ pub use error::ModelError;
 pub use resolve::{Mode, ResolveError, given};
 pub use row::{Chunk, FrfRows, MAX_INPUTS, MAX_OUTPUTS, OK, Outputs, Status, Values};
 pub use schema::{Bounded, ColumnRef, SecondTable, TableSchema};
-pub use spec::{Column, Field, InputSpec, Kind, Slot, Wanted, Written};
+pub use spec::{Column, Field, InputSpec, Kind, Labels, Slot, Wanted, Written};

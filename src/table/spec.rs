@@ -3,23 +3,94 @@
 //! table in one place, and the [`slots!`](crate::slots) macro that turns such a table into
 //! named positions, so that no index is ever written by hand.
 
-/// How a column's values are stored.
+use std::sync::Arc;
+
+/// How a column's values are stored. `L` holds a label column's texts: a model declares its
+/// columns with fixed lists (`&'static [&'static str]`, the default), and a study's table,
+/// whose label columns may hold the study's own texts, with [`Labels`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Kind {
+pub enum Kind<L = &'static [&'static str]> {
     /// 64-bit float.
     F64,
     /// Boolean (stored as 0/1 while computing).
     Bool,
     /// Unsigned integer (mode numbers).
     U32,
-    /// A label from a fixed list (stored as its index while computing, written as a string).
-    Label(&'static [&'static str]),
-    /// A suspension layout expression (section 10.4); the study keeps the list of its
-    /// layouts, and the column is written as the expression.
+    /// A label from a list (stored as its index while computing, written as a string).
+    Label(L),
+    /// A text of the model's own label input (the quarter car's suspension layouts), which
+    /// the model parses: the study keeps the list of its texts, and its table's column is a
+    /// [`Kind::Label`] of them.
     Layout,
     /// The name of a damper curve of the study's `[dampers]` (time domain), stored as its
-    /// index and written as its name.
+    /// index; the study's table writes it as a [`Kind::Label`] of the curves' names.
     Curve,
+}
+
+impl Kind {
+    /// The kind as a study's table stores it, the texts of a label column being the
+    /// model's fixed list, or `texts` (the study's own) for a [`Kind::Layout`] or a
+    /// [`Kind::Curve`] when given.
+    pub fn stored(self, texts: Option<&Arc<[String]>>) -> Kind<Labels> {
+        match (self, texts) {
+            (Kind::F64, _) => Kind::F64,
+            (Kind::Bool, _) => Kind::Bool,
+            (Kind::U32, _) => Kind::U32,
+            (Kind::Label(fixed), _) => Kind::Label(Labels::Fixed(fixed)),
+            (Kind::Layout | Kind::Curve, Some(texts)) => Kind::Label(Labels::Owned(Arc::clone(texts))),
+            (Kind::Layout, None) => Kind::Layout,
+            (Kind::Curve, None) => Kind::Curve,
+        }
+    }
+}
+
+/// The texts of a label column, which its values index: a list the model fixes (the ISO
+/// road classes, the comfort bands) or one the study owns (its layouts, its damper curves,
+/// its sample's blocks), dropped with the study.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Labels {
+    /// A model's list.
+    Fixed(&'static [&'static str]),
+    /// A study's own.
+    Owned(Arc<[String]>),
+}
+
+impl Labels {
+    /// The text at position `i`, if there is one.
+    pub fn get(&self, i: usize) -> Option<&str> {
+        match self {
+            Labels::Fixed(texts) => texts.get(i).copied(),
+            Labels::Owned(texts) => texts.get(i).map(String::as_str),
+        }
+    }
+
+    /// The position of `text`, if it is one of them.
+    pub fn position(&self, text: &str) -> Option<usize> {
+        (0..self.len()).find(|&i| self.get(i) == Some(text))
+    }
+
+    /// How many texts there are.
+    pub fn len(&self) -> usize {
+        match self {
+            Labels::Fixed(texts) => texts.len(),
+            Labels::Owned(texts) => texts.len(),
+        }
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
+impl std::ops::Index<usize> for Labels {
+    type Output = str;
+
+    /// # Panics
+    /// If `i` is not a position of the list.
+    fn index(&self, i: usize) -> &str {
+        self.get(i).expect("a label's index is a position of its list")
+    }
 }
 
 /// When an input is written as a column of the results.
@@ -128,15 +199,16 @@ impl Column {
     }
 }
 
-/// One column of an output table as written: name, unit, storage.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// One column of an output table as written: name, unit, storage (a label column with its
+/// texts).
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Field {
     /// Column name.
     pub name: &'static str,
     /// Unit for the Parquet field metadata.
     pub unit: &'static str,
     /// Storage.
-    pub kind: Kind,
+    pub kind: Kind<Labels>,
 }
 
 impl Field {
@@ -146,8 +218,10 @@ impl Field {
     }
 
     /// The same under its name (set by [`slots!`](crate::slots) from the slot's name).
-    pub const fn named(self, name: &'static str) -> Self {
-        Self { name, ..self }
+    pub const fn named(mut self, name: &'static str) -> Self {
+        // an assignment, not `..self`: a field holding texts cannot be dropped in a const
+        self.name = name;
+        self
     }
 }
 
@@ -274,5 +348,24 @@ mod tests {
         }
         assert_eq!([TABLE[0].name, TABLE[1].name, TABLE[2].name], ["first", "second", "third"]);
         assert_eq!((TABLE[1].written, TABLE[2].written, TABLE[2].road), (Written::WhenGiven, Written::WithRoad, true));
+    }
+
+    /// A label column holds a model's list or a study's own texts, and reads both alike; a
+    /// declared kind whose texts the study supplies becomes a label of them when stored.
+    #[test]
+    fn labels_are_read_alike() {
+        let owned: Arc<[String]> = vec!["k | c".to_string(), "k | c_s".to_string()].into();
+        let fixed = Labels::Fixed(&["A", "B"]);
+        let study = Labels::Owned(Arc::clone(&owned));
+        assert_eq!((fixed.get(1), fixed.position("A"), fixed.get(2), fixed.len()), (Some("B"), Some(0), None, 2));
+        assert_eq!(
+            (&study[1], study.position("k | c"), study.position("k"), study.is_empty()),
+            ("k | c_s", Some(0), None, false)
+        );
+        assert_eq!(Kind::Layout.stored(Some(&owned)), Kind::Label(study));
+        assert_eq!(Kind::Curve.stored(None), Kind::Curve);
+        let classes: Kind = Kind::Label(&["A", "B"]);
+        assert_eq!(classes.stored(Some(&owned)), Kind::Label(fixed));
+        assert_eq!(Kind::U32.stored(Some(&owned)), Kind::U32);
     }
 }

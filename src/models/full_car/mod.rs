@@ -58,7 +58,7 @@ pub const SPEC: super::ModelSpec = super::ModelSpec {
     part_points: 1 << 13,
     headline: &["rms_seat_acc_wk", "rms_roll_acc", "dlc_fl", "dlc_rl"],
     resolve: resolve::resolve,
-    check_car: |v, _| point::car(v).map(|_| ()),
+    check_car: |v| point::car(v).map(|_| ()),
 };
 
 /// The wheels of the full car, in the order of the coordinates and the columns.

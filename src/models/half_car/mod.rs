@@ -41,7 +41,7 @@ pub const SPEC: super::ModelSpec = super::ModelSpec {
     part_points: 1 << 15,
     headline: &["rms_seat_acc_wk", "f_d1", "f_d2"],
     resolve: resolve::resolve,
-    check_car: |v, _| point::car(v).map(|_| ()),
+    check_car: |v| point::car(v).map(|_| ()),
 };
 
 pub use response::{AxleResponses, HalfCarFrf, Outputs};

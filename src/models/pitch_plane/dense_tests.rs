@@ -68,7 +68,7 @@ fn check(car: Car) {
         w_values: vec![],
         peak_band: (0.1, 100.0),
         frf: None,
-        layouts: &[],
+        labels: &[],
         time: None,
     };
     let mut v = [f64::NAN; crate::table::MAX_INPUTS];

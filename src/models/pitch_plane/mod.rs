@@ -47,7 +47,7 @@ pub const SPEC: super::ModelSpec = super::ModelSpec {
     part_points: 1 << 20,
     headline: &["d_front", "d_rear"],
     resolve: resolve::resolve,
-    check_car: |v, _| point::car(v).map(|_| ()),
+    check_car: |v| point::car(v).map(|_| ()),
 };
 
 pub use damped::{NodeMotion, PitchDampedMode, SYNCHRONOUS_RTOL};

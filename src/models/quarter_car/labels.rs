@@ -3,7 +3,7 @@
 //! and the table schema ([`crate::models::LabelInput`]).
 
 use crate::models::network::{DEFAULT_LAYOUT, ELEMENTS, Network, used_elements};
-use crate::models::{LabelInput, LabelProblem};
+use crate::models::{LabelInput, LabelProblem, Refusal};
 
 /// What a layout looks like, for errors.
 const HINT: &str = "a layout such as \"k | c | b\" or \"k | (c_s - b_s)\": `|` parallel, `-` series (tighter), parentheses; elements k, c, b, k_s, c_s, b_s, k_n, c_n, b_n (first letter: k spring, c damper, b inerter)";
@@ -32,12 +32,32 @@ pub(crate) const LAYOUTS: LabelInput = LabelInput {
     plain,
     unused,
     check_given,
+    check_car: super::point::check,
+    taken: Ok(()),
 };
 
-/// The time-domain quarter car's: its texts parsed as the frequency domain's (the `[time]`
-/// validation refuses a layout at its key), nothing checked or left out against them.
-pub(crate) const IN_TIME: LabelInput =
-    LabelInput { plain_only: &[], unused: |_| Vec::new(), check_given: |_, _| Vec::new(), ..LAYOUTS };
+/// The layout input and the elements only a layout uses (not those of `k | c | b`).
+const KEYS: [&str; 7] = ["layout", "k_s", "c_s", "b_s", "k_n", "c_n", "b_n"];
+
+/// A model that takes the quarter car's inputs but only its plain form `k | c | b` (the
+/// time domain's): its texts parsed as the frequency domain's but refused at the first key
+/// of a layout given, nothing checked or left out against them; `check_car` checks its car.
+pub(crate) const fn plain_form_only(
+    check_car: fn(&crate::table::Values, &[String]) -> Result<(), crate::models::ModelError>,
+) -> LabelInput {
+    LabelInput {
+        plain_only: &[],
+        unused: |_| Vec::new(),
+        check_given: |_, _| Vec::new(),
+        check_car,
+        taken: Err(Refusal {
+            keys: &KEYS,
+            problem: "suspension layouts are studied in the frequency domain; a [time] quarter car is k | c | b",
+            hint: "remove the layout and its elements, or the [time] table",
+        }),
+        ..LAYOUTS
+    }
+}
 
 /// A layout that parses and keeps the main spring `k`.
 fn parse(text: &str, echoed: &str) -> Result<(), (String, String)> {
@@ -121,5 +141,8 @@ mod tests {
         let problems = check_given(&["k | c | b_s".to_string()], &given);
         let keys: Vec<(&str, bool)> = problems.iter().map(|p| (p.key, p.at_labels)).collect();
         assert_eq!(keys, [("b_s", true), ("k_n", false)]);
+        // the keys refused where only k | c | b is taken: the input and its own elements
+        let own: Vec<&str> = ELEMENTS.iter().copied().filter(|e| !DEFAULT_LAYOUT.contains(e)).collect();
+        assert_eq!(KEYS[1..], own[..]);
     }
 }

@@ -56,7 +56,7 @@ pub const SPEC: super::ModelSpec = super::ModelSpec {
     part_points: 1 << 20,
     headline: &["rms_body_acc_wk", "dlc", "peak_tyre_load"],
     resolve: resolve::resolve,
-    check_car: point::check,
+    check_car: |v| point::car(v).map(|_| ()),
 };
 
 use super::{ModelError, damping, non_negative, positive};

@@ -89,7 +89,7 @@ impl QuarterCarPoints {
     pub fn new(config: &ModelConfig) -> Self {
         let road = config.road.map(|r| RoadSetup::new(r, &config.w_values));
         let frf = config.frf.map(|(lo, hi, n)| FrfGrid::new(lo, hi, n));
-        let networks = config.layouts.iter().map(|l| Network::parse(l).expect("validated layout")).collect();
+        let networks = config.labels.iter().map(|l| Network::parse(l).expect("validated layout")).collect();
         let default_network = Network::parse(DEFAULT_LAYOUT).expect("the default layout parses");
         Self { want: Wanted(config.wanted()), road, peak_band: config.peak_band, frf, networks, default_network }
     }
@@ -112,9 +112,9 @@ pub(super) fn car(v: &Values) -> Result<QuarterCar, ModelError> {
 }
 
 /// Checks the car of a resolved point, with its layout when it has one.
-pub(super) fn check(v: &Values, layouts: &[&str]) -> Result<(), ModelError> {
+pub(super) fn check(v: &Values, layouts: &[String]) -> Result<(), ModelError> {
     let i = v[In::layout];
-    match (!i.is_nan()).then(|| Network::parse(layouts[i as usize])) {
+    match (!i.is_nan()).then(|| Network::parse(&layouts[i as usize])) {
         Some(Ok(net)) if !net.is_default() => {
             LayoutCar::new(v[In::m_s], v[In::m_n], v[In::p], &net, QuarterCarPoints::element_values(v)).map(|_| ())
         }

@@ -26,11 +26,11 @@ pub const QUARTER: ModelSpec = ModelSpec {
     frf: &[],
     road: Ok(()),
     exact: Err(NOT_EXACT),
-    labels: Some(crate::models::quarter_car::labels::IN_TIME),
+    labels: Some(quarter_car::labels::plain_form_only(|v, _| check_car(Body::Quarter, v))),
     part_points: 256,
     headline: &["vdv_body_acc_wk", "rms_body_acc_wk", "min_tyre_load"],
     resolve: |v, mode| resolve(Body::Quarter, v, mode),
-    check_car: |v, _| check_car(Body::Quarter, v),
+    check_car: |v| check_car(Body::Quarter, v),
 };
 
 /// The half car in the time domain.
@@ -46,7 +46,7 @@ pub const HALF: ModelSpec = ModelSpec {
     part_points: 128,
     headline: &["vdv_seat_acc_wk", "rms_seat_acc_wk", "min_tyre_load_1"],
     resolve: |v, mode| resolve(Body::Half, v, mode),
-    check_car: |v, _| check_car(Body::Half, v),
+    check_car: |v| check_car(Body::Half, v),
 };
 
 /// The full car in the time domain.
@@ -62,5 +62,5 @@ pub const FULL: ModelSpec = ModelSpec {
     part_points: 64,
     headline: &["vdv_seat_acc_wk", "rms_seat_acc_wk", "min_tyre_load_fl"],
     resolve: |v, mode| resolve(Body::Full, v, mode),
-    check_car: |v, _| check_car(Body::Full, v),
+    check_car: |v| check_car(Body::Full, v),
 };

@@ -233,7 +233,7 @@ pub(crate) fn check_car(body: Body, v: &Values) -> Result<(), ModelError> {
             w[c] = 0.0;
         }
     }
-    (body.base().check_car)(&w, &[])?;
+    (body.base().check_car)(&w)?;
     check_nonlinear(body, &w)
 }
 

@@ -297,12 +297,12 @@ fn chunk_of(schema: &TableSchema, df: &DataFrame, path: &std::path::Path, part: 
     let mut columns = Vec::with_capacity(schema.fields.len());
     for field in &schema.fields {
         let c = col(field.name)?;
-        let values: Vec<f64> = match field.kind {
+        let values: Vec<f64> = match &field.kind {
             Kind::Label(labels) => c
                 .str()
                 .map_err(|e| bad(path, e))?
                 .iter()
-                .map(|t| t.and_then(|t| labels.iter().position(|l| *l == t)).map_or(f64::NAN, |i| i as f64))
+                .map(|t| t.and_then(|t| labels.position(t)).map_or(f64::NAN, |i| i as f64))
                 .collect(),
             Kind::Bool => c
                 .bool()

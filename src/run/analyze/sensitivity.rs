@@ -204,7 +204,7 @@ fn write(
         let column = match study.input_kind(axis.input) {
             Kind::Label(labels) => StringChunked::from_iter_values(
                 axis.name.into(),
-                rows.iter().map(|r| labels[at[r.group as usize][axis.input] as usize]),
+                rows.iter().map(|r| &labels[at[r.group as usize][axis.input] as usize]),
             )
             .into_column(),
             _ => num(axis.name, &|r| at[r.group as usize][axis.input]),

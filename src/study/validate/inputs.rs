@@ -45,7 +45,7 @@ impl Validator<'_> {
             if study.model.resolve(&mut values).is_err() {
                 continue; // a disagreement of the axes' values: a status of those points
             }
-            match study.model.check_car(&values, study.layouts) {
+            match study.model.check_car(&values, &study.labels) {
                 Ok(()) => return Ok(()),
                 Err(crate::models::ModelError::InvalidParameter { name, value, requirement }) if blamed.is_none() => {
                     blamed = match fixed_source(study, &base, name, value) {
@@ -95,6 +95,23 @@ impl Validator<'_> {
             texts.len() - 1
         });
         Ok(index as f64)
+    }
+
+    /// The model's label input, where the model does not take it ([`LabelInput::taken`]):
+    /// refused at the first of its keys given.
+    pub(super) fn refuse_labels(
+        &self,
+        model: ModelKind,
+        inputs: &[Option<Source>],
+        spans: &[std::ops::Range<usize>],
+    ) -> Result<(), StudyError> {
+        let Some(Err(refusal)) = model.spec().labels.as_ref().map(|l| &l.taken) else { return Ok(()) };
+        for &name in refusal.keys {
+            if let Some(i) = model.input_index(name).filter(|&i| inputs[i].is_some()) {
+                return self.err(spans[i].clone(), name, refusal.problem, refusal.hint);
+            }
+        }
+        Ok(())
     }
 
     /// The given inputs against the study's labels, as the model checks them (each error
@@ -405,7 +422,7 @@ fn fixed_source(study: &Study, base: &crate::table::Values, name: &str, value: f
         let mut values = *base;
         values[g] = f64::NAN;
         values[slot] = if value.is_finite() && value != 0.0 { value.abs() } else { 1.0 };
-        study.model.resolve(&mut values).is_ok() && study.model.check_car(&values, study.layouts).is_ok()
+        study.model.resolve(&mut values).is_ok() && study.model.check_car(&values, &study.labels).is_ok()
     };
     sources.iter().copied().find(|&g| repairs(g)).or(sources.first().copied())
 }

@@ -240,7 +240,7 @@ impl Validator<'_> {
         let mut given = self.given(model, &raw);
         let road = raw.road.as_ref().and_then(|road| self.road(model, road, &mut given.inputs, &mut given.spans));
         let time = raw.time.as_ref().and_then(|_| {
-            self.kept_input(self.refuse_layouts(model, &given.inputs, &given.spans))?;
+            self.kept_input(self.refuse_labels(model, &given.inputs, &given.spans))?;
             self.kept(self.time(model, &raw, &given.inputs, &given.axes, curves)).map(std::sync::Arc::new)
         });
         // a road that could not be read is not missing where a column needs one
@@ -410,11 +410,6 @@ impl Validator<'_> {
     /// The validated study, from its parts and the file's own keys.
     fn assemble(&self, raw: &RawStudy, parts: Parts) -> Study {
         let Parts { name, model, inputs, axes, dims, road, output, optimize, sample, layouts, time } = parts;
-        // leaked once per study read: a few strings, kept for the process's life so that the
-        // layout and damper columns can be label columns like the others
-        let leak = |names: Vec<String>| -> &'static [&'static str] {
-            Box::leak(names.into_iter().map(|l| &*Box::leak(l.into_boxed_str())).collect::<Vec<_>>().into_boxed_slice())
-        };
         let mut study = Study {
             path: self.path.to_path_buf(),
             text: self.text.to_string(),
@@ -429,9 +424,9 @@ impl Validator<'_> {
             output,
             optimize,
             sample,
-            layouts: leak(layouts),
+            labels: layouts.into(),
             time,
-            dampers: leak(self.curves.borrow().clone()),
+            dampers: self.curves.borrow().clone().into(),
             notes: self.notes.borrow().clone(),
         };
         // the indices are drawn whenever they are computed, and the histories whenever they

@@ -331,7 +331,7 @@ impl Validator<'_> {
             // the bound itself, or a parameter derived from it, is invalid (a given one is
             // checked with the point it belongs to)
             if let Err(crate::models::ModelError::InvalidParameter { name: bad, value, requirement }) =
-                study.model.check_car(&values, study.layouts)
+                study.model.check_car(&values, &study.labels)
                 && (bad == name || study.model.input_index(bad).is_none_or(|i| !study.given(i) || i == input))
             {
                 return self.err(

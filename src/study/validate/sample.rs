@@ -153,16 +153,8 @@ impl Validator<'_> {
         };
         self.kept_input(self.check_group(&inputs, &spans, sensitivity.is_some()))?;
         let place = dims.iter().filter(|d| d[0] < after_axes).count();
-        let blocks: Vec<&'static str> = BLOCKS.iter().copied().chain(inputs.iter().map(|s| s.name)).collect();
-        Some(Sample {
-            method,
-            n: n as u64,
-            seed,
-            inputs,
-            place,
-            sensitivity,
-            blocks: Box::leak(blocks.into_boxed_slice()),
-        })
+        let blocks = BLOCKS.iter().copied().chain(inputs.iter().map(|s| s.name)).map(String::from).collect();
+        Some(Sample { method, n: n as u64, seed, inputs, place, sensitivity, blocks })
     }
 
     /// The error of a study without `[sample]` that needs one (none when `[sample]` was

@@ -399,27 +399,6 @@ fn events_digest(events: &[Event]) -> Vec<String> {
 }
 
 impl Validator<'_> {
-    /// The suspension layouts are the frequency domain's: a `[time]` quarter car is `k | c | b`.
-    pub(super) fn refuse_layouts(
-        &self,
-        model: ModelKind,
-        inputs: &[Option<Source>],
-        spans: &[std::ops::Range<usize>],
-    ) -> Result<(), StudyError> {
-        let layout = ["layout", "k_s", "c_s", "b_s", "k_n", "c_n", "b_n"];
-        for name in layout {
-            if let Some(i) = model.input_index(name).filter(|&i| inputs[i].is_some()) {
-                return self.err(
-                    spans[i].clone(),
-                    name,
-                    "suspension layouts are studied in the frequency domain; a [time] quarter car is k | c | b",
-                    "remove the layout and its elements, or the [time] table",
-                );
-            }
-        }
-        Ok(())
-    }
-
     /// The points of `[output] history` exist.
     pub(super) fn check_history(&self, study: &Study, span: std::ops::Range<usize>) -> Result<(), StudyError> {
         let Some(time) = &study.time else { return Ok(()) };
