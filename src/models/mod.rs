@@ -8,6 +8,7 @@
 //! adapter to the engine (`point.rs`); this file registers them ([`ModelKind`]). Models map
 //! parameters to outputs; they know nothing of grids, threads or files.
 
+pub mod adapter;
 pub mod dense;
 pub mod full_car;
 pub mod geometry;

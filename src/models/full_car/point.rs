@@ -1,17 +1,18 @@
-//! The full car as a [`PointModel`]: seven damped modes, and on a two-track road the RMS
+//! The full car as a [`crate::models::PointModel`] ([`Adapter`]): seven damped modes, and on a two-track road the RMS
 //! responses and the frequency-response rows.
 
 use super::FullCar;
 use super::spec::{In, Out, ROAD};
+use crate::models::adapter::{Adapter, Car, Setup, damped_modes};
 use crate::models::half_car::Axle;
-use crate::models::{FrfGrid, ModelConfig, ModelError, PointModel, Solved, note_accuracy};
+use crate::models::{ModelConfig, ModelError, ModelSpec, Solved, note_accuracy};
 use crate::numeric::eig::EigenWorkspace;
 use crate::road::coherence::Coherence;
 use crate::road::iso2631::comfort_label;
 use crate::road::{RoadSetup, RoadWorkspace};
-use crate::table::{FrfRows, MAX_OUTPUTS, Mode, Status, Values, Wanted};
+use crate::table::{Outputs, Status, Values};
+use nalgebra::Complex;
 use std::borrow::Cow;
-use std::f64::consts::TAU;
 
 /// The damped frequencies and damping ratios of the seven modes.
 const F_D: [Out; 7] = [Out::f_d1, Out::f_d2, Out::f_d3, Out::f_d4, Out::f_d5, Out::f_d6, Out::f_d7];
@@ -42,12 +43,11 @@ const RMS: [Out; 18] = [
     Out::rms_error,
 ];
 
-/// The full car of one study.
-pub struct FullCarPoints {
-    want: Wanted,
-    road: Option<RoadSetup>,
-    frf: Option<FrfGrid>,
-}
+/// The full car of one study: the adapter's skeleton ([`Adapter`]) over [`Full`].
+pub type FullCarPoints = Adapter<Full>;
+
+/// What the full car's adapter does of its own.
+pub struct Full;
 
 /// Builds the car of a resolved point.
 pub(super) fn car(v: &Values) -> Result<FullCar, ModelError> {
@@ -70,23 +70,15 @@ pub(super) fn car(v: &Values) -> Result<FullCar, ModelError> {
     .validated()
 }
 
-impl FullCarPoints {
-    /// The adapter for a full-car study.
-    pub fn new(config: &ModelConfig) -> Self {
-        let road = config.road.map(|r| RoadSetup::new(r, &config.w_values).with_coherence_tables(&config.w_values));
-        let frf = config.frf.map(|(lo, hi, n)| FrfGrid::new(lo, hi, n));
-        Self { want: Wanted(config.wanted()), road, frf }
-    }
-
+impl Full {
     /// The road statistics of a point into `out`.
     fn road_statistics(
-        &self,
         road: &RoadSetup,
         car: &FullCar,
         v: &Values,
         solved: Solved,
         ws: &mut Workspace,
-        out: &mut [f64; MAX_OUTPUTS],
+        out: &mut Outputs,
     ) -> Status {
         let coherence =
             Coherence::from_index(v[In::coherence]).ok_or(Cow::Borrowed("the full car needs [road] coherence"))?;
@@ -118,34 +110,37 @@ pub struct Workspace {
     road: RoadWorkspace,
 }
 
-impl PointModel for FullCarPoints {
+impl Car for Full {
+    type Built<'a> = FullCar;
+    const SPEC: &'static ModelSpec = &super::SPEC;
     type Workspace = Workspace;
+    /// Seat (symmetric, antisymmetric), pitch, roll, then per axle the tyre loads and the
+    /// travels (symmetric, antisymmetric).
+    type Gains = [Complex<f64>; 12];
+
+    fn new(_config: &ModelConfig) -> Self {
+        Full
+    }
+
+    fn road(road: RoadSetup, config: &ModelConfig) -> RoadSetup {
+        road.with_coherence_tables(&config.w_values)
+    }
+
+    fn build(&self, v: &Values) -> Result<FullCar, ModelError> {
+        car(v)
+    }
 
     fn workspace(&self) -> Workspace {
         Workspace { eig: FullCar::eigen_workspace(), road: RoadWorkspace::default() }
     }
 
-    fn evaluate(&self, v: &mut Values, ws: &mut Workspace, out: &mut [f64; MAX_OUTPUTS]) -> Status {
-        super::resolve::resolve(v, Mode::Point).map_err(|e| Cow::Owned(e.status))?;
-        let car = car(v).map_err(|e| Cow::Owned(e.status()))?;
+    fn outputs(&self, setup: &Setup, car: &FullCar, v: &Values, ws: &mut Workspace, out: &mut Outputs) -> Status {
         let mut status: Status = Ok(());
-        let mut solved = Solved::No;
-        if self.want.any(&F_D) || self.want.any(&ZETA) {
-            match car.damped_modes(&mut ws.eig) {
-                Ok(modes) => {
-                    for (j, m) in modes.iter().enumerate() {
-                        out[F_D[j]] = m.f_d();
-                        out[ZETA[j]] = m.zeta;
-                    }
-                    solved = Solved::Yes;
-                }
-                Err(e) => status = Err(Cow::Owned(e.status())),
-            }
-        }
-        if let Some(road) = &self.road
-            && self.want.any(&RMS)
+        let solved = damped_modes(setup.want, [&F_D, &ZETA], || car.damped_modes(&mut ws.eig), out, &mut status);
+        if let Some(road) = &setup.road
+            && setup.want.any(&RMS)
         {
-            let road_status = self.road_statistics(road, &car, v, solved, ws, out);
+            let road_status = Self::road_statistics(road, car, v, solved, ws, out);
             if status.is_ok() {
                 status = road_status;
             }
@@ -153,18 +148,13 @@ impl PointModel for FullCarPoints {
         status
     }
 
-    fn frf(&self, point: u64, v: &Values, _ws: &mut Workspace, rows: &mut FrfRows) {
-        let (Some(grid), Ok(car)) = (&self.frf, car(v)) else { return };
-        let frf = car.frf();
-        let tau = car.l() / v[In::u];
-        for &f in &grid.f {
-            let omega = TAU * f;
+    fn response<'a>(&'a self, car: &'a Self::Built<'_>, v: &Values) -> impl Fn(f64) -> Self::Gains + 'a {
+        let (frf, tau) = (car.frf(), car.l() / v[In::u]);
+        move |omega| {
             let g = frf.delayed(omega, tau);
-            rows.points.push(point);
-            rows.f.push(f);
             let x = -omega * omega;
             let (seat_s, seat_a) = g.seat(car.y_seat);
-            let gains = [
+            [
                 seat_s * x,
                 seat_a * x,
                 g.s.theta * x,
@@ -177,11 +167,7 @@ impl PointModel for FullCarPoints {
                 g.a.travel[0],
                 g.s.travel[1],
                 g.a.travel[1],
-            ];
-            for (pair, gain) in rows.columns.chunks_exact_mut(2).zip(gains) {
-                pair[0].push(gain.norm());
-                pair[1].push(gain.arg());
-            }
+            ]
         }
     }
 }

@@ -1,16 +1,17 @@
-//! The half car as a [`PointModel`]: damped modes, and on a road the RMS responses with the
+//! The half car as a [`crate::models::PointModel`] ([`Adapter`]): damped modes, and on a road the RMS responses with the
 //! wheelbase delay and the frequency-response rows.
 
 use super::spec::{In, Out, ROAD};
 use crate::models::TwoAxle;
+use crate::models::adapter::{Adapter, Car, Setup, damped_modes};
 use crate::models::half_car::{Axle, HalfCar};
-use crate::models::{FrfGrid, G, ModelConfig, ModelError, PointModel, Solved, note_accuracy};
+use crate::models::{G, ModelConfig, ModelError, ModelSpec, note_accuracy};
 use crate::numeric::eig::EigenWorkspace;
+use crate::road::RoadWorkspace;
 use crate::road::iso2631::comfort_label;
-use crate::road::{RoadSetup, RoadWorkspace};
-use crate::table::{FrfRows, MAX_OUTPUTS, Mode, Status, Values, Wanted};
+use crate::table::{Outputs, Status, Values};
+use nalgebra::Complex;
 use std::borrow::Cow;
-use std::f64::consts::TAU;
 
 /// The damped frequencies and damping ratios of the four modes.
 const F_D: [Out; 4] = [Out::f_d1, Out::f_d2, Out::f_d3, Out::f_d4];
@@ -28,12 +29,11 @@ const RMS: [Out; 9] = [
     Out::dlc_2,
 ];
 
-/// The half car of one study.
-pub struct HalfCarPoints {
-    want: Wanted,
-    road: Option<RoadSetup>,
-    frf: Option<FrfGrid>,
-}
+/// The half car of one study: the adapter's skeleton ([`Adapter`]) over [`Half`].
+pub type HalfCarPoints = Adapter<Half>;
+
+/// What the half car's adapter does of its own.
+pub struct Half;
 
 /// Builds the car of a resolved point.
 pub(super) fn car(v: &Values) -> Result<HalfCar, ModelError> {
@@ -42,49 +42,38 @@ pub(super) fn car(v: &Values) -> Result<HalfCar, ModelError> {
     HalfCar::new(v[In::m_s], v[In::J_y], v[In::a1], v[In::a2], front, rear, v[In::x_seat])
 }
 
-impl HalfCarPoints {
-    /// The adapter for a half-car study.
-    pub fn new(config: &ModelConfig) -> Self {
-        let road = config.road.map(|r| RoadSetup::new(r, &config.w_values));
-        let frf = config.frf.map(|(lo, hi, n)| FrfGrid::new(lo, hi, n));
-        Self { want: Wanted(config.wanted()), road, frf }
-    }
-}
-
 /// Per-thread storage.
 pub struct Workspace {
     eig: EigenWorkspace,
     road: RoadWorkspace,
 }
 
-impl PointModel for HalfCarPoints {
+impl Car for Half {
+    type Built<'a> = HalfCar;
+    const SPEC: &'static ModelSpec = &super::SPEC;
     type Workspace = Workspace;
+    /// Seat and pitch accelerations, tyre loads and travels (front, rear).
+    type Gains = [Complex<f64>; 6];
+
+    fn new(_config: &ModelConfig) -> Self {
+        Half
+    }
+
+    fn build(&self, v: &Values) -> Result<HalfCar, ModelError> {
+        car(v)
+    }
 
     fn workspace(&self) -> Workspace {
         Workspace { eig: HalfCar::eigen_workspace(), road: RoadWorkspace::default() }
     }
 
-    fn evaluate(&self, v: &mut Values, ws: &mut Workspace, out: &mut [f64; MAX_OUTPUTS]) -> Status {
-        super::resolve::resolve(v, Mode::Point).map_err(|e| Cow::Owned(e.status))?;
-        let car = car(v).map_err(|e| Cow::Owned(e.status()))?;
+    fn outputs(&self, setup: &Setup, car: &HalfCar, v: &Values, ws: &mut Workspace, out: &mut Outputs) -> Status {
         let mut status: Status = Ok(());
-        let mut solved = Solved::No;
-        if self.want.any(&F_D) || self.want.any(&ZETA) {
-            match car.damped_modes(&mut ws.eig) {
-                Ok(modes) => {
-                    for (j, m) in modes.iter().enumerate() {
-                        out[F_D[j]] = m.f_d();
-                        out[ZETA[j]] = m.zeta;
-                    }
-                    solved = Solved::Yes;
-                }
-                Err(e) => status = Err(Cow::Owned(e.status())),
-            }
-        }
-        if let Some(road) = &self.road
-            && (self.want.any(&RMS) || self.want.any(&[Out::comfort, Out::rms_error]))
+        let solved = damped_modes(setup.want, [&F_D, &ZETA], || car.damped_modes(&mut ws.eig), out, &mut status);
+        if let Some(road) = &setup.road
+            && (setup.want.any(&RMS) || setup.want.any(&[Out::comfort, Out::rms_error]))
         {
-            match road.half_car(&car, ROAD.point(v), solved, &mut ws.eig, &mut ws.road) {
+            match road.half_car(car, ROAD.point(v), solved, &mut ws.eig, &mut ws.road) {
                 Ok(r) => {
                     let l = car.l();
                     let static_load = [(car.m_s * car.a2 / l + car.m_n1) * G, (car.m_s * car.a1 / l + car.m_n2) * G];
@@ -115,20 +104,12 @@ impl PointModel for HalfCarPoints {
         status
     }
 
-    fn frf(&self, point: u64, v: &Values, _ws: &mut Workspace, rows: &mut FrfRows) {
-        let (Some(grid), Ok(car)) = (&self.frf, car(v)) else { return };
-        let frf = car.frf();
-        for &f in &grid.f {
-            let omega = TAU * f;
-            let h = frf.road(omega, v[In::u]);
-            rows.points.push(point);
-            rows.f.push(f);
+    fn response<'a>(&'a self, car: &'a Self::Built<'_>, v: &Values) -> impl Fn(f64) -> Self::Gains + 'a {
+        let (frf, u) = (car.frf(), v[In::u]);
+        move |omega| {
+            let h = frf.road(omega, u);
             let x = omega * omega;
-            let gains = [-h.z_seat * x, -h.theta * x, h.tyre_load[0], h.tyre_load[1], h.travel[0], h.travel[1]];
-            for (pair, gain) in rows.columns.chunks_exact_mut(2).zip(gains) {
-                pair[0].push(gain.norm());
-                pair[1].push(gain.arg());
-            }
+            [-h.z_seat * x, -h.theta * x, h.tyre_load[0], h.tyre_load[1], h.travel[0], h.travel[1]]
         }
     }
 }

@@ -1,11 +1,13 @@
-//! The pitch plane as a [`PointModel`]: undamped frequencies and nodes, damped modes with
+//! The pitch plane as a [`crate::models::PointModel`] ([`Adapter`]): undamped frequencies and nodes, damped modes with
 //! their moving nodes, proportionality and principal coordinates.
 
 use super::spec::{In, Out};
+use crate::models::adapter::{Adapter, Car, Setup};
 use crate::models::pitch_plane::PitchPlane;
-use crate::models::{ModelConfig, ModelError, PointModel};
+use crate::models::{ModelConfig, ModelError, ModelSpec};
 use crate::numeric::eig::EigenWorkspace;
-use crate::table::{MAX_OUTPUTS, Mode, Status, Values, Wanted};
+use crate::table::{Outputs, Status, Values};
+use nalgebra::Complex;
 use std::borrow::Cow;
 use std::f64::consts::TAU;
 
@@ -15,10 +17,11 @@ const MODAL: [Out; 6] = [Out::modal_m1, Out::modal_m2, Out::modal_k1, Out::modal
 const DAMPED: [Out; 6] =
     [Out::zeta_1, Out::zeta_2, Out::f_d1, Out::f_d2, Out::node_in_wheelbase_1, Out::node_in_wheelbase_2];
 
-/// The pitch plane of one study.
-pub struct PitchPlanePoints {
-    want: Wanted,
-}
+/// The pitch plane of one study: the adapter's skeleton ([`Adapter`]) over [`Pitch`].
+pub type PitchPlanePoints = Adapter<Pitch>;
+
+/// What the pitch plane's adapter does of its own.
+pub struct Pitch;
 
 /// Builds the car of a resolved point.
 pub(super) fn car(v: &Values) -> Result<PitchPlane, ModelError> {
@@ -26,23 +29,37 @@ pub(super) fn car(v: &Values) -> Result<PitchPlane, ModelError> {
         .with_interconnection(v[In::k3], v[In::c3])
 }
 
-impl PitchPlanePoints {
-    /// The adapter for a pitch-plane study.
-    pub fn new(config: &ModelConfig) -> Self {
-        Self { want: Wanted(config.wanted()) }
-    }
-}
-
-impl PointModel for PitchPlanePoints {
+impl Car for Pitch {
+    type Built<'a> = PitchPlane;
+    const SPEC: &'static ModelSpec = &super::SPEC;
     type Workspace = EigenWorkspace;
+    /// The pitch plane has no frequency-response table.
+    type Gains = [Complex<f64>; 0];
+
+    fn new(_config: &ModelConfig) -> Self {
+        Pitch
+    }
+
+    fn build(&self, v: &Values) -> Result<PitchPlane, ModelError> {
+        car(v)
+    }
 
     fn workspace(&self) -> EigenWorkspace {
         PitchPlane::eigen_workspace()
     }
 
-    fn evaluate(&self, v: &mut Values, ws: &mut EigenWorkspace, out: &mut [f64; MAX_OUTPUTS]) -> Status {
-        super::resolve::resolve(v, Mode::Point).map_err(|e| Cow::Owned(e.status))?;
-        let car = car(v).map_err(|e| Cow::Owned(e.status()))?;
+    fn response<'a>(&'a self, _car: &'a Self::Built<'_>, _v: &Values) -> impl Fn(f64) -> Self::Gains + 'a {
+        |_| []
+    }
+
+    fn outputs(
+        &self,
+        setup: &Setup,
+        car: &PitchPlane,
+        _v: &Values,
+        ws: &mut EigenWorkspace,
+        out: &mut Outputs,
+    ) -> Status {
         let mut status: Status = Ok(());
         let undamped = car.undamped_modes();
         let [f1, f2] = undamped.f();
@@ -60,13 +77,13 @@ impl PointModel for PitchPlanePoints {
             out[Out::bounce_mode] = f64::from(mode);
         }
         out[Out::proportional] = if car.proportional() { 1.0 } else { 0.0 };
-        if self.want.any(&MODAL) && !undamped.degenerate() {
+        if setup.want.any(&MODAL) && !undamped.degenerate() {
             let pc = car.principal_coordinates();
             for (slot, value) in MODAL.into_iter().zip([pc.m[0], pc.m[1], pc.k[0], pc.k[1], pc.c[0], pc.c[1]]) {
                 out[slot] = value;
             }
         }
-        if self.want.any(&DAMPED) {
+        if setup.want.any(&DAMPED) {
             match car.damped_modes(ws) {
                 Ok([m1, m2]) => {
                     out[Out::zeta_1] = m1.mode.zeta;

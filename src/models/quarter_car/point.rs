@@ -1,16 +1,17 @@
-//! The quarter car as a [`PointModel`]: only the groups of outputs a study asks for are
-//! computed (undamped frequencies, c_opt and the exact tangent, damped modes, peaks, road
+//! The quarter car's part of its [`crate::models::PointModel`] ([`Adapter`]): only the groups
+//! of outputs a study asks for are computed (undamped frequencies, c_opt and the exact tangent, damped modes, peaks, road
 //! statistics, optimal dampers).
 
 use super::spec::{In, Out, ROAD};
+use crate::models::adapter::{Adapter, Car, Setup};
 use crate::models::network::{DEFAULT_LAYOUT, ELEMENTS, Network};
 use crate::models::quarter_car::{LayoutCar, PeakWorkspace, QuarterCar, QuarterCarRms, Response};
-use crate::models::{FrfGrid, G, ModelConfig, ModelError, PointModel, note, note_accuracy};
+use crate::models::{G, ModelConfig, ModelError, ModelSpec, note, note_accuracy};
 use crate::numeric::eig::{DampedMode, EigenWorkspace};
 use crate::road::iso2631::comfort_label;
 use crate::road::{RoadPoint, RoadSetup, RoadWorkspace, Target};
-use crate::table::{FrfRows, MAX_OUTPUTS, Mode, Status, Values, Wanted};
-use std::borrow::Cow;
+use crate::table::{Outputs, Status, Values};
+use nalgebra::Complex;
 use std::f64::consts::TAU;
 
 /// The undamped frequencies of 10.37, 10.39 and 10.41.
@@ -59,22 +60,30 @@ pub const UNCONVERGED_WK: &str = "not converged: best_rms_body_acc_wk";
 pub const UNCONVERGED_TYRE: &str = "not converged: best_rms_tyre_load";
 
 /// Writes `values` into the output slots `slots`.
-fn put<const K: usize>(out: &mut [f64; MAX_OUTPUTS], slots: [Out; K], values: [f64; K]) {
+fn put<const K: usize>(out: &mut Outputs, slots: [Out; K], values: [f64; K]) {
     for (s, v) in slots.into_iter().zip(values) {
         out[s] = v;
     }
 }
 
-/// The quarter car of one study.
-pub struct QuarterCarPoints {
-    want: Wanted,
-    road: Option<RoadSetup>,
+/// The quarter car of one study: the adapter's skeleton ([`Adapter`]) over [`Quarter`].
+pub type QuarterCarPoints = Adapter<Quarter>;
+
+/// What the quarter car's adapter does of its own: its layouts.
+pub struct Quarter {
     peak_band: (f64, f64),
-    frf: Option<FrfGrid>,
     /// The study's layouts, parsed; empty for the chapter's `k | c | b`.
     networks: Vec<Network>,
     /// `k | c | b`, for the optimisers of the plain car.
     default_network: Network,
+}
+
+/// The car of a resolved point: the chapter's, or a realisation of a general layout.
+pub enum Built<'a> {
+    /// `k | c | b`.
+    Plain(QuarterCar),
+    /// Any other layout.
+    Layout(LayoutCar<'a>),
 }
 
 /// Per-thread storage.
@@ -84,16 +93,7 @@ pub struct Workspace {
     road: RoadWorkspace,
 }
 
-impl QuarterCarPoints {
-    /// The adapter for a quarter-car study.
-    pub fn new(config: &ModelConfig) -> Self {
-        let road = config.road.map(|r| RoadSetup::new(r, &config.w_values));
-        let frf = config.frf.map(|(lo, hi, n)| FrfGrid::new(lo, hi, n));
-        let networks = config.labels.iter().map(|l| Network::parse(l).expect("validated layout")).collect();
-        let default_network = Network::parse(DEFAULT_LAYOUT).expect("the default layout parses");
-        Self { want: Wanted(config.wanted()), road, peak_band: config.peak_band, frf, networks, default_network }
-    }
-
+impl Quarter {
     /// The network of a resolved point, unless it is the chapter's `k | c | b`.
     fn general_network(&self, v: &Values) -> Option<&Network> {
         let i = v[In::layout];
@@ -116,14 +116,33 @@ pub(super) fn check(v: &Values, layouts: &[String]) -> Result<(), ModelError> {
     let i = v[In::layout];
     match (!i.is_nan()).then(|| Network::parse(&layouts[i as usize])) {
         Some(Ok(net)) if !net.is_default() => {
-            LayoutCar::new(v[In::m_s], v[In::m_n], v[In::p], &net, QuarterCarPoints::element_values(v)).map(|_| ())
+            LayoutCar::new(v[In::m_s], v[In::m_n], v[In::p], &net, Quarter::element_values(v)).map(|_| ())
         }
         _ => car(v).map(|_| ()),
     }
 }
 
-impl PointModel for QuarterCarPoints {
+impl Car for Quarter {
+    type Built<'a> = Built<'a>;
+    const SPEC: &'static ModelSpec = &super::SPEC;
     type Workspace = Workspace;
+    /// Body acceleration, tyre load, travel, body and wheel displacement.
+    type Gains = [Complex<f64>; 5];
+
+    fn new(config: &ModelConfig) -> Self {
+        let networks = config.labels.iter().map(|l| Network::parse(l).expect("validated layout")).collect();
+        let default_network = Network::parse(DEFAULT_LAYOUT).expect("the default layout parses");
+        Self { peak_band: config.peak_band, networks, default_network }
+    }
+
+    fn build(&self, v: &Values) -> Result<Built<'_>, ModelError> {
+        match self.general_network(v) {
+            Some(net) => {
+                LayoutCar::new(v[In::m_s], v[In::m_n], v[In::p], net, Self::element_values(v)).map(Built::Layout)
+            }
+            None => car(v).map(Built::Plain),
+        }
+    }
 
     fn workspace(&self) -> Workspace {
         let (lo, hi) = self.peak_band;
@@ -134,44 +153,66 @@ impl PointModel for QuarterCarPoints {
         }
     }
 
-    fn evaluate(&self, v: &mut Values, ws: &mut Workspace, out: &mut [f64; MAX_OUTPUTS]) -> Status {
-        super::resolve::resolve(v, Mode::Point).map_err(|e| Cow::Owned(e.status))?;
-        if let Some(net) = self.general_network(v) {
-            return self.evaluate_layout(net, v, ws, out);
+    fn outputs(&self, setup: &Setup, car: &Built<'_>, v: &Values, ws: &mut Workspace, out: &mut Outputs) -> Status {
+        match car {
+            Built::Plain(car) => self.evaluate_plain(setup, car, v, ws, out),
+            Built::Layout(car) => self.evaluate_layout(setup, car, v, ws, out),
         }
-        let car = car(v).map_err(|e| Cow::Owned(e.status()))?;
+    }
+
+    fn response<'a>(&'a self, car: &'a Self::Built<'_>, _v: &Values) -> impl Fn(f64) -> Self::Gains + 'a {
+        move |omega| {
+            let g = match car {
+                Built::Plain(car) => car.gains(omega),
+                Built::Layout(car) => car.gains(omega),
+            };
+            [g.body_acc, g.tyre_load, g.travel, g.z, g.y]
+        }
+    }
+}
+
+impl Quarter {
+    /// A point of the chapter's `k | c | b`: every output.
+    fn evaluate_plain(
+        &self,
+        setup: &Setup,
+        car: &QuarterCar,
+        v: &Values,
+        ws: &mut Workspace,
+        out: &mut Outputs,
+    ) -> Status {
         let mut status = Ok(());
-        if self.want.any(&UNDAMPED) {
+        if setup.want.any(&UNDAMPED) {
             let [w1, w2] = car.undamped_omegas();
             let [a1, a2] = car.undamped_omegas_approx();
             put(out, UNDAMPED, [w1 / TAU, w2 / TAU, a1 / TAU, a2 / TAU, car.stuck_omega() / TAU]);
         }
         out[Out::c_opt] = car.c_opt();
-        if self.want.any(&[Out::c_tangent]) {
+        if setup.want.any(&[Out::c_tangent]) {
             note(&mut status, car.c_tangent().map(|c| out[Out::c_tangent] = c));
         }
-        if self.want.any(&MODES) {
-            note(&mut status, self.modes(&car, ws, out));
+        if setup.want.any(&MODES) {
+            note(&mut status, self.modes(car, ws, out));
         }
-        if self.want.any(&PEAKS) {
+        if setup.want.any(&PEAKS) {
             let acc = car.peak(Response::BodyAcc, &mut ws.peaks);
             let tyre = car.peak(Response::TyreLoad, &mut ws.peaks);
             put(out, PEAKS, [acc.value, acc.f, tyre.value, tyre.f]);
         }
-        if self.want.any(&[Out::c_road_holding, Out::peak_tyre_load_min]) {
+        if setup.want.any(&[Out::c_road_holding, Out::peak_tyre_load_min]) {
             let (c, peak) = car.c_road_holding(&mut ws.peaks);
             out[Out::c_road_holding] = c;
             out[Out::peak_tyre_load_min] = peak.value;
         }
-        if let Some(road) = &self.road {
+        if let Some(road) = &setup.road {
             let point = ROAD.point(v);
-            if self.want.any(&RMS) || self.want.any(&[Out::comfort, Out::rms_error]) {
-                match self.rms(road, &car, point, ws, out) {
+            if setup.want.any(&RMS) || setup.want.any(&[Out::comfort, Out::rms_error]) {
+                match self.rms(setup, road, car, point, ws, out) {
                     Ok(r) => note_accuracy(&mut status, r.error, r.infinite(), road.rtol()),
                     Err(e) => note(&mut status, Err(e)),
                 }
             }
-            if self.want.any(&[
+            if setup.want.any(&[
                 Out::c_min_rms_body_acc,
                 Out::c_min_rms_body_acc_wk,
                 Out::c_min_rms_tyre_load,
@@ -179,58 +220,38 @@ impl PointModel for QuarterCarPoints {
                 Out::rms_body_acc_wk_min,
                 Out::rms_tyre_load_min,
             ]) {
-                note(&mut status, self.optimal_dampers(road, &car, point, ws, out));
+                note(&mut status, self.optimal_dampers(setup, road, car, point, ws, out));
             }
-            if self.want.any(&BEST_WK) || self.want.any(&BEST_TYRE) {
+            if setup.want.any(&BEST_WK) || setup.want.any(&BEST_TYRE) {
                 let values = Self::element_values(v);
                 let layout = LayoutCar { m_s: car.m_s, m_n: car.m_n, p: car.p, network: &self.default_network, values };
-                note(&mut status, self.best(road, &layout, point, out));
+                note(&mut status, self.best(setup, road, &layout, point, out));
             }
         }
         status
     }
 
-    fn frf(&self, point: u64, v: &Values, _ws: &mut Workspace, rows: &mut FrfRows) {
-        let Some(grid) = &self.frf else { return };
-        let gains: Box<dyn Fn(f64) -> crate::models::quarter_car::Gains + '_> = match self.general_network(v) {
-            Some(net) => match LayoutCar::new(v[In::m_s], v[In::m_n], v[In::p], net, Self::element_values(v)) {
-                Ok(car) => Box::new(move |omega| car.gains(omega)),
-                Err(_) => return,
-            },
-            None => match car(v) {
-                Ok(car) => Box::new(move |omega| car.gains(omega)),
-                Err(_) => return,
-            },
-        };
-        for &f in &grid.f {
-            let g = gains(TAU * f);
-            rows.points.push(point);
-            rows.f.push(f);
-            for (pair, gain) in rows.columns.chunks_exact_mut(2).zip([g.body_acc, g.tyre_load, g.travel, g.z, g.y]) {
-                pair[0].push(gain.norm());
-                pair[1].push(gain.arg());
-            }
-        }
-    }
-}
-
-impl QuarterCarPoints {
     /// A point with a general layout: the outputs that exist for any network.
-    fn evaluate_layout(&self, net: &Network, v: &Values, ws: &mut Workspace, out: &mut [f64; MAX_OUTPUTS]) -> Status {
-        let car = LayoutCar::new(v[In::m_s], v[In::m_n], v[In::p], net, Self::element_values(v))
-            .map_err(|e| Cow::Owned(e.status()))?;
+    fn evaluate_layout(
+        &self,
+        setup: &Setup,
+        car: &LayoutCar,
+        v: &Values,
+        ws: &mut Workspace,
+        out: &mut Outputs,
+    ) -> Status {
         let mut status = Ok(());
         out[Out::c_opt] = crate::models::quarter_car::c_opt(v[In::m_s], v[In::k], v[In::p]);
-        let rms = self.road.is_some() && (self.want.any(&RMS) || self.want.any(&[Out::comfort, Out::rms_error]));
+        let rms = setup.road.is_some() && (setup.want.any(&RMS) || setup.want.any(&[Out::comfort, Out::rms_error]));
         // one eigen-decomposition of the realisation serves the modes, the peaks and the RMS
         let roots =
-            (self.want.any(&MODES) || self.want.any(&PEAKS) || rms).then(|| car.characteristic_roots(&mut ws.eig));
+            (setup.want.any(&MODES) || setup.want.any(&PEAKS) || rms).then(|| car.characteristic_roots(&mut ws.eig));
         match roots {
             Some(Ok(ref roots)) => {
-                if self.want.any(&MODES) {
-                    note(&mut status, Self::layout_modes(&car, ws, out));
+                if setup.want.any(&MODES) {
+                    note(&mut status, Self::layout_modes(car, ws, out));
                 }
-                if self.want.any(&PEAKS) {
+                if setup.want.any(&PEAKS) {
                     let acc = car.peak(Response::BodyAcc, roots, &mut ws.peaks);
                     let tyre = car.peak(Response::TyreLoad, roots, &mut ws.peaks);
                     put(out, PEAKS, [acc.value, acc.f, tyre.value, tyre.f]);
@@ -239,13 +260,13 @@ impl QuarterCarPoints {
             Some(Err(ref e)) => note(&mut status, Err(e.clone())),
             None => {}
         }
-        if let Some(road) = &self.road {
+        if let Some(road) = &setup.road {
             let point = ROAD.point(v);
             if let Some(Ok(roots)) = roots
                 && rms
             {
-                let with_wk = self.want.any(&[Out::rms_body_acc_wk, Out::comfort]);
-                match road.layout_car_with_roots(&car, roots, point, with_wk, &mut ws.road) {
+                let with_wk = setup.want.any(&[Out::rms_body_acc_wk, Out::comfort]);
+                match road.layout_car_with_roots(car, roots, point, with_wk, &mut ws.road) {
                     Ok(r) => {
                         self.write_rms(&r, car.m_s + car.m_n, with_wk, out);
                         note_accuracy(&mut status, r.error, r.infinite(), road.rtol());
@@ -253,8 +274,8 @@ impl QuarterCarPoints {
                     Err(e) => note(&mut status, Err(e)),
                 }
             }
-            if self.want.any(&BEST_WK) || self.want.any(&BEST_TYRE) {
-                note(&mut status, self.best(road, &car, point, out));
+            if setup.want.any(&BEST_WK) || setup.want.any(&BEST_TYRE) {
+                note(&mut status, self.best(setup, road, car, point, out));
             }
         }
         status
@@ -262,7 +283,7 @@ impl QuarterCarPoints {
 
     /// The car's two modes from the eigen-decomposition `ws.eig` holds (solved by
     /// [`LayoutCar::characteristic_roots`]).
-    fn layout_modes(car: &LayoutCar, ws: &Workspace, out: &mut [f64; MAX_OUTPUTS]) -> Result<(), ModelError> {
+    fn layout_modes(car: &LayoutCar, ws: &Workspace, out: &mut Outputs) -> Result<(), ModelError> {
         let mut modes =
             [DampedMode { mu: nalgebra::Complex::new(0.0, 0.0), omega: 0.0, zeta: 0.0, omega_d: 0.0, index: 0 }; 12];
         let n = crate::numeric::eig::damped_modes(&ws.eig, &mut modes);
@@ -280,17 +301,18 @@ impl QuarterCarPoints {
     /// values are written all the same).
     fn best(
         &self,
+        setup: &Setup,
         road: &RoadSetup,
         car: &LayoutCar,
         point: RoadPoint,
-        out: &mut [f64; MAX_OUTPUTS],
+        out: &mut Outputs,
     ) -> Result<(), ModelError> {
         let mut verdict = Ok(());
         for (slots, target, local, unconverged) in [
             (BEST_WK, Target::BodyAccWk, LOCAL_WK, UNCONVERGED_WK),
             (BEST_TYRE, Target::TyreLoad, LOCAL_TYRE, UNCONVERGED_TYRE),
         ] {
-            if !self.want.any(&slots) {
+            if !setup.want.any(&slots) {
                 continue;
             }
             let best = road.layout_optimum(car, point, target)?;
@@ -308,7 +330,7 @@ impl QuarterCarPoints {
         verdict
     }
 
-    fn modes(&self, car: &QuarterCar, ws: &mut Workspace, out: &mut [f64; MAX_OUTPUTS]) -> Result<(), ModelError> {
+    fn modes(&self, car: &QuarterCar, ws: &mut Workspace, out: &mut Outputs) -> Result<(), ModelError> {
         let m = car.damped_modes(&mut ws.eig)?;
         let [m1, m2] = m.modes;
         put(out, MODES, [m1.zeta, m2.zeta, m1.omega, m2.omega, m1.f_d(), m2.f_d(), m.shape_1, m.shape_2]);
@@ -317,20 +339,21 @@ impl QuarterCarPoints {
 
     fn rms(
         &self,
+        setup: &Setup,
         road: &RoadSetup,
         car: &QuarterCar,
         point: RoadPoint,
         ws: &mut Workspace,
-        out: &mut [f64; MAX_OUTPUTS],
+        out: &mut Outputs,
     ) -> Result<QuarterCarRms, ModelError> {
-        let with_wk = self.want.any(&[Out::rms_body_acc_wk, Out::comfort]);
+        let with_wk = setup.want.any(&[Out::rms_body_acc_wk, Out::comfort]);
         let r = road.quarter_car(car, point, with_wk, &mut ws.road)?;
         self.write_rms(&r, car.total_mass(), with_wk, out);
         Ok(r)
     }
 
     /// The RMS columns, the dynamic load coefficient, the comfort label and the error.
-    fn write_rms(&self, r: &QuarterCarRms, total_mass: f64, with_wk: bool, out: &mut [f64; MAX_OUTPUTS]) {
+    fn write_rms(&self, r: &QuarterCarRms, total_mass: f64, with_wk: bool, out: &mut Outputs) {
         let dlc = r.tyre_load / (total_mass * G);
         put(out, RMS, [r.body_acc, r.body_acc_wk, r.tyre_load, r.travel, dlc]);
         if with_wk {
@@ -341,18 +364,19 @@ impl QuarterCarPoints {
 
     fn optimal_dampers(
         &self,
+        setup: &Setup,
         road: &RoadSetup,
         car: &QuarterCar,
         point: RoadPoint,
         ws: &mut Workspace,
-        out: &mut [f64; MAX_OUTPUTS],
+        out: &mut Outputs,
     ) -> Result<(), ModelError> {
         for (slot, value, target) in [
             (Out::c_min_rms_body_acc, Out::rms_body_acc_min, Target::BodyAcc),
             (Out::c_min_rms_body_acc_wk, Out::rms_body_acc_wk_min, Target::BodyAccWk),
             (Out::c_min_rms_tyre_load, Out::rms_tyre_load_min, Target::TyreLoad),
         ] {
-            if self.want.any(&[slot, value]) {
+            if setup.want.any(&[slot, value]) {
                 let best = road.quarter_car_optimal_damper(car, point, target, &mut ws.road)?;
                 (out[slot], out[value]) = (best.x, best.value);
             }
