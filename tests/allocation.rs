@@ -54,7 +54,7 @@ impl ModelVisitor for Count<'_> {
         let source = StudyPoints::new(self.study);
         let mut ws = model.workspace();
         let mut out = [f64::NAN; MAX_OUTPUTS];
-        let mut values = [f64::NAN; ridestudy::table::MAX_INPUTS];
+        let mut values = [f64::NAN; ridestudy::models::MAX_INPUTS];
         // a warm-up over every point, as a worker's first chunks would be
         for i in 0..source.len().min(64) {
             source.fill(i, &mut values);

@@ -8,10 +8,10 @@
 
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};
+use ridestudy::models::MAX_INPUTS;
 use ridestudy::models::ModelKind;
 use ridestudy::points::{Grid, Parts};
 use ridestudy::study::{StudyError, from_text};
-use ridestudy::table::MAX_INPUTS;
 use std::path::Path;
 
 fn config() -> Config {

@@ -2,13 +2,14 @@
 //! a summary after a run, the resolved points of a check, the studies of a folder.
 
 use super::progress::{Display, human_seconds};
+
 use super::{RunArgs, SlurmArgs};
 use anyhow::{Context, Result, bail};
+use ridestudy::models::MAX_INPUTS;
 use ridestudy::points::{Grid, Parts, Shard};
 use ridestudy::run::{self, RunFailure, RunOptions, RunSummary};
 use ridestudy::study::{AxisValues, Study};
 use ridestudy::table::Kind;
-use ridestudy::table::MAX_INPUTS;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -573,7 +574,7 @@ struct Rule {
 /// requires each; one that one key satisfied takes any one of them. An input left out of
 /// every rule whose resolved value is the same whatever the placeholders is a default.
 fn needs(spec: &ridestudy::models::ModelSpec) -> (Vec<Need>, Vec<Rule>) {
-    use ridestudy::table::{MAX_INPUTS, Mode};
+    use ridestudy::table::Mode;
     let n = spec.inputs.len();
     let index = |name: &str| spec.inputs.iter().position(|i| i.name == name);
     let placeholders = |given: &[bool], scale: f64| {

@@ -16,9 +16,11 @@
 //! writes (it drops the chunk, as it drops every chunk a stop request reaches).
 
 use super::{FrfRows, MAX_OUTPUTS, PointModel, Status};
+
+use crate::models::Values;
 use crate::numeric::constrained::{self, Outcome, Settings, Variable};
 use crate::study::optimize::Optimize as Spec;
-use crate::table::{Bounded, ColumnRef, Values};
+use crate::table::{Bounded, ColumnRef};
 use std::borrow::Cow;
 
 /// Status of a row whose constraints cannot all be met within the bounds (it holds the

@@ -3,8 +3,8 @@
 //! index alone, so that every part, shard and resume writes the same values.
 
 use super::{FrfRows, MAX_OUTPUTS, PointModel, Status};
+use crate::models::Values;
 use crate::study::{Sample, Study};
-use crate::table::Values;
 
 /// A sampled study's model.
 pub struct Sampled<'a, M> {

@@ -4,9 +4,11 @@
 //! ([`Car`]): its car, its workspace, its outputs and its gains.
 
 use crate::models::{FrfGrid, ModelConfig, ModelError, ModelSpec, PointModel, Solved};
+
+use crate::models::Values;
 use crate::numeric::eig::DampedMode;
 use crate::road::RoadSetup;
-use crate::table::{FrfRows, MAX_OUTPUTS, Mode, Outputs, Slot, Status, Values, Wanted};
+use crate::table::{FrfRows, MAX_OUTPUTS, Mode, Outputs, Slot, Status, Wanted};
 use nalgebra::Complex;
 use std::borrow::Cow;
 use std::f64::consts::TAU;

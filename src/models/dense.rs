@@ -207,22 +207,24 @@ pub fn default_columns(spec: &super::ModelSpec) -> Vec<usize> {
 /// The configuration of an engine adapter for `columns` on `road` (the certified default
 /// method) with waviness `w`: no layouts, no frequency-response table.
 pub fn road_config<'a>(columns: &'a [usize], road: &'a crate::road::Road, w: f64) -> super::ModelConfig<'a> {
-    super::ModelConfig {
-        columns,
-        road: Some(road),
-        w_values: vec![w],
-        peak_band: (0.1, 100.0),
-        frf: None,
-        labels: &[],
-        time: None,
-    }
+    config(columns, Some(road), vec![w])
+}
+
+/// The configuration of an engine adapter for `columns`, on `road` with the values `w_values`
+/// of its waviness when given: no layouts, no frequency-response table, no time domain.
+pub fn config<'a>(
+    columns: &'a [usize],
+    road: Option<&'a crate::road::Road>,
+    w_values: Vec<f64>,
+) -> super::ModelConfig<'a> {
+    super::ModelConfig { columns, road, w_values, peak_band: (0.1, 100.0), frf: None, labels: &[], time: None }
 }
 
 /// Evaluates one point through a model's engine adapter: `values` holds the given inputs and
 /// receives the resolved ones; returns the status and the outputs.
 pub fn evaluate<M: super::PointModel>(
     model: &M,
-    values: &mut crate::table::Values,
+    values: &mut crate::models::Values,
 ) -> (crate::table::Status, crate::table::Outputs) {
     let mut ws = model.workspace();
     let mut out = [f64::NAN; crate::table::MAX_OUTPUTS];

@@ -5,7 +5,7 @@
 //! model declares its geometry here and gets every plot whose needs it meets.
 
 use super::ModelKind;
-use crate::table::Values;
+use crate::models::Values;
 
 /// The body a model's plots draw.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -223,7 +223,7 @@ mod tests {
     #[test]
     fn half_car_modes_are_the_pitch_planes_on_stiff_tyres() {
         use super::super::half_car::spec::In;
-        let mut v = [f64::NAN; crate::table::MAX_INPUTS];
+        let mut v = [f64::NAN; crate::models::MAX_INPUTS];
         for (slot, value) in [
             (In::m_s, 1000.0),
             (In::J_y, 1620.0),

@@ -20,19 +20,36 @@ pub mod time;
 pub(crate) mod two_axle;
 
 use crate::road::Road;
-use crate::table::{Column, Field, FrfRows, InputSpec, Kind, MAX_OUTPUTS, Mode, ResolveError, Status, Values};
+
+use crate::table::{Column, Field, FrfRows, InputSpec, Kind, MAX_OUTPUTS, Mode, ResolveError, Status};
 use std::borrow::Cow;
 use std::fmt;
 
 pub use crate::table::ModelError;
 
-/// The one registration of every model: its variant and doc, its specification, the adapter
-/// that evaluates its points, and its domain. [`ModelKind`], [`ModelKind::ALL`],
-/// [`ModelKind::TIME`], [`ModelKind::spec`], [`ModelKind::visit`] and
-/// [`ModelKind::visit_pair`] are generated from this table; adding a model is one row here
-/// (see ARCHITECTURE.md, "How to add a model").
+/// The one registration of every model: its variant and doc, its specification and its
+/// table of inputs, the adapter that evaluates its points, and its domain. [`ModelKind`],
+/// [`ModelKind::ALL`], [`ModelKind::TIME`], [`ModelKind::spec`], [`ModelKind::visit`],
+/// [`ModelKind::visit_pair`] and the capacity of a row, [`MAX_INPUTS`], are generated from
+/// this table; adding a model is one row here (see ARCHITECTURE.md, "How to add a model").
 macro_rules! register_models {
-    ($($(#[doc = $doc:literal])* $name:ident => $spec:expr, $points:expr, $domain:ident;)*) => {
+    ($($(#[doc = $doc:literal])* $name:ident => $spec:expr, $inputs:expr, $points:expr, $domain:ident;)*) => {
+        /// Capacity of a point's input vector: the most inputs a registered model has. (The
+        /// specifications hold functions of [`Values`], whose size cannot depend on them: it
+        /// is read from the rows' tables of inputs, each checked below to be as long as its
+        /// specification's.)
+        pub const MAX_INPUTS: usize = {
+            let counts = [$($inputs.len()),*];
+            let (mut most, mut i) = (0, 0);
+            while i < counts.len() {
+                if counts[i] > most {
+                    most = counts[i];
+                }
+                i += 1;
+            }
+            most
+        };
+
         /// A model a study can name (`model = "…"`), registered in [`register_models!`].
         #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
         pub enum ModelKind {
@@ -76,11 +93,11 @@ macro_rules! register_models {
             }
         }
 
-        // every registered model's row fits the engine's rows: a model with more inputs or
-        // outputs fails to compile here, at its registration, not at run time
+        // a row's inputs are sized by the registered tables, each its specification's length; a
+        // model with more outputs than a row holds fails to compile here, at its registration
         $(const _: () = assert!(
-            $spec.inputs.len() <= crate::table::MAX_INPUTS && $spec.outputs.len() <= MAX_OUTPUTS,
-            concat!("model ", stringify!($name), " has more inputs or outputs than a row holds (table::row)")
+            $spec.inputs.len() == $inputs.len() && $spec.outputs.len() <= MAX_OUTPUTS,
+            concat!("model ", stringify!($name), ": its inputs are not its specification's, or it has more outputs than a row holds (table::row)")
         );)*
     };
     // the variants of one domain, in the table's order
@@ -116,19 +133,19 @@ macro_rules! register_models {
 
 register_models! {
     /// `quarter_car`: the book's full car as a quarter car, Fig. 10.4.
-    QuarterCar => quarter_car::SPEC, quarter_car::QuarterCarPoints::new, frequency;
+    QuarterCar => quarter_car::SPEC, quarter_car::spec::INPUTS, quarter_car::QuarterCarPoints::new, frequency;
     /// `pitch_plane`: bounce and pitch on rigid tyres, Fig. 10.15.
-    PitchPlane => pitch_plane::SPEC, pitch_plane::PitchPlanePoints::new, frequency;
+    PitchPlane => pitch_plane::SPEC, pitch_plane::spec::INPUTS, pitch_plane::PitchPlanePoints::new, frequency;
     /// `half_car`: the 4-DOF model of eqs. 10.5–10.8.
-    HalfCar => half_car::SPEC, half_car::HalfCarPoints::new, frequency;
+    HalfCar => half_car::SPEC, half_car::spec::INPUTS, half_car::HalfCarPoints::new, frequency;
     /// `full_car`: the 7-DOF car with roll, anti-roll bars and a two-track road.
-    FullCar => full_car::SPEC, full_car::FullCarPoints::new, frequency;
+    FullCar => full_car::SPEC, full_car::spec::INPUTS, full_car::FullCarPoints::new, frequency;
     /// `quarter_car` with `[time]`: integrated in time.
-    QuarterCarTime => time::cars::QUARTER, |c| time::TimePoints::new(time::Body::Quarter, c), time;
+    QuarterCarTime => time::cars::QUARTER, time::cars::Q_INPUTS, |c| time::TimePoints::new(time::Body::Quarter, c), time;
     /// `half_car` with `[time]`.
-    HalfCarTime => time::cars::HALF, |c| time::TimePoints::new(time::Body::Half, c), time;
+    HalfCarTime => time::cars::HALF, time::cars::H_INPUTS, |c| time::TimePoints::new(time::Body::Half, c), time;
     /// `full_car` with `[time]`.
-    FullCarTime => time::cars::FULL, |c| time::TimePoints::new(time::Body::Full, c), time;
+    FullCarTime => time::cars::FULL, time::cars::F_INPUTS, |c| time::TimePoints::new(time::Body::Full, c), time;
 }
 
 impl ModelKind {
@@ -178,7 +195,7 @@ impl ModelKind {
     /// like [`Self::inputs`].
     pub fn check(self, given: &[bool], road: bool) -> Result<(), ResolveError> {
         let spec = self.spec();
-        let mut values = [f64::NAN; crate::table::MAX_INPUTS];
+        let mut values = [f64::NAN; MAX_INPUTS];
         for (i, input) in spec.inputs.iter().enumerate() {
             if given[i] {
                 // a label or a layout is an index; any positive number stands for a value
@@ -217,6 +234,10 @@ impl fmt::Display for ModelKind {
         f.write_str(self.name())
     }
 }
+
+/// The inputs of one point, indexed like the model's input table (by a slot's `index()`);
+/// NaN where not given.
+pub type Values = [f64; MAX_INPUTS];
 
 /// Standard gravity for the dynamic load coefficients [m/s²] (conventions).
 pub const G: f64 = 9.81;
@@ -529,7 +550,7 @@ mod tests {
             names.dedup();
             assert_eq!(names.len(), n, "{model}: duplicate names");
             assert_eq!(ModelKind::parse(model.name()), Some(model));
-            assert!(spec.inputs.len() <= crate::table::MAX_INPUTS && spec.outputs.len() <= MAX_OUTPUTS);
+            assert!(spec.outputs.len() <= MAX_OUTPUTS);
             for road in ["u", "B", "w", "class"] {
                 assert_eq!(model.input_index(road).is_some(), spec.road.is_ok(), "{model}: {road}");
             }
@@ -540,6 +561,13 @@ mod tests {
             }
             assert!(spec.frf.iter().all(|f| !f.name.is_empty()));
         }
+    }
+
+    /// A row holds the inputs of the registered model that has the most, and no more.
+    #[test]
+    fn a_row_holds_the_largest_model() {
+        let most = ModelKind::ALL.iter().chain(ModelKind::TIME).map(|m| m.inputs().len()).max();
+        assert_eq!(most, Some(MAX_INPUTS));
     }
 
     /// The structure check is the model's own rules on placeholders: every combination

@@ -11,7 +11,7 @@ use super::axis::AxisCoord;
 use super::figure::{DrawResult, Figure, NOTE, TICK, colour, header, save, text};
 use super::label::{point_label, varying};
 use super::{PlotError, Plots};
-use crate::table::MAX_INPUTS;
+use crate::models::MAX_INPUTS;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::PathBuf;

@@ -14,8 +14,8 @@ mod spread;
 pub use parts::{Part, Parts, Shard};
 pub use spread::Spread;
 
+use crate::models::Values;
 use crate::study::{AxisValues, Sample, Source, Study};
-use crate::table::Values;
 
 /// A source of points: point index → given inputs (NaN where not given). Deterministic: the
 /// same index gives the same values bit for bit, whatever the thread, part or shard.
@@ -180,7 +180,7 @@ pub struct Grid {
 impl Grid {
     /// The grid of a validated study.
     pub fn new(study: &Study) -> Self {
-        let mut base = [f64::NAN; crate::table::MAX_INPUTS];
+        let mut base = [f64::NAN; crate::models::MAX_INPUTS];
         for (i, source) in study.inputs.iter().enumerate() {
             if let Some(Source::Fixed(v)) = source {
                 base[i] = *v;
@@ -276,7 +276,7 @@ impl<'a> Cursor<'a> {
     /// # Panics
     /// If `point >= grid.len()`.
     pub fn new(grid: &'a Grid, point: u64) -> Self {
-        let mut values = [f64::NAN; crate::table::MAX_INPUTS];
+        let mut values = [f64::NAN; crate::models::MAX_INPUTS];
         grid.fill(point, &mut values);
         let mut index = vec![0; grid.dims.len()];
         let mut rest = point;
@@ -341,7 +341,7 @@ mod tests {
             study("k = [1.0, 2.0]\nmn_ms = [0.1, 0.2, 0.3]\nb = [0.0, 5.0, 9.0]\n[grid]\nzip = [[\"mn_ms\", \"b\"]]\n");
         let g = Grid::new(&s);
         assert_eq!(g.len(), 6);
-        let mut v = [f64::NAN; crate::table::MAX_INPUTS];
+        let mut v = [f64::NAN; crate::models::MAX_INPUTS];
         let mut seen = Vec::new();
         for i in 0..6 {
             g.fill(i, &mut v);
@@ -361,7 +361,7 @@ mod tests {
     fn spaced_axes_hit_their_endpoints() {
         let s = study("k = { logspace = [1e4, 1e5, 7] }\nmn_ms = { linspace = [0.05, 0.2, 4] }\n");
         let g = Grid::new(&s);
-        let mut v = [f64::NAN; crate::table::MAX_INPUTS];
+        let mut v = [f64::NAN; crate::models::MAX_INPUTS];
         g.fill(g.len() - 1, &mut v);
         assert_eq!(v[2].to_bits(), 1e5f64.to_bits());
         assert_eq!(v[6].to_bits(), 0.2f64.to_bits());
@@ -380,7 +380,7 @@ mod tests {
         let g = Grid::new(&s);
         for start in [0, 3, 7] {
             let mut cursor = Cursor::new(&g, start);
-            let mut v = [f64::NAN; crate::table::MAX_INPUTS];
+            let mut v = [f64::NAN; crate::models::MAX_INPUTS];
             for p in start..g.len() {
                 g.fill(p, &mut v);
                 assert_eq!(cursor.point(), p);
@@ -403,7 +403,7 @@ mod tests {
             assert_eq!(g.len(), 2 * rows * 3);
             for start in [0, 5, 3 * rows - 1] {
                 let mut cursor = Cursor::new(&g, start);
-                let mut v = [f64::NAN; crate::table::MAX_INPUTS];
+                let mut v = [f64::NAN; crate::models::MAX_INPUTS];
                 for p in start..g.len() {
                     g.fill(p, &mut v);
                     assert!(
@@ -423,7 +423,7 @@ mod tests {
         );
         let g = Grid::new(&s);
         assert_eq!(g.len(), 1_000_000_000);
-        let mut v = [f64::NAN; crate::table::MAX_INPUTS];
+        let mut v = [f64::NAN; crate::models::MAX_INPUTS];
         g.fill(999_999_999, &mut v);
         assert_eq!(v[4].to_bits(), 100f64.to_bits());
     }

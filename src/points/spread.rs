@@ -7,7 +7,7 @@
 //! stride would.
 
 use super::{PointSource, PointWalk};
-use crate::table::Values;
+use crate::models::Values;
 
 /// The golden ratio.
 const PHI: f64 = 1.618_033_988_749_895;
@@ -65,7 +65,7 @@ impl PointSource for Spread<'_> {
     }
 
     fn walk(&self, start: u64) -> Box<dyn PointWalk + '_> {
-        let mut walk = SpreadWalk { spread: self, i: start, values: [f64::NAN; crate::table::MAX_INPUTS] };
+        let mut walk = SpreadWalk { spread: self, i: start, values: [f64::NAN; crate::models::MAX_INPUTS] };
         walk.load();
         Box::new(walk)
     }
@@ -130,7 +130,7 @@ mod tests {
         let mut walk = sample.walk(0);
         for i in 0..100 {
             assert_eq!(walk.point(), i);
-            let mut v = [f64::NAN; crate::table::MAX_INPUTS];
+            let mut v = [f64::NAN; crate::models::MAX_INPUTS];
             g.fill(sample.index(i), &mut v);
             assert!(walk.values().iter().zip(&v).all(|(a, b)| a.to_bits() == b.to_bits()), "point {i}");
             ks.insert(v[In::k].to_bits());

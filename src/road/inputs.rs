@@ -3,7 +3,7 @@
 //! class's geometric-mean Gd(n0)); their column descriptions and their resolution.
 
 use super::RoadPoint;
-use crate::table::{InputSpec, Kind, Mode, ResolveError, Values, Written, given};
+use crate::table::{InputSpec, Kind, Mode, ResolveError, Written, given};
 
 /// ISO 8608 road classes, A (very good) to H (very poor).
 pub const ROAD_CLASSES: &[&str] = &["A", "B", "C", "D", "E", "F", "G", "H"];
@@ -55,13 +55,13 @@ pub struct RoadInputs {
 
 impl RoadInputs {
     /// The road of a resolved point.
-    pub fn point(&self, v: &Values) -> RoadPoint {
+    pub fn point(&self, v: &[f64]) -> RoadPoint {
         RoadPoint { b: v[self.b], w: v[self.w], u: v[self.u] }
     }
 
     /// Resolves the road inputs: B and w from the class when given (w defaults to 2 with
     /// `B`). The structure: a speed and a class or a roughness, all only with a `[road]`.
-    pub fn resolve(&self, values: &mut Values, mode: Mode) -> Result<(), ResolveError> {
+    pub fn resolve(&self, values: &mut [f64], mode: Mode) -> Result<(), ResolveError> {
         if let Mode::Structure { road } = mode {
             let has = |i: usize| given(values[i]).is_some();
             let any = [self.u, self.b, self.w, self.class].into_iter().any(has);

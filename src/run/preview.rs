@@ -126,12 +126,12 @@ pub fn preview(study: &Study, threads: usize, evaluated: u64) -> Result<StatusPr
 
 /// The points of `sample` that resolve, the design inputs of an optimisation at the centre
 /// of their box.
-fn resolved_points(study: &Study, sample: &Spread) -> Vec<crate::table::Values> {
+fn resolved_points(study: &Study, sample: &Spread) -> Vec<crate::models::Values> {
     let centre = study.first_point();
     let n = crate::points::PointSource::len(sample);
     (0..n)
         .filter_map(|p| {
-            let mut v = [f64::NAN; crate::table::MAX_INPUTS];
+            let mut v = [f64::NAN; crate::models::MAX_INPUTS];
             crate::points::PointSource::fill(sample, p, &mut v);
             for vary in study.optimize.iter().flat_map(|o| &o.vary) {
                 v[vary.input] = centre[vary.input];

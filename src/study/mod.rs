@@ -15,7 +15,9 @@ pub mod sample;
 mod validate;
 
 use crate::models::{ModelConfig, ModelKind};
-use crate::table::{Bounded, Field, Kind, Labels, MAX_INPUTS, SecondTable, TableSchema, Values, Written};
+
+use crate::models::{MAX_INPUTS, Values};
+use crate::table::{Bounded, Field, Kind, Labels, SecondTable, TableSchema, Written};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 

@@ -18,8 +18,8 @@
 
 use super::Study;
 use crate::models::G;
+use crate::models::Values;
 use crate::road::Band;
-use crate::table::Values;
 use std::collections::BTreeMap;
 
 /// Plausible static sag [m].

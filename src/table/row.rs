@@ -1,18 +1,13 @@
-//! A row of a study's table while it is computed: the inputs of a point ([`Values`]), its
+//! A row of a study's table while it is computed: its
 //! outputs ([`Outputs`]), its [`Status`], and the blocks of rows ([`Chunk`], [`FrfRows`]) that
 //! flow from the evaluation to a sink.
 
 use std::borrow::Cow;
 
-/// Capacity of a point's input vector (the largest model's inputs, with room).
-pub const MAX_INPUTS: usize = 64;
-
-/// Capacity of a point's output vector.
+/// Capacity of a point's output vector: a model's outputs and the columns an optimisation
+/// or a sample adds after them, at most 64, the bits of the set of requested outputs
+/// (`Wanted`). (The inputs' capacity is the registered models', `models::MAX_INPUTS`.)
 pub const MAX_OUTPUTS: usize = 64;
-
-/// The inputs of one point, indexed like the model's input table (by a slot's
-/// `index()`); NaN where not given.
-pub type Values = [f64; MAX_INPUTS];
 
 /// The outputs of one point, indexed like the model's output table; NaN where not computed.
 pub type Outputs = [f64; MAX_OUTPUTS];

@@ -86,7 +86,7 @@ pub(super) fn engine(
     let columns = dense::default_columns(&super::SPEC);
     let config_road = Road { band: Band::Hz(0.5, 80.0), points: 512, method: Method::Auto, rtol: 1e-8 };
     let config = dense::road_config(&columns, &config_road, road.w);
-    let mut v = [f64::NAN; crate::table::MAX_INPUTS];
+    let mut v = [f64::NAN; crate::models::MAX_INPUTS];
     let given = [
         (In::m_s, m_s),
         (In::J_x, j_x),

@@ -188,7 +188,7 @@ impl FullCar {
     }
 
     /// The car of a point's resolved inputs (the columns of a results row), validated.
-    pub fn from_values(v: &crate::table::Values) -> Result<Self, ModelError> {
+    pub fn from_values(v: &crate::models::Values) -> Result<Self, ModelError> {
         point::car(v)
     }
 

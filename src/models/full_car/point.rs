@@ -2,7 +2,9 @@
 //! responses and the frequency-response rows.
 
 use super::FullCar;
+
 use super::spec::{In, Out, ROAD};
+use crate::models::Values;
 use crate::models::adapter::{Adapter, Car, Setup, damped_modes};
 use crate::models::half_car::Axle;
 use crate::models::{ModelConfig, ModelError, ModelSpec, Solved, note_accuracy};
@@ -10,7 +12,7 @@ use crate::numeric::eig::EigenWorkspace;
 use crate::road::coherence::Coherence;
 use crate::road::iso2631::comfort_label;
 use crate::road::{RoadSetup, RoadWorkspace};
-use crate::table::{Outputs, Status, Values};
+use crate::table::{Outputs, Status};
 use nalgebra::Complex;
 use std::borrow::Cow;
 

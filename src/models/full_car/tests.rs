@@ -33,7 +33,7 @@ fn half_car(x_seat: f64) -> Outputs {
     let columns = dense::default_columns(&crate::models::half_car::SPEC);
     let road = Road { band: Band::Hz(0.5, 80.0), points: 512, method: Method::Auto, rtol: 1e-8 };
     let config = dense::road_config(&columns, &road, 2.0);
-    let mut v = [f64::NAN; crate::table::MAX_INPUTS];
+    let mut v = [f64::NAN; crate::models::MAX_INPUTS];
     let axle = |a: Axle, slots: [HalfIn; 5]| slots.into_iter().zip([a.0, a.1, a.2, a.3, a.4].map(|x| 2.0 * x));
     let given = [(HalfIn::m_s, m_s), (HalfIn::J_y, j_y), (HalfIn::a1, a1), (HalfIn::a2, a2), (HalfIn::x_seat, x_seat)]
         .into_iter()
@@ -157,7 +157,7 @@ fn missing_and_unphysical_parameters_are_named() {
     assert_eq!(check(&without("r_x"), true), Err(["J_x", "r_x"].to_vec()));
     assert_eq!(check(&without("y_seat"), true), Err(["x_seat", "y_seat"].to_vec()));
     assert_eq!(check(&without("coherence"), true), Err(["coherence"].to_vec()));
-    let mut v = [f64::NAN; crate::table::MAX_INPUTS];
+    let mut v = [f64::NAN; crate::models::MAX_INPUTS];
     let (m_s, j_x, j_y, a1, a2, _, t2) = BODY;
     use super::spec::In;
     for (slot, value) in [

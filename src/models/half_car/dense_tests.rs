@@ -57,7 +57,7 @@ fn check(body: (f64, f64, f64, f64), front: Axle, rear: Axle, x_seat: f64, road:
     let columns = dense::default_columns(&super::SPEC);
     let config_road = Road { band: Band::Hz(0.5, 80.0), points: 512, method: Method::Auto, rtol: 1e-8 };
     let config = dense::road_config(&columns, &config_road, road.w);
-    let mut v = [f64::NAN; crate::table::MAX_INPUTS];
+    let mut v = [f64::NAN; crate::models::MAX_INPUTS];
     for (slot, value) in [
         (In::m_s, m_s),
         (In::J_y, j_y),

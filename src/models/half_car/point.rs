@@ -2,14 +2,16 @@
 //! wheelbase delay and the frequency-response rows.
 
 use super::spec::{In, Out, ROAD};
+
 use crate::models::TwoAxle;
+use crate::models::Values;
 use crate::models::adapter::{Adapter, Car, Setup, damped_modes};
 use crate::models::half_car::{Axle, HalfCar};
 use crate::models::{G, ModelConfig, ModelError, ModelSpec, note_accuracy};
 use crate::numeric::eig::EigenWorkspace;
 use crate::road::RoadWorkspace;
 use crate::road::iso2631::comfort_label;
-use crate::table::{Outputs, Status, Values};
+use crate::table::{Outputs, Status};
 use nalgebra::Complex;
 use std::borrow::Cow;
 

@@ -4,8 +4,10 @@
 //! or p/k (per axle), the seat x_seat; inerters b1, b2 default to 0.
 
 use super::spec::{In, ROAD};
+
+use crate::models::Values;
 use crate::models::two_axle::{self, axle_stiffness, dampers, geometry, inertia};
-use crate::table::{Mode, ResolveError, Values, given};
+use crate::table::{Mode, ResolveError, given};
 
 pub(super) fn resolve(v: &mut Values, mode: Mode) -> Result<(), ResolveError> {
     let has = |slot: In| given(v[slot]).is_some();

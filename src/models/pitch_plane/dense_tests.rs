@@ -62,16 +62,8 @@ fn fraction_in_wheelbase(d: &DenseModel, mu: Complex<f64>, a1: f64, a2: f64) -> 
 fn check(car: Car) {
     let ((m_s, j_y, a1, a2), [k1, k2, k3, c1, c2, c3]) = car;
     let columns = dense::default_columns(&super::SPEC);
-    let config = crate::models::ModelConfig {
-        columns: &columns,
-        road: None,
-        w_values: vec![],
-        peak_band: (0.1, 100.0),
-        frf: None,
-        labels: &[],
-        time: None,
-    };
-    let mut v = [f64::NAN; crate::table::MAX_INPUTS];
+    let config = dense::config(&columns, None, vec![]);
+    let mut v = [f64::NAN; crate::models::MAX_INPUTS];
     let given = [
         (In::m_s, m_s),
         (In::J_y, j_y),

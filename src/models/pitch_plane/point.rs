@@ -2,11 +2,13 @@
 //! their moving nodes, proportionality and principal coordinates.
 
 use super::spec::{In, Out};
+
+use crate::models::Values;
 use crate::models::adapter::{Adapter, Car, Setup};
 use crate::models::pitch_plane::PitchPlane;
 use crate::models::{ModelConfig, ModelError, ModelSpec};
 use crate::numeric::eig::EigenWorkspace;
-use crate::table::{Outputs, Status, Values};
+use crate::table::{Outputs, Status};
 use nalgebra::Complex;
 use std::borrow::Cow;
 use std::f64::consts::TAU;

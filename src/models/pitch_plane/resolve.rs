@@ -3,8 +3,10 @@
 //! interconnection k3), dampers (c1, c2 or β); k3 and c3 default to 0.
 
 use super::spec::In;
+
+use crate::models::Values;
 use crate::models::two_axle::{self, axle_stiffness, dampers, geometry, inertia};
-use crate::table::{Mode, ResolveError, Values, given};
+use crate::table::{Mode, ResolveError, given};
 
 const MATRIX: [&str; 3] = ["k_zz", "k_ztheta", "k_thetatheta"];
 
@@ -60,7 +62,7 @@ mod tests {
     /// Section 10.7.2 through its ratios: ρ = 0.9, η = 0.9 with l = 2.7, χ = 1.5/2.7, k2 = 28000.
     #[test]
     fn example_10_7_2_from_ratios() {
-        let mut v = [f64::NAN; crate::table::MAX_INPUTS];
+        let mut v = [f64::NAN; crate::models::MAX_INPUTS];
         v[In::m_s] = 1000.0;
         v[In::l] = 2.7;
         v[In::chi] = 1.5 / 2.7;
@@ -74,7 +76,7 @@ mod tests {
         assert_relative_eq!(v[In::k1], 31500.0, max_relative = 1e-12);
         assert_relative_eq!(v[In::c2], 0.0936 * 28000.0, max_relative = 1e-12);
         // and back through the general stiffness matrix
-        let mut m = [f64::NAN; crate::table::MAX_INPUTS];
+        let mut m = [f64::NAN; crate::models::MAX_INPUTS];
         for i in [In::m_s, In::a1, In::a2, In::J_y, In::k_zz, In::k_ztheta, In::k_thetatheta, In::c1, In::c2] {
             m[i] = v[i];
         }

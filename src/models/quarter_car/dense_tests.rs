@@ -37,7 +37,7 @@ fn check(car: [f64; 6], road: RoadPoint, band: (f64, f64)) {
     let columns = dense::default_columns(&super::SPEC);
     let config_road = Road { band: Band::Hz(band.0, band.1), points: 512, method: Method::Auto, rtol: 1e-8 };
     let config = dense::road_config(&columns, &config_road, road.w);
-    let mut v = [f64::NAN; crate::table::MAX_INPUTS];
+    let mut v = [f64::NAN; crate::models::MAX_INPUTS];
     for (slot, value) in [
         (In::m_s, m_s),
         (In::m_n, m_n),

@@ -43,7 +43,7 @@ const KEYS: [&str; 7] = ["layout", "k_s", "c_s", "b_s", "k_n", "c_n", "b_n"];
 /// time domain's): its texts parsed as the frequency domain's but refused at the first key
 /// of a layout given, nothing checked or left out against them; `check_car` checks its car.
 pub(crate) const fn plain_form_only(
-    check_car: fn(&crate::table::Values, &[String]) -> Result<(), crate::models::ModelError>,
+    check_car: fn(&crate::models::Values, &[String]) -> Result<(), crate::models::ModelError>,
 ) -> LabelInput {
     LabelInput {
         plain_only: &[],

@@ -3,6 +3,8 @@
 //! statistics, optimal dampers).
 
 use super::spec::{In, Out, ROAD};
+
+use crate::models::Values;
 use crate::models::adapter::{Adapter, Car, Setup};
 use crate::models::network::{DEFAULT_LAYOUT, ELEMENTS, Network};
 use crate::models::quarter_car::{LayoutCar, PeakWorkspace, QuarterCar, QuarterCarRms, Response};
@@ -10,7 +12,7 @@ use crate::models::{G, ModelConfig, ModelError, ModelSpec, note, note_accuracy};
 use crate::numeric::eig::{DampedMode, EigenWorkspace};
 use crate::road::iso2631::comfort_label;
 use crate::road::{RoadPoint, RoadSetup, RoadWorkspace, Target};
-use crate::table::{Outputs, Status, Values};
+use crate::table::{Outputs, Status};
 use nalgebra::Complex;
 use std::f64::consts::TAU;
 

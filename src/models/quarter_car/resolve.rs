@@ -2,7 +2,9 @@
 //! from m_s, k and p); b defaults to 0.
 
 use super::spec::{In, ROAD};
-use crate::table::{Mode, ResolveError, Values, given};
+
+use crate::models::Values;
+use crate::table::{Mode, ResolveError, given};
 
 pub(super) fn resolve(v: &mut Values, mode: Mode) -> Result<(), ResolveError> {
     let has = |slot: In| given(v[slot]).is_some();
@@ -43,7 +45,7 @@ mod tests {
 
     #[test]
     fn ratios_resolve_and_disagreement_is_reported() {
-        let mut v = [f64::NAN; crate::table::MAX_INPUTS];
+        let mut v = [f64::NAN; crate::models::MAX_INPUTS];
         v[In::m_s] = 1000.0;
         v[In::k] = 70e3;
         v[In::mn_ms] = 0.1;

@@ -7,11 +7,11 @@ use super::spec::{FULLS, HALFS, NONLINEAR, NONLINEAR2, QUARTERS, concat};
 use crate::models::{ModelSpec, full_car, half_car, quarter_car};
 use crate::table::InputSpec;
 
-const Q_INPUTS: [InputSpec; quarter_car::spec::INPUTS.len() + NONLINEAR.len()] =
+pub(crate) const Q_INPUTS: [InputSpec; quarter_car::spec::INPUTS.len() + NONLINEAR.len()] =
     concat(quarter_car::spec::INPUTS, NONLINEAR);
-const H_INPUTS: [InputSpec; half_car::spec::INPUTS.len() + NONLINEAR2.len()] =
+pub(crate) const H_INPUTS: [InputSpec; half_car::spec::INPUTS.len() + NONLINEAR2.len()] =
     concat(half_car::spec::INPUTS, NONLINEAR2);
-const F_INPUTS: [InputSpec; full_car::spec::INPUTS.len() + NONLINEAR2.len()] =
+pub(crate) const F_INPUTS: [InputSpec; full_car::spec::INPUTS.len() + NONLINEAR2.len()] =
     concat(full_car::spec::INPUTS, NONLINEAR2);
 
 /// Why the exact frequency-domain path does not apply.

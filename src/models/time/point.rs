@@ -4,18 +4,20 @@
 //! certified ([`super::simulate`]), and the statistics written under their columns.
 
 use super::car::{Car, Corner, DamperLaw, Drive, MAX_WHEELS, Signals, Stops};
+
 use super::cars;
 use super::config::{ProfileSource, TimeConfig};
 use super::simulate::Simulation;
 use super::spec::{Layout, SEAT_COLUMNS, WHEEL_COLUMNS, axle_slots};
 use super::stats::Summary;
+use crate::models::Values;
 use crate::models::{G, ModelConfig, ModelError, ModelSpec, PointModel, full_car, half_car, quarter_car};
 use crate::numeric::eig::{DampedMode, EigenWorkspace, damped_modes};
 use crate::road::coherence::Coherence;
 use crate::road::inputs::RoadInputs;
 use crate::road::iso2631::comfort_label;
 use crate::road::profile::Profile;
-use crate::table::{FrfRows, MAX_OUTPUTS, Mode, ResolveError, Status, Values, given};
+use crate::table::{FrfRows, MAX_OUTPUTS, Mode, ResolveError, Status, given};
 use nalgebra::Complex;
 use std::borrow::Cow;
 use std::sync::Arc;

@@ -196,7 +196,7 @@ fn write(
     ];
     // the other axes' values at each group, read from the group's first point
     let grid = Grid::new(study);
-    let mut at = vec![[f64::NAN; crate::table::MAX_INPUTS]; groups.count as usize];
+    let mut at = vec![[f64::NAN; crate::models::MAX_INPUTS]; groups.count as usize];
     for (g, values) in at.iter_mut().enumerate() {
         grid.fill(groups.first_point(g as u64), values);
     }

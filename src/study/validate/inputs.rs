@@ -381,7 +381,7 @@ impl Validator<'_> {
 /// The points a study's fixed values are tried at: every axis at its first, middle and last
 /// value (a zip group's axes together, their lengths being equal), the sampled inputs at the
 /// middle of their ranges and the design inputs at the centre of their box.
-fn probe_points(study: &Study) -> Vec<crate::table::Values> {
+fn probe_points(study: &Study) -> Vec<crate::models::Values> {
     let mut base = study.first_point();
     for s in study.sample.iter().flat_map(|s| &s.inputs) {
         base[s.input] = s.distribution.at(0.5);
@@ -403,7 +403,7 @@ fn probe_points(study: &Study) -> Vec<crate::table::Values> {
 /// key that gives it, one without which it is undetermined (`mn_ms` for m_n), and of those
 /// the one whose replacement by a valid `name` makes a valid car (`eta`, not `k2`, for a
 /// negative k1 = η k2 a2/a1); `None` when it is an axis's or a design input's.
-fn fixed_source(study: &Study, base: &crate::table::Values, name: &str, value: f64) -> Option<usize> {
+fn fixed_source(study: &Study, base: &crate::models::Values, name: &str, value: f64) -> Option<usize> {
     let fixed = |i: usize| matches!(study.inputs[i], Some(Source::Fixed(_)));
     let slot = study.model.input_index(name);
     if let Some(i) = slot.filter(|&i| study.given(i)) {

@@ -317,7 +317,7 @@ impl Validator<'_> {
         &self,
         study: &Study,
         spans: &[std::ops::Range<usize>],
-        base: &crate::table::Values,
+        base: &crate::models::Values,
         (input, name): (usize, &str),
         bounds: [f64; 2],
         key: &str,
