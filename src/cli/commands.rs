@@ -581,7 +581,7 @@ fn needs(spec: &ridestudy::models::ModelSpec) -> (Vec<Need>, Vec<Rule>) {
         let mut v = [f64::NAN; MAX_INPUTS];
         for (i, input) in spec.inputs.iter().enumerate().filter(|(i, _)| given[*i]) {
             v[i] = match input.kind {
-                Kind::Label(_) | Kind::Layout | Kind::Curve => 0.0,
+                Kind::Label(_) | Kind::OwnLabel | Kind::Curve => 0.0,
                 _ => scale * (1.0 + 0.01 * i as f64),
             };
         }
@@ -624,7 +624,7 @@ fn needs(spec: &ridestudy::models::ModelSpec) -> (Vec<Need>, Vec<Rule>) {
         if need[i] != Need::Optional || given[i] {
             continue;
         }
-        if input.kind == Kind::Layout {
+        if input.kind == Kind::OwnLabel {
             need[i] = Need::Default(ridestudy::models::network::DEFAULT_LAYOUT.to_string());
         } else if resolved && a[i].is_finite() && a[i] == b[i] {
             need[i] = Need::Default(match input.kind {

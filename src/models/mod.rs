@@ -200,7 +200,7 @@ impl ModelKind {
             if given[i] {
                 // a label or a layout is an index; any positive number stands for a value
                 values[i] = match input.kind {
-                    Kind::Label(_) | Kind::Layout | Kind::Curve => 0.0,
+                    Kind::Label(_) | Kind::OwnLabel | Kind::Curve => 0.0,
                     _ => 1.0 + 0.01 * i as f64,
                 };
             }
@@ -285,12 +285,16 @@ pub enum Solved {
 }
 
 /// A label input whose texts the model itself parses and checks (the quarter car's
-/// suspension layouts, an input of kind `Kind::Layout`): the validator keeps a study's texts
+/// suspension layouts, an input of kind `Kind::OwnLabel`): the validator keeps a study's texts
 /// in order of appearance, the input's values index them, and the generic layers know them
 /// only through these functions.
 pub struct LabelInput {
     /// Outputs that exist for the model's plain form only (the chapter's `k | c | b`).
     pub plain_only: &'static [&'static str],
+    /// The plain form, as errors name it ("the layout k | c | b").
+    pub plain_form: &'static str,
+    /// What to ask for instead of an output of `plain_only` (the hint of an error about one).
+    pub every_form_hint: &'static str,
     /// The problem of a value that is not a string.
     pub not_a_string: &'static str,
     /// What a value looks like (the hint of an error about one).
@@ -554,7 +558,7 @@ mod tests {
             for road in ["u", "B", "w", "class"] {
                 assert_eq!(model.input_index(road).is_some(), spec.road.is_ok(), "{model}: {road}");
             }
-            let layout = spec.inputs.iter().any(|i| matches!(i.kind, Kind::Layout));
+            let layout = spec.inputs.iter().any(|i| matches!(i.kind, Kind::OwnLabel));
             assert_eq!(layout, spec.labels.is_some(), "{model}");
             for name in model.plain_only().iter().chain(spec.headline) {
                 assert!(model.output_index(name).is_some(), "{model}: {name}");

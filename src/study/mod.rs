@@ -282,7 +282,7 @@ impl Study {
     pub fn input_kind(&self, i: usize) -> Kind<Labels> {
         let kind = self.model.inputs()[i].kind;
         let texts = match kind {
-            Kind::Layout => &self.labels,
+            Kind::OwnLabel => &self.labels,
             _ => &self.dampers,
         };
         kind.stored(Some(texts))

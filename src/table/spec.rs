@@ -21,7 +21,7 @@ pub enum Kind<L = &'static [&'static str]> {
     /// A text of the model's own label input (the quarter car's suspension layouts), which
     /// the model parses: the study keeps the list of its texts, and its table's column is a
     /// [`Kind::Label`] of them.
-    Layout,
+    OwnLabel,
     /// The name of a damper curve of the study's `[dampers]` (time domain), stored as its
     /// index; the study's table writes it as a [`Kind::Label`] of the curves' names.
     Curve,
@@ -29,7 +29,7 @@ pub enum Kind<L = &'static [&'static str]> {
 
 impl Kind {
     /// The kind as a study's table stores it, the texts of a label column being the
-    /// model's fixed list, or `texts` (the study's own) for a [`Kind::Layout`] or a
+    /// model's fixed list, or `texts` (the study's own) for a [`Kind::OwnLabel`] or a
     /// [`Kind::Curve`] when given.
     pub fn stored(self, texts: Option<&Arc<[String]>>) -> Kind<Labels> {
         match (self, texts) {
@@ -37,8 +37,8 @@ impl Kind {
             (Kind::Bool, _) => Kind::Bool,
             (Kind::U32, _) => Kind::U32,
             (Kind::Label(fixed), _) => Kind::Label(Labels::Fixed(fixed)),
-            (Kind::Layout | Kind::Curve, Some(texts)) => Kind::Label(Labels::Owned(Arc::clone(texts))),
-            (Kind::Layout, None) => Kind::Layout,
+            (Kind::OwnLabel | Kind::Curve, Some(texts)) => Kind::Label(Labels::Owned(Arc::clone(texts))),
+            (Kind::OwnLabel, None) => Kind::OwnLabel,
             (Kind::Curve, None) => Kind::Curve,
         }
     }
@@ -362,7 +362,7 @@ mod tests {
             (&study[1], study.position("k | c"), study.position("k"), study.is_empty()),
             ("k | c_s", Some(0), None, false)
         );
-        assert_eq!(Kind::Layout.stored(Some(&owned)), Kind::Label(study));
+        assert_eq!(Kind::OwnLabel.stored(Some(&owned)), Kind::Label(study));
         assert_eq!(Kind::Curve.stored(None), Kind::Curve);
         let classes: Kind = Kind::Label(&["A", "B"]);
         assert_eq!(classes.stored(Some(&owned)), Kind::Label(fixed));

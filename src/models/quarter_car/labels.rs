@@ -26,6 +26,8 @@ pub(crate) const LAYOUTS: LabelInput = LabelInput {
         "rms_body_acc_wk_min",
         "rms_tyre_load_min",
     ],
+    plain_form: "the layout k | c | b",
+    every_form_hint: "name outputs every layout has (the RMS columns, dlc, the modes)",
     not_a_string: "expected a layout string",
     hint: HINT,
     parse,

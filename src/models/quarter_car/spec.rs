@@ -22,7 +22,7 @@ crate::slots! {
         w = road::W,
         class = road::CLASS,
         layout = InputSpec::new("", "suspension layout, e.g. \"k | (c_s - b_s)\" (section 10.4)")
-            .kind(Kind::Layout)
+            .kind(Kind::OwnLabel)
             .written(Written::WhenGiven),
         k_s = InputSpec::new("N/m", "a layout's second spring").written(Written::WhenGiven),
         c_s = InputSpec::new("N s/m", "a layout's second damper").written(Written::WhenGiven),

@@ -127,7 +127,7 @@ impl Validator<'_> {
         let Some(hook) = &model.spec().labels else { return Ok(()) };
         let given = |name: &str| model.input_index(name).is_some_and(|i| given[i]);
         let span = |name: &str| model.input_index(name).map(|i| spans[i].clone()).unwrap_or(0..0);
-        let label_input = model.inputs().iter().find(|i| matches!(i.kind, Kind::Layout)).map_or("", |i| i.name);
+        let label_input = model.inputs().iter().find(|i| matches!(i.kind, Kind::OwnLabel)).map_or("", |i| i.name);
         for problem in (hook.check_given)(labels, &given) {
             let at = match problem.at_labels {
                 true if given(label_input) => span(label_input),
@@ -247,7 +247,7 @@ impl Validator<'_> {
             (Kind::Label(labels), _) => {
                 self.err(value.span(), key, "expected a string", format!("one of {}", labels.join(", ")))
             }
-            (Kind::Layout, text) => {
+            (Kind::OwnLabel, text) => {
                 let labels = model.spec().labels.as_ref().expect("a model with a label input has its hook");
                 match text {
                     toml::Value::String(s) => self.own_label(labels, s, value.span(), key),

@@ -260,16 +260,16 @@ impl Validator<'_> {
             }
         }
         let points = self.kept(self.count_points(&axes, &dims, &raw, sample.as_ref(), optimize.as_ref())).unwrap_or(0);
-        let layouts: Vec<String> = self.labels.borrow().clone();
-        let general = model.spec().labels.as_ref().is_some_and(|l| !(l.plain)(&layouts));
-        self.keep(self.check_sensitivity_layouts(model, &raw, sample.as_ref(), general));
+        let texts: Vec<String> = self.labels.borrow().clone();
+        let general = model.spec().labels.as_ref().is_some_and(|l| !(l.plain)(&texts));
+        self.keep(self.check_sensitivity_plain(model, &raw, sample.as_ref(), general));
         let varied = |i: usize| optimize.as_ref().is_some_and(|o| o.vary.iter().any(|v| v.input == i));
         let given: Vec<bool> = inputs.iter().enumerate().map(|(i, s)| s.is_some() || varied(i)).collect();
         let complete =
             !self.incomplete.get() && !["fixed", "axes", "road", "optimize.vary"].iter().any(|t| self.refused(t));
         let missing = |key: &str| missing_span(&raw, model, key);
         if complete {
-            self.keep(self.check_labels(model, &layouts, &given, &spans, &missing));
+            self.keep(self.check_labels(model, &texts, &given, &spans, &missing));
         }
         // the optimisation's objective and constrained outputs are computed whatever [output] asks
         let mut required = optimize.as_ref().map(|o| o.searched_outputs(model)).unwrap_or_default();
@@ -286,7 +286,7 @@ impl Validator<'_> {
         let structure_ok =
             !complete || self.keep(self.check_structure(model, &given, &spans, road.is_some(), &missing));
         let history_span = raw.output.as_ref().and_then(|o| o.get_ref().history.as_ref()).map_or(0..0, |h| h.span());
-        let parts = Parts { name, model, inputs, axes, dims, road, output, optimize, sample, layouts, time };
+        let parts = Parts { name, model, inputs, axes, dims, road, output, optimize, sample, texts, time };
         let study = self.assemble(&raw, parts);
         // with [time], [optimize] or [sample] refused, what needs them is not checked
         let refused = |table: bool, read: bool| table && !read;
@@ -362,8 +362,9 @@ impl Validator<'_> {
         given.axes.push(Axis { input: i, name, values });
     }
 
-    /// A sensitivity output that exists only for the chapter's layout, in a study of others.
-    fn check_sensitivity_layouts(
+    /// A sensitivity output that exists only for the model's plain form, in a study whose
+    /// label texts are not all of it (`general`).
+    fn check_sensitivity_plain(
         &self,
         model: ModelKind,
         raw: &RawStudy,
@@ -371,17 +372,18 @@ impl Validator<'_> {
         general: bool,
     ) -> Result<(), StudyError> {
         if let (Some(spec), Some(table)) = (sample.and_then(|s| s.sensitivity.as_ref()), &raw.sensitivity)
-            && general
-            && let Some(&c) = spec.outputs.iter().find(|&&c| model.plain_only().contains(&model.outputs()[c].name))
+            && let Some(labels) = model.spec().labels.as_ref().filter(|_| general)
+            && let Some(&c) = spec.outputs.iter().find(|&&c| labels.plain_only.contains(&model.outputs()[c].name))
         {
             return self.err(
                 table.get_ref().outputs.span(),
                 "sensitivity.outputs",
                 format!(
-                    "`{}` exists only for the layout k | c | b and the study uses another",
-                    model.outputs()[c].name
+                    "`{}` exists only for {} and the study uses another",
+                    model.outputs()[c].name,
+                    labels.plain_form
                 ),
-                "name outputs every layout has (the RMS columns, dlc, the modes)",
+                labels.every_form_hint,
             );
         }
         Ok(())
@@ -409,7 +411,7 @@ impl Validator<'_> {
 
     /// The validated study, from its parts and the file's own keys.
     fn assemble(&self, raw: &RawStudy, parts: Parts) -> Study {
-        let Parts { name, model, inputs, axes, dims, road, output, optimize, sample, layouts, time } = parts;
+        let Parts { name, model, inputs, axes, dims, road, output, optimize, sample, texts, time } = parts;
         let mut study = Study {
             path: self.path.to_path_buf(),
             text: self.text.to_string(),
@@ -424,7 +426,7 @@ impl Validator<'_> {
             output,
             optimize,
             sample,
-            labels: layouts.into(),
+            labels: texts.into(),
             time,
             dampers: self.curves.borrow().clone().into(),
             notes: self.notes.borrow().clone(),
@@ -453,7 +455,8 @@ struct Parts {
     output: Output,
     optimize: Option<crate::study::Optimize>,
     sample: Option<crate::study::Sample>,
-    layouts: Vec<String>,
+    /// The texts of the model's own label input.
+    texts: Vec<String>,
     time: Option<std::sync::Arc<crate::models::time::TimeConfig>>,
 }
 
@@ -511,7 +514,7 @@ pub(crate) fn label_refusal(model: ModelKind, name: &str) -> Option<(String, Str
     let input = model.input_index(name).map(|i| model.inputs()[i].kind);
     let output = model.output_index(name).map(|c| model.outputs()[c].kind);
     let kind = input.or(output)?;
-    if !matches!(kind, Kind::Label(_) | Kind::Layout | Kind::Curve) {
+    if !matches!(kind, Kind::Label(_) | Kind::OwnLabel | Kind::Curve) {
         return None;
     }
     let problem = format!(
