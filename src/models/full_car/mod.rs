@@ -32,7 +32,7 @@ pub mod spec;
 #[cfg(test)]
 mod tests;
 
-pub use point::FullCarPoints;
+pub use point::{Full, FullCarPoints};
 pub use response::{FullCarFrf, RollPlane};
 pub use road::FullCarRms;
 

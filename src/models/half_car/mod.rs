@@ -25,7 +25,7 @@ mod road;
 mod road_tests;
 pub mod spec;
 
-pub use point::HalfCarPoints;
+pub use point::{Half, HalfCarPoints};
 pub use road::HalfCarRms;
 
 /// The half car as the engine, the validator and the listing see it.

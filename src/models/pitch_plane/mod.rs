@@ -29,7 +29,7 @@ mod resolve;
 pub mod spec;
 mod undamped;
 
-pub use point::PitchPlanePoints;
+pub use point::{Pitch, PitchPlanePoints};
 
 /// The pitch plane as the engine, the validator and the listing see it.
 pub const SPEC: super::ModelSpec = super::ModelSpec {

@@ -39,7 +39,7 @@ pub use exact::{
 pub use layout::{CharacteristicRoots, LayoutCar, LayoutSpectrum, LayoutVariances};
 pub use modes::{QuarterCarModes, characteristic_polynomial};
 pub use peaks::{Peak, PeakWorkspace, Response};
-pub use point::QuarterCarPoints;
+pub use point::{Quarter, QuarterCarPoints};
 pub use road::QuarterCarRms;
 pub use road_layout::{AGREE, ALL_CORNERS, LayoutOptimum, SEARCH, box_starts};
 
