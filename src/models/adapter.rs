@@ -37,6 +37,8 @@ impl Setup {
 
 /// What differs between the cars' adapters.
 pub trait Car: Sync + Sized {
+    /// The model's specification, whose rules resolve a point.
+    const SPEC: &'static ModelSpec;
     /// The car of a resolved point (it may borrow the model's: the quarter car's network).
     type Built<'a>
     where
@@ -53,9 +55,6 @@ pub trait Car: Sync + Sized {
     fn road(road: RoadSetup, _config: &ModelConfig) -> RoadSetup {
         road
     }
-
-    /// The model's specification, whose rules resolve a point.
-    const SPEC: &'static ModelSpec;
 
     /// The car of a resolved point.
     fn build(&self, v: &Values) -> Result<Self::Built<'_>, ModelError>;

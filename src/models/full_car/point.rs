@@ -113,8 +113,8 @@ pub struct Workspace {
 }
 
 impl Car for Full {
-    type Built<'a> = FullCar;
     const SPEC: &'static ModelSpec = &super::SPEC;
+    type Built<'a> = FullCar;
     type Workspace = Workspace;
     /// Seat (symmetric, antisymmetric), pitch, roll, then per axle the tyre loads and the
     /// travels (symmetric, antisymmetric).

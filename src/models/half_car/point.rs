@@ -51,8 +51,8 @@ pub struct Workspace {
 }
 
 impl Car for Half {
-    type Built<'a> = HalfCar;
     const SPEC: &'static ModelSpec = &super::SPEC;
+    type Built<'a> = HalfCar;
     type Workspace = Workspace;
     /// Seat and pitch accelerations, tyre loads and travels (front, rear).
     type Gains = [Complex<f64>; 6];

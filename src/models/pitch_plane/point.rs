@@ -32,8 +32,8 @@ pub(super) fn car(v: &Values) -> Result<PitchPlane, ModelError> {
 }
 
 impl Car for Pitch {
-    type Built<'a> = PitchPlane;
     const SPEC: &'static ModelSpec = &super::SPEC;
+    type Built<'a> = PitchPlane;
     type Workspace = EigenWorkspace;
     /// The pitch plane has no frequency-response table.
     type Gains = [Complex<f64>; 0];

@@ -125,8 +125,8 @@ pub(super) fn check(v: &Values, layouts: &[String]) -> Result<(), ModelError> {
 }
 
 impl Car for Quarter {
-    type Built<'a> = Built<'a>;
     const SPEC: &'static ModelSpec = &super::SPEC;
+    type Built<'a> = Built<'a>;
     type Workspace = Workspace;
     /// Body acceleration, tyre load, travel, body and wheel displacement.
     type Gains = [Complex<f64>; 5];
