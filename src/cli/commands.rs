@@ -2,13 +2,14 @@
 //! a summary after a run, the resolved points of a check, the studies of a folder.
 
 use super::progress::{Display, human_seconds};
+
 use super::{RunArgs, SlurmArgs};
 use anyhow::{Context, Result, bail};
+use ridestudy::models::MAX_INPUTS;
 use ridestudy::points::{Grid, Parts, Shard};
 use ridestudy::run::{self, RunFailure, RunOptions, RunSummary};
 use ridestudy::study::{AxisValues, Study};
 use ridestudy::table::Kind;
-use ridestudy::table::MAX_INPUTS;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -573,14 +574,14 @@ struct Rule {
 /// requires each; one that one key satisfied takes any one of them. An input left out of
 /// every rule whose resolved value is the same whatever the placeholders is a default.
 fn needs(spec: &ridestudy::models::ModelSpec) -> (Vec<Need>, Vec<Rule>) {
-    use ridestudy::table::{MAX_INPUTS, Mode};
+    use ridestudy::table::Mode;
     let n = spec.inputs.len();
     let index = |name: &str| spec.inputs.iter().position(|i| i.name == name);
     let placeholders = |given: &[bool], scale: f64| {
         let mut v = [f64::NAN; MAX_INPUTS];
         for (i, input) in spec.inputs.iter().enumerate().filter(|(i, _)| given[*i]) {
             v[i] = match input.kind {
-                Kind::Label(_) | Kind::Layout | Kind::Curve => 0.0,
+                Kind::Label(_) | Kind::OwnLabel | Kind::Curve => 0.0,
                 _ => scale * (1.0 + 0.01 * i as f64),
             };
         }
@@ -623,7 +624,7 @@ fn needs(spec: &ridestudy::models::ModelSpec) -> (Vec<Need>, Vec<Rule>) {
         if need[i] != Need::Optional || given[i] {
             continue;
         }
-        if input.kind == Kind::Layout {
+        if input.kind == Kind::OwnLabel {
             need[i] = Need::Default(ridestudy::models::network::DEFAULT_LAYOUT.to_string());
         } else if resolved && a[i].is_finite() && a[i] == b[i] {
             need[i] = Need::Default(match input.kind {

@@ -8,6 +8,7 @@
 //! adapter to the engine (`point.rs`); this file registers them ([`ModelKind`]). Models map
 //! parameters to outputs; they know nothing of grids, threads or files.
 
+pub mod adapter;
 pub mod dense;
 pub mod full_car;
 pub mod geometry;
@@ -19,19 +20,36 @@ pub mod time;
 pub(crate) mod two_axle;
 
 use crate::road::Road;
-use crate::table::{Column, Field, FrfRows, InputSpec, Kind, MAX_OUTPUTS, Mode, ResolveError, Status, Values};
+
+use crate::table::{Column, Field, FrfRows, InputSpec, Kind, MAX_OUTPUTS, Mode, ResolveError, Status};
 use std::borrow::Cow;
 use std::fmt;
 
 pub use crate::table::ModelError;
 
-/// The one registration of every model: its variant and doc, its specification, the adapter
-/// that evaluates its points, and its domain. [`ModelKind`], [`ModelKind::ALL`],
-/// [`ModelKind::TIME`], [`ModelKind::spec`], [`ModelKind::visit`] and
-/// [`ModelKind::visit_pair`] are generated from this table; adding a model is one row here
-/// (see ARCHITECTURE.md, "How to add a model").
+/// The one registration of every model: its variant and doc, its specification and its
+/// table of inputs, the adapter that evaluates its points, and its domain. [`ModelKind`],
+/// [`ModelKind::ALL`], [`ModelKind::TIME`], [`ModelKind::spec`], [`ModelKind::visit`],
+/// [`ModelKind::visit_pair`] and the capacity of a row, [`MAX_INPUTS`], are generated from
+/// this table; adding a model is one row here (see ARCHITECTURE.md, "How to add a model").
 macro_rules! register_models {
-    ($($(#[doc = $doc:literal])* $name:ident => $spec:expr, $points:expr, $domain:ident;)*) => {
+    ($($(#[doc = $doc:literal])* $name:ident => $spec:expr, $inputs:expr, $points:expr, $domain:ident;)*) => {
+        /// Capacity of a point's input vector: the most inputs a registered model has. (The
+        /// specifications hold functions of [`Values`], whose size cannot depend on them: it
+        /// is read from the rows' tables of inputs, each checked below to be as long as its
+        /// specification's.)
+        pub const MAX_INPUTS: usize = {
+            let counts = [$($inputs.len()),*];
+            let (mut most, mut i) = (0, 0);
+            while i < counts.len() {
+                if counts[i] > most {
+                    most = counts[i];
+                }
+                i += 1;
+            }
+            most
+        };
+
         /// A model a study can name (`model = "…"`), registered in [`register_models!`].
         #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
         pub enum ModelKind {
@@ -75,11 +93,11 @@ macro_rules! register_models {
             }
         }
 
-        // every registered model's row fits the engine's rows: a model with more inputs or
-        // outputs fails to compile here, at its registration, not at run time
+        // a row's inputs are sized by the registered tables, each its specification's length; a
+        // model with more outputs than a row holds fails to compile here, at its registration
         $(const _: () = assert!(
-            $spec.inputs.len() <= crate::table::MAX_INPUTS && $spec.outputs.len() <= MAX_OUTPUTS,
-            concat!("model ", stringify!($name), " has more inputs or outputs than a row holds (table::row)")
+            $spec.inputs.len() == $inputs.len() && $spec.outputs.len() <= MAX_OUTPUTS,
+            concat!("model ", stringify!($name), ": its inputs are not its specification's, or it has more outputs than a row holds (table::row)")
         );)*
     };
     // the variants of one domain, in the table's order
@@ -115,19 +133,19 @@ macro_rules! register_models {
 
 register_models! {
     /// `quarter_car`: the book's full car as a quarter car, Fig. 10.4.
-    QuarterCar => quarter_car::SPEC, quarter_car::QuarterCarPoints::new, frequency;
+    QuarterCar => quarter_car::SPEC, quarter_car::spec::INPUTS, quarter_car::QuarterCarPoints::new, frequency;
     /// `pitch_plane`: bounce and pitch on rigid tyres, Fig. 10.15.
-    PitchPlane => pitch_plane::SPEC, pitch_plane::PitchPlanePoints::new, frequency;
+    PitchPlane => pitch_plane::SPEC, pitch_plane::spec::INPUTS, pitch_plane::PitchPlanePoints::new, frequency;
     /// `half_car`: the 4-DOF model of eqs. 10.5–10.8.
-    HalfCar => half_car::SPEC, half_car::HalfCarPoints::new, frequency;
+    HalfCar => half_car::SPEC, half_car::spec::INPUTS, half_car::HalfCarPoints::new, frequency;
     /// `full_car`: the 7-DOF car with roll, anti-roll bars and a two-track road.
-    FullCar => full_car::SPEC, full_car::FullCarPoints::new, frequency;
+    FullCar => full_car::SPEC, full_car::spec::INPUTS, full_car::FullCarPoints::new, frequency;
     /// `quarter_car` with `[time]`: integrated in time.
-    QuarterCarTime => time::cars::QUARTER, |c| time::TimePoints::new(time::Body::Quarter, c), time;
+    QuarterCarTime => time::cars::QUARTER, time::cars::Q_INPUTS, |c| time::TimePoints::new(time::Body::Quarter, c), time;
     /// `half_car` with `[time]`.
-    HalfCarTime => time::cars::HALF, |c| time::TimePoints::new(time::Body::Half, c), time;
+    HalfCarTime => time::cars::HALF, time::cars::H_INPUTS, |c| time::TimePoints::new(time::Body::Half, c), time;
     /// `full_car` with `[time]`.
-    FullCarTime => time::cars::FULL, |c| time::TimePoints::new(time::Body::Full, c), time;
+    FullCarTime => time::cars::FULL, time::cars::F_INPUTS, |c| time::TimePoints::new(time::Body::Full, c), time;
 }
 
 impl ModelKind {
@@ -177,12 +195,12 @@ impl ModelKind {
     /// like [`Self::inputs`].
     pub fn check(self, given: &[bool], road: bool) -> Result<(), ResolveError> {
         let spec = self.spec();
-        let mut values = [f64::NAN; crate::table::MAX_INPUTS];
+        let mut values = [f64::NAN; MAX_INPUTS];
         for (i, input) in spec.inputs.iter().enumerate() {
             if given[i] {
                 // a label or a layout is an index; any positive number stands for a value
                 values[i] = match input.kind {
-                    Kind::Label(_) | Kind::Layout | Kind::Curve => 0.0,
+                    Kind::Label(_) | Kind::OwnLabel | Kind::Curve => 0.0,
                     _ => 1.0 + 0.01 * i as f64,
                 };
             }
@@ -201,10 +219,13 @@ impl ModelKind {
         self.spec().labels.as_ref().map_or(&[], |l| l.plain_only)
     }
 
-    /// Checks that a resolved point describes a valid car (the model's own validation);
-    /// `layouts` are the study's suspension layouts.
-    pub fn check_car(self, values: &Values, layouts: &[&str]) -> Result<(), ModelError> {
-        (self.spec().check_car)(values, layouts)
+    /// Checks that a resolved point describes a valid car (the model's own validation,
+    /// through its label input's when it has one: `texts` are the study's texts of it).
+    pub fn check_car(self, values: &Values, texts: &[String]) -> Result<(), ModelError> {
+        match &self.spec().labels {
+            Some(labels) => (labels.check_car)(values, texts),
+            None => (self.spec().check_car)(values),
+        }
     }
 }
 
@@ -213,6 +234,10 @@ impl fmt::Display for ModelKind {
         f.write_str(self.name())
     }
 }
+
+/// The inputs of one point, indexed like the model's input table (by a slot's `index()`);
+/// NaN where not given.
+pub type Values = [f64; MAX_INPUTS];
 
 /// Standard gravity for the dynamic load coefficients [m/s²] (conventions).
 pub const G: f64 = 9.81;
@@ -244,8 +269,9 @@ pub struct ModelSpec {
     /// The model's resolution rules, written once: they resolve a point's inputs
     /// ([`Mode::Point`]) and check a study's structure on placeholders ([`Mode::Structure`]).
     pub resolve: fn(&mut Values, Mode) -> Result<(), ResolveError>,
-    /// Checks the car of a resolved point (with the study's layouts).
-    pub check_car: fn(&Values, &[&str]) -> Result<(), ModelError>,
+    /// Checks the car of a resolved point in the model's plain form (a model with a label
+    /// input checks its other forms through [`LabelInput::check_car`]).
+    pub check_car: fn(&Values) -> Result<(), ModelError>,
 }
 
 /// Whether an eigen workspace already holds the damped modes of the car at hand: a point
@@ -259,12 +285,16 @@ pub enum Solved {
 }
 
 /// A label input whose texts the model itself parses and checks (the quarter car's
-/// suspension layouts, an input of kind `Kind::Layout`): the validator keeps a study's texts
+/// suspension layouts, an input of kind `Kind::OwnLabel`): the validator keeps a study's texts
 /// in order of appearance, the input's values index them, and the generic layers know them
 /// only through these functions.
 pub struct LabelInput {
     /// Outputs that exist for the model's plain form only (the chapter's `k | c | b`).
     pub plain_only: &'static [&'static str],
+    /// The plain form, as errors name it ("the layout k | c | b").
+    pub plain_form: &'static str,
+    /// What to ask for instead of an output of `plain_only` (the hint of an error about one).
+    pub every_form_hint: &'static str,
     /// The problem of a value that is not a string.
     pub not_a_string: &'static str,
     /// What a value looks like (the hint of an error about one).
@@ -278,6 +308,22 @@ pub struct LabelInput {
     pub unused: fn(&[String]) -> Vec<&'static str>,
     /// The problems of the given inputs (`given(name)`) with a study's texts.
     pub check_given: CheckLabels,
+    /// Checks the car of a resolved point with a study's texts (the network of its layout).
+    pub check_car: fn(&Values, &[String]) -> Result<(), ModelError>,
+    /// Whether the model takes the input at all: `Err` where it has only its plain form
+    /// (the time domain's quarter car is `k | c | b`).
+    pub taken: Result<(), Refusal>,
+}
+
+/// A label input a model does not take ([`LabelInput::taken`]): refused at the first of its
+/// keys a study gives.
+pub struct Refusal {
+    /// The keys: the label input and the inputs only its texts use.
+    pub keys: &'static [&'static str],
+    /// What is wrong.
+    pub problem: &'static str,
+    /// What to do.
+    pub hint: &'static str,
 }
 
 /// [`LabelInput::parse`]: a text and the text as errors show it, to `Err((problem, hint))`.
@@ -301,7 +347,7 @@ pub struct LabelProblem {
 }
 
 /// What a model's adapter takes from a study: the requested outputs, the road, the peak
-/// band, the frequency-response grid and the layouts.
+/// band, the frequency-response grid and the texts of the model's label input.
 #[derive(Clone, Debug)]
 pub struct ModelConfig<'a> {
     /// The requested outputs, as positions in the model's output table.
@@ -314,8 +360,8 @@ pub struct ModelConfig<'a> {
     pub peak_band: (f64, f64),
     /// The frequency-response grid (lo, hi [Hz], count), when asked for.
     pub frf: Option<(f64, f64, usize)>,
-    /// The suspension layouts the `layout` input indexes.
-    pub layouts: &'a [&'a str],
+    /// The texts of the model's own label input ([`LabelInput`]), which its values index.
+    pub labels: &'a [String],
     /// The time domain's settings, road profile and damper curves (a `[time]` study).
     pub time: Option<std::sync::Arc<time::TimeConfig>>,
 }
@@ -508,17 +554,24 @@ mod tests {
             names.dedup();
             assert_eq!(names.len(), n, "{model}: duplicate names");
             assert_eq!(ModelKind::parse(model.name()), Some(model));
-            assert!(spec.inputs.len() <= crate::table::MAX_INPUTS && spec.outputs.len() <= MAX_OUTPUTS);
+            assert!(spec.outputs.len() <= MAX_OUTPUTS);
             for road in ["u", "B", "w", "class"] {
                 assert_eq!(model.input_index(road).is_some(), spec.road.is_ok(), "{model}: {road}");
             }
-            let layout = spec.inputs.iter().any(|i| matches!(i.kind, Kind::Layout));
+            let layout = spec.inputs.iter().any(|i| matches!(i.kind, Kind::OwnLabel));
             assert_eq!(layout, spec.labels.is_some(), "{model}");
             for name in model.plain_only().iter().chain(spec.headline) {
                 assert!(model.output_index(name).is_some(), "{model}: {name}");
             }
             assert!(spec.frf.iter().all(|f| !f.name.is_empty()));
         }
+    }
+
+    /// A row holds the inputs of the registered model that has the most, and no more.
+    #[test]
+    fn a_row_holds_the_largest_model() {
+        let most = ModelKind::ALL.iter().chain(ModelKind::TIME).map(|m| m.inputs().len()).max();
+        assert_eq!(most, Some(MAX_INPUTS));
     }
 
     /// The structure check is the model's own rules on placeholders: every combination

@@ -32,7 +32,7 @@ pub mod spec;
 #[cfg(test)]
 mod tests;
 
-pub use point::FullCarPoints;
+pub use point::{Full, FullCarPoints};
 pub use response::{FullCarFrf, RollPlane};
 pub use road::FullCarRms;
 
@@ -58,7 +58,7 @@ pub const SPEC: super::ModelSpec = super::ModelSpec {
     part_points: 1 << 13,
     headline: &["rms_seat_acc_wk", "rms_roll_acc", "dlc_fl", "dlc_rl"],
     resolve: resolve::resolve,
-    check_car: |v, _| point::car(v).map(|_| ()),
+    check_car: |v| point::car(v).map(|_| ()),
 };
 
 /// The wheels of the full car, in the order of the coordinates and the columns.
@@ -188,7 +188,7 @@ impl FullCar {
     }
 
     /// The car of a point's resolved inputs (the columns of a results row), validated.
-    pub fn from_values(v: &crate::table::Values) -> Result<Self, ModelError> {
+    pub fn from_values(v: &crate::models::Values) -> Result<Self, ModelError> {
         point::car(v)
     }
 

@@ -25,7 +25,7 @@ mod road;
 mod road_tests;
 pub mod spec;
 
-pub use point::HalfCarPoints;
+pub use point::{Half, HalfCarPoints};
 pub use road::HalfCarRms;
 
 /// The half car as the engine, the validator and the listing see it.
@@ -41,7 +41,7 @@ pub const SPEC: super::ModelSpec = super::ModelSpec {
     part_points: 1 << 15,
     headline: &["rms_seat_acc_wk", "f_d1", "f_d2"],
     resolve: resolve::resolve,
-    check_car: |v, _| point::car(v).map(|_| ()),
+    check_car: |v| point::car(v).map(|_| ()),
 };
 
 pub use response::{AxleResponses, HalfCarFrf, Outputs};

@@ -29,7 +29,7 @@ mod resolve;
 pub mod spec;
 mod undamped;
 
-pub use point::PitchPlanePoints;
+pub use point::{Pitch, PitchPlanePoints};
 
 /// The pitch plane as the engine, the validator and the listing see it.
 pub const SPEC: super::ModelSpec = super::ModelSpec {
@@ -47,7 +47,7 @@ pub const SPEC: super::ModelSpec = super::ModelSpec {
     part_points: 1 << 20,
     headline: &["d_front", "d_rear"],
     resolve: resolve::resolve,
-    check_car: |v, _| point::car(v).map(|_| ()),
+    check_car: |v| point::car(v).map(|_| ()),
 };
 
 pub use damped::{NodeMotion, PitchDampedMode, SYNCHRONOUS_RTOL};

@@ -39,7 +39,7 @@ pub use exact::{
 pub use layout::{CharacteristicRoots, LayoutCar, LayoutSpectrum, LayoutVariances};
 pub use modes::{QuarterCarModes, characteristic_polynomial};
 pub use peaks::{Peak, PeakWorkspace, Response};
-pub use point::QuarterCarPoints;
+pub use point::{Quarter, QuarterCarPoints};
 pub use road::QuarterCarRms;
 pub use road_layout::{AGREE, ALL_CORNERS, LayoutOptimum, SEARCH, box_starts};
 
@@ -56,7 +56,7 @@ pub const SPEC: super::ModelSpec = super::ModelSpec {
     part_points: 1 << 20,
     headline: &["rms_body_acc_wk", "dlc", "peak_tyre_load"],
     resolve: resolve::resolve,
-    check_car: point::check,
+    check_car: |v| point::car(v).map(|_| ()),
 };
 
 use super::{ModelError, damping, non_negative, positive};

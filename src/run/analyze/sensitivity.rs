@@ -196,7 +196,7 @@ fn write(
     ];
     // the other axes' values at each group, read from the group's first point
     let grid = Grid::new(study);
-    let mut at = vec![[f64::NAN; crate::table::MAX_INPUTS]; groups.count as usize];
+    let mut at = vec![[f64::NAN; crate::models::MAX_INPUTS]; groups.count as usize];
     for (g, values) in at.iter_mut().enumerate() {
         grid.fill(groups.first_point(g as u64), values);
     }
@@ -204,7 +204,7 @@ fn write(
         let column = match study.input_kind(axis.input) {
             Kind::Label(labels) => StringChunked::from_iter_values(
                 axis.name.into(),
-                rows.iter().map(|r| labels[at[r.group as usize][axis.input] as usize]),
+                rows.iter().map(|r| &labels[at[r.group as usize][axis.input] as usize]),
             )
             .into_column(),
             _ => num(axis.name, &|r| at[r.group as usize][axis.input]),

@@ -45,7 +45,7 @@ impl Validator<'_> {
             if study.model.resolve(&mut values).is_err() {
                 continue; // a disagreement of the axes' values: a status of those points
             }
-            match study.model.check_car(&values, study.layouts) {
+            match study.model.check_car(&values, &study.labels) {
                 Ok(()) => return Ok(()),
                 Err(crate::models::ModelError::InvalidParameter { name, value, requirement }) if blamed.is_none() => {
                     blamed = match fixed_source(study, &base, name, value) {
@@ -97,6 +97,23 @@ impl Validator<'_> {
         Ok(index as f64)
     }
 
+    /// The model's label input, where the model does not take it ([`LabelInput::taken`]):
+    /// refused at the first of its keys given.
+    pub(super) fn refuse_labels(
+        &self,
+        model: ModelKind,
+        inputs: &[Option<Source>],
+        spans: &[std::ops::Range<usize>],
+    ) -> Result<(), StudyError> {
+        let Some(Err(refusal)) = model.spec().labels.as_ref().map(|l| &l.taken) else { return Ok(()) };
+        for &name in refusal.keys {
+            if let Some(i) = model.input_index(name).filter(|&i| inputs[i].is_some()) {
+                return self.err(spans[i].clone(), name, refusal.problem, refusal.hint);
+            }
+        }
+        Ok(())
+    }
+
     /// The given inputs against the study's labels, as the model checks them (each error
     /// kept).
     pub(super) fn check_labels(
@@ -110,7 +127,7 @@ impl Validator<'_> {
         let Some(hook) = &model.spec().labels else { return Ok(()) };
         let given = |name: &str| model.input_index(name).is_some_and(|i| given[i]);
         let span = |name: &str| model.input_index(name).map(|i| spans[i].clone()).unwrap_or(0..0);
-        let label_input = model.inputs().iter().find(|i| matches!(i.kind, Kind::Layout)).map_or("", |i| i.name);
+        let label_input = model.inputs().iter().find(|i| matches!(i.kind, Kind::OwnLabel)).map_or("", |i| i.name);
         for problem in (hook.check_given)(labels, &given) {
             let at = match problem.at_labels {
                 true if given(label_input) => span(label_input),
@@ -230,7 +247,7 @@ impl Validator<'_> {
             (Kind::Label(labels), _) => {
                 self.err(value.span(), key, "expected a string", format!("one of {}", labels.join(", ")))
             }
-            (Kind::Layout, text) => {
+            (Kind::OwnLabel, text) => {
                 let labels = model.spec().labels.as_ref().expect("a model with a label input has its hook");
                 match text {
                     toml::Value::String(s) => self.own_label(labels, s, value.span(), key),
@@ -364,7 +381,7 @@ impl Validator<'_> {
 /// The points a study's fixed values are tried at: every axis at its first, middle and last
 /// value (a zip group's axes together, their lengths being equal), the sampled inputs at the
 /// middle of their ranges and the design inputs at the centre of their box.
-fn probe_points(study: &Study) -> Vec<crate::table::Values> {
+fn probe_points(study: &Study) -> Vec<crate::models::Values> {
     let mut base = study.first_point();
     for s in study.sample.iter().flat_map(|s| &s.inputs) {
         base[s.input] = s.distribution.at(0.5);
@@ -386,7 +403,7 @@ fn probe_points(study: &Study) -> Vec<crate::table::Values> {
 /// key that gives it, one without which it is undetermined (`mn_ms` for m_n), and of those
 /// the one whose replacement by a valid `name` makes a valid car (`eta`, not `k2`, for a
 /// negative k1 = η k2 a2/a1); `None` when it is an axis's or a design input's.
-fn fixed_source(study: &Study, base: &crate::table::Values, name: &str, value: f64) -> Option<usize> {
+fn fixed_source(study: &Study, base: &crate::models::Values, name: &str, value: f64) -> Option<usize> {
     let fixed = |i: usize| matches!(study.inputs[i], Some(Source::Fixed(_)));
     let slot = study.model.input_index(name);
     if let Some(i) = slot.filter(|&i| study.given(i)) {
@@ -405,7 +422,7 @@ fn fixed_source(study: &Study, base: &crate::table::Values, name: &str, value: f
         let mut values = *base;
         values[g] = f64::NAN;
         values[slot] = if value.is_finite() && value != 0.0 { value.abs() } else { 1.0 };
-        study.model.resolve(&mut values).is_ok() && study.model.check_car(&values, study.layouts).is_ok()
+        study.model.resolve(&mut values).is_ok() && study.model.check_car(&values, &study.labels).is_ok()
     };
     sources.iter().copied().find(|&g| repairs(g)).or(sources.first().copied())
 }
