@@ -589,3 +589,55 @@ fn settle_on_a_profile_knot() {
         assert!(ok && s.rms_acc > 0.0, "settle {settle}");
     }
 }
+
+/// On a rough road of 5 cm stations (a knot every 2.5 ms at 20 m/s, the W8 kind of profile:
+/// where a first design with Wk out of the error control was certified 1.24 rtol off), every
+/// column of a certified nonlinear quarter car is within its tolerance of a run at rtol 1e-10.
+#[test]
+fn certified_outputs_on_a_rough_road_are_within_their_tolerance() {
+    // a rough road: a seeded random walk of slopes, about 1 cm high
+    let mut text = String::from("x,z\n");
+    let (mut z, mut slope, mut seed) = (0.0f64, 0.0f64, 12345u64);
+    for i in 0..=2000 {
+        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        let r = (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
+        slope = 0.9 * slope + 0.02 * r - 0.02 * z;
+        z += slope * 0.05;
+        text.push_str(&format!("{},{z:.6}\n", 0.05 * f64::from(i)));
+    }
+    let road = Profile::parse_csv(&text, vec![]).expect("a valid profile");
+    let mut q = quarter(0.0);
+    q.corners[0].damper = DamperLaw::Bilinear { bump: 1000.0, rebound: 3000.0 };
+    q.corners[0].stops = Stops { bump_gap: 0.02, k_bump: 260e3, rebound_gap: f64::INFINITY, k_rebound: 0.0 };
+    let (exact, ok) = simulate(&q, &road, 20.0, 0.5, 4.0, 1e-10);
+    assert!(ok, "the reference run is uncertified");
+    assert!(exact.wheels[0].stop_time > 0.0, "the stop is reached");
+    for rtol in [1e-4, 1e-6] {
+        let (s, ok) = simulate(&q, &road, 20.0, 0.5, 4.0, rtol);
+        assert!(ok, "rtol {rtol}: uncertified");
+        let (w, e) = (&s.wheels[0], &exact.wheels[0]);
+        let rms = [(s.rms_acc, exact.rms_acc), (s.rms_acc_wk, exact.rms_acc_wk), (s.vdv_wk, exact.vdv_wk)];
+        for (name, (x, y)) in ["rms_acc", "rms_acc_wk", "vdv_wk", "rms_tyre_load", "rms_travel"]
+            .iter()
+            .zip(rms.into_iter().chain([(w.rms_tyre_load, e.rms_tyre_load), (w.rms_travel, e.rms_travel)]))
+        {
+            assert!(
+                (x - y).abs() <= rtol * y.abs(),
+                "rtol {rtol}, {name}: {x} vs {y} ({:.2} rtol)",
+                (x - y).abs() / (rtol * y)
+            );
+        }
+        let extremes = [
+            (s.max_acc, exact.max_acc),
+            (s.crest_wk, exact.crest_wk),
+            (w.min_tyre_load, e.min_tyre_load),
+            (w.min_travel, e.min_travel),
+            (w.max_travel, e.max_travel),
+            (w.max_damper_force, e.max_damper_force),
+        ];
+        for (x, y) in extremes {
+            assert!((x - y).abs() <= 1e-3 * y.abs(), "rtol {rtol}: {x} vs {y}");
+        }
+        assert!((w.stop_time - e.stop_time).abs() <= 1e-3, "rtol {rtol}: stop time {} vs {}", w.stop_time, e.stop_time);
+    }
+}
