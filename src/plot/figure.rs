@@ -384,8 +384,20 @@ pub(crate) mod record {
     /// labels of `fig`: x labels are centred below their tick, y labels centred beside theirs.
     /// `fig` must have a single linear chart whose tick labels are plain numbers.
     pub(crate) fn linear_axes(fig: &impl Figure) -> (impl Fn(f64) -> f64, impl Fn(f64) -> f64) {
-        let numbers: Vec<(f64, super::super::place::Rect)> =
-            texts(fig).into_iter().filter_map(|(t, r)| t.parse::<f64>().ok().map(|v| (v, r))).collect();
+        linear_axes_where(fig, |_| true)
+    }
+
+    /// [`linear_axes`] from the number labels whose box `keep` accepts (a typographic minus
+    /// read as one).
+    pub(crate) fn linear_axes_where(
+        fig: &impl Figure,
+        keep: impl Fn(&super::super::place::Rect) -> bool,
+    ) -> (impl Fn(f64) -> f64, impl Fn(f64) -> f64) {
+        let numbers: Vec<(f64, super::super::place::Rect)> = texts(fig)
+            .into_iter()
+            .filter(|(_, r)| keep(r))
+            .filter_map(|(t, r)| t.replace('−', "-").parse::<f64>().ok().map(|v| (v, r)))
+            .collect();
         let bottom = numbers.iter().map(|n| n.1.1).max().unwrap();
         let (xs, ys): (Vec<_>, Vec<_>) = numbers.into_iter().partition(|n| n.1.1 == bottom);
         let fit = |ticks: Vec<(f64, f64)>| {

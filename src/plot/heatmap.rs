@@ -478,24 +478,7 @@ mod tests {
     /// The maps from value to pixel of the heatmap's x and y axes, read off its tick labels
     /// (the colour bar's, right of x = 1000 px, left out).
     fn axes(fig: &Heatmap) -> (impl Fn(f64) -> f64, impl Fn(f64) -> f64) {
-        use crate::plot::figure::record::texts;
-        let numbers: Vec<(f64, crate::plot::place::Rect)> = texts(fig)
-            .into_iter()
-            .filter(|(_, r)| r.2 < 1000)
-            .filter_map(|(t, r)| t.replace('−', "-").parse::<f64>().ok().map(|v| (v, r)))
-            .collect();
-        let bottom = numbers.iter().map(|n| n.1.3).max().unwrap();
-        let (xs, ys): (Vec<_>, Vec<_>) = numbers.into_iter().partition(|n| n.1.3 == bottom);
-        let fit = |ticks: Vec<(f64, f64)>| {
-            assert!(ticks.len() >= 2, "{ticks:?}");
-            let (a, b) = (ticks[0], ticks[ticks.len() - 1]);
-            move |v: f64| a.1 + (v - a.0) * (b.1 - a.1) / (b.0 - a.0)
-        };
-        let centre = |lo: i32, hi: i32| f64::from(lo + hi) / 2.0;
-        (
-            fit(xs.into_iter().map(|(v, r)| (v, centre(r.0, r.2))).collect()),
-            fit(ys.into_iter().map(|(v, r)| (v, centre(r.1, r.3))).collect()),
-        )
+        crate::plot::figure::record::linear_axes_where(fig, |r| r.2 < 1000)
     }
 
     /// Each cell is filled with its value's colour (six values, six colours), the missing

@@ -447,6 +447,21 @@ mod tests {
         crate::study::from_text(Path::new("s.toml"), text).err().map(|e| e.to_string())
     }
 
+    /// Each entry of `cases`, written into a study by `plot`, is accepted (None) or refused
+    /// at `output.plots`' line 16 with its reason.
+    fn refused_at_line_16(cases: &[(&str, Option<&str>)], plot: impl Fn(&str) -> String) {
+        for &(entry, refused) in cases {
+            let text = plot(entry);
+            match (refusal(&text), refused) {
+                (None, None) => {}
+                (Some(e), Some(why)) => {
+                    assert!(e.contains(why) && e.contains("output.plots") && e.contains("s.toml:16:"), "{e}\n{text}")
+                }
+                (got, want) => panic!("{got:?} instead of {want:?}\n{text}"),
+            }
+        }
+    }
+
     /// Each plot is refused for each study it cannot draw, with the reason, and accepted
     /// for one it can.
     #[test]
@@ -508,16 +523,7 @@ mod tests {
             (r#"{ x = "c" }"#, Some("without `heatmap`")),
             ("3", Some("a integer among the plots")),
         ];
-        for (entry, refused) in cases {
-            let text = plot(entry);
-            match (refusal(&text), refused) {
-                (None, None) => {}
-                (Some(e), Some(why)) => {
-                    assert!(e.contains(why) && e.contains("output.plots") && e.contains("s.toml:16:"), "{e}\n{text}")
-                }
-                (got, want) => panic!("{got:?} instead of {want:?}\n{text}"),
-            }
-        }
+        refused_at_line_16(&cases, plot);
         let sorted = format!("{base}summary_sort = \"rms_travle\"\n");
         assert!(refusal(&sorted).is_some_and(|e| e.contains("did you mean `rms_travel`?")));
         let sorted = format!("{base}columns = [\"dlc\"]\nsummary_sort = \"rms_travel\"\n");
@@ -555,16 +561,7 @@ mod tests {
             (r#"{ line = 3 }"#, Some("line plot `line` is a integer")),
             (r#"{ line = "rms_travel", x = ["c"] }"#, Some("line plot `x` is a array")),
         ];
-        for (entry, refused) in cases {
-            let text = plot(entry);
-            match (refusal(&text), refused) {
-                (None, None) => {}
-                (Some(e), Some(why)) => {
-                    assert!(e.contains(why) && e.contains("output.plots") && e.contains("s.toml:16:"), "{e}\n{text}")
-                }
-                (got, want) => panic!("{got:?} instead of {want:?}\n{text}"),
-            }
-        }
+        refused_at_line_16(&cases, plot);
         // two axes of one zip group, three swept axes asked of two, one plot asked twice
         let zipped = format!(
             "{QC}[axes]\nk = [2e4, 4e4]\nc = [500.0, 1000.0]\n[grid]\nzip = [[\"k\", \"c\"]]\n[road]\nclass = \"C\"\nu = 20.0\n[output]\n"
