@@ -69,7 +69,8 @@ impl Simulation {
         }
     }
 
-    /// Simulates `drive` over [0, duration] at `rtol`, twice, and certifies the result.
+    /// Simulates `drive` over [0, duration] at `rtol`, twice (up to [`MAX_RUNS`] times while
+    /// the last two disagree), and certifies the result.
     pub fn run(&mut self, drive: &Drive, duration: f64, rtol: f64) -> Outcome {
         let failed =
             |why: String| Outcome { summary: Summary::default(), status: Err(Cow::Owned(why)), error: f64::NAN };
@@ -100,8 +101,10 @@ impl Simulation {
         }
     }
 
-    /// Integrates `drive` once more at the finer run's tolerance and hands `emit` the car's
-    /// signals every `dt` from 0 to `duration` (a history), from the dense output.
+    /// Integrates `drive` once more at the second run's tolerance (rtol·[`FINE`], that of the
+    /// written row unless it took a third run) and hands `emit` the car's signals every `dt`
+    /// from 0 to `duration` (a history), from the dense output, a_w from the Wk filter's
+    /// pieces.
     pub fn history(
         &mut self,
         drive: &Drive,
