@@ -216,11 +216,7 @@ pub struct Stats {
     last: Option<(f64, [f64; MAX_WHEELS], [f64; MAX_WHEELS])>,
     lift_time: [f64; MAX_WHEELS],
     stop_time: [f64; MAX_WHEELS],
-    /// ∫a_w² at the MTVV grid's last window, as a ring.
-    ring: Box<[f64; MTVV_WINDOW + 1]>,
-    /// Grid samples taken.
-    grid: usize,
-    mtvv: Peaks,
+    mtvv: RunningRms,
     /// Whether the last step ended on a kink.
     after_kink: bool,
     /// Largest |a| and |a_w| so far.
@@ -238,9 +234,7 @@ impl Stats {
             last: None,
             lift_time: [0.0; MAX_WHEELS],
             stop_time: [0.0; MAX_WHEELS],
-            ring: Box::new([0.0; MTVV_WINDOW + 1]),
-            grid: 0,
-            mtvv: Peaks::new(),
+            mtvv: RunningRms::new(),
             after_kink: true,
             max_acc: 0.0,
             max_acc_wk: 0.0,
@@ -252,11 +246,10 @@ impl Stats {
         self.weighted.reset();
         self.integrals = Integrals::default();
         self.peaks = Peaks::new();
-        self.mtvv = Peaks::new();
+        self.mtvv.reset();
         self.last = None;
         self.lift_time = [0.0; MAX_WHEELS];
         self.stop_time = [0.0; MAX_WHEELS];
-        self.grid = 0;
         self.after_kink = true;
         self.max_acc = 0.0;
         self.max_acc_wk = 0.0;
@@ -266,12 +259,12 @@ impl Stats {
     pub fn observe(&mut self, drive: &Drive, step: &Step) {
         let (t0, h) = (step.t0(), step.t1() - step.t0());
         let collect = t0 >= drive.settle;
-        let (integrals, ring, grid, mtvv) = (&mut self.integrals, &mut self.ring, &mut self.grid, &mut self.mtvv);
+        let (integrals, mtvv) = (&mut self.integrals, &mut self.mtvv);
         let max_acc_wk = &mut self.max_acc_wk;
         self.weighted.step(drive, step, |piece| {
             if collect {
                 let start = integrals.acc_wk;
-                running_rms(drive, t0 + piece.from * h, h * (piece.to - piece.from), piece, start, ring, grid, mtvv);
+                mtvv.observe(drive.settle, t0 + piece.from * h, h * (piece.to - piece.from), piece, start);
                 let (two, four, max) = piece.scan(*max_acc_wk);
                 let span = h * (piece.to - piece.from);
                 integrals.acc_wk += two * span;
@@ -346,7 +339,7 @@ impl Stats {
             rms_acc: rms(i.acc),
             rms_acc_wk: rms(i.acc_wk),
             vdv_wk: i.acc_wk4.max(0.0).powf(0.25),
-            mtvv_wk: if self.grid > MTVV_WINDOW { self.mtvv.best[0].max(0.0).sqrt() } else { f64::NAN },
+            mtvv_wk: self.mtvv.value(),
             crest_wk: 0.0,
             max_acc: self.max_acc,
             rms_pitch_acc: if nb >= 2 { rms(i.pitch) } else { f64::NAN },
@@ -372,34 +365,50 @@ impl Stats {
     }
 }
 
-/// The MTVV grid's points inside a piece of a_w starting at time `from` and lasting `span`,
-/// with ∫a_w² = `start` at its start: each a 1 s running mean square, refined as a peak.
-#[allow(clippy::too_many_arguments)] // the disjoint parts of `Stats` the filter's visitor may borrow
-fn running_rms(
-    drive: &Drive,
-    from: f64,
-    span: f64,
-    piece: &Piece,
-    start: f64,
-    ring: &mut [f64; MTVV_WINDOW + 1],
-    grid: &mut usize,
-    mtvv: &mut Peaks,
-) {
-    loop {
-        let tg = drive.settle + *grid as f64 * MTVV_DT;
-        if tg > (from + span) * (1.0 + 1e-15) {
-            break;
+/// The 1 s running mean square of a_w on a grid of [`MTVV_DT`] from `settle`, and its
+/// largest value (refined as a peak).
+struct RunningRms {
+    /// ∫a_w² at the grid's last window, as a ring.
+    ring: Box<[f64; MTVV_WINDOW + 1]>,
+    /// Grid samples taken.
+    grid: usize,
+    peak: Peaks,
+}
+
+impl RunningRms {
+    fn new() -> Self {
+        Self { ring: Box::new([0.0; MTVV_WINDOW + 1]), grid: 0, peak: Peaks::new() }
+    }
+
+    fn reset(&mut self) {
+        self.grid = 0;
+        self.peak = Peaks::new();
+    }
+
+    /// The grid's points inside a piece of a_w starting at time `from` and lasting `span`,
+    /// with ∫a_w² = `start` at its start.
+    fn observe(&mut self, settle: f64, from: f64, span: f64, piece: &Piece, start: f64) {
+        loop {
+            let tg = settle + self.grid as f64 * MTVV_DT;
+            if tg > (from + span) * (1.0 + 1e-15) {
+                break;
+            }
+            let sigma = if span > 0.0 { ((tg - from) / span).clamp(0.0, 1.0) } else { 0.0 };
+            let value = start + span * piece.square(sigma);
+            self.ring[self.grid % (MTVV_WINDOW + 1)] = value;
+            if self.grid >= MTVV_WINDOW {
+                let old = self.ring[(self.grid - MTVV_WINDOW) % (MTVV_WINDOW + 1)];
+                let mut g = [f64::NEG_INFINITY; PEAKS];
+                g[0] = (value - old) / (MTVV_WINDOW as f64 * MTVV_DT);
+                self.peak.push(tg, &g, 1);
+            }
+            self.grid += 1;
         }
-        let sigma = if span > 0.0 { ((tg - from) / span).clamp(0.0, 1.0) } else { 0.0 };
-        let value = start + span * piece.square(sigma);
-        ring[*grid % (MTVV_WINDOW + 1)] = value;
-        if *grid >= MTVV_WINDOW {
-            let old = ring[(*grid - MTVV_WINDOW) % (MTVV_WINDOW + 1)];
-            let mut g = [f64::NEG_INFINITY; PEAKS];
-            g[0] = (value - old) / (MTVV_WINDOW as f64 * MTVV_DT);
-            mtvv.push(tg, &g, 1);
-        }
-        *grid += 1;
+    }
+
+    /// MTVV: the largest 1 s RMS (NaN when the window is shorter than 1 s).
+    fn value(&self) -> f64 {
+        if self.grid > MTVV_WINDOW { self.peak.best[0].max(0.0).sqrt() } else { f64::NAN }
     }
 }
 

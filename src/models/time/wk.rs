@@ -236,15 +236,6 @@ impl WkFilter {
         self.state = end;
         MAX_TERMS
     }
-
-    /// The weighted output now, for an input of value `a` now.
-    pub fn output(&self, a: f64) -> f64 {
-        let mut input = a;
-        for (sec, [p, r]) in self.sections.iter().zip(&self.state) {
-            input = sec.cp * p + sec.cr * r + sec.b2 * input;
-        }
-        input
-    }
 }
 
 /// The coefficients in σ of Σ c[k] θ^k at θ = from + width·σ.
@@ -365,6 +356,15 @@ mod tests {
         (end.rows(0, 8).into_owned(), out.dot(&end))
     }
 
+    /// The filter's output now, for an input of value `a` now.
+    fn output(f: &WkFilter, a: f64) -> f64 {
+        let mut input = a;
+        for (sec, [p, r]) in f.sections.iter().zip(&f.state) {
+            input = sec.cp * p + sec.cr * r + sec.b2 * input;
+        }
+        input
+    }
+
     /// The filter's state as the controllable form's x₁, x₂, and back.
     fn unscaled(f: &WkFilter) -> DVector<f64> {
         DVector::from_iterator(
@@ -404,7 +404,7 @@ mod tests {
                 let a1: f64 = input.iter().sum();
                 // against the signals' size: a_w is a small difference of the states after a
                 // short step from rest (Wk's relative degree is 3)
-                let (out, end) = (f.output(a1), last);
+                let (out, end) = (output(&f, a1), last);
                 assert!((out - want_out).abs() <= 1e-12 * size, "h {h}: output {out} vs {want_out}");
                 assert!((end - want_out).abs() <= 1e-12 * size, "h {h}: the last piece's end {end} vs {want_out}");
                 outputs.push(want_out);
