@@ -159,9 +159,26 @@ impl fmt::Debug for Work {
     }
 }
 
-/// A position in a file track's samples, kept between calls of [`Profile::height_with`] at nearby x.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct Cursor(usize);
+/// A position in a file track's samples, kept between calls of [`Profile::height_with`] at nearby x
+/// (one per track): the sample found last, and its interval [lo, hi) with the line through its ends and
+/// the events' offset when no event varies on it, so that a call landing there again reads the line
+/// without a search.
+#[derive(Clone, Copy, Debug)]
+pub struct Cursor {
+    i: usize,
+    lo: f64,
+    hi: f64,
+    z0: f64,
+    dz: f64,
+    offset: f64,
+}
+
+impl Default for Cursor {
+    fn default() -> Self {
+        // an empty interval: the first call searches
+        Self { i: 0, lo: f64::INFINITY, hi: f64::NEG_INFINITY, z0: 0.0, dz: 0.0, offset: 0.0 }
+    }
+}
 
 /// The road: one or two tracks of heights, and the events on top.
 #[derive(Clone, Debug)]
@@ -229,7 +246,7 @@ fn segment(x: &[f64], v: f64, guess: usize) -> usize {
 }
 
 impl Track {
-    fn height(&self, v: f64, cursor: Option<&mut Cursor>) -> f64 {
+    fn height(&self, v: f64, cursor: Option<&mut usize>) -> f64 {
         match self {
             Track::Samples { x, z } => {
                 let n = x.len();
@@ -240,8 +257,8 @@ impl Track {
                 }
                 let i = match cursor {
                     Some(c) => {
-                        c.0 = segment(x, v, c.0);
-                        c.0
+                        *c = segment(x, v, *c);
+                        *c
                     }
                     // exact for evenly spaced samples
                     None => segment(x, v, ((v - x[0]) / (x[n - 1] - x[0]) * (n - 1) as f64) as usize),
@@ -539,8 +556,36 @@ impl Profile {
 
     /// [`Profile::height`] starting the search of a file's samples at `cursor`, O(1) for x moving a sample or less
     /// between calls (one cursor per track).
+    /// The same value to the bit: the interval's line is the one [`Track::height`] evaluates, and the
+    /// offset the constant sum it adds there.
+    #[inline]
     pub fn height_with(&self, track: usize, x: f64, cursor: &mut Cursor) -> f64 {
-        self.track(track).height(x, Some(cursor)) + self.events_at(track, x)
+        let c = cursor;
+        if c.lo <= x && x < c.hi {
+            return c.z0 + c.dz * (x - c.lo) / (c.hi - c.lo) + c.offset;
+        }
+        self.height_searched(track, x, c)
+    }
+
+    /// [`Profile::height_with`] away from the cursor's interval: the search, and the interval
+    /// found kept when no event varies on it.
+    #[inline(never)]
+    fn height_searched(&self, track: usize, x: f64, c: &mut Cursor) -> f64 {
+        let t = self.track(track);
+        let h = t.height(x, Some(&mut c.i)) + self.events_at(track, x);
+        if let Track::Samples { x: xs, z } = t
+            && xs[0] < x
+            && x < xs[xs.len() - 1]
+        {
+            let (lo, hi) = (xs[c.i], xs[c.i + 1]);
+            let tracks = self.tracks.len();
+            // each event's offset is constant on [lo, hi) when the interval ends before it starts
+            // or begins after it ends (0 there, or a step's height)
+            if self.events.iter().filter(|e| e.applies_to(track, tracks)).all(|e| hi <= e.at || lo > e.at + e.length) {
+                *c = Cursor { i: c.i, lo, hi, z0: z[c.i], dz: z[c.i + 1] - z[c.i], offset: self.events_at(track, x) };
+            }
+        }
+        h
     }
 
     /// The first breakpoint strictly after x on `track` (a file knot, an event's start or end; synthesised tracks

@@ -306,8 +306,20 @@ fn files_interpolate_linearly_and_break_at_their_knots() {
         .chain((0..500).map(|i| format!("{},{}\n", 10.0 + i as f64 * 0.05, 0.01 * (i as f64 * 0.7).cos())))
         .collect();
     let mut rng = Lcg(1);
-    for text in [uneven, even] {
-        let p = Profile::parse_csv(&text, Vec::new()).unwrap();
+    let events = || {
+        // a step, a bump over several samples, and a pothole inside one sample interval
+        let e = |kind, at, length, height| Event { kind, at, length, height, side: Side::Both };
+        vec![
+            e(EventKind::Step, 20.0, 1.3, 0.02),
+            e(EventKind::Bump, 30.0, 2.0, 0.05),
+            e(EventKind::Pothole, 40.51, 0.02, 0.03),
+        ]
+    };
+    for (text, events) in
+        [(uneven.clone(), Vec::new()), (even.clone(), Vec::new()), (uneven, events()), (even, events())]
+    {
+        let with_events = !events.is_empty();
+        let p = Profile::parse_csv(&text, events).unwrap();
         let rows: Vec<Vec<f64>> =
             text.lines().skip(1).map(|r| r.split(',').map(|f| f.parse().unwrap()).collect()).collect();
         let mut cursors = [Cursor::default(); 2];
@@ -325,7 +337,9 @@ fn files_interpolate_linearly_and_break_at_their_knots() {
                         a[1 + track] + (b[1 + track] - a[1 + track]) * (x - a[0]) / (b[0] - a[0])
                     }
                 };
-                assert_abs_diff_eq!(p.height(track, x), z, epsilon = 1e-15);
+                let offset: f64 = p.events.iter().map(|e| e.offset(x)).sum();
+                assert_abs_diff_eq!(p.height(track, x), z + offset, epsilon = 1e-15);
+                assert!(with_events || offset == 0.0);
                 assert_eq!(p.height_with(track, x, &mut cursors[track]).to_bits(), p.height(track, x).to_bits());
             }
         }

@@ -13,8 +13,9 @@
 
 use super::config::Curve;
 use crate::numeric::ode::System;
-use crate::road::profile::Profile;
+use crate::road::profile::{Cursor, Profile};
 use nalgebra::{SMatrix, SVector};
+use std::cell::Cell;
 
 /// Most body coordinates.
 pub const MAX_BODY: usize = 3;
@@ -269,13 +270,28 @@ pub struct Drive<'a> {
     pub settle: f64,
     m_inv: Mat,
     k: Mat,
+    /// Where each wheel's last road lookup fell in a file track's samples: the next starts
+    /// there, O(1) as the wheel moves along.
+    cursors: [Cell<Cursor>; MAX_WHEELS],
+}
+
+/// One corner's forces and margins at an instant.
+#[derive(Clone, Copy)]
+struct CornerState {
+    road: f64,
+    travel: f64,
+    damper: f64,
+    load: f64,
+    total: f64,
+    stop: f64,
 }
 
 impl<'a> Drive<'a> {
     /// The system of `car` on `profile` at speed u from road coordinate x0.
     pub fn new(car: &'a Car<'a>, profile: &'a Profile, u: f64, x0: f64, settle: f64) -> Option<Self> {
         let m_inv = car.mass_matrix().try_inverse()?;
-        Some(Self { car, profile, u, x0, settle, m_inv, k: car.spring_matrix() })
+        let cursors = Default::default();
+        Some(Self { car, profile, u, x0, settle, m_inv, k: car.spring_matrix(), cursors })
     }
 
     /// The road coordinate of wheel i at time t [m].
@@ -292,8 +308,16 @@ impl<'a> Drive<'a> {
     pub fn road(&self, t: f64) -> [f64; MAX_WHEELS] {
         let mut h = [0.0; MAX_WHEELS];
         for (i, h) in h.iter_mut().enumerate().take(self.car.nw) {
-            *h = self.profile.height(self.track(i), self.road_x(i, t));
+            *h = self.height(i, t);
         }
+        h
+    }
+
+    /// The road under wheel i at time t, the search starting where the wheel's last ended.
+    fn height(&self, i: usize, t: f64) -> f64 {
+        let mut cursor = self.cursors[i].get();
+        let h = self.profile.height_with(self.track(i), self.road_x(i, t), &mut cursor);
+        self.cursors[i].set(cursor);
         h
     }
 
@@ -321,6 +345,7 @@ impl<'a> Drive<'a> {
     }
 
     /// Corner i's travel δ = z_corner − y and its rate, from the coordinates and their rates.
+    #[inline]
     fn travel(&self, i: usize, q: &[f64], qd: &[f64]) -> (f64, f64) {
         let (nb, c) = (self.car.nb, &self.car.corners[i]);
         let g = [1.0, c.x, c.y];
@@ -332,12 +357,12 @@ impl<'a> Drive<'a> {
         (delta, rate)
     }
 
-    /// Every signal at (t, y).
-    pub fn signals(&self, t: f64, y: &[f64], s: &mut Signals) {
+    /// The generalised forces at (t, q, q̇) into `f`, handing `corner` each corner's state as
+    /// it is evaluated (a no-op for the right-hand side, inlined away).
+    #[inline(always)]
+    fn forces(&self, t: f64, q: &[f64], qd: &[f64], f: &mut Vct, mut corner: impl FnMut(usize, &CornerState)) {
         let car = self.car;
         let (n, nb) = (car.dof(), car.nb);
-        let (q, qd) = (&y[..n], &y[n..2 * n]);
-        let mut f = Vct::zeros();
         // the springs and bars, then the dampers and stops, corner by corner
         for r in 0..n {
             f[r] = -(0..n).map(|c| self.k[(r, c)] * q[c]).sum::<f64>();
@@ -353,20 +378,37 @@ impl<'a> Drive<'a> {
                 f[j] += force * g[j];
             }
             f[nb + i] -= force;
-            let h = self.profile.height(self.track(i), self.road_x(i, t));
+            let h = self.height(i, t);
             let total = c.n0 + c.p * (h - q[nb + i]);
             let load = if car.lift_off { total.max(0.0) } else { total };
             f[nb + i] += load - c.n0;
-            s.road[i] = h;
-            s.travel[i] = delta;
-            s.damper[i] = fd;
-            s.tyre_load[i] = load;
-            s.lift[i] = -total;
-            s.stop[i] = stop;
+            corner(i, &CornerState { road: h, travel: delta, damper: fd, load, total, stop });
         }
-        for r in 0..n {
-            s.qdd[r] = (0..n).map(|c| self.m_inv[(r, c)] * f[c]).sum();
+    }
+
+    /// q̈ = M⁻¹f into `qdd[..dof]`.
+    #[inline(always)]
+    fn accelerations(&self, f: &Vct, qdd: &mut [f64]) {
+        let n = self.car.dof();
+        for (r, a) in qdd[..n].iter_mut().enumerate() {
+            *a = (0..n).map(|c| self.m_inv[(r, c)] * f[c]).sum();
         }
+    }
+
+    /// Every signal at (t, y).
+    pub fn signals(&self, t: f64, y: &[f64], s: &mut Signals) {
+        let car = self.car;
+        let (n, nb) = (car.dof(), car.nb);
+        let mut f = Vct::zeros();
+        self.forces(t, &y[..n], &y[n..2 * n], &mut f, |i, c| {
+            s.road[i] = c.road;
+            s.travel[i] = c.travel;
+            s.damper[i] = c.damper;
+            s.tyre_load[i] = c.load;
+            s.lift[i] = -c.total;
+            s.stop[i] = c.stop;
+        });
+        self.accelerations(&f, &mut s.qdd);
         s.seat_acc = (0..nb).map(|j| car.seat[j] * s.qdd[j]).sum();
         s.seat_acc_wk = 0.0;
     }
@@ -415,7 +457,7 @@ impl System for Drive<'_> {
                 push(g, delta - c.stops.rebound_gap);
             }
             if car.lift_off {
-                let h = self.profile.height(self.track(i), self.road_x(i, t));
+                let h = self.height(i, t);
                 push(g, c.n0 + c.p * (h - y[nb + i]));
             }
         }
@@ -424,9 +466,9 @@ impl System for Drive<'_> {
 
     fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
         let n = self.car.dof();
-        let mut s = Signals::default();
-        self.signals(t, y, &mut s);
+        let mut f = Vct::zeros();
+        self.forces(t, &y[..n], &y[n..2 * n], &mut f, |_, _| {});
         dy[..n].copy_from_slice(&y[n..2 * n]);
-        dy[n..2 * n].copy_from_slice(&s.qdd[..n]);
+        self.accelerations(&f, &mut dy[n..2 * n]);
     }
 }
