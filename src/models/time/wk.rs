@@ -12,9 +12,10 @@
 //! Y_k = c_p P_k + c_r R_k + b₂ U_k,
 //!
 //! with U the section's input series (a's for the first, the previous section's Y for the
-//! others). A step is cut into pieces with ρh ≤ 1 (ρ the largest ω of the cascade, that of
-//! the 100 Hz low-pass), so that after the input's degree the terms fall at least as 1/k!; the series stops when
-//! they are below [`EPSILON`] of every section's state.
+//! others). A step is cut into pieces with ρh ≤ [`MAX_RHO_H`] (ρ the largest ω of the
+//! cascade, that of the 100 Hz low-pass), so that the integrator's longest step is one piece:
+//! after the input's degree the terms fall as (ρh)^k/k!, and the series stops when they are
+//! below [`EPSILON`] of every section's state.
 //! The weighted acceleration a_w is then a polynomial on each piece, and its integrals
 //! (∫a_w², ∫a_w⁴) are taken by [`GAUSS`] quadrature on it. Nothing of Wk enters the
 //! integrator's error control: the car's states are controlled, a(t) follows from them, and
@@ -24,9 +25,11 @@ use crate::road::iso2631::SECTIONS;
 
 /// Degree of the input polynomial on a step (the quartic through the five Lobatto nodes).
 pub const INPUT_DEGREE: usize = 4;
+/// Longest piece, as ρh: a step of the integrator's longest (4 ms) is one piece.
+pub const MAX_RHO_H: f64 = 2.6;
 /// Most Taylor terms of a piece: after the input's degree they fall at least as (ρh)^j/j!,
-/// below [`EPSILON`] within 22 of them for ρh ≤ 1.
-pub const MAX_TERMS: usize = 32;
+/// below [`EPSILON`] within 29 of them for ρh ≤ [`MAX_RHO_H`].
+pub const MAX_TERMS: usize = 36;
 /// A piece's series stops when the last term of every section's state is this small against
 /// the sum so far.
 pub const EPSILON: f64 = 1e-17;
@@ -180,7 +183,7 @@ impl WkFilter {
     /// Advances over a step of `h` seconds whose input is a(θ) = Σ input[k] θ^k, θ ∈ [0, 1],
     /// handing `visit` the output on each piece of the step in turn.
     pub fn advance(&mut self, h: f64, input: &[f64; INPUT_DEGREE + 1], mut visit: impl FnMut(&Piece)) {
-        let pieces = (self.rho * h).ceil().max(1.0);
+        let pieces = (self.rho * h / MAX_RHO_H).ceil().max(1.0);
         let n = pieces as usize;
         let width = 1.0 / pieces;
         for j in 0..n {
@@ -232,7 +235,7 @@ impl WkFilter {
                 return k + 1;
             }
         }
-        // not reached for ρh ≤ 1 (see MAX_TERMS)
+        // not reached for ρh ≤ MAX_RHO_H (see MAX_TERMS)
         self.state = end;
         MAX_TERMS
     }
@@ -300,6 +303,42 @@ mod tests {
         }
         let s = (3.0f64 / 7.0).sqrt() / 2.0;
         assert!((LOBATTO[1] - (0.5 - s)).abs() < 1e-16 && (LOBATTO[3] - (0.5 + s)).abs() < 1e-16);
+    }
+
+    /// On the longest piece (a 4 ms step, ρh = [`MAX_RHO_H`]), driven hard (a 40 Hz sine,
+    /// the cascade's state that of the steps before), Gauss's ∫a_w² and ∫a_w⁴ are a composite
+    /// rule's of 32 cells on the same polynomial to 10⁻¹⁴ and 2·10⁻¹² (seen: 2.5·10⁻¹⁵ and
+    /// 6·10⁻¹³; at ρh ≤ 1 in three pieces about 10⁻¹⁶ and 10⁻¹⁴): one piece a step loses
+    /// nothing the tolerances can see. The first step from rest is left out: a_w grows there
+    /// as t³ from 0 (Wk's relative degree), its ∫a_w⁴ off by 10⁻⁸ of its own tiny value.
+    #[test]
+    fn one_long_piece_is_integrated_to_round_off() {
+        let h = MAX_RHO_H / WkFilter::new().rho;
+        assert!((h - 4e-3).abs() < 2e-4, "the longest piece is the longest step: {h}");
+        let w = std::f64::consts::TAU * 40.0;
+        let mut filter = WkFilter::new();
+        for i in 0..40 {
+            let t0 = i as f64 * h;
+            let input = quartic_through(&LOBATTO.map(|x| (w * (t0 + x * h)).sin()));
+            filter.advance(h, &input, |piece| {
+                assert_eq!((piece.from, piece.to), (0.0, 1.0), "one piece a step");
+                assert!(piece.coeffs.len() > 20, "a long series: {}", piece.coeffs.len());
+                let (two, four, _) = piece.scan(0.0);
+                let cells = 32;
+                let (mut two_ref, mut four_ref) = (0.0, 0.0);
+                for c in 0..cells {
+                    for &(x, g) in &GAUSS {
+                        let a = piece.at((c as f64 + x) / cells as f64);
+                        two_ref += g * a * a / cells as f64;
+                        four_ref += g * a.powi(4) / cells as f64;
+                    }
+                }
+                if i > 0 {
+                    assert!((two - two_ref).abs() <= 1e-14 * two_ref, "step {i}: ∫a_w² {two} vs {two_ref}");
+                    assert!((four - four_ref).abs() <= 2e-12 * four_ref, "step {i}: ∫a_w⁴ {four} vs {four_ref}");
+                }
+            });
+        }
     }
 
     /// The quartic through five values is the quartic, and rebasing it onto a sub-interval
