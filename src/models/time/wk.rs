@@ -96,9 +96,22 @@ impl Piece<'_> {
         crate::numeric::poly::eval(self.coeffs, sigma)
     }
 
+    /// a_w at the [`GAUSS`] nodes of [0, s]: Horner's rule for the eight at once (the same
+    /// operations as [`Piece::at`] for each, interleaved so that they vectorise).
+    fn at_gauss(&self, s: f64) -> [f64; GAUSS.len()] {
+        let x = GAUSS.map(|(x, _)| s * x);
+        let mut acc = [0.0; GAUSS.len()];
+        for &c in self.coeffs.iter().rev() {
+            for (a, &x) in acc.iter_mut().zip(&x) {
+                *a = *a * x + c;
+            }
+        }
+        acc
+    }
+
     /// ∫ a_w² dσ over σ ∈ [0, s] (multiply by the piece's duration for time).
     pub fn square(&self, s: f64) -> f64 {
-        GAUSS.iter().map(|&(x, w)| w * s * crate::numeric::poly::eval(self.coeffs, s * x).powi(2)).sum()
+        self.at_gauss(s).iter().zip(&GAUSS).map(|(&a, &(_, w))| w * s * a.powi(2)).sum()
     }
 
     /// ∫ a_w² dσ and ∫ a_w⁴ dσ over the piece, and the largest |a_w| on it if it exceeds
@@ -106,8 +119,7 @@ impl Piece<'_> {
     pub fn scan(&self, best: f64) -> (f64, f64, f64) {
         let mut samples = [(0.0, 0.0); GAUSS.len() + 2];
         let (mut two, mut four) = (0.0, 0.0);
-        for (sample, &(x, w)) in samples.iter_mut().zip(&GAUSS) {
-            let a = crate::numeric::poly::eval(self.coeffs, x);
+        for ((sample, &(x, w)), a) in samples.iter_mut().zip(&GAUSS).zip(self.at_gauss(1.0)) {
             let a2 = a * a;
             two += w * a2;
             four += w * a2 * a2;
