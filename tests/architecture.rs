@@ -296,6 +296,35 @@ fn the_generic_layers_know_no_layout() {
     assert_eq!(home, ["network", "Network", "DEFAULT_LAYOUT", "ELEMENTS", "used_elements"]);
 }
 
+/// The names of the time domain's damper-curve vocabulary a piece of code uses (comments
+/// and strings aside).
+fn curve_vocabulary(code: &str) -> Vec<&'static str> {
+    let words = ["Curve", "curves", "dampers", "damper", "refused_curves"];
+    let found: BTreeSet<&str> = code.split(|c: char| !c.is_alphanumeric() && c != '_').collect();
+    words.into_iter().filter(|w| found.contains(w)).collect()
+}
+
+/// The `damper` inputs name the curves of `[dampers]` through the time-domain models' hook
+/// (`ModelSpec::named`): the table, the points, the executor, the sink, the run and the
+/// validator's generic reading of inputs know no damper curve; `[dampers]` is read by its
+/// own section (`study/validate/time.rs`) and its names are wired in `Validator::study`.
+#[test]
+fn the_generic_layers_know_no_damper_curve() {
+    let mut paths: Vec<PathBuf> = ["table", "points", "eval", "sink", "run"].into_iter().flat_map(files).collect();
+    paths.push(root().join("src/study/validate/inputs.rs"));
+    let named: Vec<String> = paths
+        .iter()
+        .filter_map(|file| {
+            let words = curve_vocabulary(&code(file));
+            let shown = file.strip_prefix(root()).unwrap().display();
+            (!words.is_empty()).then(|| format!("{shown} names {words:?}"))
+        })
+        .collect();
+    assert!(named.is_empty(), "damper-curve vocabulary in a generic layer:\n{}", named.join("\n"));
+    let planted = "match kind { Kind::Curve => self.curves.len(), _ => 0 } // the dampers";
+    assert_eq!(curve_vocabulary(&strip(planted)), ["Curve", "curves"]);
+}
+
 /// The calls that keep a value for the process's life: a study read twice would keep two.
 const LEAKS: [&str; 4] = ["Box::leak", ".leak()", "mem::forget", "ManuallyDrop"];
 

@@ -581,7 +581,7 @@ fn needs(spec: &ridestudy::models::ModelSpec) -> (Vec<Need>, Vec<Rule>) {
         let mut v = [f64::NAN; MAX_INPUTS];
         for (i, input) in spec.inputs.iter().enumerate().filter(|(i, _)| given[*i]) {
             v[i] = match input.kind {
-                Kind::Label(_) | Kind::OwnLabel | Kind::Curve => 0.0,
+                Kind::Label(_) | Kind::OwnLabel | Kind::Named => 0.0,
                 _ => scale * (1.0 + 0.01 * i as f64),
             };
         }

@@ -200,7 +200,7 @@ impl ModelKind {
             if given[i] {
                 // a label or a layout is an index; any positive number stands for a value
                 values[i] = match input.kind {
-                    Kind::Label(_) | Kind::OwnLabel | Kind::Curve => 0.0,
+                    Kind::Label(_) | Kind::OwnLabel | Kind::Named => 0.0,
                     _ => 1.0 + 0.01 * i as f64,
                 };
             }
@@ -261,6 +261,9 @@ pub struct ModelSpec {
     /// The label input the model parses and checks itself (the quarter car's `layout`);
     /// `None` when it has none.
     pub labels: Option<LabelInput>,
+    /// The label inputs whose values name the entries of a table of the study (the time
+    /// domain's `damper` inputs, the curves of `[dampers]`); `None` when it has none.
+    pub named: Option<NamedInput>,
     /// Largest points per part without on-request outputs or frequency responses (about ten
     /// seconds of single-core work).
     pub part_points: u64,
@@ -313,6 +316,18 @@ pub struct LabelInput {
     /// Whether the model takes the input at all: `Err` where it has only its plain form
     /// (the time domain's quarter car is `k | c | b`).
     pub taken: Result<(), Refusal>,
+}
+
+/// Label inputs whose values name the entries of a table of the study (kind
+/// `Kind::Named`: the time domain's `damper` inputs name the curves of `[dampers]`): the
+/// table's section returns the names in file order, the inputs' values index them, and the
+/// generic layers know the inputs only through this hook.
+pub struct NamedInput {
+    /// The problem and the hint of a value that is not a string.
+    pub not_a_string: (&'static str, &'static str),
+    /// The problem and the hint of a name the study's table does not hold, the name given
+    /// as errors show it.
+    pub unknown: fn(&str) -> (String, String),
 }
 
 /// A label input a model does not take ([`LabelInput::taken`]): refused at the first of its
@@ -542,10 +557,10 @@ mod tests {
 
     /// Every model's names are unique, parse back, and its specification is consistent
     /// with what it declares (a road model has the road inputs, a layout model the layout
-    /// input, every `plain_only` and `headline` name is one of its outputs).
+    /// input, a model with named label inputs its hook for them, every `plain_only` and `headline` name is one of its outputs).
     #[test]
     fn specifications_are_consistent() {
-        for &model in ModelKind::ALL {
+        for &model in ModelKind::ALL.iter().chain(ModelKind::TIME) {
             let spec = model.spec();
             let mut names: Vec<&str> =
                 spec.inputs.iter().map(|i| i.name).chain(spec.outputs.iter().map(|c| c.name)).collect();
@@ -553,13 +568,17 @@ mod tests {
             names.sort_unstable();
             names.dedup();
             assert_eq!(names.len(), n, "{model}: duplicate names");
-            assert_eq!(ModelKind::parse(model.name()), Some(model));
+            let parsed =
+                ModelKind::parse(model.name()).and_then(|m| if model.is_time() { m.in_time() } else { Some(m) });
+            assert_eq!(parsed, Some(model));
             assert!(spec.outputs.len() <= MAX_OUTPUTS);
             for road in ["u", "B", "w", "class"] {
                 assert_eq!(model.input_index(road).is_some(), spec.road.is_ok(), "{model}: {road}");
             }
             let layout = spec.inputs.iter().any(|i| matches!(i.kind, Kind::OwnLabel));
             assert_eq!(layout, spec.labels.is_some(), "{model}");
+            let named = spec.inputs.iter().any(|i| matches!(i.kind, Kind::Named));
+            assert_eq!(named, spec.named.is_some(), "{model}");
             for name in model.plain_only().iter().chain(spec.headline) {
                 assert!(model.output_index(name).is_some(), "{model}: {name}");
             }

@@ -483,7 +483,7 @@ fn column(field: &Field, values: Vec<f64>) -> Column {
     match &field.kind {
         // a schema field is turned into a label by the schema of the study; as a fallback its
         // index is written
-        Kind::F64 | Kind::OwnLabel | Kind::Curve => Float64Chunked::from_vec(name, values).into_series().into_column(),
+        Kind::F64 | Kind::OwnLabel | Kind::Named => Float64Chunked::from_vec(name, values).into_series().into_column(),
         Kind::Bool => {
             BooleanChunked::from_iter_options(name, values.iter().map(|v| opt(v).map(|v| v != 0.0))).into_column()
         }

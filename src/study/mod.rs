@@ -231,8 +231,10 @@ pub struct Study {
     pub labels: Arc<[String]>,
     /// The time domain's settings, road and damper curves (a study with `[time]`).
     pub time: Option<std::sync::Arc<crate::models::time::TimeConfig>>,
-    /// The names of the `[dampers]` curves, which the `damper` inputs' values index.
-    pub dampers: Arc<[String]>,
+    /// The names of the entries of the study's table that the model's named label inputs
+    /// name ([`crate::models::NamedInput`]: the `[dampers]` curves), in file order: the
+    /// inputs' values index this list.
+    pub named: Arc<[String]>,
     /// What `check` and `run` say before they start: values that are allowed but may not be
     /// what the study means.
     pub notes: Vec<String>,
@@ -279,13 +281,13 @@ impl Study {
         self.inputs[i].is_some() || self.varied(i)
     }
 
-    /// How input `i` is stored: its schema kind, with the model's own label input and a
-    /// damper curve as labels from the study's own lists of texts.
+    /// How input `i` is stored: its schema kind, with the model's own label input and its
+    /// named ones as labels from the study's own lists of texts.
     pub fn input_kind(&self, i: usize) -> Kind<Labels> {
         let kind = self.model.inputs()[i].kind;
         let texts = match kind {
             Kind::OwnLabel => &self.labels,
-            _ => &self.dampers,
+            _ => &self.named,
         };
         kind.stored(Some(texts))
     }
@@ -423,7 +425,7 @@ impl Study {
                 canonical
                     + &format!(
                         "|time {} {} {} {} {:?} {:?} {:?} {:?}",
-                        t.duration, t.settle, t.rtol, t.lift_off, t.profile, t.band, t.curves, self.dampers
+                        t.duration, t.settle, t.rtol, t.lift_off, t.profile, t.band, t.curves, self.named
                     )
             }
             None => canonical,

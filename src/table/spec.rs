@@ -22,31 +22,32 @@ pub enum Kind<L = &'static [&'static str]> {
     /// the model parses: the study keeps the list of its texts, and its table's column is a
     /// [`Kind::Label`] of them.
     OwnLabel,
-    /// The name of a damper curve of the study's `[dampers]` (time domain), stored as its
-    /// index; the study's table writes it as a [`Kind::Label`] of the curves' names.
-    Curve,
+    /// The name of an entry of a table of the study, which the model's hook for its named
+    /// inputs says (`models::NamedInput`), stored as its index; the study's table writes it
+    /// as a [`Kind::Label`] of the entries' names.
+    Named,
 }
 
 impl Kind {
     /// The kind as a study's table stores it, the texts of a label column being the
     /// model's fixed list, or `texts` (the study's own) for a [`Kind::OwnLabel`] or a
-    /// [`Kind::Curve`] when given.
+    /// [`Kind::Named`] when given.
     pub fn stored(self, texts: Option<&Arc<[String]>>) -> Kind<Labels> {
         match (self, texts) {
             (Kind::F64, _) => Kind::F64,
             (Kind::Bool, _) => Kind::Bool,
             (Kind::U32, _) => Kind::U32,
             (Kind::Label(fixed), _) => Kind::Label(Labels::Fixed(fixed)),
-            (Kind::OwnLabel | Kind::Curve, Some(texts)) => Kind::Label(Labels::Owned(Arc::clone(texts))),
+            (Kind::OwnLabel | Kind::Named, Some(texts)) => Kind::Label(Labels::Owned(Arc::clone(texts))),
             (Kind::OwnLabel, None) => Kind::OwnLabel,
-            (Kind::Curve, None) => Kind::Curve,
+            (Kind::Named, None) => Kind::Named,
         }
     }
 }
 
 /// The texts of a label column, which its values index: a list the model fixes (the ISO
-/// road classes, the comfort bands) or one the study owns (its layouts, its damper curves,
-/// its sample's blocks), dropped with the study.
+/// road classes, the comfort bands) or one the study owns (its layouts, the names of a table's
+/// entries, its sample's blocks), dropped with the study.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Labels {
     /// A model's list.
@@ -363,7 +364,7 @@ mod tests {
             ("k | c_s", Some(0), None, false)
         );
         assert_eq!(Kind::OwnLabel.stored(Some(&owned)), Kind::Label(study));
-        assert_eq!(Kind::Curve.stored(None), Kind::Curve);
+        assert_eq!(Kind::Named.stored(None), Kind::Named);
         let classes: Kind = Kind::Label(&["A", "B"]);
         assert_eq!(classes.stored(Some(&owned)), Kind::Label(fixed));
         assert_eq!(Kind::U32.stored(Some(&owned)), Kind::U32);

@@ -55,6 +55,7 @@ pub const SPEC: super::ModelSpec = super::ModelSpec {
     road: Ok(()),
     exact: Err("the exact path does not apply to the full car: the wheelbase delay l/u has no finite state space"),
     labels: None,
+    named: None,
     part_points: 1 << 13,
     headline: &["rms_seat_acc_wk", "rms_roll_acc", "dlc_fl", "dlc_rl"],
     resolve: resolve::resolve,

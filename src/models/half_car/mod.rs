@@ -38,6 +38,7 @@ pub const SPEC: super::ModelSpec = super::ModelSpec {
     road: Ok(()),
     exact: Err("the exact path does not apply to the half car: the wheelbase delay l/u has no finite state space"),
     labels: None,
+    named: None,
     part_points: 1 << 15,
     headline: &["rms_seat_acc_wk", "f_d1", "f_d2"],
     resolve: resolve::resolve,

@@ -44,6 +44,7 @@ pub const SPEC: super::ModelSpec = super::ModelSpec {
     )),
     exact: Err("the pitch plane has no road"),
     labels: None,
+    named: None,
     part_points: 1 << 20,
     headline: &["d_front", "d_rear"],
     resolve: resolve::resolve,

@@ -53,6 +53,7 @@ pub const SPEC: super::ModelSpec = super::ModelSpec {
     road: Ok(()),
     exact: Ok(()),
     labels: Some(labels::LAYOUTS),
+    named: None,
     part_points: 1 << 20,
     headline: &["rms_body_acc_wk", "dlc", "peak_tyre_load"],
     resolve: resolve::resolve,

@@ -4,7 +4,7 @@
 
 use super::point::{Body, check_car, resolve};
 use super::spec::{FULLS, HALFS, NONLINEAR, NONLINEAR2, QUARTERS, concat};
-use crate::models::{ModelSpec, full_car, half_car, quarter_car};
+use crate::models::{ModelSpec, NamedInput, full_car, half_car, quarter_car};
 use crate::table::InputSpec;
 
 pub(crate) const Q_INPUTS: [InputSpec; quarter_car::spec::INPUTS.len() + NONLINEAR.len()] =
@@ -13,6 +13,18 @@ pub(crate) const H_INPUTS: [InputSpec; half_car::spec::INPUTS.len() + NONLINEAR2
     concat(half_car::spec::INPUTS, NONLINEAR2);
 pub(crate) const F_INPUTS: [InputSpec; full_car::spec::INPUTS.len() + NONLINEAR2.len()] =
     concat(full_car::spec::INPUTS, NONLINEAR2);
+
+/// The `damper` inputs (kind `Kind::Named`): each names a curve of the study's `[dampers]`.
+const DAMPER_CURVES: NamedInput = NamedInput {
+    not_a_string: ("expected the name of a [dampers] curve", "a string"),
+    unknown: |name| {
+        (
+            format!("no damper curve {name} in [dampers]"),
+            "name a curve of [dampers], e.g. [dampers] soft = { v = [-1.0, 0.0, 1.0], f = [-3000.0, 0.0, 1500.0] }"
+                .to_string(),
+        )
+    },
+};
 
 /// Why the exact frequency-domain path does not apply.
 const NOT_EXACT: &str = "[road] method applies to the frequency domain: a [time] study is integrated in time";
@@ -27,6 +39,7 @@ pub const QUARTER: ModelSpec = ModelSpec {
     road: Ok(()),
     exact: Err(NOT_EXACT),
     labels: Some(quarter_car::labels::plain_form_only(|v, _| check_car(Body::Quarter, v))),
+    named: Some(DAMPER_CURVES),
     part_points: 256,
     headline: &["vdv_body_acc_wk", "rms_body_acc_wk", "min_tyre_load"],
     resolve: |v, mode| resolve(Body::Quarter, v, mode),
@@ -43,6 +56,7 @@ pub const HALF: ModelSpec = ModelSpec {
     road: Ok(()),
     exact: Err(NOT_EXACT),
     labels: None,
+    named: Some(DAMPER_CURVES),
     part_points: 128,
     headline: &["vdv_seat_acc_wk", "rms_seat_acc_wk", "min_tyre_load_1"],
     resolve: |v, mode| resolve(Body::Half, v, mode),
@@ -59,6 +73,7 @@ pub const FULL: ModelSpec = ModelSpec {
     road: Ok(()),
     exact: Err(NOT_EXACT),
     labels: None,
+    named: Some(DAMPER_CURVES),
     part_points: 64,
     headline: &["vdv_seat_acc_wk", "rms_seat_acc_wk", "min_tyre_load_fl"],
     resolve: |v, mode| resolve(Body::Full, v, mode),

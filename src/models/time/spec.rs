@@ -31,7 +31,7 @@ crate::slots! {
     pub enum Nl: InputSpec = NONLINEAR {
         c_bump = nl("N s/m", "damping in compression (v = y' - z' >= 0), instead of c"),
         c_rebound = nl("N s/m", "damping in extension (v < 0), instead of c"),
-        damper = nl("", "a force-velocity curve of [dampers], instead of c").kind(Kind::Curve),
+        damper = nl("", "a force-velocity curve of [dampers], instead of c").kind(Kind::Named),
         damper_scale = nl("1", "factor on the damper curve's force (default 1)"),
         bump_stop_gap = nl("m", "compression from the static position at which the bump stop engages"),
         k_bump_stop = nl("N/m", "bump-stop stiffness"),
@@ -45,7 +45,7 @@ crate::slots! {
     pub enum Nl2: InputSpec = NONLINEAR2 {
         c_bump1 = nl("N s/m", "front damping in compression, instead of c1"),
         c_rebound1 = nl("N s/m", "front damping in extension, instead of c1"),
-        damper1 = nl("", "front force-velocity curve of [dampers], instead of c1").kind(Kind::Curve),
+        damper1 = nl("", "front force-velocity curve of [dampers], instead of c1").kind(Kind::Named),
         damper_scale1 = nl("1", "factor on the front damper curve (default 1)"),
         bump_stop_gap1 = nl("m", "front bump-stop gap from the static position"),
         k_bump_stop1 = nl("N/m", "front bump-stop stiffness"),
@@ -53,7 +53,7 @@ crate::slots! {
         k_rebound_stop1 = nl("N/m", "front rebound-stop stiffness"),
         c_bump2 = nl("N s/m", "rear damping in compression, instead of c2"),
         c_rebound2 = nl("N s/m", "rear damping in extension, instead of c2"),
-        damper2 = nl("", "rear force-velocity curve of [dampers], instead of c2").kind(Kind::Curve),
+        damper2 = nl("", "rear force-velocity curve of [dampers], instead of c2").kind(Kind::Named),
         damper_scale2 = nl("1", "factor on the rear damper curve (default 1)"),
         bump_stop_gap2 = nl("m", "rear bump-stop gap from the static position"),
         k_bump_stop2 = nl("N/m", "rear bump-stop stiffness"),

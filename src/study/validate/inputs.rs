@@ -97,6 +97,26 @@ impl Validator<'_> {
         Ok(index as f64)
     }
 
+    /// A value of the model's named label inputs ([`NamedInput`]): its index among the names
+    /// the study's table gives.
+    fn named_label(
+        &self,
+        named: &NamedInput,
+        name: &str,
+        span: std::ops::Range<usize>,
+        key: &str,
+    ) -> Result<f64, StudyError> {
+        match self.names.borrow().iter().position(|c| c == name) {
+            Some(p) => Ok(p as f64),
+            // a name refused: reported at its own line
+            None if self.refused_names.borrow().iter().any(|c| c == name) => Err(already_reported()),
+            None => {
+                let (problem, hint) = (named.unknown)(&echo::quoted(name));
+                self.err(span, key, problem, hint)
+            }
+        }
+    }
+
     /// The model's label input, where the model does not take it ([`LabelInput::taken`]):
     /// refused at the first of its keys given.
     pub(super) fn refuse_labels(
@@ -254,18 +274,13 @@ impl Validator<'_> {
                     _ => self.err(value.span(), key, labels.not_a_string, labels.hint),
                 }
             }
-            (Kind::Curve, toml::Value::String(s)) => match self.curves.borrow().iter().position(|c| c == s) {
-                Some(p) => Ok(p as f64),
-                // a curve refused: reported at its own line
-                None if self.refused_curves.borrow().contains(s) => Err(already_reported()),
-                None => self.err(
-                    value.span(),
-                    key,
-                    format!("no damper curve {} in [dampers]", echo::quoted(s)),
-                    "name a curve of [dampers], e.g. [dampers] soft = { v = [-1.0, 0.0, 1.0], f = [-3000.0, 0.0, 1500.0] }",
-                ),
-            },
-            (Kind::Curve, _) => self.err(value.span(), key, "expected the name of a [dampers] curve", "a string"),
+            (Kind::Named, text) => {
+                let named = model.spec().named.as_ref().expect("a model with named inputs has its hook");
+                match text {
+                    toml::Value::String(s) => self.named_label(named, s, value.span(), key),
+                    _ => self.err(value.span(), key, named.not_a_string.0, named.not_a_string.1),
+                }
+            }
             (_, toml::Value::Float(x)) if x.is_nan() => {
                 self.err(value.span(), key, "nan is not a value", format!("a number in {}", input.unit))
             }

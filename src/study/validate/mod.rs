@@ -14,7 +14,7 @@ mod time;
 use super::echo;
 use super::raw::{self, RawOutput, RawRoad, RawStudy};
 use super::{Axis, AxisValues, Band, Method, Output, PlotKind, Road, Source, Study, StudyError};
-use crate::models::{LabelInput, ModelKind};
+use crate::models::{LabelInput, ModelKind, NamedInput};
 use crate::table::Kind;
 
 use std::path::Path;
@@ -52,12 +52,12 @@ pub fn from_text(path: &Path, text: &str) -> Result<Study, StudyError> {
             text,
             refused: raw.refused.clone(),
             labels: Default::default(),
-            curves: Default::default(),
+            names: Default::default(),
             notes: Default::default(),
             errors: Default::default(),
             incomplete: Default::default(),
             broken_axes: Default::default(),
-            refused_curves: Default::default(),
+            refused_names: Default::default(),
         };
         let study = validator.study(raw);
         errors.extend(validator.errors.into_inner());
@@ -109,7 +109,7 @@ struct Validator<'a> {
     /// The texts of the model's own label input met so far (its values index this list).
     labels: std::cell::RefCell<Vec<String>>,
     /// The names of the `[dampers]` curves (the `damper` inputs' values index this list).
-    curves: std::cell::RefCell<Vec<String>>,
+    names: std::cell::RefCell<Vec<String>>,
     /// Notes for `check` and `run`.
     notes: std::cell::RefCell<Vec<String>>,
     /// The errors met so far by checks after which the others still run (so that a
@@ -122,7 +122,7 @@ struct Validator<'a> {
     /// The axes whose values were refused (the zip groups naming them are not checked).
     broken_axes: std::cell::RefCell<Vec<String>>,
     /// The `[dampers]` curves refused (a damper naming one is not reported again).
-    refused_curves: std::cell::RefCell<Vec<String>>,
+    refused_names: std::cell::RefCell<Vec<String>>,
 }
 
 /// The inputs as `[fixed]`, `[axes]`, `[road]` and `[optimize]` give them.
@@ -236,7 +236,7 @@ impl Validator<'_> {
         let (name, model) = self.kept(self.name_and_model(&raw))?;
         let model = self.kept(self.domain(&raw, model))??;
         let curves = self.dampers(&raw);
-        *self.curves.borrow_mut() = curves.iter().map(|c| c.name.clone()).collect();
+        *self.names.borrow_mut() = curves.iter().map(|c| c.name.clone()).collect();
         let mut given = self.given(model, &raw);
         let road = raw.road.as_ref().and_then(|road| self.road(model, road, &mut given.inputs, &mut given.spans));
         let time = raw.time.as_ref().and_then(|_| {
@@ -428,7 +428,7 @@ impl Validator<'_> {
             sample,
             labels: texts.into(),
             time,
-            dampers: self.curves.borrow().clone().into(),
+            named: self.names.borrow().clone().into(),
             notes: self.notes.borrow().clone(),
         };
         // the indices are drawn whenever they are computed, and the histories whenever they
@@ -514,7 +514,7 @@ pub(crate) fn label_refusal(model: ModelKind, name: &str) -> Option<(String, Str
     let input = model.input_index(name).map(|i| model.inputs()[i].kind);
     let output = model.output_index(name).map(|c| model.outputs()[c].kind);
     let kind = input.or(output)?;
-    if !matches!(kind, Kind::Label(_) | Kind::OwnLabel | Kind::Curve) {
+    if !matches!(kind, Kind::Label(_) | Kind::OwnLabel | Kind::Named) {
         return None;
     }
     let problem = format!(

@@ -74,7 +74,7 @@ impl Validator<'_> {
         let curve = |(name, curve): (&Spanned<String>, &Spanned<raw::RawCurve>)| {
             let read = self.kept(self.curve(name, curve));
             if read.is_none() {
-                self.refused_curves.borrow_mut().push(name.get_ref().clone());
+                self.refused_names.borrow_mut().push(name.get_ref().clone());
             }
             read
         };
