@@ -389,6 +389,17 @@ fn a_damper_must_name_a_curve() {
     assert_refused(&text, &[], "damper2 =", "fixed.damper2", &["no damper curve \"nope\""]);
 }
 
+/// A damper naming a curve that `[dampers]` refused is not reported again: the curve's
+/// error, at its line, is the study's one.
+#[test]
+fn a_damper_naming_a_refused_curve_is_reported_once() {
+    let curve = "hard = { v = [1.0, 0.0], f = [0.0, 0.0] }\n";
+    let text = [QUARTER, "damper = \"hard\"\n[dampers]\n", curve, BUMP_ROAD].concat();
+    assert_refused(&text, &[], "hard =", "dampers.hard", &["v is not increasing"]);
+    let (_, _, err) = check(&text, &[]);
+    assert!(!err.contains("no damper curve"), "the damper reported again:\n{err}");
+}
+
 /// A nonlinear element in a frequency-domain study (no `[time]`) is refused at its line
 /// with the hint to add `[time]`.
 #[test]

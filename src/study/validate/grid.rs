@@ -5,15 +5,15 @@ use super::*;
 impl Validator<'_> {
     /// The grid's dimensions: each axis alone, or with the axes of its zip group. A name
     /// that is no axis is refused (and left out of its group); an axis whose values were
-    /// refused is left out without a word (its length is unknown).
-    pub(super) fn dims(&self, raw: &RawStudy, axes: &[Axis], sampled: &[&str]) -> Vec<Vec<usize>> {
+    /// refused (`broken`) is left out without a word (its length is unknown).
+    pub(super) fn dims(&self, raw: &RawStudy, axes: &[Axis], sampled: &[&str], broken: &[&str]) -> Vec<Vec<usize>> {
         let mut group_of: Vec<Option<usize>> = vec![None; axes.len()];
         let mut groups: Vec<Vec<usize>> = Vec::new();
         let zip = raw.grid.as_ref().and_then(|g| g.get_ref().zip.as_ref());
         for group in zip.map(|z| z.get_ref().as_slice()).unwrap_or_default() {
             let mut members = Vec::new();
             for name in group {
-                if let Some(Some(a)) = self.kept(self.zip_member(name, axes, sampled, &group_of)) {
+                if let Some(Some(a)) = self.kept(self.zip_member(name, axes, sampled, broken, &group_of)) {
                     group_of[a] = Some(groups.len());
                     members.push(a);
                 }
@@ -55,10 +55,11 @@ impl Validator<'_> {
         name: &Spanned<String>,
         axes: &[Axis],
         sampled: &[&str],
+        broken: &[&str],
         group_of: &[Option<usize>],
     ) -> Result<Option<usize>, StudyError> {
         let Some(a) = axes.iter().position(|a| a.name == name.get_ref()) else {
-            if self.broken_axes.borrow().contains(name.get_ref()) || self.refused("axes") {
+            if broken.contains(&name.get_ref().as_str()) || self.refused("axes") {
                 return Ok(None);
             }
             if sampled.contains(&name.get_ref().as_str()) {

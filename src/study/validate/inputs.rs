@@ -5,6 +5,27 @@
 use super::road::road_range;
 use super::*;
 
+/// The texts a study's label inputs index: those of the model's own label input
+/// ([`LabelInput`]), met in `[fixed]` and `[axes]` in file order, and the names a table of
+/// the study gives its named inputs ([`NamedInput`]); the part of `[fixed]` and `[axes]`
+/// that the study keeps as `Study::labels` and `Study::named`.
+pub(super) struct Texts {
+    /// The own label input's texts, each once.
+    pub own: Vec<String>,
+    /// The names the named inputs' values index.
+    pub names: Names,
+}
+
+/// The names of a study table's entries that the model's named inputs name (the `[dampers]`
+/// curves), as the table's section returns them.
+#[derive(Default)]
+pub(super) struct Names {
+    /// The entries read, in file order: the values index them.
+    pub read: Vec<String>,
+    /// The entries refused at their own line (a value naming one is not reported again).
+    pub refused: Vec<String>,
+}
+
 impl Validator<'_> {
     /// A point's inputs that conflict using fixed values only are a study-level error (the
     /// grid cannot change them), and so is a fixed value out of its range.
@@ -77,19 +98,49 @@ impl Validator<'_> {
         self.err(spans[i].clone(), key, problem, "every point has this value: correct it")
     }
 
+    /// A value of `[fixed]` or `[axes]`: a text of one of the model's label inputs (its
+    /// index in `texts`), else a [`Self::scalar`].
+    pub(super) fn given_value(
+        &self,
+        model: ModelKind,
+        i: usize,
+        value: &Spanned<toml::Value>,
+        key: &str,
+        texts: &mut Texts,
+    ) -> Result<f64, StudyError> {
+        let span = value.span();
+        match (model.inputs()[i].kind, value.get_ref()) {
+            (Kind::OwnLabel, text) => {
+                let labels = model.spec().labels.as_ref().expect("a model with a label input has its hook");
+                match text {
+                    toml::Value::String(s) => self.own_label(labels, s, span, key, &mut texts.own),
+                    _ => self.err(span, key, labels.not_a_string, labels.hint),
+                }
+            }
+            (Kind::Named, text) => {
+                let named = model.spec().named.as_ref().expect("a model with named inputs has its hook");
+                match text {
+                    toml::Value::String(s) => self.named_label(named, s, span, key, &texts.names),
+                    _ => self.err(span, key, named.not_a_string.0, named.not_a_string.1),
+                }
+            }
+            _ => self.scalar(model, i, value, key),
+        }
+    }
+
     /// Checks a value of the model's own label input (a layout) through the model; returns
-    /// its index in the study's list of them.
-    pub(super) fn own_label(
+    /// its index in the study's list of them, `texts`, where it is added when new.
+    fn own_label(
         &self,
         labels: &LabelInput,
         text: &str,
         span: std::ops::Range<usize>,
         key: &str,
+        texts: &mut Vec<String>,
     ) -> Result<f64, StudyError> {
         if let Err((problem, hint)) = (labels.parse)(text, &echo::quoted(text)) {
             return self.err(span, key, problem, hint);
         }
-        let mut texts = self.labels.borrow_mut();
         let index = texts.iter().position(|l| l == text).unwrap_or_else(|| {
             texts.push(text.to_string());
             texts.len() - 1
@@ -105,11 +156,12 @@ impl Validator<'_> {
         name: &str,
         span: std::ops::Range<usize>,
         key: &str,
+        names: &Names,
     ) -> Result<f64, StudyError> {
-        match self.names.borrow().iter().position(|c| c == name) {
+        match names.read.iter().position(|c| c == name) {
             Some(p) => Ok(p as f64),
             // a name refused: reported at its own line
-            None if self.refused_names.borrow().iter().any(|c| c == name) => Err(already_reported()),
+            None if names.refused.iter().any(|c| c == name) => Err(already_reported()),
             None => {
                 let (problem, hint) = (named.unknown)(&echo::quoted(name));
                 self.err(span, key, problem, hint)
@@ -267,20 +319,13 @@ impl Validator<'_> {
             (Kind::Label(labels), _) => {
                 self.err(value.span(), key, "expected a string", format!("one of {}", labels.join(", ")))
             }
-            (Kind::OwnLabel, text) => {
-                let labels = model.spec().labels.as_ref().expect("a model with a label input has its hook");
-                match text {
-                    toml::Value::String(s) => self.own_label(labels, s, value.span(), key),
-                    _ => self.err(value.span(), key, labels.not_a_string, labels.hint),
-                }
-            }
-            (Kind::Named, text) => {
-                let named = model.spec().named.as_ref().expect("a model with named inputs has its hook");
-                match text {
-                    toml::Value::String(s) => self.named_label(named, s, value.span(), key),
-                    _ => self.err(value.span(), key, named.not_a_string.0, named.not_a_string.1),
-                }
-            }
+            // read with their texts by [`Self::given_value`]: `[road]` and `[sample]` have none
+            (Kind::OwnLabel | Kind::Named, _) => self.err(
+                value.span(),
+                key,
+                format!("`{}` is a label input: its texts are given in [fixed] or [axes]", input.name),
+                format!("give `{}` in [fixed], or sweep it in [axes]", input.name),
+            ),
             (_, toml::Value::Float(x)) if x.is_nan() => {
                 self.err(value.span(), key, "nan is not a value", format!("a number in {}", input.unit))
             }
@@ -301,6 +346,7 @@ impl Validator<'_> {
         model: ModelKind,
         i: usize,
         value: &Spanned<toml::Value>,
+        texts: &mut Texts,
     ) -> Result<AxisValues, StudyError> {
         let key = format!("axes.{}", model.inputs()[i].name);
         let span = value.span();
@@ -316,12 +362,12 @@ impl Validator<'_> {
                 }
                 let mut out = Vec::with_capacity(items.len());
                 for item in items {
-                    out.push(self.scalar(model, i, &Spanned::new(span.clone(), item.clone()), &key)?);
+                    out.push(self.given_value(model, i, &Spanned::new(span.clone(), item.clone()), &key, texts)?);
                 }
                 AxisValues::List(out)
             }
             toml::Value::Table(t) => self.spaced(model, i, t, span.clone(), &key)?,
-            _ => AxisValues::List(vec![self.scalar(model, i, value, &key)?]),
+            _ => AxisValues::List(vec![self.given_value(model, i, value, &key, texts)?]),
         };
         if values.len() > MAX_AXIS {
             return self.err(

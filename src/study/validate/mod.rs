@@ -51,13 +51,9 @@ pub fn from_text(path: &Path, text: &str) -> Result<Study, StudyError> {
             path,
             text,
             refused: raw.refused.clone(),
-            labels: Default::default(),
-            names: Default::default(),
             notes: Default::default(),
             errors: Default::default(),
             incomplete: Default::default(),
-            broken_axes: Default::default(),
-            refused_names: Default::default(),
         };
         let study = validator.study(raw);
         errors.extend(validator.errors.into_inner());
@@ -106,23 +102,18 @@ struct Validator<'a> {
     text: &'a str,
     /// The entries of the file that could not be read ([`RawStudy::refused`]).
     refused: Vec<String>,
-    /// The texts of the model's own label input met so far (its values index this list).
-    labels: std::cell::RefCell<Vec<String>>,
-    /// The names of the `[dampers]` curves (the `damper` inputs' values index this list).
-    names: std::cell::RefCell<Vec<String>>,
-    /// Notes for `check` and `run`.
+    /// Notes for `check` and `run`, which the checks of several sections add to, in the
+    /// order they are met (collected like the errors).
     notes: std::cell::RefCell<Vec<String>>,
     /// The errors met so far by checks after which the others still run (so that a
-    /// negative mass is reported beside a plot error, not hidden behind it).
+    /// negative mass is reported beside a plot error, not hidden behind it). A collector
+    /// every check of every section reports to: a cell, so that the checks take `&self`
+    /// and return their typed parts rather than thread it through each of them.
     errors: std::cell::RefCell<Vec<StudyError>>,
     /// An input's key or value was refused, or a table of inputs could not be read: the
     /// checks of which inputs are given (and of the values they resolve to together) would
     /// report it again as missing, and are skipped.
     incomplete: std::cell::Cell<bool>,
-    /// The axes whose values were refused (the zip groups naming them are not checked).
-    broken_axes: std::cell::RefCell<Vec<String>>,
-    /// The `[dampers]` curves refused (a damper naming one is not reported again).
-    refused_names: std::cell::RefCell<Vec<String>>,
 }
 
 /// The inputs as `[fixed]`, `[axes]`, `[road]` and `[optimize]` give them.
@@ -135,6 +126,10 @@ struct Given {
     axes: Vec<Axis>,
     /// The distribution axes.
     sampled: sample::SampledAxes,
+    /// The texts the label inputs' values index.
+    texts: inputs::Texts,
+    /// The axes whose values were refused (the zip groups naming them are not checked).
+    broken_axes: Vec<&'static str>,
 }
 
 impl Validator<'_> {
@@ -235,9 +230,8 @@ impl Validator<'_> {
     fn study(&self, raw: RawStudy) -> Option<Study> {
         let (name, model) = self.kept(self.name_and_model(&raw))?;
         let model = self.kept(self.domain(&raw, model))??;
-        let curves = self.dampers(&raw);
-        *self.names.borrow_mut() = curves.iter().map(|c| c.name.clone()).collect();
-        let mut given = self.given(model, &raw);
+        let (curves, names) = self.dampers(&raw);
+        let mut given = self.given(model, &raw, names);
         let road = raw.road.as_ref().and_then(|road| self.road(model, road, &mut given.inputs, &mut given.spans));
         let time = raw.time.as_ref().and_then(|_| {
             self.kept_input(self.refuse_labels(model, &given.inputs, &given.spans))?;
@@ -247,9 +241,9 @@ impl Validator<'_> {
         let has_road = road.is_some() || self.refused("road");
         let optimize =
             raw.optimize.as_ref().and_then(|o| self.optimize(model, o, &given.inputs, &mut given.spans, has_road));
-        let Given { mut inputs, spans, axes, sampled } = given;
+        let Given { mut inputs, spans, axes, sampled, texts, broken_axes } = given;
         let sampled_names: Vec<&str> = sampled.inputs.iter().map(|s| s.name).collect();
-        let dims = self.dims(&raw, &axes, &sampled_names);
+        let dims = self.dims(&raw, &axes, &sampled_names, &broken_axes);
         let drawn: Vec<usize> = sampled.inputs.iter().map(|s| s.input).collect();
         let sample = self.sample(model, &raw, sampled, &dims, has_road);
         if sample.is_none() && !drawn.is_empty() {
@@ -260,8 +254,7 @@ impl Validator<'_> {
             }
         }
         let points = self.kept(self.count_points(&axes, &dims, &raw, sample.as_ref(), optimize.as_ref())).unwrap_or(0);
-        let texts: Vec<String> = self.labels.borrow().clone();
-        let general = model.spec().labels.as_ref().is_some_and(|l| !(l.plain)(&texts));
+        let general = model.spec().labels.as_ref().is_some_and(|l| !(l.plain)(&texts.own));
         self.keep(self.check_sensitivity_plain(model, &raw, sample.as_ref(), general));
         let varied = |i: usize| optimize.as_ref().is_some_and(|o| o.vary.iter().any(|v| v.input == i));
         let given: Vec<bool> = inputs.iter().enumerate().map(|(i, s)| s.is_some() || varied(i)).collect();
@@ -269,7 +262,7 @@ impl Validator<'_> {
             !self.incomplete.get() && !["fixed", "axes", "road", "optimize.vary"].iter().any(|t| self.refused(t));
         let missing = |key: &str| missing_span(&raw, model, key);
         if complete {
-            self.keep(self.check_labels(model, &texts, &given, &spans, &missing));
+            self.keep(self.check_labels(model, &texts.own, &given, &spans, &missing));
         }
         // the optimisation's objective and constrained outputs are computed whatever [output] asks
         let mut required = optimize.as_ref().map(|o| o.searched_outputs(model)).unwrap_or_default();
@@ -313,17 +306,24 @@ impl Validator<'_> {
     /// `[fixed]` and `[axes]`: each key an input given once, each value valid; a key or value
     /// refused leaves the input out (and the study's inputs incomplete) and the others are
     /// read on.
-    fn given(&self, model: ModelKind, raw: &RawStudy) -> Given {
+    fn given(&self, model: ModelKind, raw: &RawStudy, names: inputs::Names) -> Given {
         let n = model.inputs().len();
-        let mut given =
-            Given { inputs: vec![None; n], spans: vec![0..0; n], axes: Vec::new(), sampled: Default::default() };
+        let mut given = Given {
+            inputs: vec![None; n],
+            spans: vec![0..0; n],
+            axes: Vec::new(),
+            sampled: Default::default(),
+            texts: inputs::Texts { own: Vec::new(), names },
+            broken_axes: Vec::new(),
+        };
         for (key, value) in raw.fixed.as_ref().map(|t| t.get_ref().iter()).into_iter().flatten() {
             let Some(i) = self.kept(self.input_key(model, key, "fixed", false)) else { continue };
             if !self.keep(self.claim(&mut given.inputs, &mut given.spans, i, key, "fixed")) {
                 continue;
             }
             let at = format!("fixed.{}", echo::short(key.get_ref()));
-            given.inputs[i] = self.kept_input(self.scalar(model, i, value, &at)).map(Source::Fixed);
+            given.inputs[i] =
+                self.kept_input(self.given_value(model, i, value, &at, &mut given.texts)).map(Source::Fixed);
         }
         for (key, value) in raw.axes.as_ref().map(|t| t.get_ref().iter()).into_iter().flatten() {
             let Some(i) = self.kept(self.input_key(model, key, "axes", true)) else { continue };
@@ -345,8 +345,9 @@ impl Validator<'_> {
         given: &mut Given,
     ) {
         let name = model.inputs()[i].name;
-        let refuse = || self.broken_axes.borrow_mut().push(name.to_string());
-        let Some(distribution) = self.kept_input(self.distribution(model, i, value)) else { return refuse() };
+        let Some(distribution) = self.kept_input(self.distribution(model, i, value)) else {
+            return given.broken_axes.push(name);
+        };
         if let Some(distribution) = distribution {
             let sampled = &mut given.sampled;
             if sampled.inputs.is_empty() {
@@ -357,7 +358,9 @@ impl Validator<'_> {
             sampled.spans.push(key.span());
             return;
         }
-        let Some(values) = self.kept_input(self.axis(model, i, value)) else { return refuse() };
+        let Some(values) = self.kept_input(self.axis(model, i, value, &mut given.texts)) else {
+            return given.broken_axes.push(name);
+        };
         given.inputs[i] = Some(Source::Axis(given.axes.len()));
         given.axes.push(Axis { input: i, name, values });
     }
@@ -426,9 +429,9 @@ impl Validator<'_> {
             output,
             optimize,
             sample,
-            labels: texts.into(),
+            labels: texts.own.into(),
             time,
-            named: self.names.borrow().clone().into(),
+            named: texts.names.read.into(),
             notes: self.notes.borrow().clone(),
         };
         // the indices are drawn whenever they are computed, and the histories whenever they
@@ -455,8 +458,8 @@ struct Parts {
     output: Output,
     optimize: Option<crate::study::Optimize>,
     sample: Option<crate::study::Sample>,
-    /// The texts of the model's own label input.
-    texts: Vec<String>,
+    /// The texts of the model's label inputs.
+    texts: inputs::Texts,
     time: Option<std::sync::Arc<crate::models::time::TimeConfig>>,
 }
 

@@ -68,17 +68,22 @@ impl Validator<'_> {
         Ok(())
     }
 
-    /// `[dampers]`: the curves, by name, each checked at its line.
-    pub(super) fn dampers(&self, raw: &RawStudy) -> Vec<Curve> {
-        let Some(table) = &raw.dampers else { return Vec::new() };
-        let curve = |(name, curve): (&Spanned<String>, &Spanned<raw::RawCurve>)| {
-            let read = self.kept(self.curve(name, curve));
-            if read.is_none() {
-                self.refused_names.borrow_mut().push(name.get_ref().clone());
+    /// `[dampers]`: the curves, by name, each checked at its line; and their names, which
+    /// the `damper` inputs name (those refused too, so that a damper naming one is not
+    /// reported again).
+    pub(super) fn dampers(&self, raw: &RawStudy) -> (Vec<Curve>, inputs::Names) {
+        let mut curves = Vec::new();
+        let mut names = inputs::Names::default();
+        for (name, curve) in raw.dampers.as_ref().map(|t| t.get_ref().iter()).into_iter().flatten() {
+            match self.kept(self.curve(name, curve)) {
+                Some(curve) => {
+                    names.read.push(curve.name.clone());
+                    curves.push(curve);
+                }
+                None => names.refused.push(name.get_ref().clone()),
             }
-            read
-        };
-        table.get_ref().iter().filter_map(curve).collect()
+        }
+        (curves, names)
     }
 
     /// One curve of `[dampers]`.
