@@ -1,7 +1,9 @@
-//! The adapter to the engine that the frequency-domain cars share: a [`PointModel`] that
-//! resolves a point by the model's rules, builds its car, writes the outputs the study asked
-//! for, and appends its frequency-response rows. A model's `point.rs` says only what differs
-//! ([`Car`]): its car, its workspace, its outputs and its gains.
+//! The adapter to the engine that every car shares, in the frequency domain and in time: a
+//! [`PointModel`] that resolves a point by the model's rules (and what they leave to the
+//! adapter), builds its car, writes the outputs the study asked for, and appends the rows of
+//! its second table (by default its frequency-response rows; a time-domain car's history).
+//! A model's `point.rs` says only what differs ([`Car`]): its car, its workspace, its outputs
+//! and its gains, or its own second table.
 
 use crate::models::{FrfGrid, ModelConfig, ModelError, ModelSpec, PointModel, Solved};
 
@@ -25,11 +27,12 @@ pub struct Setup {
 }
 
 impl Setup {
-    /// The setup of a study, its road made by `road` (the full car tabulates its coherence).
-    fn new(config: &ModelConfig, road: impl FnOnce(RoadSetup) -> RoadSetup) -> Self {
+    /// The setup of a study, its road's variance service made by `road` (the full car
+    /// tabulates its coherence) when the car takes `variances` from it.
+    fn new(config: &ModelConfig, variances: bool, road: impl FnOnce(RoadSetup) -> RoadSetup) -> Self {
         Self {
             want: Wanted(config.wanted()),
-            road: config.road.map(|r| road(RoadSetup::new(r, &config.w_values))),
+            road: config.road.filter(|_| variances).map(|r| road(RoadSetup::new(r, &config.w_values))),
             frf: config.frf.map(|(lo, hi, n)| FrfGrid::new(lo, hi, n)),
         }
     }
@@ -39,6 +42,9 @@ impl Setup {
 pub trait Car: Sync + Sized {
     /// The model's specification, whose rules resolve a point.
     const SPEC: &'static ModelSpec;
+    /// Whether the car's road statistics come from the road's variance service
+    /// ([`Setup::road`]): a time-domain car drives a profile instead.
+    const VARIANCES: bool = true;
     /// The car of a resolved point (it may borrow the model's: the quarter car's network).
     type Built<'a>
     where
@@ -55,6 +61,10 @@ pub trait Car: Sync + Sized {
     fn road(road: RoadSetup, _config: &ModelConfig) -> RoadSetup {
         road
     }
+
+    /// What the model's rules leave to the adapter of a resolved point (the time domain's
+    /// linear damping of a damper curve, which only the study's curves give).
+    fn complete(&self, _v: &mut Values) {}
 
     /// The car of a resolved point.
     fn build(&self, v: &Values) -> Result<Self::Built<'_>, ModelError>;
@@ -75,6 +85,12 @@ pub trait Car: Sync + Sized {
     /// The car's gains at each angular frequency ω [rad/s] (what the model computes once
     /// per point, the function holds).
     fn response<'a>(&'a self, car: &'a Self::Built<'_>, v: &Values) -> impl Fn(f64) -> Self::Gains + 'a;
+
+    /// Appends the rows of a resolved point's second table: its frequency-response rows
+    /// ([`frf_rows`]), or a model's own (a time-domain car's history).
+    fn rows(&self, setup: &Setup, point: u64, v: &Values, _ws: &mut Self::Workspace, rows: &mut FrfRows) {
+        frf_rows(self, setup, point, v, rows);
+    }
 }
 
 /// A car's [`PointModel`]: the skeleton, and the model's [`Car`].
@@ -86,7 +102,7 @@ pub struct Adapter<C> {
 impl<C: Car> Adapter<C> {
     /// The adapter for a study.
     pub fn new(config: &ModelConfig) -> Self {
-        Self { setup: Setup::new(config, |road| C::road(road, config)), car: C::new(config) }
+        Self { setup: Setup::new(config, C::VARIANCES, |road| C::road(road, config)), car: C::new(config) }
     }
 }
 
@@ -99,20 +115,27 @@ impl<C: Car> PointModel for Adapter<C> {
 
     fn evaluate(&self, v: &mut Values, ws: &mut C::Workspace, out: &mut [f64; MAX_OUTPUTS]) -> Status {
         (C::SPEC.resolve)(v, Mode::Point).map_err(|e| Cow::Owned(e.status))?;
+        self.car.complete(v);
         let car = self.car.build(v).map_err(|e| Cow::Owned(e.status()))?;
         self.car.outputs(&self.setup, &car, v, ws, out)
     }
 
-    fn frf(&self, point: u64, v: &Values, _ws: &mut C::Workspace, rows: &mut FrfRows) {
-        let (Some(grid), Ok(car)) = (&self.setup.frf, self.car.build(v)) else { return };
-        let gains = self.car.response(&car, v);
-        for &f in &grid.f {
-            rows.points.push(point);
-            rows.f.push(f);
-            for (pair, gain) in rows.columns.chunks_exact_mut(2).zip(gains(TAU * f)) {
-                pair[0].push(gain.norm());
-                pair[1].push(gain.arg());
-            }
+    fn frf(&self, point: u64, v: &Values, ws: &mut C::Workspace, rows: &mut FrfRows) {
+        self.car.rows(&self.setup, point, v, ws, rows);
+    }
+}
+
+/// The frequency-response rows of a resolved point, one per frequency of the study's grid:
+/// the modulus and the argument of each of the car's gains ([`Car::response`]).
+pub(crate) fn frf_rows<C: Car>(model: &C, setup: &Setup, point: u64, v: &Values, rows: &mut FrfRows) {
+    let (Some(grid), Ok(car)) = (&setup.frf, model.build(v)) else { return };
+    let gains = model.response(&car, v);
+    for &f in &grid.f {
+        rows.points.push(point);
+        rows.f.push(f);
+        for (pair, gain) in rows.columns.chunks_exact_mut(2).zip(gains(TAU * f)) {
+            pair[0].push(gain.norm());
+            pair[1].push(gain.arg());
         }
     }
 }

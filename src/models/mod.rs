@@ -141,11 +141,11 @@ register_models! {
     /// `full_car`: the 7-DOF car with roll, anti-roll bars and a two-track road.
     FullCar => full_car::SPEC, full_car::spec::INPUTS, full_car::FullCarPoints::new, frequency;
     /// `quarter_car` with `[time]`: integrated in time.
-    QuarterCarTime => time::cars::QUARTER, time::cars::Q_INPUTS, |c| time::TimePoints::new(time::Body::Quarter, c), time;
+    QuarterCarTime => time::cars::QUARTER, time::cars::Q_INPUTS, time::TimePoints::<time::QuarterBody>::new, time;
     /// `half_car` with `[time]`.
-    HalfCarTime => time::cars::HALF, time::cars::H_INPUTS, |c| time::TimePoints::new(time::Body::Half, c), time;
+    HalfCarTime => time::cars::HALF, time::cars::H_INPUTS, time::TimePoints::<time::HalfBody>::new, time;
     /// `full_car` with `[time]`.
-    FullCarTime => time::cars::FULL, time::cars::F_INPUTS, |c| time::TimePoints::new(time::Body::Full, c), time;
+    FullCarTime => time::cars::FULL, time::cars::F_INPUTS, time::TimePoints::<time::FullBody>::new, time;
 }
 
 impl ModelKind {

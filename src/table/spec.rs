@@ -259,6 +259,11 @@ impl Wanted {
     pub fn any<S: Slot>(self, slots: &[S]) -> bool {
         slots.iter().any(|s| self.0 & s.bit() != 0)
     }
+
+    /// Whether any of the columns at `positions` is wanted.
+    pub fn any_in(self, positions: std::ops::Range<usize>) -> bool {
+        positions.into_iter().any(|c| self.0 & (1u64 << c) != 0)
+    }
 }
 
 #[macro_export]

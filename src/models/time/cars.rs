@@ -2,7 +2,8 @@
 //! a [`ModelSpec`] named like its frequency-domain model, whose inputs are that model's
 //! followed by the nonlinear elements, and whose outputs are the time-domain statistics.
 
-use super::point::{Body, check_car, resolve};
+use super::point::Body;
+use super::resolve::{check_car, resolve};
 use super::spec::{FULLS, HALFS, NONLINEAR, NONLINEAR2, QUARTERS, concat};
 use crate::models::{ModelSpec, NamedInput, full_car, half_car, quarter_car};
 use crate::table::InputSpec;

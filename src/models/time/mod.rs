@@ -22,6 +22,7 @@ pub mod config;
 pub(crate) mod point;
 #[cfg(test)]
 mod reference_tests;
+pub(crate) mod resolve;
 pub mod simulate;
 pub(crate) mod spec;
 pub mod stats;
@@ -29,7 +30,7 @@ pub mod wk;
 
 pub use car::{Car, Corner, DamperLaw, Stops};
 pub use config::{Curve, ProfileSource, TimeConfig};
-pub use point::{Body, TimePoints};
+pub use point::{Body, FullBody, HalfBody, QuarterBody, Time, TimeBody, TimePoints};
 pub use simulate::{Outcome, Simulation};
 pub use stats::Summary;
 

@@ -1,25 +1,31 @@
-//! The time-domain cars as [`PointModel`]s: the inputs resolved by the car's own
-//! frequency-domain rules (the nonlinear elements first replaced by their linear car), the
-//! car built, its road made (synthesised per point when the profile is), simulated and
-//! certified ([`super::simulate`]), and the statistics written under their columns.
+//! The time-domain cars' part of their adapters to the engine (the skeleton is
+//! [`crate::models::adapter::Adapter`], shared with the frequency-domain cars): the inputs
+//! resolved by the car's own frequency-domain rules (the nonlinear elements first replaced
+//! by their linear car), a damper curve's linear damping completed from the study's curves,
+//! the car built, its road made (synthesised per point when the profile is), simulated and
+//! certified ([`super::simulate`]), the statistics written under their columns, and the
+//! history of a chosen point as the second table.
 
 use super::car::{Car, Corner, DamperLaw, Drive, MAX_WHEELS, Signals, Stops};
 
 use super::cars;
 use super::config::{ProfileSource, TimeConfig};
+use super::resolve::check_nonlinear;
 use super::simulate::Simulation;
 use super::spec::{Layout, SEAT_COLUMNS, WHEEL_COLUMNS, axle_slots};
 use super::stats::Summary;
 use crate::models::Values;
-use crate::models::{G, ModelConfig, ModelError, ModelSpec, PointModel, full_car, half_car, quarter_car};
+use crate::models::adapter::{self, Adapter, Setup};
+use crate::models::{G, ModelConfig, ModelError, ModelSpec, full_car, half_car, quarter_car};
 use crate::numeric::eig::{DampedMode, EigenWorkspace, damped_modes};
 use crate::road::coherence::Coherence;
 use crate::road::inputs::RoadInputs;
 use crate::road::iso2631::comfort_label;
 use crate::road::profile::Profile;
-use crate::table::{FrfRows, MAX_OUTPUTS, Mode, ResolveError, Status, given};
+use crate::table::{FrfRows, MAX_OUTPUTS, Outputs, Status, given};
 use nalgebra::Complex;
 use std::borrow::Cow;
+use std::marker::PhantomData;
 use std::sync::Arc;
 
 /// Which car.
@@ -53,12 +59,12 @@ impl Body {
     }
 
     /// Axles with their own nonlinear elements.
-    fn axles(self) -> usize {
+    pub(super) fn axles(self) -> usize {
         if self == Body::Quarter { 1 } else { 2 }
     }
 
     /// The damping inputs per axle, and the ratio that also gives them.
-    fn damping(self) -> ([usize; 2], usize, &'static [&'static str]) {
+    pub(super) fn damping(self) -> ([usize; 2], usize, &'static [&'static str]) {
         match self {
             Body::Quarter => {
                 use quarter_car::spec::In;
@@ -75,7 +81,7 @@ impl Body {
         }
     }
 
-    fn road(self) -> RoadInputs {
+    pub(super) fn road(self) -> RoadInputs {
         match self {
             Body::Quarter => quarter_car::spec::ROAD,
             Body::Half => half_car::spec::ROAD,
@@ -84,120 +90,14 @@ impl Body {
     }
 
     /// The `coherence` input, which only the full car has.
-    fn coherence(self) -> Option<usize> {
+    pub(super) fn coherence(self) -> Option<usize> {
         (self == Body::Full).then_some(full_car::spec::In::coherence.index())
     }
 
     /// Position of the nonlinear element `k` (in the order of [`super::spec::Nl`]) of `axle`.
-    fn nl(self, axle: usize, k: usize) -> usize {
+    pub(super) fn nl(self, axle: usize, k: usize) -> usize {
         self.base().inputs.len() + axle_slots(axle)[k]
     }
-}
-
-/// The names of the nonlinear inputs of one axle, in the order of [`super::spec::Nl`], for
-/// errors: the spec's own.
-fn names(body: Body, axle: usize) -> [&'static str; 8] {
-    let inputs = match body {
-        Body::Quarter => cars::QUARTER.inputs,
-        Body::Half => cars::HALF.inputs,
-        Body::Full => cars::FULL.inputs,
-    };
-    std::array::from_fn(|k| inputs[body.nl(axle, k)].name)
-}
-
-/// The resolution of a time-domain car: each nonlinear damper gives its axle's linear-car
-/// damping (the mean of c_bump and c_rebound; a curve's is set by the adapter, which knows
-/// the curves), the stops come in pairs, then the car's own rules run. The road's PSD and
-/// the full car's coherence are needed only by a synthesised profile, which the study's
-/// validator checks: placeholders stand in for them while the car's rules run.
-pub(crate) fn resolve(body: Body, v: &mut Values, mode: Mode) -> Result<(), ResolveError> {
-    let (c_slots, ratio, c_names) = body.damping();
-    let mut nonlinear = false;
-    for axle in 0..body.axles() {
-        let n = names(body, axle);
-        let nl: [f64; 8] = std::array::from_fn(|k| v[body.nl(axle, k)]);
-        let at = |k: usize| nl[k];
-        let (bump, rebound, curve) = (given(at(0)), given(at(1)), given(at(2)));
-        if bump.is_some() != rebound.is_some() {
-            // the key given first, so that the error points at it
-            let (given_key, missing) = if bump.is_none() { (n[1], n[0]) } else { (n[0], n[1]) };
-            return Err(ResolveError::new(
-                &[given_key, missing],
-                format!("under-determined: a bilinear damper needs both `{}` and `{}`: give `{missing}`", n[0], n[1]),
-            ));
-        }
-        if bump.is_some() && curve.is_some() {
-            return Err(ResolveError::new(
-                &[n[0], n[1], n[2]],
-                format!("over-determined: give `{}` and `{}`, or `{}`, not both", n[0], n[1], n[2]),
-            ));
-        }
-        if curve.is_none() && given(at(3)).is_some() {
-            return Err(ResolveError::new(&[n[3]], format!("`{}` scales a damper curve: give `{}` too", n[3], n[2])));
-        }
-        for (gap, k) in [(4, 5), (6, 7)] {
-            if given(at(gap)).is_some() != given(at(k)).is_some() {
-                let (given_key, missing) = if given(at(gap)).is_some() { (n[gap], n[k]) } else { (n[k], n[gap]) };
-                return Err(ResolveError::new(
-                    &[given_key, missing],
-                    format!(
-                        "under-determined: a stop needs its gap `{}` and its stiffness `{}`: give `{missing}`",
-                        n[gap], n[k]
-                    ),
-                ));
-            }
-        }
-        if bump.is_none() && curve.is_none() {
-            continue;
-        }
-        nonlinear = true;
-        let c = c_slots[axle];
-        if given(v[c]).is_some() {
-            return Err(ResolveError::new(
-                &[c_names[axle], if bump.is_some() { n[0] } else { n[2] }],
-                format!("over-determined: a nonlinear damper replaces `{}`: remove it", c_names[axle]),
-            ));
-        }
-        v[c] = match (bump, rebound) {
-            (Some(b), Some(r)) => 0.5 * (b + r),
-            _ => 1.0,
-        };
-        if curve.is_some() {
-            v[body.nl(axle, 3)] = given(at(3)).unwrap_or(1.0);
-        }
-    }
-    if nonlinear && given(v[ratio]).is_some() {
-        let ratio_name = c_names[c_names.len() - 1];
-        return Err(ResolveError::new(
-            &[ratio_name],
-            format!("over-determined: `{ratio_name}` gives the damping that a nonlinear damper replaces: remove it"),
-        ));
-    }
-    let road = body.road();
-    let no_psd = v[road.b].is_nan() && v[road.class].is_nan();
-    if no_psd {
-        v[road.b] = 1.0;
-    }
-    let no_coherence = body.coherence().filter(|&i| v[i].is_nan());
-    if let Some(i) = no_coherence {
-        v[i] = 0.0;
-    }
-    (body.base().resolve)(v, mode)?;
-    // a curve's linear damping is the adapter's to set: until then it is unknown
-    for axle in 0..body.axles() {
-        if mode == Mode::Point && given(v[body.nl(axle, 2)]).is_some() {
-            v[c_slots[axle]] = f64::NAN;
-            v[ratio] = f64::NAN;
-        }
-    }
-    if no_psd {
-        v[road.b] = f64::NAN;
-        v[road.w] = f64::NAN;
-    }
-    if let Some(i) = no_coherence {
-        v[i] = f64::NAN;
-    }
-    Ok(())
 }
 
 /// The stops of an axle from its resolved inputs.
@@ -222,48 +122,6 @@ fn damper(body: Body, v: &Values, axle: usize) -> DamperLaw {
     } else {
         DamperLaw::Linear(v[body.damping().0[axle]])
     }
-}
-
-/// Checks the car of a resolved point: the frequency-domain model's checks (an axle whose
-/// damper is a curve, whose linear damping only the adapter knows, with a stand-in), then
-/// the nonlinear elements'.
-pub(crate) fn check_car(body: Body, v: &Values) -> Result<(), ModelError> {
-    let mut w = *v;
-    for axle in 0..body.axles() {
-        let c = body.damping().0[axle];
-        if given(w[body.nl(axle, 2)]).is_some() && w[c].is_nan() {
-            w[c] = 0.0;
-        }
-    }
-    (body.base().check_car)(&w)?;
-    check_nonlinear(body, &w)
-}
-
-/// Checks the nonlinear elements' values.
-fn check_nonlinear(body: Body, v: &Values) -> Result<(), ModelError> {
-    for axle in 0..body.axles() {
-        let n = names(body, axle);
-        let c = v[body.damping().0[axle]];
-        if !c.is_finite() {
-            let name = body.damping().2[axle];
-            return Err(ModelError::InvalidParameter {
-                name,
-                value: c,
-                requirement: "must be finite in the time domain",
-            });
-        }
-        for k in [0, 1, 3, 4, 5, 6, 7] {
-            let x = v[body.nl(axle, k)];
-            if given(x).is_some() && !(x.is_finite() && x >= 0.0) {
-                return Err(ModelError::InvalidParameter {
-                    name: n[k],
-                    value: x,
-                    requirement: "must be finite and >= 0",
-                });
-            }
-        }
-    }
-    Ok(())
 }
 
 /// A corner of a frequency-domain axle.
@@ -323,11 +181,45 @@ pub(crate) fn build<'a>(body: Body, v: &Values, config: &'a TimeConfig) -> Resul
     Ok(car)
 }
 
-/// A time-domain car of one study.
-pub struct TimePoints {
+/// A car's body as a type, which its adapter ([`Time`]) is generic in: the body and the
+/// specification whose rules resolve its points.
+pub trait TimeBody: Send + Sync + 'static {
+    /// The body.
+    const BODY: Body;
+    /// The time-domain model's specification.
+    const SPEC: &'static ModelSpec;
+}
+
+/// The quarter car's body ([`TimeBody`]).
+pub struct QuarterBody;
+/// The half car's body ([`TimeBody`]).
+pub struct HalfBody;
+/// The full car's body ([`TimeBody`]).
+pub struct FullBody;
+
+impl TimeBody for QuarterBody {
+    const BODY: Body = Body::Quarter;
+    const SPEC: &'static ModelSpec = &cars::QUARTER;
+}
+
+impl TimeBody for HalfBody {
+    const BODY: Body = Body::Half;
+    const SPEC: &'static ModelSpec = &cars::HALF;
+}
+
+impl TimeBody for FullBody {
+    const BODY: Body = Body::Full;
+    const SPEC: &'static ModelSpec = &cars::FULL;
+}
+
+/// A time-domain car of one study: the adapter's skeleton ([`Adapter`]) over [`Time`].
+pub type TimePoints<B> = Adapter<Time<B>>;
+
+/// What a time-domain car's adapter does of its own.
+pub struct Time<B> {
     body: Body,
-    want: u64,
     config: Arc<TimeConfig>,
+    of: PhantomData<B>,
 }
 
 /// Per-thread storage: the integrator's, and a synthesised profile with what it was made for.
@@ -337,17 +229,7 @@ pub struct Workspace {
     eig: EigenWorkspace,
 }
 
-impl TimePoints {
-    /// The adapter for a time-domain study of `body`.
-    pub fn new(body: Body, config: &ModelConfig) -> Self {
-        let time = config.time.clone().expect("a time-domain study has [time]");
-        Self { body, want: config.wanted(), config: time }
-    }
-
-    fn wants(&self, lo: usize, hi: usize) -> bool {
-        (lo..hi).any(|c| self.want & (1u64 << c) != 0)
-    }
-
+impl<B> Time<B> {
     /// The profile of a resolved point: the study's, or one synthesised from the point's PSD
     /// (kept while the next point has the same road).
     fn profile<'w>(&'w self, v: &Values, cache: &'w mut Option<(Profile, [u64; 5])>) -> &'w Profile {
@@ -458,24 +340,39 @@ impl TimePoints {
     }
 }
 
-impl PointModel for TimePoints {
+impl<B: TimeBody> adapter::Car for Time<B> {
+    const SPEC: &'static ModelSpec = B::SPEC;
+    const VARIANCES: bool = false;
+    type Built<'a> = Car<'a>;
     type Workspace = Workspace;
+    /// A time-domain car has no frequency-response table: its second table is a history.
+    type Gains = [Complex<f64>; 0];
+
+    fn new(config: &ModelConfig) -> Self {
+        let time = config.time.clone().expect("a time-domain study has [time]");
+        Self { body: B::BODY, config: time, of: PhantomData }
+    }
+
+    fn complete(&self, v: &mut Values) {
+        self.curve_damping(v);
+    }
+
+    fn build(&self, v: &Values) -> Result<Car<'_>, ModelError> {
+        build(self.body, v, &self.config)
+    }
 
     fn workspace(&self) -> Workspace {
         let dof = self.body.layout().wheels + self.body.layout().angular + 1;
         Workspace { sim: Simulation::new(), synth: None, eig: EigenWorkspace::new(2 * dof) }
     }
 
-    fn evaluate(&self, v: &mut Values, ws: &mut Workspace, out: &mut [f64; MAX_OUTPUTS]) -> Status {
-        resolve(self.body, v, Mode::Point).map_err(|e| Cow::Owned(e.status))?;
-        self.curve_damping(v);
-        let car = build(self.body, v, &self.config).map_err(|e| Cow::Owned(e.status()))?;
+    fn outputs(&self, setup: &Setup, car: &Car<'_>, v: &Values, ws: &mut Workspace, out: &mut Outputs) -> Status {
         let layout = self.body.layout();
         let mut status: Status = Ok(());
-        if self.wants(layout.modes(), layout.error()) {
-            status = self.modes(&car, ws, out);
+        if setup.want.any_in(layout.modes()..layout.error()) {
+            status = self.modes(car, ws, out);
         }
-        if self.wants(0, layout.modes()) || self.wants(layout.error(), layout.len()) {
+        if setup.want.any_in(0..layout.modes()) || setup.want.any_in(layout.error()..layout.len()) {
             let road = self.body.road();
             let u = v[road.u];
             if !(u.is_finite() && u > 0.0) {
@@ -483,9 +380,9 @@ impl PointModel for TimePoints {
             }
             let (settle, duration, rtol) = (self.config.settle, self.config.duration, self.config.rtol);
             let profile = self.profile(v, &mut ws.synth);
-            let outcome = Drive::new(&car, profile, u, profile.x0(), settle).map(|d| ws.sim.run(&d, duration, rtol));
+            let outcome = Drive::new(car, profile, u, profile.x0(), settle).map(|d| ws.sim.run(&d, duration, rtol));
             let Some(outcome) = outcome else { return Err(Cow::Borrowed("numerical: singular mass matrix")) };
-            self.write(&outcome.summary, &car, out);
+            self.write(&outcome.summary, car, out);
             out[layout.error()] = outcome.error;
             if status.is_ok() {
                 status = outcome.status;
@@ -494,8 +391,12 @@ impl PointModel for TimePoints {
         status
     }
 
+    fn response<'a>(&'a self, _car: &'a Self::Built<'_>, _v: &Values) -> impl Fn(f64) -> Self::Gains + 'a {
+        |_| []
+    }
+
     /// The history of a chosen point: the car's signals every `[output] history` dt.
-    fn frf(&self, point: u64, v: &Values, ws: &mut Workspace, rows: &mut FrfRows) {
+    fn rows(&self, _setup: &Setup, point: u64, v: &Values, ws: &mut Workspace, rows: &mut FrfRows) {
         if self.config.history.binary_search(&point).is_err() {
             return;
         }
