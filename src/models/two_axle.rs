@@ -29,8 +29,18 @@ pub mod inputs {
     pub const BETA: InputSpec = InputSpec::new("s", "proportional damping c1/k1 = c2/k2 (10.70)");
 }
 
+/// The body of a two-axle car from its given values (NaN when not), in the order m_s, a1,
+/// a2, l, χ, J_y, ρ: the sprung mass, required, then the axles' distances ([`geometry`])
+/// and the pitch inertia ([`inertia`]); (m_s, a1, a2, J_y).
+pub(super) fn body(mode: Mode, [m_s, a1, a2, l, chi, j_y, rho]: [f64; 7]) -> Result<[f64; 4], ResolveError> {
+    mode.need(given(m_s).is_some(), &["m_s"], "give the sprung mass `m_s`")?;
+    let (a1, a2) = geometry(mode, a1, a2, l, chi)?;
+    let j_y = inertia(mode, j_y, rho, m_s, a1, a2)?;
+    Ok([m_s, a1, a2, j_y])
+}
+
 /// (a1, a2) from whichever of a1, a2, l, χ are given (NaN when not), checked for agreement.
-pub(super) fn geometry(mode: Mode, a1: f64, a2: f64, l: f64, chi: f64) -> Result<(f64, f64), ResolveError> {
+fn geometry(mode: Mode, a1: f64, a2: f64, l: f64, chi: f64) -> Result<(f64, f64), ResolveError> {
     let keys = &["a1", "a2", "l", "chi"];
     let (ga1, ga2, gl, gchi) = (given(a1), given(a2), given(l), given(chi));
     let n = [ga1, ga2, gl, gchi].iter().filter(|x| x.is_some()).count();
@@ -52,7 +62,7 @@ pub(super) fn geometry(mode: Mode, a1: f64, a2: f64, l: f64, chi: f64) -> Result
 }
 
 /// J_y from J_y or ρ.
-pub(super) fn inertia(mode: Mode, j_y: f64, rho: f64, m_s: f64, a1: f64, a2: f64) -> Result<f64, ResolveError> {
+fn inertia(mode: Mode, j_y: f64, rho: f64, m_s: f64, a1: f64, a2: f64) -> Result<f64, ResolveError> {
     mode.need(given(j_y).is_some() || given(rho).is_some(), &["J_y", "rho"], "give `J_y` or `rho`")?;
     mode.one_of("J_y", j_y, given(rho).map(|r| r * m_s * a1 * a2), "`rho`·`m_s`·`a1`·`a2`", &["J_y", "rho"])
 }

@@ -9,17 +9,15 @@
 use super::spec::{In, ROAD};
 
 use crate::models::Values;
-use crate::models::two_axle::{self, axle_stiffness, dampers, geometry, inertia};
+use crate::models::two_axle::{self, axle_stiffness, dampers};
 use crate::table::{Mode, ResolveError, given};
 
 pub(super) fn resolve(v: &mut Values, mode: Mode) -> Result<(), ResolveError> {
     let has = |slot: In| given(v[slot]).is_some();
     let coherence = has(In::coherence);
-    mode.need(has(In::m_s), &["m_s"], "give the sprung mass `m_s`")?;
-    let m_s = v[In::m_s];
-    let (a1, a2) = geometry(mode, v[In::a1], v[In::a2], v[In::l], v[In::chi])?;
+    let body = [In::m_s, In::a1, In::a2, In::l, In::chi, In::J_y, In::rho].map(|slot| v[slot]);
+    let [m_s, a1, a2, j_y] = two_axle::body(mode, body)?;
     let l = a1 + a2;
-    let j_y = inertia(mode, v[In::J_y], v[In::rho], m_s, a1, a2)?;
     mode.need(has(In::J_x) || has(In::r_x), &["J_x", "r_x"], "give the roll inertia `J_x` or the roll gyradius `r_x`")?;
     let j_x =
         mode.one_of("J_x", v[In::J_x], given(v[In::r_x]).map(|r| m_s * r * r), "`m_s`·`r_x`²", &["J_x", "r_x"])?;

@@ -6,16 +6,14 @@
 use super::spec::{In, ROAD};
 
 use crate::models::Values;
-use crate::models::two_axle::{self, axle_stiffness, dampers, geometry, inertia};
+use crate::models::two_axle::{self, axle_stiffness, dampers};
 use crate::table::{Mode, ResolveError, given};
 
 pub(super) fn resolve(v: &mut Values, mode: Mode) -> Result<(), ResolveError> {
     let has = |slot: In| given(v[slot]).is_some();
-    mode.need(has(In::m_s), &["m_s"], "give the sprung mass `m_s`")?;
-    let m_s = v[In::m_s];
-    let (a1, a2) = geometry(mode, v[In::a1], v[In::a2], v[In::l], v[In::chi])?;
+    let body = [In::m_s, In::a1, In::a2, In::l, In::chi, In::J_y, In::rho].map(|slot| v[slot]);
+    let [m_s, a1, a2, j_y] = two_axle::body(mode, body)?;
     let l = a1 + a2;
-    let j_y = inertia(mode, v[In::J_y], v[In::rho], m_s, a1, a2)?;
     let (k1, k2) = axle_stiffness(mode, v[In::k1], v[In::k2], v[In::eta], a1, a2)?;
     let (c1, c2) = dampers(mode, v[In::c1], v[In::c2], v[In::beta], k1, k2)?;
     mode.need(

@@ -5,18 +5,16 @@
 use super::spec::In;
 
 use crate::models::Values;
-use crate::models::two_axle::{self, axle_stiffness, dampers, geometry, inertia};
+use crate::models::two_axle::{self, axle_stiffness, dampers};
 use crate::table::{Mode, ResolveError, given};
 
 const MATRIX: [&str; 3] = ["k_zz", "k_ztheta", "k_thetatheta"];
 
 pub(super) fn resolve(v: &mut Values, mode: Mode) -> Result<(), ResolveError> {
     let has = |slot: In| given(v[slot]).is_some();
-    mode.need(has(In::m_s), &["m_s"], "give the sprung mass `m_s`")?;
-    let m_s = v[In::m_s];
-    let (a1, a2) = geometry(mode, v[In::a1], v[In::a2], v[In::l], v[In::chi])?;
+    let body = [In::m_s, In::a1, In::a2, In::l, In::chi, In::J_y, In::rho].map(|slot| v[slot]);
+    let [m_s, a1, a2, j_y] = two_axle::body(mode, body)?;
     let l = a1 + a2;
-    let j_y = inertia(mode, v[In::J_y], v[In::rho], m_s, a1, a2)?;
     let matrix = [In::k_zz, In::k_ztheta, In::k_thetatheta].into_iter().filter(|s| has(*s)).count();
     if matrix > 0 {
         mode.need(
