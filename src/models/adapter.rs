@@ -87,7 +87,7 @@ pub trait Car: Sync + Sized {
     fn response<'a>(&'a self, car: &'a Self::Built<'_>, v: &Values) -> impl Fn(f64) -> Self::Gains + 'a;
 
     /// Appends the rows of a resolved point's second table: its frequency-response rows
-    /// ([`frf_rows`]), or a model's own (a time-domain car's history).
+    /// (`adapter::frf_rows`), or a model's own (a time-domain car's history).
     fn rows(&self, setup: &Setup, point: u64, v: &Values, _ws: &mut Self::Workspace, rows: &mut FrfRows) {
         frf_rows(self, setup, point, v, rows);
     }
