@@ -345,7 +345,7 @@ impl<'a> Drive<'a> {
     }
 
     /// Corner i's travel δ = z_corner − y and its rate, from the coordinates and their rates.
-    #[inline]
+    #[inline(always)]
     fn travel(&self, i: usize, q: &[f64], qd: &[f64]) -> (f64, f64) {
         let (nb, c) = (self.car.nb, &self.car.corners[i]);
         let g = [1.0, c.x, c.y];
@@ -363,9 +363,17 @@ impl<'a> Drive<'a> {
     fn forces(&self, t: f64, q: &[f64], qd: &[f64], f: &mut Vct, mut corner: impl FnMut(usize, &CornerState)) {
         let car = self.car;
         let (n, nb) = (car.dof(), car.nb);
-        // the springs and bars, then the dampers and stops, corner by corner
-        for r in 0..n {
-            f[r] = -(0..n).map(|c| self.k[(r, c)] * q[c]).sum::<f64>();
+        // the springs and bars, then the dampers and stops, corner by corner; from five
+        // coordinates on (the full car), one fixed-size product (K's unused rows and columns are zero) costs
+        // less than the loops, the same sums in the same order
+        if n < 5 {
+            for r in 0..n {
+                f[r] = -(0..n).map(|c| self.k[(r, c)] * q[c]).sum::<f64>();
+            }
+        } else {
+            let mut qv = Vct::zeros();
+            qv.as_mut_slice()[..n].copy_from_slice(q);
+            *f = -(self.k * qv);
         }
         for i in 0..car.nw {
             let c = &car.corners[i];
@@ -389,9 +397,15 @@ impl<'a> Drive<'a> {
     /// q̈ = M⁻¹f into `qdd[..dof]`.
     #[inline(always)]
     fn accelerations(&self, f: &Vct, qdd: &mut [f64]) {
+        // as the springs' product in `forces`; M⁻¹ is the identity on the unused coordinates,
+        // where f is zero
         let n = self.car.dof();
-        for (r, a) in qdd[..n].iter_mut().enumerate() {
-            *a = (0..n).map(|c| self.m_inv[(r, c)] * f[c]).sum();
+        if n < 5 {
+            for (r, a) in qdd[..n].iter_mut().enumerate() {
+                *a = (0..n).map(|c| self.m_inv[(r, c)] * f[c]).sum();
+            }
+        } else {
+            qdd[..n].copy_from_slice(&(self.m_inv * f).as_slice()[..n]);
         }
     }
 
