@@ -16,6 +16,7 @@
 
 #[cfg(test)]
 mod dense_tests;
+mod modal;
 mod modes;
 mod point;
 mod resolve;
@@ -44,6 +45,7 @@ pub const SPEC: super::ModelSpec = super::ModelSpec {
     check_car: |v| point::car(v).map(|_| ()),
 };
 
+pub use modal::{PER_INPUT, PlaneGains, check_frequencies};
 pub use response::{AxleResponses, HalfCarFrf, Outputs};
 
 use super::pitch_plane::PitchPlane;

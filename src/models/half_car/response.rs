@@ -62,12 +62,12 @@ impl AxleResponses {
 /// one 4×4 complex factorisation and allocates nothing.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct HalfCarFrf {
-    m: Matrix4<f64>,
-    c: Matrix4<f64>,
-    k: Matrix4<f64>,
-    p: [f64; 2],
-    a: [f64; 2],
-    x_seat: f64,
+    pub(super) m: Matrix4<f64>,
+    pub(super) c: Matrix4<f64>,
+    pub(super) k: Matrix4<f64>,
+    pub(super) p: [f64; 2],
+    pub(super) a: [f64; 2],
+    pub(super) x_seat: f64,
 }
 
 impl HalfCar {

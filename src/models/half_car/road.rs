@@ -2,15 +2,23 @@
 //! (h2(t) = h1(t − l/u)), so each response's gain is H = H_1 + H_2 e^{−iΩl/u} and its PSD
 //! |H|² S_h. The delay has no finite state space and the responses are not rational, so the
 //! certified service integrates them adaptively, its first panels cut around the car's four
-//! damped modes (the roots of 10.32 from the 8×8 state space).
+//! damped modes (the roots of 10.32 from the 8×8 state space). The gains at its nodes come
+//! from the modes' partial fractions (`modal.rs`), prepared once from the same decomposition,
+//! or from the direct solve where those cannot be trusted to a hundredth of `rtol`.
 
 use crate::models::TwoAxle;
-use crate::models::half_car::{HalfCar, HalfCarFrf};
+use crate::models::half_car::{HalfCar, HalfCarFrf, PER_INPUT};
 use crate::models::{ModelError, Solved};
 use crate::numeric::eig::EigenWorkspace;
+use crate::numeric::modal::ModalSum;
 use crate::road::certified::{Poles, Request, RoadWorkspace, Spectrum};
 use crate::road::{RoadPoint, RoadSetup};
 use nalgebra::Complex;
+
+/// How closely, relative to `rtol`, the modal sum must match the direct solve to be used.
+/// Its deviation δ is added to the error estimates (2δ of each variance, at most a fifth of
+/// `rtol`).
+pub(crate) const MODAL_TOLERANCE: f64 = 0.1;
 
 /// RMS values of the half car's responses.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -36,6 +44,8 @@ struct HalfCarSpectrum {
     /// The rear input's delay l/u [s].
     tau: f64,
     poles: [Complex<f64>; 8],
+    /// The gains as a sum over the modes, where it agrees with the direct solve.
+    modal: Option<ModalSum<{ 2 * PER_INPUT }>>,
 }
 
 impl Spectrum<7> for HalfCarSpectrum {
@@ -60,18 +70,15 @@ impl Spectrum<7> for HalfCarSpectrum {
     }
 
     fn squared_gains(&self, omega: f64) -> [f64; 7] {
-        let h = self.frf.axle_inputs(omega).delayed(self.tau);
+        let g = match &self.modal {
+            Some(sum) => sum.eval(omega),
+            None => self.frf.plane_gains(omega),
+        };
+        // H_1 + H_2 e^{−iΩτ} per output: seat, pitch, tyre loads, travels
+        let shift = Complex::from_polar(1.0, -omega * self.tau);
+        let h: [f64; PER_INPUT] = std::array::from_fn(|o| (g[o] + g[PER_INPUT + o] * shift).norm_sqr());
         let x2 = omega.powi(4);
-        let seat = h.z_seat.norm_sqr() * x2;
-        [
-            seat,
-            seat,
-            h.theta.norm_sqr() * x2,
-            h.tyre_load[0].norm_sqr(),
-            h.tyre_load[1].norm_sqr(),
-            h.travel[0].norm_sqr(),
-            h.travel[1].norm_sqr(),
-        ]
+        [h[0] * x2, h[0] * x2, h[1] * x2, h[2], h[3], h[4], h[5]]
     }
 }
 
@@ -86,6 +93,20 @@ impl RoadSetup {
         eig: &mut EigenWorkspace,
         ws: &mut RoadWorkspace,
     ) -> Result<HalfCarRms, ModelError> {
+        self.half_car_with(car, road, modes, eig, ws, true)
+    }
+
+    /// [`Self::half_car`], with the modal sum allowed (`modal`) or the direct solve at every
+    /// node (the reference of the tests).
+    pub(super) fn half_car_with(
+        &self,
+        car: &HalfCar,
+        road: RoadPoint,
+        modes: Solved,
+        eig: &mut EigenWorkspace,
+        ws: &mut RoadWorkspace,
+        modal: bool,
+    ) -> Result<HalfCarRms, ModelError> {
         if modes == Solved::No {
             car.damped_modes(eig)?;
         }
@@ -97,9 +118,16 @@ impl RoadSetup {
                 p.re = 0.0;
             }
         }
-        let spectrum = HalfCarSpectrum { frf: car.frf(), tau: car.l() / road.u, poles };
+        let frf = car.frf();
+        let modal = if modal { frf.modal(eig, MODAL_TOLERANCE * self.rtol()) } else { None };
+        let deviation = modal.map_or(0.0, |(_, d)| d);
+        let spectrum = HalfCarSpectrum { frf, tau: car.l() / road.u, poles, modal: modal.map(|(sum, _)| sum) };
         let request = Request { wanted: [true; 7], weighted: [false, true, false, false, false, false, false] };
-        let v = self.variances(&spectrum, road, request, ws)?;
+        let mut v = self.variances(&spectrum, road, request, ws)?;
+        // |H|² off by at most 2δ relative where the gains are off by δ
+        for (e, value) in v.error.iter_mut().zip(v.value) {
+            *e += 2.0 * deviation * value.abs();
+        }
         let r = v.rms();
         Ok(HalfCarRms {
             seat_acc: r[0],
