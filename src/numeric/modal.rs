@@ -90,12 +90,7 @@ impl<const E: usize> ModalSum<E> {
             // 1/D = g, and ω/D for the β part: (α + iωβ)g = αg + β(−ω Im g, ω Re g)
             let (gr, gi) = (dr * scale, -di * scale);
             let (g, wg) = ([gr, gi], [omega * gi, omega * gr]);
-            let (a, b) = (&self.alpha[t], &self.beta[t]);
-            for e in 0..E {
-                for lane in 0..2 {
-                    acc[e][lane] += a[e][lane] * g[lane] + b[e][lane] * wg[lane];
-                }
-            }
+            accumulate(&mut acc, &self.alpha[t], &self.beta[t], g, wg);
         }
         acc.map(|[re, im]| C::new(re, im))
     }
@@ -134,6 +129,32 @@ impl<const E: usize> ModalSum<E> {
             }
         }
         if worst.is_nan() { f64::INFINITY } else { worst.sqrt() }
+    }
+}
+
+/// acc_e += a_e g + b_e w, lane by lane (real and imaginary part): two-lane SSE2 vectors on
+/// x86-64 (its baseline, no detection needed), the same operations in the same order (no
+/// fused multiply-add) elsewhere, so the result is the same bit for bit.
+#[inline(always)]
+fn accumulate<const E: usize>(acc: &mut [[f64; 2]; E], a: &[[f64; 2]; E], b: &[[f64; 2]; E], g: [f64; 2], w: [f64; 2]) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_mm_add_pd, _mm_loadu_pd, _mm_mul_pd, _mm_storeu_pd};
+        // SAFETY: SSE2 is part of the x86-64 baseline; every pointer is to a [f64; 2].
+        unsafe {
+            let (g, w) = (_mm_loadu_pd(g.as_ptr()), _mm_loadu_pd(w.as_ptr()));
+            for e in 0..E {
+                let term =
+                    _mm_add_pd(_mm_mul_pd(_mm_loadu_pd(a[e].as_ptr()), g), _mm_mul_pd(_mm_loadu_pd(b[e].as_ptr()), w));
+                _mm_storeu_pd(acc[e].as_mut_ptr(), _mm_add_pd(_mm_loadu_pd(acc[e].as_ptr()), term));
+            }
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    for e in 0..E {
+        for lane in 0..2 {
+            acc[e][lane] += a[e][lane] * g[lane] + b[e][lane] * w[lane];
+        }
     }
 }
 
