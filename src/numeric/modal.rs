@@ -95,40 +95,49 @@ impl<const E: usize> ModalSum<E> {
         acc.map(|[re, im]| C::new(re, im))
     }
 
-    /// The largest deviation of the sum from `direct` at the frequencies `omegas`, each pair's
-    /// difference relative to its direct gain there, floored at 10⁻³ of that pair's largest
-    /// gain over `omegas` (a zero of one gain does not count as a deviation). +∞ when a
-    /// direct gain is not finite.
+    /// The largest deviation of the sum from `direct` at the frequencies `omegas`, for gains
+    /// that are `inputs` groups of E/inputs outputs each (entry o + g·E/inputs is output o's
+    /// gain to input g): per output and frequency, Σ_g |m − d| relative to Σ_g |d| (the
+    /// largest the output can reach however its inputs are phased or delayed; the moduli
+    /// bounded from above and below, |Re| + |Im| and max(|Re|, |Im|)), floored at
+    /// 10⁻³ of that sum's largest over `omegas` (a zero of one output does not count as a
+    /// deviation). +∞ when a direct gain is not finite.
     ///
     /// # Panics
-    /// With more than 32 frequencies.
-    pub fn deviation(&self, direct: impl Fn(f64) -> [C; E], omegas: &[f64]) -> f64 {
+    /// With more than 32 frequencies, or `inputs` not a divisor of E.
+    pub fn deviation(&self, direct: impl Fn(f64) -> [C; E], omegas: &[f64], inputs: usize) -> f64 {
         assert!(omegas.len() <= 32, "at most 32 check frequencies");
-        // squared moduli throughout: |d|², |m − d|²
+        assert!(inputs > 0 && E.is_multiple_of(inputs), "{inputs} inputs do not divide {E} gains");
+        let outputs = E / inputs;
+        // per frequency and output: (Σ|d|, Σ|m − d|); the first `outputs` slots used
+        let mut sums = [[[0.0f64; 2]; E]; 32];
         let mut scale = [0.0f64; E];
-        let mut pairs = [[[0.0f64; 2]; E]; 32];
-        for (slot, &omega) in pairs.iter_mut().zip(omegas) {
+        for (slot, &omega) in sums.iter_mut().zip(omegas) {
             let (d, m) = (direct(omega), self.eval(omega));
             for e in 0..E {
-                let g = d[e].norm_sqr();
-                if !g.is_finite() {
+                if !(d[e].re.is_finite() && d[e].im.is_finite()) {
                     return f64::INFINITY;
                 }
-                scale[e] = scale[e].max(g);
-                slot[e] = [g, (m[e] - d[e]).norm_sqr()];
+                // moduli bounded without a square root, the ratio overestimated (at most 2×)
+                let diff = m[e] - d[e];
+                slot[e % outputs][0] += d[e].re.abs().max(d[e].im.abs());
+                slot[e % outputs][1] += diff.re.abs() + diff.im.abs();
+            }
+            for o in 0..outputs {
+                scale[o] = scale[o].max(slot[o][0]);
             }
         }
         let mut worst = 0.0f64;
-        for slot in &pairs[..omegas.len()] {
-            for e in 0..E {
-                let [g, diff] = slot[e];
-                let floor = g.max(1e-6 * scale[e]);
+        for slot in &sums[..omegas.len()] {
+            for o in 0..outputs {
+                let [size, diff] = slot[o];
+                let floor = size.max(1e-3 * scale[o]);
                 if diff > 0.0 {
                     worst = worst.max(if floor > 0.0 { diff / floor } else { f64::INFINITY });
                 }
             }
         }
-        if worst.is_nan() { f64::INFINITY } else { worst.sqrt() }
+        if worst.is_nan() { f64::INFINITY } else { worst }
     }
 }
 
@@ -181,7 +190,7 @@ mod tests {
                 assert!((got - want).norm() <= 1e-13 * want.norm(), "ζ {zeta}, ω {omega}: {got} vs {want}");
             }
             let direct = |omega: f64| [C::new(w0 * w0 - omega * omega, 2.0 * zeta * w0 * omega).inv()];
-            assert!(sum.deviation(direct, &[0.5, w0, 20.0]) < 1e-12);
+            assert!(sum.deviation(direct, &[0.5, w0, 20.0], 1) < 1e-12);
         }
     }
 
@@ -197,10 +206,10 @@ mod tests {
             let s = C::new(0.0, omega);
             [C::new(3.0, 0.0) + r / (s - l) + r.conj() / (s - l.conj())]
         };
-        assert!(sum.deviation(exact, &[0.1, 4.0, 9.0]) < 1e-14);
+        assert!(sum.deviation(exact, &[0.1, 4.0, 9.0], 1) < 1e-14);
         let off = |omega: f64| [exact(omega)[0] * 1.001];
-        assert!(sum.deviation(off, &[0.1, 4.0, 9.0]) > 5e-4);
+        assert!(sum.deviation(off, &[0.1, 4.0, 9.0], 1) > 5e-4);
         let nan = |_: f64| [C::new(f64::NAN, 0.0)];
-        assert!(sum.deviation(nan, &[1.0]).is_infinite());
+        assert!(sum.deviation(nan, &[1.0], 1).is_infinite());
     }
 }

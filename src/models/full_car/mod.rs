@@ -23,11 +23,14 @@
 
 #[cfg(test)]
 mod dense_tests;
+mod modal;
 mod modes;
 mod point;
 mod resolve;
 mod response;
 mod road;
+#[cfg(test)]
+mod road_tests;
 pub mod spec;
 #[cfg(test)]
 mod tests;

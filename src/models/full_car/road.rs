@@ -14,7 +14,11 @@
 //! around the seven damped modes. `dense_tests.rs` checks all this against the literal
 //! h S hᴴ of a dense 7-DOF model.
 
+use super::modal::{FullCarModal, ROLL_PER_INPUT};
+use super::response::{RollGains, TrackGains};
 use super::{FullCar, FullCarFrf};
+use crate::models::half_car::MODAL_TOLERANCE;
+use crate::models::half_car::{Outputs, PER_INPUT};
 use crate::models::{ModelError, Solved};
 use crate::numeric::eig::EigenWorkspace;
 use crate::road::certified::{Poles, Request, RoadWorkspace, Spectrum};
@@ -58,6 +62,8 @@ struct FullCarSpectrum<'a> {
     /// The tracks' coherence on this road (the isotropic model's order from its waviness).
     coherence: CoherenceKernel<'a>,
     poles: [Complex<f64>; 14],
+    /// The gains as sums over each plane's modes, where they agree with the direct solves.
+    modal: Option<FullCarModal>,
 }
 
 impl Spectrum<N> for FullCarSpectrum<'_> {
@@ -84,7 +90,10 @@ impl Spectrum<N> for FullCarSpectrum<'_> {
     fn squared_gains(&self, omega: f64) -> [f64; N] {
         let gamma = self.coherence.gamma(omega / (TAU * self.u), self.track);
         let (ws, wa) = (0.5 * (1.0 + gamma), 0.5 * (1.0 - gamma));
-        let g = self.frf.delayed(omega, self.tau);
+        let g = match &self.modal {
+            Some(sums) => modal_gains(sums, omega, self.tau),
+            None => self.frf.delayed(omega, self.tau),
+        };
         let both = |s: Complex<f64>, a: Complex<f64>| s.norm_sqr() * ws + a.norm_sqr() * wa;
         let x2 = omega.powi(4);
         let (seat_s, seat_a) = g.seat(self.frf.y_seat);
@@ -110,6 +119,25 @@ impl Spectrum<N> for FullCarSpectrum<'_> {
     }
 }
 
+/// The planes' gains from their modal sums, the rear inputs τ behind the front (as
+/// [`FullCarFrf::delayed`]; z_s, which no response here uses, left zero).
+fn modal_gains(sums: &FullCarModal, omega: f64, tau: f64) -> TrackGains {
+    let (s, a) = (sums.symmetric.eval(omega), sums.roll.eval(omega));
+    let shift = Complex::from_polar(1.0, -omega * tau);
+    let hs = |o: usize| s[o] + s[PER_INPUT + o] * shift;
+    let ha = |o: usize| a[o] + a[ROLL_PER_INPUT + o] * shift;
+    TrackGains {
+        s: Outputs {
+            z_s: Complex::new(0.0, 0.0),
+            theta: hs(1),
+            z_seat: hs(0),
+            tyre_load: [hs(2), hs(3)],
+            travel: [hs(4), hs(5)],
+        },
+        a: RollGains { phi: ha(0), tyre_load: [ha(1), ha(2)], travel: [ha(3), ha(4)] },
+    }
+}
+
 impl RoadSetup {
     /// RMS responses of a full car on the two-track road of one point with the tracks'
     /// `coherence`, each certified to the study's `rtol` by adaptive quadrature around its
@@ -123,6 +151,22 @@ impl RoadSetup {
         modes: Solved,
         eig: &mut EigenWorkspace,
         ws: &mut RoadWorkspace,
+    ) -> Result<FullCarRms, ModelError> {
+        self.full_car_with(car, road, coherence, modes, eig, ws, true)
+    }
+
+    /// [`Self::full_car`], with the modal sums allowed (`modal`) or the direct solves at
+    /// every node (the reference of the tests).
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn full_car_with(
+        &self,
+        car: &FullCar,
+        road: RoadPoint,
+        coherence: Coherence,
+        modes: Solved,
+        eig: &mut EigenWorkspace,
+        ws: &mut RoadWorkspace,
+        modal: bool,
     ) -> Result<FullCarRms, ModelError> {
         if coherence == Coherence::Isotropic && (road.w <= 0.0 || road.w.is_nan()) {
             return Err(ModelError::Undefined("the isotropic coherence needs w > 0"));
@@ -138,8 +182,12 @@ impl RoadSetup {
                 p.re = 0.0;
             }
         }
+        let frf = car.frf();
+        let modal = if modal { frf.modal(eig, MODAL_TOLERANCE * self.rtol()) } else { None };
+        let deviation = modal.map_or(0.0, |m| m.deviation);
         let spectrum = FullCarSpectrum {
-            frf: car.frf(),
+            frf,
+            modal,
             tau: car.l() / road.u,
             u: road.u,
             track: car.t1,
@@ -148,7 +196,11 @@ impl RoadSetup {
         };
         let mut weighted = [false; N];
         weighted[1] = true;
-        let v = self.variances(&spectrum, road, Request { wanted: [true; N], weighted }, ws)?;
+        let mut v = self.variances(&spectrum, road, Request { wanted: [true; N], weighted }, ws)?;
+        // |H|² off by at most 2δ relative where the gains are off by δ
+        for (e, value) in v.error.iter_mut().zip(v.value) {
+            *e += 2.0 * deviation * value.abs();
+        }
         let r = v.rms();
         Ok(FullCarRms {
             seat_acc: r[0],

@@ -28,6 +28,7 @@ pub mod spec;
 
 pub use point::{Half, HalfCarPoints};
 pub use road::HalfCarRms;
+pub(crate) use road::MODAL_TOLERANCE;
 
 /// The half car as the engine, the validator and the listing see it.
 pub const SPEC: super::ModelSpec = super::ModelSpec {
@@ -45,7 +46,7 @@ pub const SPEC: super::ModelSpec = super::ModelSpec {
     check_car: |v| point::car(v).map(|_| ()),
 };
 
-pub use modal::{PER_INPUT, PlaneGains, check_frequencies};
+pub use modal::{PER_INPUT, PlaneGains, check_frequencies, refined_mode, usable};
 pub use response::{AxleResponses, HalfCarFrf, Outputs};
 
 use super::pitch_plane::PitchPlane;

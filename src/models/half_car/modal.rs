@@ -21,7 +21,7 @@
 use super::HalfCarFrf;
 use crate::numeric::eig::EigenWorkspace;
 use crate::numeric::modal::ModalSum;
-use nalgebra::{Complex, Matrix4, Vector4};
+use nalgebra::{Complex, Const, DimMin, SMatrix, SVector, Vector4};
 
 type C = Complex<f64>;
 
@@ -80,19 +80,29 @@ impl HalfCarFrf {
     /// from the direct solve at the check frequencies; `None` when it could be off by more
     /// than `tolerance` (see the module).
     pub fn modal(&self, eig: &EigenWorkspace, tolerance: f64) -> Option<(ModalSum<{ 2 * PER_INPUT }>, f64)> {
+        let modes = (0..8)
+            .filter(|&k| eig.value(k).im >= 0.0)
+            .map(|k| (eig.value(k), Vector4::from_fn(|j, _| eig.vector(k, j))));
+        self.modal_of(modes, tolerance)
+    }
+
+    /// [`Self::modal`] from approximate eigenpairs (λ, φ) of the pencil, one per mode (Im λ ≥ 0,
+    /// φ in w = (z_s, θ, y_1, y_2)); `None` beyond four pairs or eight real ones.
+    pub fn modal_of(
+        &self,
+        modes: impl Iterator<Item = (C, Vector4<C>)>,
+        tolerance: f64,
+    ) -> Option<(ModalSum<{ 2 * PER_INPUT }>, f64)> {
         let [a1, a2] = self.a;
         let mut feed = [0.0; 2 * PER_INPUT];
         feed[2] = self.p[0];
         feed[PER_INPUT + 3] = self.p[1];
         let mut sum = ModalSum::new(feed);
-        for k in (0..8).filter(|&k| eig.value(k).im >= 0.0) {
-            let start = (eig.value(k), Vector4::from_fn(|j, _| eig.vector(k, j)));
-            let (lambda, phi, scale) = refined_mode(&self.m, &self.c, &self.k, start)?;
-            // a NaN scale fails too
-            if scale * f64::EPSILON > tolerance || scale.is_nan() {
-                return None;
-            }
-            // Q(s)⁻¹ = Σ φφᵀ/(φᵀQ′(λ)φ (s − λ)) over all 2n modes; input i is p_i e_{2+i}
+        let mut lambdas = [C::new(0.0, 0.0); 8];
+        for (t, start) in modes.enumerate() {
+            let (lambda, phi) = usable(refined_mode(&self.m, &self.c, &self.k, start), tolerance)?;
+            *lambdas.get_mut(t)? = lambda;
+            // Q(s)⁻¹ = Σ φφᵀ/(s − λ) over all 2n modes; input i is p_i e_{2+i}
             let w = phi;
             let vb: [C; 2] = std::array::from_fn(|i| phi[2 + i] * self.p[i]);
             let out = [
@@ -106,10 +116,17 @@ impl HalfCarFrf {
             let residue: PlaneGains = std::array::from_fn(|e| out[e % PER_INPUT] * vb[e / PER_INPUT]);
             sum.push(lambda, &residue);
         }
-        let (omegas, n) = check_frequencies((0..8).map(|k| eig.value(k)));
-        let deviation = sum.deviation(|om| self.plane_gains(om), &omegas[..n]);
+        let (omegas, n) = check_frequencies(lambdas.into_iter());
+        let deviation = sum.deviation(|om| self.plane_gains(om), &omegas[..n], 2);
         (deviation <= tolerance).then_some((sum, deviation))
     }
+}
+
+/// A refined mode ([`refined_mode`]) whose residues amplify rounding by no more than
+/// `tolerance`/ε (a NaN amplification fails too).
+pub fn usable<const D: usize>(mode: Option<(C, SVector<C, D>, f64)>, tolerance: f64) -> Option<(C, SVector<C, D>)> {
+    let (lambda, phi, scale) = mode?;
+    (scale * f64::EPSILON <= tolerance).then_some((lambda, phi))
 }
 
 /// An eigenpair (λ, φ) of the symmetric quadratic pencil Q(s) = s²M + sC + K refined from
@@ -117,15 +134,18 @@ impl HalfCarFrf {
 /// the Newton step λ ← λ − φᵀQ(λ)φ/φᵀQ′(λ)φ, and φ scaled so that φᵀQ′(λ)φ = 1 (then
 /// Q(s)⁻¹ = Σ φφᵀ/(s − λ)); with ‖φ‖² after the scaling, the factor by which the mode's
 /// residues amplify rounding (unbounded as two modes coalesce). `None` if a solve fails.
-pub fn refined_mode(
-    m: &Matrix4<f64>,
-    c: &Matrix4<f64>,
-    k: &Matrix4<f64>,
-    (mut lambda, mut phi): (C, Vector4<C>),
-) -> Option<(C, Vector4<C>, f64)> {
-    let q = |s: C| Matrix4::<C>::from_fn(|i, j| s * s * m[(i, j)] + s * c[(i, j)] + k[(i, j)]);
-    let dq = |s: C| Matrix4::<C>::from_fn(|i, j| s * 2.0 * m[(i, j)] + c[(i, j)]);
-    let quad = |a: &Matrix4<C>, x: &Vector4<C>| (x.transpose() * a * x)[(0, 0)];
+pub fn refined_mode<const D: usize>(
+    m: &SMatrix<f64, D, D>,
+    c: &SMatrix<f64, D, D>,
+    k: &SMatrix<f64, D, D>,
+    (mut lambda, mut phi): (C, SVector<C, D>),
+) -> Option<(C, SVector<C, D>, f64)>
+where
+    Const<D>: DimMin<Const<D>, Output = Const<D>>,
+{
+    let q = |s: C| SMatrix::<C, D, D>::from_fn(|i, j| s * s * m[(i, j)] + s * c[(i, j)] + k[(i, j)]);
+    let dq = |s: C| SMatrix::<C, D, D>::from_fn(|i, j| s * 2.0 * m[(i, j)] + c[(i, j)]);
+    let quad = |a: &SMatrix<C, D, D>, x: &SVector<C, D>| (x.transpose() * a * x)[(0, 0)];
     for _ in 0..2 {
         let y = q(lambda).lu().solve(&(dq(lambda) * phi))?;
         let norm = y.norm();
