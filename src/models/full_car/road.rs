@@ -197,9 +197,12 @@ impl RoadSetup {
         let mut weighted = [false; N];
         weighted[1] = true;
         let mut v = self.variances(&spectrum, road, Request { wanted: [true; N], weighted }, ws)?;
-        // |H|² off by at most 2δ relative where the gains are off by δ
-        for (e, value) in v.error.iter_mut().zip(v.value) {
-            *e += 2.0 * deviation * value.abs();
+        // |H|² off by at most 2δ relative where the gains are off by δ (none on the direct
+        // solve, whose infinite variances keep their errors)
+        if deviation > 0.0 {
+            for (e, value) in v.error.iter_mut().zip(v.value) {
+                *e += 2.0 * deviation * value.abs();
+            }
         }
         let r = v.rms();
         Ok(FullCarRms {

@@ -124,9 +124,12 @@ impl RoadSetup {
         let spectrum = HalfCarSpectrum { frf, tau: car.l() / road.u, poles, modal: modal.map(|(sum, _)| sum) };
         let request = Request { wanted: [true; 7], weighted: [false, true, false, false, false, false, false] };
         let mut v = self.variances(&spectrum, road, request, ws)?;
-        // |H|² off by at most 2δ relative where the gains are off by δ
-        for (e, value) in v.error.iter_mut().zip(v.value) {
-            *e += 2.0 * deviation * value.abs();
+        // |H|² off by at most 2δ relative where the gains are off by δ (none on the direct
+        // solve, whose infinite variances keep their errors)
+        if deviation > 0.0 {
+            for (e, value) in v.error.iter_mut().zip(v.value) {
+                *e += 2.0 * deviation * value.abs();
+            }
         }
         let r = v.rms();
         Ok(HalfCarRms {
