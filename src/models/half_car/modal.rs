@@ -132,8 +132,9 @@ pub fn usable<const D: usize>(mode: Option<(C, SVector<C, D>, f64)>, tolerance: 
 /// An eigenpair (λ, φ) of the symmetric quadratic pencil Q(s) = s²M + sC + K refined from
 /// the state space's by two steps of inverse iteration (φ ← Q(λ)⁻¹Q′(λ)φ) each followed by
 /// the Newton step λ ← λ − φᵀQ(λ)φ/φᵀQ′(λ)φ, and φ scaled so that φᵀQ′(λ)φ = 1 (then
-/// Q(s)⁻¹ = Σ φφᵀ/(s − λ)); with ‖φ‖² after the scaling, the factor by which the mode's
-/// residues amplify rounding (unbounded as two modes coalesce). `None` if a solve fails.
+/// Q(s)⁻¹ = Σ φφᵀ/(s − λ)); with ‖φ‖²‖Q′(λ)‖_F after the scaling, the factor by which the
+/// mode's residues amplify rounding (unbounded as two modes coalesce). `None` if a solve
+/// fails.
 pub fn refined_mode<const D: usize>(
     m: &SMatrix<f64, D, D>,
     c: &SMatrix<f64, D, D>,
