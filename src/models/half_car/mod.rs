@@ -16,6 +16,7 @@
 
 #[cfg(test)]
 mod dense_tests;
+mod modal;
 mod modes;
 mod point;
 mod resolve;
@@ -27,6 +28,7 @@ pub mod spec;
 
 pub use point::{Half, HalfCarPoints};
 pub use road::HalfCarRms;
+pub(crate) use road::MODAL_TOLERANCE;
 
 /// The half car as the engine, the validator and the listing see it.
 pub const SPEC: super::ModelSpec = super::ModelSpec {
@@ -45,6 +47,7 @@ pub const SPEC: super::ModelSpec = super::ModelSpec {
     check_car: |v| point::car(v).map(|_| ()),
 };
 
+pub use modal::{PER_INPUT, PlaneGains, check_frequencies, refined_mode, usable};
 pub use response::{AxleResponses, HalfCarFrf, Outputs};
 
 use super::pitch_plane::PitchPlane;
