@@ -4,7 +4,8 @@
 //! certified service integrates them adaptively, its first panels cut around the car's four
 //! damped modes (the roots of 10.32 from the 8×8 state space). The gains at its nodes come
 //! from the modes' partial fractions (`modal.rs`), prepared once from the same decomposition,
-//! or from the direct solve where those cannot be trusted to a hundredth of `rtol`.
+//! or from the direct solve where those cannot be trusted to a tenth of `rtol`
+//! ([`MODAL_TOLERANCE`]).
 
 use crate::models::TwoAxle;
 use crate::models::half_car::{HalfCar, HalfCarFrf, PER_INPUT};
