@@ -5,7 +5,7 @@
 //! Plus the contract's reductions and the convergence of every certified column.
 #![allow(clippy::needless_range_loop)] // the references index like the equations
 
-use super::car::{Car, Corner, DamperLaw, Drive, MAX_WHEELS, Stops};
+use super::car::{Car, Corner, DamperLaw, Drive, MAX_WHEELS, Signals, Stops};
 use super::config::Curve;
 use super::simulate::Simulation;
 use super::stats::Summary;
@@ -209,6 +209,42 @@ fn linear_cars_meet_the_line_sums() {
             assert!(s.rms_pitch_acc > 0.0);
         }
     }
+}
+
+/// A history comes from the run its row was written from: for a lightly damped car that
+/// takes a third run, the history's samples are those of an integration at that run's
+/// tolerance, and not those of the second run's (the rule before: red with it).
+#[test]
+fn a_history_comes_from_the_run_of_its_row() {
+    let car = quarter(300.0);
+    let (u, settle) = (20.0, 20.0);
+    let gamma = |s: f64| (-TAU * s * 1.5).exp();
+    let profile =
+        Profile::new_synthesized(&Synth { seed: 7, length: 400.0 }, 1, 4e-6, 2.0, (0.5, 30.0), u, &gamma, vec![]);
+    let drive = Drive::new(&car, &profile, u, profile.x0(), settle).expect("a regular car");
+    let (duration, rtol, dt) = (40.0, 1e-7, 0.01);
+    let mut sim = Simulation::new();
+    let outcome = sim.run(&drive, duration, rtol);
+    assert!(outcome.status.is_ok(), "{:?}", outcome.status);
+    assert!(
+        outcome.tolerance < rtol * super::simulate::FINE * 0.5,
+        "the case takes a third run: {}",
+        outcome.tolerance
+    );
+    let record = |sim: &mut Simulation, tol: Option<f64>| {
+        let mut samples = Vec::new();
+        let emit = |t: f64, s: &Signals| samples.push((t, s.seat_acc, s.seat_acc_wk, s.travel[0]));
+        match tol {
+            None => sim.history(&drive, duration, rtol, dt, emit),
+            Some(tol) => sim.history_at(&drive, duration, tol, dt, emit),
+        }
+        .expect("integrates");
+        samples
+    };
+    let history = record(&mut sim, None);
+    assert_eq!(history.len(), (duration / dt).round() as usize + 1);
+    assert!(history == record(&mut sim, Some(outcome.tolerance)), "not the samples of the row's run");
+    assert!(history != record(&mut sim, Some(rtol * super::simulate::FINE)), "the second run's samples");
 }
 
 /// The naive reference's last sample: (t, seat acc, a_w, per wheel signals, pitch acc).

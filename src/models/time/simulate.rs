@@ -49,6 +49,9 @@ pub struct Outcome {
     pub status: Status,
     /// The largest difference of the two runs' RMS and VDV columns, relative.
     pub error: f64,
+    /// The local tolerance of the run `summary` comes from (rtol·[`FINE`], or a decade
+    /// below it after a third run; NaN when the integration failed).
+    pub tolerance: f64,
 }
 
 impl Default for Simulation {
@@ -72,8 +75,12 @@ impl Simulation {
     /// Simulates `drive` over [0, duration] at `rtol`, twice (up to [`MAX_RUNS`] times while
     /// the last two disagree), and certifies the result.
     pub fn run(&mut self, drive: &Drive, duration: f64, rtol: f64) -> Outcome {
-        let failed =
-            |why: String| Outcome { summary: Summary::default(), status: Err(Cow::Owned(why)), error: f64::NAN };
+        let failed = |why: String| Outcome {
+            summary: Summary::default(),
+            status: Err(Cow::Owned(why)),
+            error: f64::NAN,
+            tolerance: f64::NAN,
+        };
         let fail = |e: OdeError| failed(format!("the integration failed: {e}"));
         if !drive.initial(&mut self.y0[..drive.states()]) {
             return failed("numerical: the car has no static equilibrium (its stiffness matrix is singular)".into());
@@ -95,21 +102,35 @@ impl Simulation {
             };
             let (status, error) = certify(&fine, &coarse, drive.car.nw, n0, rtol);
             if status.is_ok() || runs >= MAX_RUNS {
-                return Outcome { summary: fine, status, error };
+                return Outcome { summary: fine, status, error, tolerance: tol };
             }
             coarse = fine;
         }
     }
 
-    /// Integrates `drive` once more at the second run's tolerance (rtol·[`FINE`], that of the
-    /// written row unless it took a third run) and hands `emit` the car's signals every `dt`
-    /// from 0 to `duration` (a history), from the dense output, a_w from the Wk filter's
-    /// pieces.
+    /// The history of the run the point's row is written from: [`Self::run`] again, to learn
+    /// at which tolerance that run was (the second's, or a third's), then [`Self::history_at`]
+    /// that tolerance. A chosen point costs its certification twice, so that its history and
+    /// its row never come from two different integrations.
     pub fn history(
         &mut self,
         drive: &Drive,
         duration: f64,
         rtol: f64,
+        dt: f64,
+        emit: impl FnMut(f64, &Signals),
+    ) -> Result<(), OdeError> {
+        let tolerance = self.run(drive, duration, rtol).tolerance;
+        self.history_at(drive, duration, if tolerance.is_nan() { rtol * FINE } else { tolerance }, dt, emit)
+    }
+
+    /// Integrates `drive` at local tolerance `tol` and hands `emit` the car's signals every
+    /// `dt` from 0 to `duration`, from the dense output, a_w from the Wk filter's pieces.
+    pub fn history_at(
+        &mut self,
+        drive: &Drive,
+        duration: f64,
+        tol: f64,
         dt: f64,
         mut emit: impl FnMut(f64, &Signals),
     ) -> Result<(), OdeError> {
@@ -118,7 +139,7 @@ impl Simulation {
             return Err(OdeError::NotFinite { t: 0.0 });
         }
         self.floors(drive);
-        let settings = settings(rtol * FINE, duration);
+        let settings = settings(tol, duration);
         let mut k = 0u64;
         let mut y = [0.0; MAX_STATES];
         let weighted = &mut self.weighted;
