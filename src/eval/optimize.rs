@@ -1,7 +1,7 @@
 //! The optimisation service: a study's `[optimize]` as a [`PointModel`] whose point is a
 //! point of the axes (or, with a trade-off curve, one point of its curve), so that parts,
 //! shards, resume, Slurm and the executor run optimisations exactly as they run grid
-//! points. Each row is found by [`numeric::constrained::minimize`] over the design inputs,
+//! points. Each row is found by [`crate::numeric::constrained::minimize`] over the design inputs,
 //! with the objective and every constraint from the model's own (certified) evaluation; the
 //! search computes only the columns it needs, and the row at the optimum is evaluated once
 //! more with every requested column.

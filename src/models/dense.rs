@@ -17,14 +17,14 @@ use std::ops::Not;
 type C = Complex<f64>;
 
 /// One road input: the generalised forces per unit road displacement (`f`) and velocity
-/// (`g`) of the wheel path delayed by `delay` [s].
+/// (`g`) of the wheel path delayed by `delay` \[s\].
 #[derive(Clone, Debug)]
 pub struct Input {
     /// Forces per unit displacement of this wheel path.
     pub f: DVector<f64>,
     /// Forces per unit velocity of this wheel path.
     pub g: DVector<f64>,
-    /// Delay of this wheel path behind the road profile [s].
+    /// Delay of this wheel path behind the road profile \[s\].
     pub delay: f64,
 }
 

@@ -43,11 +43,11 @@ pub struct FrfCurves {
 /// mode without pitch).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ModeBars {
-    /// Frequency [Hz].
+    /// Frequency \[Hz\].
     pub f: f64,
     /// Displacements, in the order of [`Modes::parts`].
     pub bars: Vec<f64>,
-    /// Node d = z_s/θ [m].
+    /// Node d = z_s/θ \[m\].
     pub node: f64,
 }
 

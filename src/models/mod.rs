@@ -50,7 +50,7 @@ macro_rules! register_models {
             most
         };
 
-        /// A model a study can name (`model = "…"`), registered in [`register_models!`].
+        /// A model a study can name (`model = "…"`), registered in `register_models!`.
         #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
         pub enum ModelKind {
             $($(#[doc = $doc])* $name,)*
@@ -371,9 +371,9 @@ pub struct ModelConfig<'a> {
     pub road: Option<&'a Road>,
     /// Every value w takes in the study.
     pub w_values: Vec<f64>,
-    /// Band of the peak search [Hz].
+    /// Band of the peak search \[Hz\].
     pub peak_band: (f64, f64),
-    /// The frequency-response grid (lo, hi [Hz], count), when asked for.
+    /// The frequency-response grid (lo, hi \[Hz\], count), when asked for.
     pub frf: Option<(f64, f64, usize)>,
     /// The texts of the model's own label input ([`LabelInput`]), which its values index.
     pub labels: &'a [String],
@@ -438,7 +438,7 @@ pub trait PairVisitor {
 /// The frequencies of a study's frequency-response table.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FrfGrid {
-    /// Frequencies [Hz].
+    /// Frequencies \[Hz\].
     pub f: Vec<f64>,
 }
 
@@ -480,12 +480,12 @@ pub(crate) fn note(status: &mut Status, result: Result<(), ModelError>) {
 /// The ratios of a two-axle car (sections 10.6.5 and 10.7), shared by the pitch plane and the
 /// half car.
 pub trait TwoAxle {
-    /// (m_s [kg], J_y [kg m²], a1 [m], a2 [m]).
+    /// (m_s \[kg\], J_y [kg m²], a1 \[m\], a2 \[m\]).
     fn body(&self) -> (f64, f64, f64, f64);
     /// (k1, k2) [N/m].
     fn axle_stiffness(&self) -> (f64, f64);
 
-    /// Wheelbase l = a1 + a2 [m].
+    /// Wheelbase l = a1 + a2 \[m\].
     fn l(&self) -> f64 {
         let (_, _, a1, a2) = self.body();
         a1 + a2

@@ -1,10 +1,10 @@
 //! General suspension layouts (section 10.4): the suspension between body and wheel as a
 //! series–parallel network of springs, dampers and inerters (M. C. Smith, "Synthesis of
-//! mechanical networks: the inerter", 2002, the chapter's ref. [10]).
+//! mechanical networks: the inerter", 2002, the chapter's ref. \[10\]).
 //!
 //! A layout is written as an expression: `|` joins branches in parallel, `-` in series
 //! (binding tighter than `|`), parentheses group, and each name is an element whose type is
-//! its first letter — `k` spring [N/m], `c` damper [N s/m], `b` inerter [kg] — and whose value
+//! its first letter — `k` spring [N/m], `c` damper [N s/m], `b` inerter \[kg\] — and whose value
 //! is the study parameter of that name: `k | (c_s - b_s) | b`. The default layout `k | c | b`
 //! is the chapter's suspension.
 //!

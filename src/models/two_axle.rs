@@ -9,23 +9,23 @@ use crate::table::{Mode, ResolveError, given};
 pub mod inputs {
     use crate::table::InputSpec;
 
-    /// Sprung mass m_s [kg].
+    /// Sprung mass m_s \[kg\].
     pub const M_S: InputSpec = InputSpec::new("kg", "sprung mass");
     /// Pitch moment of inertia J_y about G_s [kg m²].
     pub const J_Y: InputSpec = InputSpec::new("kg m^2", "pitch moment of inertia about G_s");
-    /// Front axle's distance a1 ahead of G_s [m].
+    /// Front axle's distance a1 ahead of G_s \[m\].
     pub const A1: InputSpec = InputSpec::new("m", "distance of the front axle ahead of G_s");
-    /// Rear axle's distance a2 behind G_s [m].
+    /// Rear axle's distance a2 behind G_s \[m\].
     pub const A2: InputSpec = InputSpec::new("m", "distance of the rear axle behind G_s");
     /// Dynamic index ρ = J_y/(m_s a1 a2) (10.80).
     pub const RHO: InputSpec = InputSpec::new("1", "dynamic index J_y/(m_s a1 a2) (10.80)");
     /// Stiffness ratio η = k1 a1/(k2 a2) (10.81).
     pub const ETA: InputSpec = InputSpec::new("1", "stiffness ratio k1 a1/(k2 a2) (10.81)");
-    /// Wheelbase l = a1 + a2 [m].
+    /// Wheelbase l = a1 + a2 \[m\].
     pub const L: InputSpec = InputSpec::new("m", "wheelbase a1 + a2");
     /// χ = a2/l.
     pub const CHI: InputSpec = InputSpec::new("1", "a2 / l");
-    /// Proportional damping β = c1/k1 = c2/k2 [s] (10.70).
+    /// Proportional damping β = c1/k1 = c2/k2 \[s\] (10.70).
     pub const BETA: InputSpec = InputSpec::new("s", "proportional damping c1/k1 = c2/k2 (10.70)");
 }
 

@@ -144,7 +144,7 @@ impl DampedMode {
         self.omega_d == 0.0
     }
 
-    /// Damped frequency f_d = ω_d/2π [Hz].
+    /// Damped frequency f_d = ω_d/2π \[Hz\].
     pub fn f_d(&self) -> f64 {
         self.omega_d / std::f64::consts::TAU
     }

@@ -63,7 +63,7 @@ pub fn unit(method: Method, seed: u64, n: u64, index: u64, dim: usize) -> f64 {
 /// The points of a sample in index order, each computed from the last: for Sobol' the next
 /// point's bits are the last's with one direction number XORed in per dimension (Gray-code
 /// order), and the scrambling keys are kept, so that a point costs a scramble per coordinate
-/// instead of a sum over its index's bits. Bit for bit the values of [`unit`].
+/// instead of a sum over its index's bits. Bit for bit the values of [`unit()`].
 #[derive(Clone, Debug)]
 pub struct Walker {
     method: Method,
@@ -80,7 +80,7 @@ impl Walker {
     /// A walk over the first `dims` coordinates of an `n`-point sample, at point `index`.
     ///
     /// # Panics
-    /// As [`unit`].
+    /// As [`unit()`].
     pub fn new(method: Method, seed: u64, n: u64, dims: usize, index: u64) -> Self {
         assert!(dims <= MAX_DIMS, "{dims} dimensions beyond the {MAX_DIMS} a sample has");
         let keys = (0..dims).map(|d| key(seed, d)).collect();

@@ -19,15 +19,15 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::f64::consts::TAU;
 use std::path::PathBuf;
 
-/// Lift h of the body over the front axle at t = 0 [m].
+/// Lift h of the body over the front axle at t = 0 \[m\].
 pub(crate) const LIFT: f64 = 0.05;
-/// Length of the histories [s].
+/// Length of the histories \[s\].
 const DURATION: f64 = 3.0;
 /// Samples of z_s(t) and θ(t) (fewer, longer segments draw smoother lines).
 const SAMPLES: usize = 601;
 /// Samples of the nodes d_j(t), which pass through infinity twice a period.
 const NODE_SAMPLES: usize = 3001;
-/// The node axis spans ±this [m].
+/// The node axis spans ±this \[m\].
 const NODE_CLIP: f64 = 6.0;
 /// At most this many points get an image.
 const MAX_POINTS: usize = 4;

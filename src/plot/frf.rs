@@ -177,7 +177,7 @@ fn top(curves: &[Curve]) -> f64 {
     if top > 0.0 { 1.05 * top } else { 1.0 }
 }
 
-/// The fixed points of the car all `rows` share (they differ only in c): name, f [Hz], gain.
+/// The fixed points of the car all `rows` share (they differ only in c): name, f \[Hz\], gain.
 fn fixed_points(t: &Table, rows: &[usize], comfort: bool) -> Vec<(Mark, f64, f64)> {
     let get = |name: &str, i: usize| t.num(name).map_or(f64::NAN, |v| v[i]);
     let i = rows[0];

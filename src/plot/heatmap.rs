@@ -25,7 +25,7 @@ pub(crate) const MAX_SLICES: usize = 4;
 /// [`crate::road::iso2631::comfort_label`]).
 pub(crate) const ISO_LIMITS: [f64; 5] = [0.315, 0.63, 1.0, 1.6, 2.5];
 
-/// Node positions are coloured within ±this [m] and within their 2–98 % quantiles.
+/// Node positions are coloured within ±this \[m\] and within their 2–98 % quantiles.
 const NODE_CLIP: f64 = 5.0;
 
 /// The colour of the feasibility boundaries.

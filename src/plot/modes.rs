@@ -18,7 +18,7 @@ use std::path::PathBuf;
 
 /// At most this many points (panels), evenly chosen.
 pub(crate) const MAX_PANELS: usize = 4;
-/// Nodes farther than this from G_s [m] are outside the view.
+/// Nodes farther than this from G_s \[m\] are outside the view.
 const VIEW: f64 = 6.0;
 /// The largest displacement drawn over the wheelbase, in units of the wheelbase.
 const AMPLITUDE: f64 = 0.12;
@@ -27,7 +27,7 @@ struct Panel {
     title: String,
     a1: f64,
     a2: f64,
-    /// Per mode: node d [m], frequency [Hz], bounce?
+    /// Per mode: node d \[m\], frequency \[Hz\], bounce?
     modes: [(f64, f64, bool); 2],
 }
 

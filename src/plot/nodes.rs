@@ -16,7 +16,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::PathBuf;
 
-/// The y axis spans ±this [m].
+/// The y axis spans ±this \[m\].
 const Y_CLIP: f64 = 8.0;
 /// At most this many curves (evenly chosen).
 const MAX_GROUPS: usize = 5;

@@ -105,7 +105,7 @@ pub trait Spectrum<const N: usize> {
     /// |H_r(iΩ)|² per unit road displacement at Ω [rad/s].
     fn squared_gains(&self, omega: f64) -> [f64; N];
 
-    /// A delay τ [s] between the model's inputs, whose e^(−iΩτ) makes the integrands
+    /// A delay τ \[s\] between the model's inputs, whose e^(−iΩτ) makes the integrands
     /// oscillate with period 1/τ in f (the adaptive panels start no wider than half of it).
     fn delay(&self) -> f64 {
         0.0

@@ -46,7 +46,7 @@ impl Coherence {
         }
     }
 
-    /// γ at spatial frequency n [cycles/m] between tracks `b` [m] apart on a road of
+    /// γ at spatial frequency n [cycles/m] between tracks `b` \[m\] apart on a road of
     /// waviness `w` (> 0 for the isotropic model).
     pub fn gamma(self, n: f64, b: f64, w: f64) -> f64 {
         self.kernel(w).gamma(n, b)
@@ -79,7 +79,7 @@ pub struct CoherenceKernel<'a> {
 }
 
 impl CoherenceKernel<'_> {
-    /// γ at spatial frequency n [cycles/m] between tracks `b` [m] apart.
+    /// γ at spatial frequency n [cycles/m] between tracks `b` \[m\] apart.
     pub fn gamma(&self, n: f64, b: f64) -> f64 {
         match (self.model, &self.isotropic) {
             (Coherence::Identical, _) => 1.0,
@@ -115,7 +115,7 @@ const fn power_of_two(e: i32) -> f64 {
 /// converge as 5.8^-n, to the direct sum's rounding noise here), at a few multiplications
 /// per value where the direct sum costs tens of exponentials. Outside the octaves, and when
 /// the checks at build time (every segment at points between its nodes, against the direct
-/// sum) find a difference above [`TABLE_ATOL`], the direct sum answers.
+/// sum) find a difference above `TABLE_ATOL`, the direct sum answers.
 #[derive(Clone, Debug, PartialEq)]
 pub struct IsotropicTable {
     nu: f64,

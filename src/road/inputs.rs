@@ -35,7 +35,7 @@ fn class_gd(index: usize) -> f64 {
     16e-6 * 4f64.powi(index as i32)
 }
 
-/// B of an ISO 8608 class (w = 2): Gd(n0) n0², so that S_g(n0) = Gd(n0) [m].
+/// B of an ISO 8608 class (w = 2): Gd(n0) n0², so that S_g(n0) = Gd(n0) \[m\].
 pub fn iso_class_roughness(index: usize) -> f64 {
     class_gd(index) * ISO_N0 * ISO_N0
 }

@@ -32,7 +32,7 @@ pub const SECTIONS: [Section; 4] = [
     Section { b: [w(2.37) * w(2.37), w(2.37) / 0.91, 1.0], a: [w(3.35) * w(3.35), w(3.35) / 0.91] },
 ];
 
-/// Wk at frequency f [Hz] (complex, K = 1).
+/// Wk at frequency f \[Hz\] (complex, K = 1).
 pub fn wk(f: f64) -> Complex<f64> {
     let s = Complex::new(0.0, TAU * f);
     SECTIONS.iter().map(|sec| sec.eval(s)).product()

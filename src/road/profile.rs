@@ -1,5 +1,5 @@
-//! The road under the wheels in the time domain (CONVENTIONS.md, "Time-domain simulation"): the height z(x) [m] of
-//! each wheel track at road coordinate x [m], from a CSV profile file (linear between its samples, constant beyond
+//! The road under the wheels in the time domain (CONVENTIONS.md, "Time-domain simulation"): the height z(x) \[m\] of
+//! each wheel track at road coordinate x \[m\], from a CSV profile file (linear between its samples, constant beyond
 //! its ends), from a synthesis of the point's PSD S_g(s) = B s^−w as a sum of cosines on the lines s_j = j/L of the
 //! band with phases drawn from the seed (a second track sharing the coherence γ of each line with the first), or
 //! flat, with bumps, potholes and steps on top. A synthesised track is periodic, so its value and first two
@@ -42,18 +42,18 @@ pub enum Side {
 pub struct Event {
     /// Its shape.
     pub kind: EventKind,
-    /// Height of a bump or step, depth of a pothole (> 0) [m].
+    /// Height of a bump or step, depth of a pothole (> 0) \[m\].
     pub height: f64,
-    /// Length along the road [m].
+    /// Length along the road \[m\].
     pub length: f64,
-    /// Road coordinate of its start [m].
+    /// Road coordinate of its start \[m\].
     pub at: f64,
     /// The tracks it is on.
     pub side: Side,
 }
 
 impl Event {
-    /// Its contribution to the height at road coordinate x [m].
+    /// Its contribution to the height at road coordinate x \[m\].
     pub fn offset(&self, x: f64) -> f64 {
         let xi = x - self.at;
         match self.kind {
@@ -82,7 +82,7 @@ impl Event {
 pub struct Synth {
     /// Seed of the phases.
     pub seed: u64,
-    /// L [m]: the lines are s_j = j/L, and the profile repeats every L metres (2L with two tracks).
+    /// L \[m\]: the lines are s_j = j/L, and the profile repeats every L metres (2L with two tracks).
     pub length: f64,
 }
 
@@ -91,13 +91,13 @@ pub struct Synth {
 pub struct Line {
     /// Spatial frequency [cycles/m].
     pub s: f64,
-    /// Amplitude [m].
+    /// Amplitude \[m\].
     pub amp: f64,
-    /// Phase [rad], in [0, 2π).
+    /// Phase \[rad\], in [0, 2π).
     pub phase: f64,
 }
 
-/// The lines of a synthesised road: the left track is Σ left; the right track is Σ gamma[i]·left[i] + Σ own.
+/// The lines of a synthesised road: the left track is Σ left; the right track is Σ `gamma[i]·left[i]` + Σ own.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Lines {
     /// Track 0's lines s_j = j/L, amplitude √(2 S_g(s_j)/L), phase φ_j.
@@ -402,7 +402,7 @@ impl Profile {
         Ok(Profile { tracks, events, x0, work: None })
     }
 
-    /// Synthesises `tracks` (1 or 2) tracks of S_g = b s^−w on the lines of the band `band` = (f_lo, f_hi) [Hz] seen
+    /// Synthesises `tracks` (1 or 2) tracks of S_g = b s^−w on the lines of the band `band` = (f_lo, f_hi) \[Hz\] seen
     /// at u [m/s], `gamma` the coherence of the two tracks at s [cycles/m]; the events stay. Reuses the buffers of the
     /// previous synthesis when the sizes are the same (no allocation then): it is called once per design point.
     /// Memory: 24 N bytes a track, N ≥ 32 s_max P a power of two (P = L, or 2L with two tracks).
@@ -526,12 +526,12 @@ impl Profile {
         &self.events
     }
 
-    /// The first x of a file profile, else 0 [m].
+    /// The first x of a file profile, else 0 \[m\].
     pub fn x0(&self) -> f64 {
         self.x0
     }
 
-    /// The last x of a file profile (None for flat and synthesised roads, which have no end) [m].
+    /// The last x of a file profile (None for flat and synthesised roads, which have no end) \[m\].
     pub fn x_end(&self) -> Option<f64> {
         match &self.tracks[0] {
             Track::Samples { x, .. } => x.last().copied(),
@@ -549,14 +549,14 @@ impl Profile {
         self.events.iter().filter(|e| e.applies_to(track, tracks)).map(|e| e.offset(x)).sum()
     }
 
-    /// The height under track `track` at x [m], events included (on a one-track road every track reads the one).
+    /// The height under track `track` at x \[m\], events included (on a one-track road every track reads the one).
     pub fn height(&self, track: usize, x: f64) -> f64 {
         self.track(track).height(x, None) + self.events_at(track, x)
     }
 
     /// [`Profile::height`] starting the search of a file's samples at `cursor`, O(1) for x moving a sample or less
     /// between calls (one cursor per track).
-    /// The same value to the bit: the interval's line is the one [`Track::height`] evaluates, and the
+    /// The same value to the bit: the interval's line is the one `Track::height` evaluates, and the
     /// offset the constant sum it adds there.
     #[inline]
     pub fn height_with(&self, track: usize, x: f64, cursor: &mut Cursor) -> f64 {

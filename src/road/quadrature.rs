@@ -14,7 +14,7 @@
 use super::iso2631::wk_squared;
 use std::f64::consts::TAU;
 
-/// Node span used for a full band [Hz]: far beyond any ride mode, tails added analytically.
+/// Node span used for a full band \[Hz\]: far beyond any ride mode, tails added analytically.
 pub const FULL_BAND: (f64, f64) = (1e-3, 1e4);
 
 /// Composite Simpson weights (in units of the step h) for `n ≥ 2` equally spaced nodes:
@@ -47,11 +47,11 @@ pub fn simpson_weights(n: usize) -> Vec<f64> {
 /// The frequency nodes and weights of one study, shared by all its points.
 #[derive(Clone, Debug)]
 pub struct FrequencyGrid {
-    /// Node frequencies [Hz].
+    /// Node frequencies \[Hz\].
     pub f: Vec<f64>,
     /// Ω² = (2πf)² [rad²/s²].
     pub x: Vec<f64>,
-    /// Quadrature weights for ∫ g(f) df: Simpson in ln f times h f [Hz].
+    /// Quadrature weights for ∫ g(f) df: Simpson in ln f times h f \[Hz\].
     pub q: Vec<f64>,
     /// The coarse rule's weights on the same nodes (zero on the odd ones).
     pub q_coarse: Vec<f64>,

@@ -13,9 +13,9 @@ const SAMPLE: u64 = 4096;
 /// Estimated cost of a whole study.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Estimate {
-    /// Wall time on this machine [s].
+    /// Wall time on this machine \[s\].
     pub seconds: f64,
-    /// Parquet size [bytes], from the encoded sample.
+    /// Parquet size \[bytes\], from the encoded sample.
     pub bytes: f64,
 }
 

@@ -1,6 +1,6 @@
 //! A study: the declarative description of a design study, read from TOML in two stages
 //! (ripgrep's low/high arguments): [`raw`] mirrors the file with unknown keys rejected, and
-//! [`validate`] turns it into a [`Study`] whose every name, value and combination has been
+//! `validate` turns it into a [`Study`] whose every name, value and combination has been
 //! checked. Everything downstream takes only [`Study`]. Every error names the key, the line
 //! and what would be valid.
 
@@ -175,9 +175,9 @@ pub struct Output {
     /// The grid study whose designs the trade-off plot draws behind its curves
     /// (`[output] cloud`, a folder beside this study's).
     pub cloud: Option<String>,
-    /// Frequency-response table: band [Hz] and number of log-spaced frequencies.
+    /// Frequency-response table: band \[Hz\] and number of log-spaced frequencies.
     pub frf: Option<(f64, f64, usize)>,
-    /// Band of the peak search [Hz].
+    /// Band of the peak search \[Hz\].
     pub peak_band: (f64, f64),
     /// Columns of the terminal summary.
     pub summary: Vec<String>,

@@ -22,11 +22,11 @@ use crate::models::Values;
 use crate::road::Band;
 use std::collections::BTreeMap;
 
-/// Plausible static sag [m].
+/// Plausible static sag \[m\].
 pub const SAG: (f64, f64) = (0.01, 0.5);
-/// Plausible body modes [Hz].
+/// Plausible body modes \[Hz\].
 pub const BODY: (f64, f64) = (0.3, 5.0);
-/// Plausible wheel modes [Hz].
+/// Plausible wheel modes \[Hz\].
 pub const WHEEL: (f64, f64) = (3.0, 30.0);
 
 /// One quantity of one point and the inputs it comes from.
@@ -285,7 +285,7 @@ impl Car {
         }
     }
 
-    /// The undamped modes [Hz], each with its plausible range.
+    /// The undamped modes \[Hz\], each with its plausible range.
     fn modes(&self) -> Vec<(Estimate, (f64, f64))> {
         let hz = |omega2: f64| omega2.max(0.0).sqrt() / std::f64::consts::TAU;
         match *self {

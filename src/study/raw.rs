@@ -1,5 +1,5 @@
 //! Stage one of reading a study: a serde mirror of the TOML file, with unknown keys rejected
-//! and every value kept with its position so that stage two ([`super::validate`]) can name
+//! and every value kept with its position so that stage two (`super::validate`) can name
 //! the line of whatever it refuses. The file is read entry by entry ([`read()`]), so that
 //! every structural mistake is reported, not only the first.
 
@@ -79,10 +79,10 @@ impl RawStudy {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawTime {
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     #[serde(default)]
     pub duration: Option<Spanned<toml::Value>>,
-    /// Time left out of the statistics [s].
+    /// Time left out of the statistics \[s\].
     #[serde(default)]
     pub settle: Option<Spanned<toml::Value>>,
     /// Relative tolerance of the integration.
@@ -99,7 +99,7 @@ pub struct RawTime {
 pub struct RawCurve {
     /// Compression velocities [m/s].
     pub v: Spanned<Vec<f64>>,
-    /// Forces [N].
+    /// Forces \[N\].
     pub f: Spanned<Vec<f64>>,
 }
 
@@ -228,13 +228,13 @@ pub struct RawOutput {
     /// Write the frequency-response table.
     #[serde(default)]
     pub frf: Option<Spanned<bool>>,
-    /// Band of the frequency-response table [Hz].
+    /// Band of the frequency-response table \[Hz\].
     #[serde(default)]
     pub frf_band: Option<Spanned<Vec<f64>>>,
     /// Frequencies of the frequency-response table.
     #[serde(default)]
     pub frf_points: Option<Spanned<i64>>,
-    /// Band of the peak search [Hz].
+    /// Band of the peak search \[Hz\].
     #[serde(default)]
     pub peak_band: Option<Spanned<Vec<f64>>>,
     /// Columns of the terminal summary table.

@@ -23,7 +23,7 @@ pub const OK: &str = "ok";
 pub struct FrfRows {
     /// Point index of each row.
     pub points: Vec<u64>,
-    /// Frequency of each row [Hz].
+    /// Frequency of each row \[Hz\].
     pub f: Vec<f64>,
     /// One vector per frequency-response column.
     pub columns: Vec<Vec<f64>>,

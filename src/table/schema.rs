@@ -42,9 +42,9 @@ pub struct SecondTable {
 }
 
 impl SecondTable {
-    /// `frf/`: `point`, `f` [Hz], the gains.
+    /// `frf/`: `point`, `f` \[Hz\], the gains.
     pub const FRF: SecondTable = SecondTable { dir: "frf", key: ("f", "Hz"), every_point: true };
-    /// `history/`: `point`, `t` [s], the signals.
+    /// `history/`: `point`, `t` \[s\], the signals.
     pub const HISTORY: SecondTable = SecondTable { dir: "history", key: ("t", "s"), every_point: false };
 }
 

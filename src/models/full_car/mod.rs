@@ -2,9 +2,9 @@
 //! and anti-roll bars, on a two-track road. The chapter stops at the half car (section 10.1,
 //! eqs. 10.2–10.8); this is the same assembly with roll.
 //!
-//! Coordinates w = (z_s, θ, φ, y_fl, y_fr, y_rl, y_rr): body bounce at G_s [m], pitch [rad]
-//! (θ > 0 lifts the front), roll [rad] (φ > 0 lifts the left side, y positive to the left),
-//! and the wheel hops [m]. A corner at (x, y) moves by z_s + xθ + yφ; the wheels sit at
+//! Coordinates w = (z_s, θ, φ, y_fl, y_fr, y_rl, y_rr): body bounce at G_s \[m\], pitch \[rad\]
+//! (θ > 0 lifts the front), roll \[rad\] (φ > 0 lifts the left side, y positive to the left),
+//! and the wheel hops \[m\]. A corner at (x, y) moves by z_s + xθ + yφ; the wheels sit at
 //! x = a1 (front), −a2 (rear), y = ±t_i/2. Each wheel's suspension acts on its travel
 //! δ_j = t_jᵀw with t_j = (1, x_j, y_j, −e_j) and contributes k t tᵀ, c t tᵀ, b t tᵀ to K, C, M
 //! (10.1, 10.4); each tyre p (y_j − h_j) to K; each axle's anti-roll bar adds
@@ -72,19 +72,19 @@ pub const WHEELS: [&str; 4] = ["fl", "fr", "rl", "rr"];
 /// method assumes valid parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FullCar {
-    /// Sprung mass m_s [kg].
+    /// Sprung mass m_s \[kg\].
     pub m_s: f64,
     /// Roll moment of inertia J_x of the sprung mass about G_s [kg m²].
     pub j_x: f64,
     /// Pitch moment of inertia J_y of the sprung mass about G_s [kg m²], eq. 10.3.
     pub j_y: f64,
-    /// Distance a_1 of G_s behind the front axle [m], eq. 10.2.
+    /// Distance a_1 of G_s behind the front axle \[m\], eq. 10.2.
     pub a1: f64,
-    /// Distance a_2 of G_s ahead of the rear axle [m], eq. 10.2.
+    /// Distance a_2 of G_s ahead of the rear axle \[m\], eq. 10.2.
     pub a2: f64,
-    /// Front track width t_1 [m].
+    /// Front track width t_1 \[m\].
     pub t1: f64,
-    /// Rear track width t_2 [m].
+    /// Rear track width t_2 \[m\].
     pub t2: f64,
     /// Each front wheel.
     pub front: Axle,
@@ -92,9 +92,9 @@ pub struct FullCar {
     pub rear: Axle,
     /// Anti-roll bar stiffnesses (front, rear) [N/m].
     pub k_arb: [f64; 2],
-    /// Seat position x_seat from G_s, positive rearward [m].
+    /// Seat position x_seat from G_s, positive rearward \[m\].
     pub x_seat: f64,
-    /// Seat position y_seat from G_s, positive to the left [m] (a seat outside the car is
+    /// Seat position y_seat from G_s, positive to the left \[m\] (a seat outside the car is
     /// allowed: it is a point of the rigid body).
     pub y_seat: f64,
 }
@@ -125,12 +125,12 @@ impl FullCar {
         Ok(self)
     }
 
-    /// Wheelbase l = a1 + a2 [m].
+    /// Wheelbase l = a1 + a2 \[m\].
     pub fn l(&self) -> f64 {
         self.a1 + self.a2
     }
 
-    /// The wheel `j` (0 fl, 1 fr, 2 rl, 3 rr): its axle's parameters, position (x, y) [m]
+    /// The wheel `j` (0 fl, 1 fr, 2 rl, 3 rr): its axle's parameters, position (x, y) \[m\]
     /// and anti-roll bar.
     pub fn wheel(&self, j: usize) -> (Axle, f64, f64) {
         let side = if j.is_multiple_of(2) { 0.5 } else { -0.5 };
@@ -196,7 +196,7 @@ impl FullCar {
         point::car(v)
     }
 
-    /// The undamped modes, K φ = ω² M φ, by increasing frequency: (f [Hz], φ) with φ in
+    /// The undamped modes, K φ = ω² M φ, by increasing frequency: (f \[Hz\], φ) with φ in
     /// the coordinates (z_s, θ, φ, y_fl, y_fr, y_rl, y_rr), scaled to a largest corner or
     /// wheel displacement of 1 (see [`FullCar::mode_displacements`]). `None` when M is not
     /// positive definite.
@@ -222,13 +222,13 @@ impl FullCar {
         Some(modes)
     }
 
-    /// A mode shape as displacements [m]: the body's bounce z_s, its front lift a1·θ and
+    /// A mode shape as displacements \[m\]: the body's bounce z_s, its front lift a1·θ and
     /// left lift (t1/2)·φ, then the four wheel hops.
     pub fn mode_displacements(&self, shape: &Vector7) -> [f64; 7] {
         [shape[0], self.a1 * shape[1], 0.5 * self.t1 * shape[2], shape[3], shape[4], shape[5], shape[6]]
     }
 
-    /// The static load of each wheel of axle `i` (0 front), (m_s a_other/(2l) + m_n) g [N].
+    /// The static load of each wheel of axle `i` (0 front), (m_s a_other/(2l) + m_n) g \[N\].
     pub fn static_load(&self, i: usize) -> f64 {
         let (share, m_n) = if i == 0 { (self.a2, self.front.m_n) } else { (self.a1, self.rear.m_n) };
         (self.m_s * share / (2.0 * self.l()) + m_n) * super::G

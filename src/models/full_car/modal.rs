@@ -33,7 +33,7 @@ pub struct FullCarModal {
 }
 
 impl RollPlane {
-    /// The gains of [`RollPlaneGains`] by the direct solve.
+    /// The gains of `RollPlaneGains` by the direct solve.
     pub fn plane_gains(&self, omega: f64) -> RollPlaneGains {
         let g = self.axle_inputs(omega);
         let row = |r: &super::response::RollGains| [r.phi, r.tyre_load[0], r.tyre_load[1], r.travel[0], r.travel[1]];
@@ -41,7 +41,7 @@ impl RollPlane {
         std::array::from_fn(|e| if e < ROLL_PER_INPUT { f[e] } else { b[e - ROLL_PER_INPUT] })
     }
 
-    /// The modal sum of [`RollPlaneGains`] from approximate eigenpairs (λ, φ) of the roll
+    /// The modal sum of `RollPlaneGains` from approximate eigenpairs (λ, φ) of the roll
     /// pencil (Im λ ≥ 0, φ in (φ, ỹ_1, ỹ_2)), with its deviation from the direct solve;
     /// `None` when it could be off by more than `tolerance`.
     pub fn modal_of(

@@ -28,7 +28,7 @@ pub struct RollPlane {
     pub k: [[f64; 3]; 3],
     /// Tyre stiffness of each wheel (front, rear) [N/m].
     pub p: [f64; 2],
-    /// Half tracks t_i/2 [m].
+    /// Half tracks t_i/2 \[m\].
     pub half_track: [f64; 2],
 }
 
@@ -126,7 +126,7 @@ pub struct FullCarFrf {
     pub symmetric: HalfCarFrf,
     /// The antisymmetric motion.
     pub roll: RollPlane,
-    /// Lateral seat position y_seat [m].
+    /// Lateral seat position y_seat \[m\].
     pub y_seat: f64,
 }
 
@@ -143,7 +143,7 @@ impl FullCarFrf {
         (self.symmetric.axle_inputs(omega), self.roll.axle_inputs(omega))
     }
 
-    /// The gains at Ω [rad/s] with the rear axle τ [s] behind the front.
+    /// The gains at Ω [rad/s] with the rear axle τ \[s\] behind the front.
     pub fn delayed(&self, omega: f64, tau: f64) -> TrackGains {
         let (s, a) = self.axle_inputs(omega);
         let shift = C::from_polar(1.0, -omega * tau);

@@ -41,9 +41,9 @@ pub struct FullCarRms {
     pub pitch_acc: f64,
     /// Roll acceleration [rad/s²].
     pub roll_acc: f64,
-    /// Dynamic tyre load of each wheel (fl, fr, rl, rr) [N].
+    /// Dynamic tyre load of each wheel (fl, fr, rl, rr) \[N\].
     pub tyre_load: [f64; 4],
-    /// Suspension travel of each wheel [m].
+    /// Suspension travel of each wheel \[m\].
     pub travel: [f64; 4],
     /// Estimated relative error of the least accurate of them.
     pub error: f64,
@@ -53,11 +53,11 @@ pub struct FullCarRms {
 /// roll acceleration, tyre load fl, fr, rl, rr, travel fl, fr, rl, rr].
 struct FullCarSpectrum<'a> {
     frf: FullCarFrf,
-    /// The rear inputs' delay l/u [s].
+    /// The rear inputs' delay l/u \[s\].
     tau: f64,
     /// Speed [m/s], for the spatial frequency n = f/u of the coherence.
     u: f64,
-    /// Distance between the tracks, the front track t1 [m].
+    /// Distance between the tracks, the front track t1 \[m\].
     track: f64,
     /// The tracks' coherence on this road (the isotropic model's order from its waviness).
     coherence: CoherenceKernel<'a>,

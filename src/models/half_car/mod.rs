@@ -1,9 +1,9 @@
 //! The four-degree-of-freedom half car with inerters, Guiggiani section 10.1 (Fig. 10.2,
 //! eqs. 10.2–10.8).
 //!
-//! Coordinates w = (z_s, θ, y_1, y_2): body bounce at G_s [m], pitch [rad] (θ > 0 lifts the
-//! front), front and rear wheel hop [m], all from static equilibrium; road input
-//! h = (0, 0, p_1 h_1, p_2 h_2) with the profiles h_1, h_2 [m] under the two axles. The model
+//! Coordinates w = (z_s, θ, y_1, y_2): body bounce at G_s \[m\], pitch \[rad\] (θ > 0 lifts the
+//! front), front and rear wheel hop \[m\], all from static equilibrium; road input
+//! h = (0, 0, p_1 h_1, p_2 h_2) with the profiles h_1, h_2 \[m\] under the two axles. The model
 //! is M ẅ + C ẇ + K w = h (10.5), assembled here element by element rather than typed: the
 //! suspension of axle i acts on its travel δ_i = z_i − y_i with z_1 = z_s + a_1 θ and
 //! z_2 = z_s − a_2 θ (10.2), i.e. δ_i = t_iᵀ w with t_1 = (1, a_1, −1, 0) and
@@ -59,13 +59,13 @@ use nalgebra::{Matrix4, Vector4};
 /// The parameters of one axle, as [`HalfCar::new`] takes them.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Axle {
-    /// Unsprung mass m_n [kg].
+    /// Unsprung mass m_n \[kg\].
     pub m_n: f64,
     /// Suspension stiffness k [N/m].
     pub k: f64,
     /// Damping coefficient c [N s/m].
     pub c: f64,
-    /// Inertance b [kg].
+    /// Inertance b \[kg\].
     pub b: f64,
     /// Tyre vertical stiffness p [N/m].
     pub p: f64,
@@ -75,17 +75,17 @@ pub struct Axle {
 /// literal), which checks the parameters; every method assumes valid parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct HalfCar {
-    /// Sprung mass m_s [kg], eq. 10.3.
+    /// Sprung mass m_s \[kg\], eq. 10.3.
     pub m_s: f64,
     /// Pitch moment of inertia J_y of the sprung mass about G_s [kg m²], eq. 10.3.
     pub j_y: f64,
-    /// Distance a_1 of G_s behind the front axle [m], eq. 10.2.
+    /// Distance a_1 of G_s behind the front axle \[m\], eq. 10.2.
     pub a1: f64,
-    /// Distance a_2 of G_s ahead of the rear axle [m], eq. 10.2.
+    /// Distance a_2 of G_s ahead of the rear axle \[m\], eq. 10.2.
     pub a2: f64,
-    /// Front unsprung mass m_n1 [kg], eq. 10.3.
+    /// Front unsprung mass m_n1 \[kg\], eq. 10.3.
     pub m_n1: f64,
-    /// Rear unsprung mass m_n2 [kg], eq. 10.3.
+    /// Rear unsprung mass m_n2 \[kg\], eq. 10.3.
     pub m_n2: f64,
     /// Front suspension stiffness k_1 [N/m], eq. 10.4.
     pub k1: f64,
@@ -95,15 +95,15 @@ pub struct HalfCar {
     pub c1: f64,
     /// Rear damping coefficient c_2 [N s/m], eq. 10.4.
     pub c2: f64,
-    /// Front inertance b_1 [kg], eq. 10.4.
+    /// Front inertance b_1 \[kg\], eq. 10.4.
     pub b1: f64,
-    /// Rear inertance b_2 [kg], eq. 10.4.
+    /// Rear inertance b_2 \[kg\], eq. 10.4.
     pub b2: f64,
     /// Front tyre stiffness p_1 [N/m], eq. 10.4.
     pub p1: f64,
     /// Rear tyre stiffness p_2 [N/m], eq. 10.4.
     pub p2: f64,
-    /// Seat position x_seat, from G_s, positive rearward [m]: z_seat = z_s − x_seat θ.
+    /// Seat position x_seat, from G_s, positive rearward \[m\]: z_seat = z_s − x_seat θ.
     pub x_seat: f64,
 }
 

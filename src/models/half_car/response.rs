@@ -52,7 +52,7 @@ pub struct AxleResponses {
 }
 
 impl AxleResponses {
-    /// One road profile, the rear input delayed by τ [s]: H_1 + H_2 e^{−iΩτ}.
+    /// One road profile, the rear input delayed by τ \[s\]: H_1 + H_2 e^{−iΩτ}.
     pub fn delayed(&self, tau: f64) -> Outputs {
         self.front.plus_scaled(&self.rear, Complex::from_polar(1.0, -self.omega * tau))
     }
@@ -85,7 +85,7 @@ impl HalfCar {
 }
 
 impl HalfCarFrf {
-    /// Wheelbase l [m].
+    /// Wheelbase l \[m\].
     pub fn l(&self) -> f64 {
         self.a[0] + self.a[1]
     }

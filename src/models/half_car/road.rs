@@ -30,9 +30,9 @@ pub struct HalfCarRms {
     pub seat_acc_wk: f64,
     /// Pitch acceleration [rad/s²].
     pub pitch_acc: f64,
-    /// Dynamic tyre load, front and rear [N].
+    /// Dynamic tyre load, front and rear \[N\].
     pub tyre_load: [f64; 2],
-    /// Suspension travel, front and rear [m].
+    /// Suspension travel, front and rear \[m\].
     pub travel: [f64; 2],
     /// Estimated relative error of the least accurate of them.
     pub error: f64,
@@ -42,7 +42,7 @@ pub struct HalfCarRms {
 /// acceleration, tyre load 1 and 2, travel 1 and 2].
 struct HalfCarSpectrum {
     frf: HalfCarFrf,
-    /// The rear input's delay l/u [s].
+    /// The rear input's delay l/u \[s\].
     tau: f64,
     poles: [Complex<f64>; 8],
     /// The gains as a sum over the modes, where it agrees with the direct solve.

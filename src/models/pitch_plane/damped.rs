@@ -28,15 +28,15 @@ pub const SYNCHRONOUS_RTOL: f64 = 1e-9;
 pub struct NodeMotion {
     /// Whether z_s and θ move in phase (fixed node; always so with proportional damping).
     pub synchronous: bool,
-    /// Median node position Re(x_z/x_θ): the node is behind it half of each period [m];
+    /// Median node position Re(x_z/x_θ): the node is behind it half of each period \[m\];
     /// the fixed node when synchronous (+∞ for a pure bounce).
     pub median: f64,
-    /// |Im(x_z/x_θ)|: the node spends half of each period within median ± spread [m];
+    /// |Im(x_z/x_θ)|: the node spends half of each period within median ± spread \[m\];
     /// 0 when synchronous.
     pub spread: f64,
-    /// Smallest node position over a period [m]: the fixed node, or −∞.
+    /// Smallest node position over a period \[m\]: the fixed node, or −∞.
     pub min: f64,
-    /// Largest node position over a period [m]: the fixed node, or +∞.
+    /// Largest node position over a period \[m\]: the fixed node, or +∞.
     pub max: f64,
     /// Fraction of each period with the node between the axles, d ∈ [−a1, a2] [-].
     pub fraction_in_wheelbase: f64,
@@ -47,7 +47,7 @@ pub struct NodeMotion {
 pub struct PitchDampedMode {
     /// Root μ, ω, ζ, ω_d (conventions: Im μ > 0, or the slower real root if overdamped).
     pub mode: DampedMode,
-    /// Complex shape (x_z [m], x_θ [rad]) of the root μ, arbitrary complex scale. For an
+    /// Complex shape (x_z \[m\], x_θ \[rad\]) of the root μ, arbitrary complex scale. For an
     /// overdamped mode, the (real) shape of its slower root.
     pub shape: [Complex<f64>; 2],
     /// Summary of the time-varying node.
@@ -55,8 +55,8 @@ pub struct PitchDampedMode {
 }
 
 impl PitchDampedMode {
-    /// The node d(t) = ż_s/θ̇ of 10.110 (rearward positive) at time t [s] of the free motion
-    /// Re(x e^{μt}) of this mode alone [m]; ±∞ when θ̇ = 0.
+    /// The node d(t) = ż_s/θ̇ of 10.110 (rearward positive) at time t \[s\] of the free motion
+    /// Re(x e^{μt}) of this mode alone \[m\]; ±∞ when θ̇ = 0.
     pub fn node_at(&self, t: f64) -> f64 {
         let e = self.mode.mu * (self.mode.mu * t).exp();
         (e * self.shape[0]).re / (e * self.shape[1]).re

@@ -26,7 +26,7 @@ fn dense_pitch_plane(((m_s, j_y, a1, a2), [k1, k2, k3, c1, c2, c3]): Car) -> Den
     d
 }
 
-/// The undamped modes by increasing frequency: (f [Hz], node d = z_s/θ [m, rearward]).
+/// The undamped modes by increasing frequency: (f \[Hz\], node d = z_s/θ [m, rearward]).
 fn undamped(d: &DenseModel) -> Vec<(f64, f64)> {
     let half = d.m.map_diagonal(|x| 1.0 / x.sqrt());
     let half = DMatrix::from_diagonal(&half);

@@ -12,9 +12,9 @@ use nalgebra::{Complex, Matrix4, Vector4};
 /// Initial state at t = 0.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct InitialConditions {
-    /// z_s(0) [m].
+    /// z_s(0) \[m\].
     pub z_s: f64,
-    /// θ(0) [rad].
+    /// θ(0) \[rad\].
     pub theta: f64,
     /// ż_s(0) [m/s].
     pub z_s_dot: f64,
@@ -25,9 +25,9 @@ pub struct InitialConditions {
 /// State of the body at one instant, whole or one mode's share.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ModalState {
-    /// z_s [m].
+    /// z_s \[m\].
     pub z_s: f64,
-    /// θ [rad].
+    /// θ \[rad\].
     pub theta: f64,
     /// ż_s [m/s].
     pub z_s_dot: f64,
@@ -38,7 +38,7 @@ pub struct ModalState {
 /// One sample of a time history.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FreeSample {
-    /// Time t [s].
+    /// Time t \[s\].
     pub t: f64,
     /// The whole motion.
     pub total: ModalState,
@@ -66,17 +66,17 @@ impl FreeOscillation {
         ModalState { z_s: y[0].re, theta: y[1].re, z_s_dot: y[2].re, theta_dot: y[3].re }
     }
 
-    /// The whole state at time t [s].
+    /// The whole state at time t \[s\].
     pub fn state(&self, t: f64) -> ModalState {
         self.sum(t, |_| true)
     }
 
-    /// The share of mode j (0 or 1) at time t [s].
+    /// The share of mode j (0 or 1) at time t \[s\].
     pub fn mode_state(&self, j: usize, t: f64) -> ModalState {
         self.sum(t, |m| m == j)
     }
 
-    /// The node d_j(t) = +ż_j/θ̇_j of mode j at time t (10.110, rearward positive) [m].
+    /// The node d_j(t) = +ż_j/θ̇_j of mode j at time t (10.110, rearward positive) \[m\].
     pub fn node(&self, j: usize, t: f64) -> f64 {
         let s = self.mode_state(j, t);
         s.z_s_dot / s.theta_dot

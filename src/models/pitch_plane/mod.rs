@@ -1,7 +1,7 @@
 //! Bounce and pitch of the sprung mass on rigid tyres, Guiggiani sections 10.6–10.9
 //! (Fig. 10.15), with the bounce-only interconnection of section 10.9.
 //!
-//! Coordinates w = (z_s, θ): vertical displacement of G_s [m] and pitch [rad], positive up and
+//! Coordinates w = (z_s, θ): vertical displacement of G_s \[m\] and pitch \[rad\], positive up and
 //! front up, from static equilibrium, so the body moves by z_1 = z_s + a_1 θ over the front
 //! axle and z_2 = z_s − a_2 θ over the rear one (10.52). With M ẅ + C ẇ + K w = 0 (10.56):
 //!
@@ -64,13 +64,13 @@ use nalgebra::Matrix2;
 /// a struct literal), which checks the parameters; every method assumes valid parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PitchPlane {
-    /// Sprung mass m_s [kg], eq. 10.57.
+    /// Sprung mass m_s \[kg\], eq. 10.57.
     pub m_s: f64,
     /// Pitch moment of inertia J_y of the sprung mass about G_s [kg m²], eq. 10.57.
     pub j_y: f64,
-    /// Distance a_1 of G_s behind the front axle [m], eq. 10.52.
+    /// Distance a_1 of G_s behind the front axle \[m\], eq. 10.52.
     pub a1: f64,
-    /// Distance a_2 of G_s ahead of the rear axle [m], eq. 10.52.
+    /// Distance a_2 of G_s ahead of the rear axle \[m\], eq. 10.52.
     pub a2: f64,
     /// Front suspension stiffness k_1 (both wheels) [N/m], eq. 10.54.
     pub k1: f64,
@@ -132,7 +132,7 @@ impl PitchPlane {
         Self { c1, c2, c3, ..self }.validated()
     }
 
-    /// The same car with proportional damping C = βK (10.70): c_i = β k_i, c3 = β k3; β [s].
+    /// The same car with proportional damping C = βK (10.70): c_i = β k_i, c3 = β k3; β \[s\].
     pub fn with_proportional_damping(self, beta: f64) -> Result<Self, ModelError> {
         finite_damping("beta", beta)?;
         self.with_damping(beta * self.k1, beta * self.k2, beta * self.k3)
@@ -205,7 +205,7 @@ impl PitchPlane {
         Matrix2::new(s.k_zz, s.k_ztheta, s.k_ztheta, s.k_thetatheta)
     }
 
-    /// det K = k1 k2 l² + k3 k_θθ, without the cancellation of k_zz k_θθ − k_zθ² [N²].
+    /// det K = k1 k2 l² + k3 k_θθ, without the cancellation of k_zz k_θθ − k_zθ² \[N²\].
     fn stiffness_determinant(&self) -> f64 {
         let l = self.l();
         self.k1 * self.k2 * l * l + self.k3 * self.stiffness_entries().k_thetatheta

@@ -43,7 +43,7 @@ impl PrincipalCoordinates {
 }
 
 impl PitchPlane {
-    /// β = C_zz/K_zz = (c1 + c2 + c3)/(k1 + k2 + k3) [s], the only candidate for C = βK.
+    /// β = C_zz/K_zz = (c1 + c2 + c3)/(k1 + k2 + k3) \[s\], the only candidate for C = βK.
     fn beta_candidate(&self) -> f64 {
         (self.c1 + self.c2 + self.c3) / (self.k1 + self.k2 + self.k3)
     }
@@ -57,7 +57,7 @@ impl PitchPlane {
         off <= PROPORTIONAL_RTOL * (self.c1 + self.c2 + self.c3)
     }
 
-    /// β = c1/k1 = c2/k2 (10.70) [s] when the damping is proportional.
+    /// β = c1/k1 = c2/k2 (10.70) \[s\] when the damping is proportional.
     pub fn beta(&self) -> Option<f64> {
         self.proportional().then(|| self.beta_candidate())
     }

@@ -37,7 +37,7 @@ pub enum ModeShapes {
 pub struct UndampedModes {
     /// Natural angular frequencies ω_1 ≤ ω_2, ω_j = √(−λ_j) (10.69) [rad/s].
     pub omega: [f64; 2],
-    /// Nodes d_1, d_2 of modes 1 and 2 [m], positive rearward: x_j = (d_j, 1) (10.73). A pure
+    /// Nodes d_1, d_2 of modes 1 and 2 \[m\], positive rearward: x_j = (d_j, 1) (10.73). A pure
     /// bounce (k_zθ = 0, η = 1 with k3 = 0) has its node at +∞; NaN when degenerate.
     pub d: [f64; 2],
     /// The bounce mode, 1 or 2: the one whose node is farther from G_s (ties, |d_1| = |d_2|,
@@ -48,7 +48,7 @@ pub struct UndampedModes {
 }
 
 impl UndampedModes {
-    /// Natural frequencies f_1, f_2 [Hz].
+    /// Natural frequencies f_1, f_2 \[Hz\].
     pub fn f(&self) -> [f64; 2] {
         self.omega.map(|w| w / TAU)
     }
@@ -63,13 +63,13 @@ impl UndampedModes {
         self.shapes == ModeShapes::Degenerate
     }
 
-    /// The node behind G_s, d_rear > 0 (+∞ for pure bounce; the exercise tables' d1) [m].
+    /// The node behind G_s, d_rear > 0 (+∞ for pure bounce; the exercise tables' d1) \[m\].
     pub fn d_rear(&self) -> f64 {
         self.d[0].max(self.d[1])
     }
 
     /// The node ahead of G_s, d_front < 0 (0 for the pure pitch of η = 1; the exercise tables'
-    /// d2) [m].
+    /// d2) \[m\].
     pub fn d_front(&self) -> f64 {
         self.d[0].min(self.d[1])
     }
@@ -130,7 +130,7 @@ impl PitchPlane {
     }
 }
 
-/// Eq. 10.97: the nodes (d_rear, d_front) [m] of a car with ratios η, ρ, wheelbase l [m] and
+/// Eq. 10.97: the nodes (d_rear, d_front) \[m\] of a car with ratios η, ρ, wheelbase l \[m\] and
 /// χ = a2/l, without interconnection. The exercise tables' "d1, d2" are these two.
 ///
 /// With u = η − 1 and X = ρ − η + u(ρ + 1)χ, 10.97 reads d = l (X ± √Δ)/(2u). The radicand

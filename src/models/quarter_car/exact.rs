@@ -25,9 +25,9 @@ pub struct QuarterCarVariances {
     pub body_acc: f64,
     /// Wk-weighted body acceleration [m²/s⁴] (NaN when not asked for).
     pub body_acc_wk: f64,
-    /// Dynamic tyre load [N²].
+    /// Dynamic tyre load \[N²\].
     pub tyre_load: f64,
-    /// Suspension travel [m²].
+    /// Suspension travel \[m²\].
     pub travel: f64,
 }
 

@@ -23,9 +23,9 @@ use std::f64::consts::TAU;
 /// A quarter car whose suspension is a network.
 #[derive(Clone, Debug)]
 pub struct LayoutCar<'a> {
-    /// Sprung mass [kg].
+    /// Sprung mass \[kg\].
     pub m_s: f64,
-    /// Unsprung mass [kg].
+    /// Unsprung mass \[kg\].
     pub m_n: f64,
     /// Tyre stiffness [N/m].
     pub p: f64,
@@ -55,9 +55,9 @@ pub struct LayoutVariances {
     pub body_acc: f64,
     /// Wk-weighted body acceleration [m²/s⁴] (NaN when not asked for).
     pub body_acc_wk: f64,
-    /// Tyre load [N²].
+    /// Tyre load \[N²\].
     pub tyre_load: f64,
-    /// Travel [m²].
+    /// Travel \[m²\].
     pub travel: f64,
 }
 
@@ -89,7 +89,7 @@ impl<'a> LayoutCar<'a> {
         Gains { z, y, tyre_load: Complex::new(1.0, 0.0) - y, travel: z - y, body_acc: -z * x }
     }
 
-    /// Modulus of a response at f [Hz].
+    /// Modulus of a response at f \[Hz\].
     pub fn response(&self, response: Response, f: f64) -> f64 {
         let g = self.gains(TAU * f);
         match response {

@@ -1,9 +1,9 @@
 //! The quarter (full) car with inerter, Guiggiani sections 10.2–10.3 (Fig. 10.4).
 //!
-//! Coordinates: body z and wheel hop y [m], positive up, from static equilibrium; road input
-//! h(t) = H e^{iΩt}. The whole car's sprung mass m_s [kg] rides on the suspension stiffness k
-//! [N/m], damping c [N s/m] and inertance b [kg] of all its corners together, over the wheel
-//! mass m_n [kg] and the tyre stiffness p [N/m] (tyre damping neglected):
+//! Coordinates: body z and wheel hop y \[m\], positive up, from static equilibrium; road input
+//! h(t) = H e^{iΩt}. The whole car's sprung mass m_s \[kg\] rides on the suspension stiffness k
+//! [N/m], damping c [N s/m] and inertance b \[kg\] of all its corners together, over the wheel
+//! mass m_n \[kg\] and the tyre stiffness p [N/m] (tyre damping neglected):
 //!
 //! ```text
 //! M = [m_s + b   −b    ]   C = [ c  −c]   K = [ k   −k  ]        (10.13–10.15)
@@ -68,15 +68,15 @@ use nalgebra::{Complex, Matrix2};
 /// every method assumes valid parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct QuarterCar {
-    /// Sprung mass m_s [kg] (the whole car's, section 10.2).
+    /// Sprung mass m_s \[kg\] (the whole car's, section 10.2).
     pub m_s: f64,
-    /// Unsprung mass m_n [kg].
+    /// Unsprung mass m_n \[kg\].
     pub m_n: f64,
     /// Suspension stiffness k [N/m].
     pub k: f64,
     /// Damping coefficient c [N s/m]; `f64::INFINITY` is the stuck damper.
     pub c: f64,
-    /// Inertance b [kg] of the inerter (eq. 10.1), 0 without one.
+    /// Inertance b \[kg\] of the inerter (eq. 10.1), 0 without one.
     pub b: f64,
     /// Tyre vertical stiffness p [N/m].
     pub p: f64,
@@ -160,7 +160,7 @@ impl QuarterCar {
         Self { c, ..self }
     }
 
-    /// Total mass m_s + m_n [kg].
+    /// Total mass m_s + m_n \[kg\].
     pub fn total_mass(&self) -> f64 {
         self.m_s + self.m_n
     }
@@ -170,7 +170,7 @@ impl QuarterCar {
         self.c == f64::INFINITY
     }
 
-    /// Mass matrix M = M_m + M_b (10.13) [kg].
+    /// Mass matrix M = M_m + M_b (10.13) \[kg\].
     pub fn mass_matrix(&self) -> Matrix2<f64> {
         Matrix2::new(self.m_s + self.b, -self.b, -self.b, self.m_n + self.b)
     }

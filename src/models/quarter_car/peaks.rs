@@ -26,7 +26,7 @@ pub enum Response {
 pub struct Peak {
     /// The maximum value (unit of the response).
     pub value: f64,
-    /// Where it occurs [Hz].
+    /// Where it occurs \[Hz\].
     pub f: f64,
 }
 
@@ -53,12 +53,12 @@ impl PeakWorkspace {
         Self { f_lo, f_hi, u, values: vec![0.0; n] }
     }
 
-    /// The band [Hz].
+    /// The band \[Hz\].
     pub fn band(&self) -> (f64, f64) {
         (self.f_lo, self.f_hi)
     }
 
-    /// The continuous maximum over the band of a function of frequency [Hz], searched also
+    /// The continuous maximum over the band of a function of frequency \[Hz\], searched also
     /// within ±4ζ (in ln f) of each mode `(f_d [Hz], ζ)` of `modes` with ζ < 0.3.
     pub fn continuous_max_near(&mut self, value: impl Fn(f64) -> f64, modes: &[(f64, f64)]) -> Peak {
         let mut best = self.continuous_max(&value);
@@ -77,7 +77,7 @@ impl PeakWorkspace {
         best
     }
 
-    /// The continuous maximum over the band of a function of frequency [Hz]: the scan
+    /// The continuous maximum over the band of a function of frequency \[Hz\]: the scan
     /// brackets every local maximum and Brent refines, in ln f, those that could be the
     /// global one.
     pub fn continuous_max(&mut self, value: impl Fn(f64) -> f64) -> Peak {
@@ -104,7 +104,7 @@ impl PeakWorkspace {
 }
 
 impl QuarterCar {
-    /// Modulus of a response at frequency f [Hz].
+    /// Modulus of a response at frequency f \[Hz\].
     pub fn response(&self, response: Response, f: f64) -> f64 {
         let omega = TAU * f;
         if self.stuck() || self.c == 0.0 {

@@ -31,9 +31,9 @@ pub struct QuarterCarRms {
     pub body_acc: f64,
     /// Wk-weighted body acceleration [m/s²] (NaN when not asked for).
     pub body_acc_wk: f64,
-    /// Dynamic tyre load [N].
+    /// Dynamic tyre load \[N\].
     pub tyre_load: f64,
-    /// Suspension travel [m].
+    /// Suspension travel \[m\].
     pub travel: f64,
     /// Estimated relative error of the least accurate of them (+∞ ones aside).
     pub error: f64,
@@ -175,7 +175,7 @@ impl QuarterCarSpectrum<'_> {
 
 impl RoadSetup {
     /// RMS responses of a quarter car on the road of one point, each certified to the
-    /// study's `rtol` (see [`super::certified`]).
+    /// study's `rtol` (see [`crate::road::certified`]).
     pub fn quarter_car(
         &self,
         car: &QuarterCar,

@@ -48,14 +48,14 @@ pub enum DamperLaw {
     },
 }
 
-/// A corner's stops: gaps from the static position [m] (+inf: none) and stiffnesses [N/m].
+/// A corner's stops: gaps from the static position \[m\] (+inf: none) and stiffnesses [N/m].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Stops {
-    /// Compression at which the bump stop engages [m].
+    /// Compression at which the bump stop engages \[m\].
     pub bump_gap: f64,
     /// Bump-stop stiffness [N/m].
     pub k_bump: f64,
-    /// Extension at which the rebound stop engages [m].
+    /// Extension at which the rebound stop engages \[m\].
     pub rebound_gap: f64,
     /// Rebound-stop stiffness [N/m].
     pub k_rebound: f64,
@@ -65,8 +65,8 @@ impl Stops {
     /// No stops.
     pub const NONE: Stops = Stops { bump_gap: f64::INFINITY, k_bump: 0.0, rebound_gap: f64::INFINITY, k_rebound: 0.0 };
 
-    /// The stops' force at travel δ (compression positive, like a damper's) [N], and how far
-    /// the corner is onto a stop (> 0 on one) [m].
+    /// The stops' force at travel δ (compression positive, like a damper's) \[N\], and how far
+    /// the corner is onto a stop (> 0 on one) \[m\].
     fn force(&self, delta: f64) -> (f64, f64) {
         let (compression, extension) = (-delta - self.bump_gap, delta - self.rebound_gap);
         let f = if compression > 0.0 {
@@ -83,17 +83,17 @@ impl Stops {
 /// One corner: where it is, its wheel, its suspension and its tyre.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Corner {
-    /// Position ahead of G_s [m] (a1 at the front, −a2 at the rear).
+    /// Position ahead of G_s \[m\] (a1 at the front, −a2 at the rear).
     pub x: f64,
-    /// Position to the left of G_s [m].
+    /// Position to the left of G_s \[m\].
     pub y: f64,
     /// The track it runs on (0 left or the only one, 1 right).
     pub track: usize,
-    /// Unsprung mass m_n [kg].
+    /// Unsprung mass m_n \[kg\].
     pub m_n: f64,
     /// Suspension stiffness k [N/m].
     pub k: f64,
-    /// Inertance b [kg].
+    /// Inertance b \[kg\].
     pub b: f64,
     /// Tyre stiffness p [N/m].
     pub p: f64,
@@ -101,7 +101,7 @@ pub struct Corner {
     pub damper: DamperLaw,
     /// The stops.
     pub stops: Stops,
-    /// Static wheel load N₀ [N] (that of the frequency domain's dlc).
+    /// Static wheel load N₀ \[N\] (that of the frequency domain's dlc).
     pub n0: f64,
 }
 
@@ -110,7 +110,7 @@ pub struct Corner {
 pub struct Car<'a> {
     /// Body coordinates (1: bounce; 2: bounce, pitch; 3: bounce, pitch, roll).
     pub nb: usize,
-    /// m_s [kg], J_y, J_x [kg m²] (as many as `nb`).
+    /// m_s \[kg\], J_y, J_x [kg m²] (as many as `nb`).
     pub body: [f64; MAX_BODY],
     /// The corners, front first (`nw` of them).
     pub corners: [Corner; MAX_WHEELS],
@@ -120,7 +120,7 @@ pub struct Car<'a> {
     pub bars: [(usize, usize, f64); 2],
     /// The seat's gather over the body coordinates: z_seat = sᵀq_body, s = (1, −x_seat, y_seat).
     pub seat: [f64; MAX_BODY],
-    /// Distance of the front axle ahead of G_s [m]: wheel i sees the road a1 − x_i behind the front.
+    /// Distance of the front axle ahead of G_s \[m\]: wheel i sees the road a1 − x_i behind the front.
     pub a1: f64,
     /// The tyres cannot pull.
     pub lift_off: bool,
@@ -138,17 +138,17 @@ pub struct Signals {
     /// Its Wk-weighted value [m/s²] (set by the filter that follows the steps; 0 from
     /// [`Drive::signals`]).
     pub seat_acc_wk: f64,
-    /// Road height under each wheel [m].
+    /// Road height under each wheel \[m\].
     pub road: [f64; MAX_WHEELS],
-    /// Travel z_corner − y [m].
+    /// Travel z_corner − y \[m\].
     pub travel: [f64; MAX_WHEELS],
-    /// Damper force, compression positive [N].
+    /// Damper force, compression positive \[N\].
     pub damper: [f64; MAX_WHEELS],
-    /// Total tyre load (clipped at 0 with lift-off) [N].
+    /// Total tyre load (clipped at 0 with lift-off) \[N\].
     pub tyre_load: [f64; MAX_WHEELS],
-    /// N₀ + p(h − y) unclipped, negated: > 0 while the wheel is off the ground (lift-off) [N].
+    /// N₀ + p(h − y) unclipped, negated: > 0 while the wheel is off the ground (lift-off) \[N\].
     pub lift: [f64; MAX_WHEELS],
-    /// How far onto a stop [m] (> 0 on one).
+    /// How far onto a stop \[m\] (> 0 on one).
     pub stop: [f64; MAX_WHEELS],
 }
 
@@ -240,7 +240,7 @@ impl Car<'_> {
         k.lu().solve(&rhs)
     }
 
-    /// The damper's force at compression velocity v [N].
+    /// The damper's force at compression velocity v \[N\].
     fn damper_force(&self, law: &DamperLaw, v: f64) -> f64 {
         match *law {
             DamperLaw::Linear(c) => c * v,
@@ -264,9 +264,9 @@ pub struct Drive<'a> {
     pub profile: &'a Profile,
     /// Speed [m/s].
     pub u: f64,
-    /// The front wheels' road coordinate at t = 0 [m].
+    /// The front wheels' road coordinate at t = 0 \[m\].
     pub x0: f64,
-    /// Start of the statistics [s].
+    /// Start of the statistics \[s\].
     pub settle: f64,
     m_inv: Mat,
     k: Mat,
@@ -294,7 +294,7 @@ impl<'a> Drive<'a> {
         Some(Self { car, profile, u, x0, settle, m_inv, k: car.spring_matrix(), cursors })
     }
 
-    /// The road coordinate of wheel i at time t [m].
+    /// The road coordinate of wheel i at time t \[m\].
     pub fn road_x(&self, i: usize, t: f64) -> f64 {
         self.x0 + self.u * t - (self.car.a1 - self.car.corners[i].x)
     }
@@ -321,7 +321,7 @@ impl<'a> Drive<'a> {
         h
     }
 
-    /// The first kink of the road under any wheel strictly after time t [s].
+    /// The first kink of the road under any wheel strictly after time t \[s\].
     pub fn next_break(&self, t: f64) -> f64 {
         (0..self.car.nw)
             .map(|i| {

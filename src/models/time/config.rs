@@ -5,7 +5,7 @@ use crate::road::profile::{Profile, Synth};
 use std::fmt;
 use std::sync::Arc;
 
-/// A tabulated damper, `name = { v = [...], f = [...] }`: the force F [N] (compression
+/// A tabulated damper, `name = { v = [...], f = [...] }`: the force F \[N\] (compression
 /// positive) at the compression velocities v [m/s], linear between the points and
 /// extrapolated linearly beyond the ends.
 #[derive(Clone, Debug, PartialEq)]
@@ -14,12 +14,12 @@ pub struct Curve {
     pub name: String,
     /// Compression velocities v = ẏ − ż [m/s], strictly increasing, at least two.
     pub v: Vec<f64>,
-    /// Forces [N] at v, increasing, F(0) = 0 through the sign rule (F ≥ 0 for v ≥ 0).
+    /// Forces \[N\] at v, increasing, F(0) = 0 through the sign rule (F ≥ 0 for v ≥ 0).
     pub f: Vec<f64>,
 }
 
 impl Curve {
-    /// The force at compression velocity `v` [N].
+    /// The force at compression velocity `v` \[N\].
     pub fn force(&self, v: f64) -> f64 {
         let (x, f) = (&self.v, &self.f);
         let n = x.len();
@@ -81,9 +81,9 @@ impl PartialEq for ProfileSource {
 /// `[time]`, validated, with the road it drives on.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TimeConfig {
-    /// Simulated time [s] (after defaulting).
+    /// Simulated time \[s\] (after defaulting).
     pub duration: f64,
-    /// Time at the start left out of every statistic [s].
+    /// Time at the start left out of every statistic \[s\].
     pub settle: f64,
     /// Relative tolerance of the RMS and VDV columns.
     pub rtol: f64,
@@ -91,19 +91,19 @@ pub struct TimeConfig {
     pub lift_off: bool,
     /// The road profile.
     pub profile: ProfileSource,
-    /// The band of a synthesised profile's lines [Hz] (`[road] band`).
+    /// The band of a synthesised profile's lines \[Hz\] (`[road] band`).
     pub band: (f64, f64),
     /// The curves the `damper` inputs name, in `[dampers]` order.
     pub curves: Vec<Curve>,
     /// Points whose histories are written (`[output] history`), sorted.
     pub history: Vec<u64>,
-    /// Time between the samples of a history [s].
+    /// Time between the samples of a history \[s\].
     pub history_dt: f64,
 }
 
 /// Default `[time] rtol`.
 pub const DEFAULT_RTOL: f64 = 1e-6;
-/// Default time between history samples [s].
+/// Default time between history samples \[s\].
 pub const DEFAULT_HISTORY_DT: f64 = 1e-3;
 
 #[cfg(test)]

@@ -4,7 +4,7 @@
 //! simulation").
 //!
 //! One formulation serves the three cars ([`car`]): a rigid body with up to three
-//! coordinates (bounce z_s [m], pitch θ [rad], roll φ [rad]) and one to four wheels, each
+//! coordinates (bounce z_s \[m\], pitch θ \[rad\], roll φ \[rad\]) and one to four wheels, each
 //! wheel under a corner at (x, y) of the body (x forward, y left: z_corner = z_s + xθ + yφ).
 //! The linear elements are assembled as in the frequency domain (springs, anti-roll bars and
 //! inerters, eqs. 10.5–10.8 element by element); the dampers, stops and tyres are forces

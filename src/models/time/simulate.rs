@@ -28,7 +28,7 @@ pub const FINE: f64 = COARSE / 10.0;
 pub const MAX_RUNS: usize = 3;
 /// Tolerance of the extremes, MTVV and crest factors (relative).
 pub const EXTREME_RTOL: f64 = 1e-3;
-/// Tolerance of the times on a stop or off the ground [s].
+/// Tolerance of the times on a stop or off the ground \[s\].
 pub const TIME_ATOL: f64 = 1e-3;
 
 /// A simulation's storage, reused from point to point by a worker.

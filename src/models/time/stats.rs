@@ -21,9 +21,9 @@ use super::car::{Drive, MAX_WHEELS, Signals};
 use super::wk::{LOBATTO, LOBATTO_WEIGHTS, Piece, WkFilter, abs_max_above, quartic_through};
 use crate::numeric::ode::{MAX_STATES, Step};
 
-/// Spacing of the running RMS's grid [s].
+/// Spacing of the running RMS's grid \[s\].
 pub const MTVV_DT: f64 = 1e-3;
-/// The running RMS's window (ISO 2631-1) [s].
+/// The running RMS's window (ISO 2631-1) \[s\].
 const MTVV_WINDOW: usize = 1000;
 /// The nodes of a step whose samples the extremes and times take (the middle and the end: at
 /// most 2 ms apart, the steps being at most 4 ms).
@@ -35,21 +35,21 @@ const PEAKS: usize = 5 * MAX_WHEELS;
 /// One wheel's statistics.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct WheelSummary {
-    /// RMS dynamic tyre load [N].
+    /// RMS dynamic tyre load \[N\].
     pub rms_tyre_load: f64,
-    /// Least total tyre load [N].
+    /// Least total tyre load \[N\].
     pub min_tyre_load: f64,
-    /// Time with the total load ≤ 0 [s].
+    /// Time with the total load ≤ 0 \[s\].
     pub lift_off_time: f64,
-    /// RMS travel [m].
+    /// RMS travel \[m\].
     pub rms_travel: f64,
-    /// Largest extension [m].
+    /// Largest extension \[m\].
     pub max_travel: f64,
-    /// Largest compression (negative) [m].
+    /// Largest compression (negative) \[m\].
     pub min_travel: f64,
-    /// Time on either stop [s].
+    /// Time on either stop \[s\].
     pub stop_time: f64,
-    /// Largest |damper force| [N].
+    /// Largest |damper force| \[N\].
     pub max_damper_force: f64,
 }
 

@@ -85,7 +85,7 @@ pub struct Piece<'a> {
     pub from: f64,
     /// Step fraction where it ends.
     pub to: f64,
-    /// a_w = Σ coeffs[k] σ^k.
+    /// a_w = Σ `coeffs[k]` σ^k.
     pub coeffs: &'a [f64],
 }
 
@@ -192,7 +192,7 @@ impl WkFilter {
         self.state = [[0.0; 2]; 4];
     }
 
-    /// Advances over a step of `h` seconds whose input is a(θ) = Σ input[k] θ^k, θ ∈ [0, 1],
+    /// Advances over a step of `h` seconds whose input is a(θ) = Σ `input[k]` θ^k, θ ∈ [0, 1],
     /// handing `visit` the output on each piece of the step in turn.
     pub fn advance(&mut self, h: f64, input: &[f64; INPUT_DEGREE + 1], mut visit: impl FnMut(&Piece)) {
         let pieces = (self.rho * h / MAX_RHO_H).ceil().max(1.0);

@@ -26,9 +26,9 @@ const MAX_AXIS: u64 = 1 << 40;
 const MAX_FREQUENCIES: i64 = 1 << 20;
 /// Default quadrature frequencies of `[road] points` (see the README for its accuracy).
 pub const DEFAULT_ROAD_POINTS: usize = 512;
-/// Default band of the road statistics: ISO 2631-1's whole-body range [Hz].
+/// Default band of the road statistics: ISO 2631-1's whole-body range \[Hz\].
 pub const DEFAULT_BAND: (f64, f64) = (0.5, 80.0);
-/// Default band of the peak search [Hz] (conventions).
+/// Default band of the peak search \[Hz\] (conventions).
 pub const DEFAULT_PEAK_BAND: (f64, f64) = (0.1, 100.0);
 
 /// Whether `name` is a valid study name: 1–64 of lower-case letters, digits, '-' and '_',
