@@ -572,7 +572,8 @@ impl Profile {
     #[inline(never)]
     fn height_searched(&self, track: usize, x: f64, c: &mut Cursor) -> f64 {
         let t = self.track(track);
-        let h = t.height(x, Some(&mut c.i)) + self.events_at(track, x);
+        let offset = self.events_at(track, x);
+        let h = t.height(x, Some(&mut c.i)) + offset;
         if let Track::Samples { x: xs, z } = t
             && xs[0] < x
             && x < xs[xs.len() - 1]
@@ -582,7 +583,7 @@ impl Profile {
             // each event's offset is constant on [lo, hi) when the interval ends before it starts
             // or begins after it ends (0 there, or a step's height)
             if self.events.iter().filter(|e| e.applies_to(track, tracks)).all(|e| hi <= e.at || lo > e.at + e.length) {
-                *c = Cursor { i: c.i, lo, hi, z0: z[c.i], dz: z[c.i + 1] - z[c.i], offset: self.events_at(track, x) };
+                *c = Cursor { i: c.i, lo, hi, z0: z[c.i], dz: z[c.i + 1] - z[c.i], offset };
             }
         }
         h

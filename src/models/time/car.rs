@@ -25,6 +25,10 @@ pub const MAX_WHEELS: usize = 4;
 pub const MAX_DOF: usize = MAX_BODY + MAX_WHEELS;
 
 type Mat = SMatrix<f64, MAX_DOF, MAX_DOF>;
+/// From this many coordinates on (the full car), one fixed-size product with K or M⁻¹
+/// (zero, or the identity, on the unused coordinates) costs less than loops over the used
+/// ones; the same sums in the same order either way.
+const FIXED_PRODUCTS: usize = 5;
 type Vct = SVector<f64, MAX_DOF>;
 
 /// A damper's force–velocity law; v = ẏ − ż is the compression velocity.
@@ -363,10 +367,8 @@ impl<'a> Drive<'a> {
     fn forces(&self, t: f64, q: &[f64], qd: &[f64], f: &mut Vct, mut corner: impl FnMut(usize, &CornerState)) {
         let car = self.car;
         let (n, nb) = (car.dof(), car.nb);
-        // the springs and bars, then the dampers and stops, corner by corner; from five
-        // coordinates on (the full car), one fixed-size product (K's unused rows and columns are zero) costs
-        // less than the loops, the same sums in the same order
-        if n < 5 {
+        // the springs and bars ([`FIXED_PRODUCTS`]), then the dampers and stops, corner by corner
+        if n < FIXED_PRODUCTS {
             for r in 0..n {
                 f[r] = -(0..n).map(|c| self.k[(r, c)] * q[c]).sum::<f64>();
             }
@@ -397,10 +399,9 @@ impl<'a> Drive<'a> {
     /// q̈ = M⁻¹f into `qdd[..dof]`.
     #[inline(always)]
     fn accelerations(&self, f: &Vct, qdd: &mut [f64]) {
-        // as the springs' product in `forces`; M⁻¹ is the identity on the unused coordinates,
-        // where f is zero
+        // [`FIXED_PRODUCTS`]; f is zero on the unused coordinates
         let n = self.car.dof();
-        if n < 5 {
+        if n < FIXED_PRODUCTS {
             for (r, a) in qdd[..n].iter_mut().enumerate() {
                 *a = (0..n).map(|c| self.m_inv[(r, c)] * f[c]).sum();
             }

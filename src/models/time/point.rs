@@ -227,6 +227,10 @@ pub struct Workspace {
     sim: Simulation,
     synth: Option<(Profile, [u64; 5])>,
     eig: EigenWorkspace,
+    /// The resolved inputs of the last row simulated and the tolerance of the run it was
+    /// written from: the history of that point, asked for next, is integrated at it without
+    /// certifying the point again.
+    row: Option<(Values, f64)>,
 }
 
 impl<B> Time<B> {
@@ -363,7 +367,7 @@ impl<B: TimeBody> adapter::Car for Time<B> {
 
     fn workspace(&self) -> Workspace {
         let dof = self.body.layout().wheels + self.body.layout().angular + 1;
-        Workspace { sim: Simulation::new(), synth: None, eig: EigenWorkspace::new(2 * dof) }
+        Workspace { sim: Simulation::new(), synth: None, eig: EigenWorkspace::new(2 * dof), row: None }
     }
 
     fn outputs(&self, setup: &Setup, car: &Car<'_>, v: &Values, ws: &mut Workspace, out: &mut Outputs) -> Status {
@@ -382,6 +386,7 @@ impl<B: TimeBody> adapter::Car for Time<B> {
             let profile = self.profile(v, &mut ws.synth);
             let outcome = Drive::new(car, profile, u, profile.x0(), settle).map(|d| ws.sim.run(&d, duration, rtol));
             let Some(outcome) = outcome else { return Err(Cow::Borrowed("numerical: singular mass matrix")) };
+            ws.row = Some((*v, outcome.tolerance));
             self.write(&outcome.summary, car, out);
             out[layout.error()] = outcome.error;
             if status.is_ok() {
@@ -419,7 +424,61 @@ impl<B: TimeBody> adapter::Car for Time<B> {
                 column.push(x);
             }
         };
-        // a point whose simulation fails has its status in the results; its history stops
-        let _ = ws.sim.history(&drive, self.config.duration, self.config.rtol, self.config.history_dt, &mut emit);
+        // the tolerance of this point's row when it was the last simulated (bit for bit the same
+        // inputs), else found by certifying it again; a point whose simulation fails has its
+        // status in the results, and its history stops
+        let (duration, rtol, dt) = (self.config.duration, self.config.rtol, self.config.history_dt);
+        let same = |w: &Values| w.iter().zip(v).all(|(a, b)| a.to_bits() == b.to_bits());
+        let _ = match ws.row {
+            Some((w, tol)) if same(&w) && tol.is_finite() => ws.sim.history_at(&drive, duration, tol, dt, &mut emit),
+            _ => ws.sim.history(&drive, duration, rtol, dt, &mut emit),
+        };
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::models::{MAX_OUTPUTS, PointModel};
+    use crate::table::FrfRows;
+    use std::path::Path;
+
+    /// The history of a point evaluated just before comes from the tolerance its row kept
+    /// (no second certification), and is the history of a workspace that never evaluated
+    /// it (which certifies the point to learn that tolerance): the same samples to the bit.
+    #[test]
+    fn a_history_after_its_row_is_the_history_certified_afresh() {
+        let text = r#"name = "h"
+model = "quarter_car"
+[fixed]
+m_s = 320.0
+m_n = 42.0
+k = 24000.0
+p = 210000.0
+c_bump = 900.0
+c_rebound = 2600.0
+[road]
+u = 10.0
+events = [ { bump = { height = 0.05, length = 1.0, at = 5.0 } } ]
+[time]
+duration = 2.0
+[output]
+history = { points = [0], dt = 0.01 }
+"#;
+        let study = crate::study::from_text(Path::new("h.toml"), text).expect("a valid study");
+        let model = super::TimePoints::<super::QuarterBody>::new(&study.model_config());
+        let columns = study.table().frf.map_or(0, |f| f.len());
+        // the resolved inputs, as the engine hands them to the history after the row
+        let (mut v, mut out) = (study.first_point(), [f64::NAN; MAX_OUTPUTS]);
+        let mut evaluated = model.workspace();
+        model.evaluate(&mut v, &mut evaluated, &mut out).expect("certified");
+        assert!(evaluated.row.is_some_and(|(_, tol)| tol.is_finite()), "the row's tolerance is kept");
+        let history = |ws: &mut super::Workspace| {
+            let mut rows = FrfRows { columns: vec![Vec::new(); columns], ..FrfRows::default() };
+            model.frf(0, &v, ws, &mut rows);
+            rows
+        };
+        let (kept, afresh) = (history(&mut evaluated), history(&mut model.workspace()));
+        assert_eq!(kept.f.len(), 201);
+        assert!(kept == afresh, "the kept tolerance's history is not the certified one's");
     }
 }

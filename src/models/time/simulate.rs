@@ -110,8 +110,9 @@ impl Simulation {
 
     /// The history of the run the point's row is written from: [`Self::run`] again, to learn
     /// at which tolerance that run was (the second's, or a third's), then [`Self::history_at`]
-    /// that tolerance. A chosen point costs its certification twice, so that its history and
-    /// its row never come from two different integrations.
+    /// that tolerance, so that a history and its row never come from two different
+    /// integrations (the point model passes the tolerance its row kept to [`Self::history_at`]
+    /// instead, when it has it).
     pub fn history(
         &mut self,
         drive: &Drive,

@@ -320,8 +320,7 @@ mod tests {
     /// On the longest piece (a 4 ms step, ρh = [`MAX_RHO_H`]), driven hard (a 40 Hz sine,
     /// the cascade's state that of the steps before), Gauss's ∫a_w² and ∫a_w⁴ are a composite
     /// rule's of 32 cells on the same polynomial to 10⁻¹⁴ and 2·10⁻¹² (seen: 2.5·10⁻¹⁵ and
-    /// 6·10⁻¹³; at ρh ≤ 1 in three pieces about 10⁻¹⁶ and 10⁻¹⁴): one piece a step loses
-    /// nothing the tolerances can see. The first step from rest is left out: a_w grows there
+    /// 6·10⁻¹³): one piece a step loses nothing the tolerances can see. The first step from rest is left out: a_w grows there
     /// as t³ from 0 (Wk's relative degree), its ∫a_w⁴ off by 10⁻⁸ of its own tiny value.
     #[test]
     fn one_long_piece_is_integrated_to_round_off() {
